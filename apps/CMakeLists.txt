@@ -6,6 +6,15 @@ add_executable(alight
   simulate_scenario.cc
   scenario.cc
   render.cc
-  bench.cc)
-target_link_libraries(alight PRIVATE alight::scenarios alight::engine alight::render CLI11::CLI11)
+  bench.cc
+  train.cc
+  eval.cc
+  pilots.cc
+  revision.cc
+  log.cc
+  calibrate.cc
+  replay.cc
+  bench_calibrate.cc)
+target_link_libraries(alight PRIVATE alight::scenarios alight::engine alight::render alight::calibration alight::learning CLI11::CLI11)
+target_compile_definitions(alight PRIVATE ALIGHT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_target_properties(alight PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -1,6 +1,8 @@
 // The alight subcommands, one file each; main.cc dispatches to them.
 #pragma once
 
+#include <string>
+
 namespace alight::apps {
 
 int RunSimulate(int argc, char** argv);
@@ -9,6 +11,14 @@ int RunScenario(int argc, char** argv);
 int RunRender(int argc, char** argv);
 /// `simulate SCENARIO.yaml ...`: one scenario episode (simulate_scenario.cc).
 int RunSimulateScenario(int argc, char** argv);
+/// `log info FILE`: what a flight log holds and what calibration can use (log.cc).
+int RunLog(int argc, char** argv);
+int RunTrain(int argc, char** argv);
+int RunEval(int argc, char** argv);
+int RunCalibrate(int argc, char** argv);
+int RunReplay(int argc, char** argv);
+/// `bench calibrate`: fit timing and ULog parse speed (bench_calibrate.cc); data_dir holds the .ulg files.
+int RunCalibrateBench(bool json, const std::string& data_dir);
 
 /// Exit codes shared by every subcommand.
 inline constexpr int kExitOk = 0;

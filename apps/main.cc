@@ -17,8 +17,13 @@ void Usage(FILE* out) {
                "commands:\n"
                "  simulate   a scripted flight (--vehicle, --commands) or a scenario episode (SCENARIO.yaml)\n"
                "  scenario   check or sample a scenario file\n"
+               "  train      train a landing pilot (DDPG/TD3) on scenario files\n"
+               "  eval       fly pilots (policies, baselines) on held-out episodes: success, errors, 95%% intervals\n"
                "  render     a scenario episode through the renderer and tracker: video, frames, log\n"
                "  bench      benchmarks: bench physics|render [--json]\n"
+               "  log        log info FILE: a flight log's topics, rates and what calibration can use\n"
+               "  calibrate  fit a vehicle file to a flight log (--log, --vehicle, --out; writes a report beside it)\n"
+               "  replay     a flight log's commands through the simulation: error vs horizon (--log, --vehicle, --report)\n"
                "\n"
                "docs: docs/README.md\n");
 }
@@ -44,6 +49,11 @@ int main(int argc, char** argv) {
     if (command == "bench") return alight::apps::RunBench(argc - 1, argv + 1);
     if (command == "scenario") return alight::apps::RunScenario(argc - 1, argv + 1);
     if (command == "render") return alight::apps::RunRender(argc - 1, argv + 1);
+    if (command == "eval") return alight::apps::RunEval(argc - 1, argv + 1);
+    if (command == "train") return alight::apps::RunTrain(argc - 1, argv + 1);
+    if (command == "log") return alight::apps::RunLog(argc - 1, argv + 1);
+    if (command == "calibrate") return alight::apps::RunCalibrate(argc - 1, argv + 1);
+    if (command == "replay") return alight::apps::RunReplay(argc - 1, argv + 1);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "alight %s: %s\n", command.c_str(), e.what());
     return alight::apps::kExitBadInput;

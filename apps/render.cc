@@ -15,6 +15,7 @@
 
 #include "apps/cli.h"
 #include "apps/commands.h"
+#include "apps/pilots.h"
 #include "engine/atomic_file.h"
 #include "engine/command_script.h"
 #include "engine/csv.h"
@@ -41,7 +42,7 @@ int RunRender(int argc, char** argv) {
   app.add_option("--seed", seed, "seed (default: the scenario's)");
   app.add_option("--episode", episode, "episode index (default: the file's, else 0)");
   app.add_option("--out", out_dir, "folder for the video, frames and log");
-  app.add_option("--pilot", pilot, "hold or script:FILE")->capture_default_str();
+  app.add_option("--pilot", pilot, kPilotHelp)->capture_default_str();
   app.add_option("--duration", duration, "[s] time limit (default: the scenario's)");
   app.add_option("--png-every", png_every, "write every Nth frame as PNG (0: none)")->capture_default_str()
       ->check(CLI::NonNegativeNumber);
@@ -73,15 +74,7 @@ int RunRender(int argc, char** argv) {
   if (duration) scenario.episode_spec.time_limit = *duration;
   fs::create_directories(out_dir);
 
-  std::unique_ptr<engine::Pilot> pilot_impl;
-  if (pilot == "hold") {
-    pilot_impl = std::make_unique<engine::HoldPilot>(scenario.episode_spec.max_tilt_deg);
-  } else if (pilot.rfind("script:", 0) == 0) {
-    pilot_impl = std::make_unique<engine::ScriptPilot>(engine::LoadCommandScript(pilot.substr(7), *scenario.uavs[0].model),
-                                                       scenario.episode_spec.max_tilt_deg);
-  } else {
-    throw engine::InputError("--pilot (" + pilot + ") must be hold or script:FILE");
-  }
+  std::unique_ptr<engine::Pilot> pilot_impl = MakePilotFactory(pilot)(scenario, 0);
   std::vector<std::unique_ptr<engine::HoldPilot>> others;
   std::vector<engine::Pilot*> pilots = {pilot_impl.get()};
   for (size_t i = 1; i < scenario.uavs.size(); ++i) {

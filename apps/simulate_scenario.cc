@@ -9,6 +9,7 @@
 
 #include "apps/cli.h"
 #include "apps/commands.h"
+#include "apps/pilots.h"
 #include "engine/atomic_file.h"
 #include "engine/command_script.h"
 #include "engine/episode.h"
@@ -39,7 +40,7 @@ int RunSimulateScenario(int argc, char** argv) {
   app.add_option("scenario", scenario_path, "scenario file (YAML)")->required();
   app.add_option("--seed", seed, "seed (default: the scenario's)");
   app.add_option("--episode", episode, "episode index (default: the file's, else 0)");
-  app.add_option("--pilot", pilot, "hold (keep position over the start point) or script:FILE (attitude-level script)")
+  app.add_option("--pilot", pilot, kPilotHelp)
       ->capture_default_str();
   app.add_option("--log", log_path, "flight log to write (CSV, atomically)")->required();
   app.add_option("--log-rate", log_rate, "[Hz] rows per second per UAV (at most 1000)")->capture_default_str();
@@ -60,19 +61,9 @@ int RunSimulateScenario(int argc, char** argv) {
     throw engine::InputError("--log-rate (" + vehicles::FormatValue(log_rate) + ") must be in (0, 1000] Hz");
   const int log_every = std::max(1, static_cast<int>(std::lround(1000.0 / log_rate)));
 
+  const learning::PilotFactory factory = MakePilotFactory(pilot);
   std::vector<std::unique_ptr<engine::Pilot>> pilots;
-  for (size_t i = 0; i < scenario.uavs.size(); ++i) {
-    if (pilot == "hold") {
-      pilots.push_back(std::make_unique<engine::HoldPilot>(scenario.episode_spec.max_tilt_deg));
-    } else if (pilot.rfind("script:", 0) == 0) {
-      const auto script = engine::LoadCommandScript(pilot.substr(7), *scenario.uavs[i].model);
-      if (script.kind != engine::CommandScript::Kind::kAttitude)
-        throw engine::InputError(pilot.substr(7) + ": a pilot script must be attitude-level (t, roll_deg, pitch_deg, yaw_deg, climb_rate)");
-      pilots.push_back(std::make_unique<engine::ScriptPilot>(script, scenario.episode_spec.max_tilt_deg));
-    } else {
-      throw engine::InputError("--pilot (" + pilot + ") must be hold or script:FILE (learned pilots: alight eval)");
-    }
-  }
+  for (size_t i = 0; i < scenario.uavs.size(); ++i) pilots.push_back(factory(scenario, static_cast<int>(i)));
   std::vector<engine::Pilot*> raw;
   for (auto& p : pilots) raw.push_back(p.get());
 

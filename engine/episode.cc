@@ -375,7 +375,8 @@ std::vector<double> Episode::ExtraValues(int i) const {
           u.d_px.y(),   u.act_roll,   u.act_pitch,  u.reward,     double(i)};
 }
 
-void RunEpisode(Episode* ep, const std::vector<Pilot*>& pilots, FlightLogWriter* log, int log_every) {
+void RunEpisode(Episode* ep, const std::vector<Pilot*>& pilots, FlightLogWriter* log, int log_every,
+                const PilotStepObserver& observer) {
   if (static_cast<int>(pilots.size()) != ep->UavCount())
     throw std::invalid_argument("RunEpisode: one pilot per UAV is needed");
   const double dt = 0.001;
@@ -389,7 +390,9 @@ void RunEpisode(Episode* ep, const std::vector<Pilot*>& pilots, FlightLogWriter*
       for (int i = 0; i < ep->UavCount(); ++i)
         if (ep->Active(i)) {
           const Observation o = ep->Observe(i);
-          ep->SetAction(i, pilots[i]->Act(o), o);
+          const PilotAction a = pilots[i]->Act(o);
+          ep->SetAction(i, a, o);
+          if (observer) observer(i, o, a);
         }
     if (k % log_every == 0) write();
     ep->StepPhysics();

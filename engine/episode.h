@@ -3,6 +3,7 @@
 // later, the learning environment does, one pilot period at a time.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -86,8 +87,12 @@ class Episode {
 /// The reward of equation (11) for normalised pad deviation d: 1 - ((dX/0.6667)^2 + (dY/0.5)^2).
 double PaperReward(const Eigen::Vector2d& d_norm);
 
+/// Called at every pilot step with what the pilot saw and did (trajectories, video, metrics).
+using PilotStepObserver = std::function<void(int uav, const Observation& seen, const PilotAction& action)>;
+
 /// Runs an episode to its end with one pilot per UAV, each asked at the task's pilot rate; appends a
-/// row per UAV every `log_every` steps to `log` when given.
-void RunEpisode(Episode* episode, const std::vector<Pilot*>& pilots, FlightLogWriter* log, int log_every = 1);
+/// row per UAV every `log_every` steps to `log` when given, and tells `observer` of each pilot step.
+void RunEpisode(Episode* episode, const std::vector<Pilot*>& pilots, FlightLogWriter* log, int log_every = 1,
+                const PilotStepObserver& observer = nullptr);
 
 }  // namespace alight::engine

@@ -15,6 +15,8 @@ std::vector<std::string> FlightLogColumns(int rotors) {
   return c;
 }
 
+std::vector<std::string> SpecificForceColumns() { return {"acc_x", "acc_y", "acc_z"}; }
+
 void AppendNumber(std::string* out, double v) {
   if (std::isnan(v)) {
     *out += "nan";

@@ -12,6 +12,9 @@ namespace alight::engine {
 /// The column names of a log for a vehicle with `rotors` rotors.
 std::vector<std::string> FlightLogColumns(int rotors);
 
+/// The optional specific-force columns (acc_x, acc_y, acc_z [m/s^2] in B), written as extra columns.
+std::vector<std::string> SpecificForceColumns();
+
 /// Appends one row per call; the file appears at `path` only after Commit().
 class FlightLogWriter {
  public:

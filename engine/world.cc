@@ -296,6 +296,11 @@ UavSnapshot World::Uav(int uav) const {
   snap.w_B = R.transpose() * ToEigen(s.body->getAngularVelocity());
   snap.rpm = s.rpm;
   snap.rpm_cmd = s.rpm_cmd;
+  if (!s.parked) {
+    v::BodyWrench<double> wrench = v::RotorWrench<double>(s.rigid, s.rpm);
+    wrench.force_B += v::DragForce<double>(s.rigid, R.transpose() * (snap.v_W - s.wind_W));
+    snap.acc_B = (wrench.force_B + R.transpose() * s.external_W) / s.model->params.mass;
+  }
   return snap;
 }
 

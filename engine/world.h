@@ -50,6 +50,10 @@ struct UavSnapshot {
   Eigen::Vector3d w_B;       ///< [rad/s] (p, q, r)
   Eigen::VectorXd rpm;       ///< [rpm] actual motor speeds
   Eigen::VectorXd rpm_cmd;   ///< [rpm] desired motor speeds of the last step
+  /// [m/s^2] specific force in B, what an ideal accelerometer at the centre of mass reads: the rotor
+  /// force at the current speeds, drag and the external force, over the mass (contacts left out).
+  /// It is the force the next step applies, so (v_W(t + dt) - v_W(t)) / dt = R_WB acc_B + g_W in flight.
+  Eigen::Vector3d acc_B = Eigen::Vector3d::Zero();
 };
 
 /// Whether the world still steps, and why it stopped.

@@ -1,9 +1,11 @@
 // Vehicle file reader.
 #include "scenarios/vehicle_file.h"
 
+#include <cstdio>
 #include <filesystem>
 #include <system_error>
 
+#include "engine/flight_log.h"
 #include "engine/input_error.h"
 #include "scenarios/yaml_reader.h"
 
@@ -76,6 +78,84 @@ v::MulticopterParams ParseVehicle(const std::string& text, const std::string& so
   if (const YAML::Node c = doc["controller"]) ReadController(r, c, &p.controller);
   if (auto e = v::Validate(p)) r.FailAt(e->field, e->value, e->rule);
   return p;
+}
+
+namespace {
+
+std::string Num(double v) {
+  std::string s;
+  engine::AppendNumber(&s, v);
+  return s;
+}
+
+std::string Vec(const Eigen::Vector3d& v) {
+  std::string s = "[";  // appended piece by piece (GCC 12 warns falsely on "[" + std::string)
+  for (int i = 0; i < 3; ++i) {
+    if (i) s += ", ";
+    engine::AppendNumber(&s, v[i]);
+  }
+  return s + "]";
+}
+
+std::string Pid(const v::PidGains& g) {
+  return "{kp: " + Num(g.kp) + ", ki: " + Num(g.ki) + ", kd: " + Num(g.kd) + ", i_limit: " + Num(g.i_limit) +
+         ", out_limit: " + Num(g.out_limit) + "}";
+}
+
+// A YAML double-quoted string (names are free text).
+std::string Quoted(const std::string& s) {
+  std::string out = "\"";
+  for (const char ch : s) {
+    if (ch == '"' || ch == '\\') out += '\\';
+    if (static_cast<unsigned char>(ch) < 0x20) {
+      char hex[8];
+      std::snprintf(hex, sizeof hex, "\\x%02x", static_cast<unsigned char>(ch));
+      out += hex;
+      continue;
+    }
+    out += ch;
+  }
+  return out + "\"";
+}
+
+}  // namespace
+
+std::string EmitVehicle(const v::MulticopterParams& p, const std::string& comment) {
+  std::string y;
+  size_t start = 0;
+  while (!comment.empty() && start <= comment.size()) {
+    const size_t end = std::min(comment.find('\n', start), comment.size());
+    y += "# ";
+    y.append(comment, start, end - start);
+    y += '\n';
+    start = end + 1;
+  }
+  y += "name: " + Quoted(p.name) + "\n";
+  y += "frame: " + v::FrameTypeName(p.frame) + "\n";
+  y += "mass: " + Num(p.mass) + "                # [kg]\n";
+  y += "arm_length: " + Num(p.arm_length) + "          # [m]\n";
+  y += "inertia: " + Vec(p.inertia) + "   # [kg m^2] Ixx, Iyy, Izz\n";
+  y += "k_thrust: " + Num(p.k_thrust) + "      # [N/rpm^2]\n";
+  y += "k_moment: " + Num(p.k_moment) + "      # [N m/rpm^2]\n";
+  y += "motor_gain: " + Num(p.motor_gain) + "         # [1/s]\n";
+  y += "rpm_min: " + Num(p.rpm_min) + "\n";
+  y += "rpm_max: " + Num(p.rpm_max) + "\n";
+  y += "drag: {linear: " + Vec(p.drag_linear) + "}   # [N/(m/s)] along B\n";
+  if (p.frame == v::FrameType::kCustom) {
+    y += "rotors:\n";
+    for (const auto& r : p.rotors) y += "  - {position: " + Vec(r.p_B) + ", spin: " + std::to_string(r.spin) + "}\n";
+  }
+  const v::ControllerParams& c = p.controller;
+  y += "controller:\n";
+  y += "  roll: " + Pid(c.roll) + "\n";
+  y += "  pitch: " + Pid(c.pitch) + "\n";
+  y += "  yaw: " + Pid(c.yaw) + "\n";
+  y += "  climb_kp: " + Num(c.climb_kp) + "\n";
+  y += "  climb_ki: " + Num(c.climb_ki) + "\n";
+  y += "  climb_i_limit: " + Num(c.climb_i_limit) + "\n";
+  y += "  altitude_kp: " + Num(c.altitude_kp) + "\n";
+  y += "  max_tilt_deg: " + Num(c.max_tilt_deg) + "\n";
+  return y;
 }
 
 std::string ResolveVehiclePath(const std::string& path_or_name) {

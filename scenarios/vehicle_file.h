@@ -12,6 +12,10 @@ namespace alight::scenarios {
 /// the key, the value and the rule.
 vehicles::MulticopterParams ParseVehicle(const std::string& text, const std::string& source);
 
+/// The vehicle file's text for `params` (every key, numbers in shortest round-trip form), so that
+/// ParseVehicle(EmitVehicle(p)) == p. `comment` (may be empty) goes first, each line behind "# ".
+std::string EmitVehicle(const vehicles::MulticopterParams& params, const std::string& comment = "");
+
 /// Reads PATH, or a shipped vehicle by name ("paper-quad" finds vehicles/paper-quad.yaml).
 vehicles::MulticopterParams LoadVehicle(const std::string& path_or_name);
 

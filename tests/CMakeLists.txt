@@ -36,3 +36,25 @@ target_compile_definitions(test_apps PRIVATE ALIGHT_BINARY="$<TARGET_FILE:alight
 alight_test(test_render
   SOURCES render/test_renderer.cc render/test_tracker.cc render/test_rendered_pipeline.cc
   LIBS alight::render)
+
+# PX4 ULog reader against the shared golden files (skips when ../shared/data is absent).
+set(ALIGHT_TEST_ULOG_SOURCES calibration/test_ulog.cc)
+alight_test(test_ulog SOURCES ${ALIGHT_TEST_ULOG_SOURCES} LIBS alight::calibration)
+target_compile_definitions(test_ulog PRIVATE ALIGHT_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
+add_dependencies(test_ulog alight)
+target_compile_definitions(test_ulog PRIVATE ALIGHT_BINARY="$<TARGET_FILE:alight>")
+
+# Calibration: CSV logs, cost functors, the fit, replay.
+set(ALIGHT_TEST_CALIBRATION_SOURCES calibration/test_fit.cc calibration/test_cost_functors.cc calibration/test_csv_log.cc
+    calibration/test_config_file.cc)
+alight_test(test_calibration SOURCES ${ALIGHT_TEST_CALIBRATION_SOURCES} LIBS alight::calibration alight::scenarios)
+
+# Learning: networks, agents, environment, baselines, evaluation, policy files and ONNX export.
+set(ALIGHT_TEST_LEARNING_SOURCES learning/test_mlp.cc learning/test_agents.cc learning/test_training.cc)
+set(ALIGHT_TEST_LEARNING_ONNX_SOURCES learning/test_onnx.cc)
+alight_test(test_learning SOURCES ${ALIGHT_TEST_LEARNING_SOURCES} ${ALIGHT_TEST_LEARNING_ONNX_SOURCES}
+            LIBS alight::learning)
+# The ONNX export test loads the exported file with OpenCV's dnn module.
+find_package(OpenCV 4 REQUIRED COMPONENTS core dnn)
+target_link_libraries(test_learning PRIVATE ${OpenCV_LIBS})
+target_include_directories(test_learning SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})

@@ -1,0 +1,95 @@
+// alight bench calibrate: the fit's time beside Ceres on a trivial functor, and ULog parse speed
+// beside reading the same bytes (and beside `cat FILE > /dev/null`), all in the same run.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "apps/commands.h"
+#include "calibration/calibration_bench.h"
+#include "calibration/ulog_bench.h"
+
+namespace alight::apps {
+namespace {
+
+constexpr double kTargetFitSeconds = 5.0;  // 60 s at 1 kHz, 10 free parameters, one core
+
+std::vector<std::string> UlogFiles(const std::string& dir) {
+  std::vector<std::string> files;
+  std::error_code ec;
+  if (!std::filesystem::is_directory(dir, ec)) return files;
+  for (const auto& e : std::filesystem::directory_iterator(dir, ec))
+    if (e.path().extension() == ".ulg") files.push_back(e.path().string());
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+// [MB/s] of `cat FILE > /dev/null`, best of 3.
+double CatMbPerS(const std::string& path, size_t bytes) {
+  double best = 1e30;
+  for (int i = 0; i < 3; ++i) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::string cmd = "cat '" + path + "' > /dev/null";
+    if (std::system(cmd.c_str()) != 0) return 0.0;
+    best = std::min(best, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  }
+  return double(bytes) / 1e6 / best;
+}
+
+}  // namespace
+
+int RunCalibrateBench(bool json, const std::string& data_dir) {
+  if (!json) std::fprintf(stderr, "simulating a 60 s log and fitting it (about 10 s)...\n");
+  const calibration::CalibrationBenchResult r = calibration::RunCalibrationBench(60.0);
+  const std::string ulog_dir = data_dir.empty() ? std::string(ALIGHT_SOURCE_DIR) + "/../shared/data/px4-ulog" : data_dir;
+  const std::vector<std::string> files = UlogFiles(ulog_dir);
+  calibration::UlogBenchResult u;
+  std::vector<double> cat;
+  if (!files.empty()) {
+    u = calibration::RunUlogBench(files);
+    for (const auto& f : u.files) cat.push_back(CatMbPerS(f.path, f.bytes));
+  }
+  if (json) {
+    std::printf("{\n  \"benchmark\": \"calibrate\",\n  \"fit\": {\"log_seconds\": %.1f, \"samples\": %lld, "
+                "\"free_parameters\": %d, \"usable\": %s, \"fit_seconds\": %.4f, \"solve_seconds\": %.4f, "
+                "\"iterations\": %d, \"residual_blocks\": %lld, \"residual_evaluations\": %lld, "
+                "\"jacobian_evaluations\": %lld, \"trivial_seconds\": %.4f, \"ratio\": %.3f, \"target_seconds\": %.1f},\n",
+                r.log_seconds, r.samples, r.free_parameters, r.usable ? "true" : "false", r.fit_seconds, r.solve_seconds,
+                r.iterations, r.residual_blocks, r.residual_evaluations, r.jacobian_evaluations, r.trivial_seconds, r.ratio,
+                kTargetFitSeconds);
+    std::printf("  \"ulog\": [");
+    for (size_t i = 0; i < u.files.size(); ++i)
+      std::printf("%s\n    {\"path\": \"%s\", \"bytes\": %zu, \"parse_mb_s\": %.1f, \"read_mb_s\": %.1f, \"cat_mb_s\": %.1f, "
+                  "\"ratio\": %.3f}", i ? "," : "", u.files[i].path.c_str(), u.files[i].bytes, u.files[i].parse_mb_s,
+                  u.files[i].read_mb_s, cat[i], u.files[i].ratio);
+    std::printf("%s]\n}\n", u.files.empty() ? "" : "\n  ");
+    return kExitOk;
+  }
+  std::printf("calibration benchmark: %.0f s log at 1 kHz (%lld samples), %d free parameters, one thread\n", r.log_seconds,
+              r.samples, r.free_parameters);
+  std::printf("fit        %.3f s in all, %.3f s in ceres::Solve (%d iterations, %lld residual blocks, %lld + %lld evaluations)\n",
+              r.fit_seconds, r.solve_seconds, r.iterations, r.residual_blocks, r.jacobian_evaluations, r.residual_evaluations);
+  std::printf("baseline   %.3f s: Ceres evaluating as many trivial blocks as often; solve / baseline = %.2fx\n",
+              r.trivial_seconds, r.ratio);
+  if (!r.usable) std::printf("fit NOT usable: %s\n", r.why.c_str());
+  for (const auto& [name, e] : r.errors) std::printf("  %-12s error %.3f %%\n", name.c_str(), 100.0 * e);
+  std::printf("target: fit < %.1f s: %.3f s (%s)\n", kTargetFitSeconds, r.fit_seconds,
+              r.fit_seconds < kTargetFitSeconds ? "met" : "NOT met");
+  if (files.empty()) {
+    std::printf("\nULog: no .ulg files in %s (skipped; give --data DIR)\n", ulog_dir.c_str());
+    return kExitOk;
+  }
+  std::printf("\nULog parse speed against reading the bytes, same run:\n%10s %12s %12s %12s %8s  %s\n", "MB", "parse MB/s",
+              "read MB/s", "cat MB/s", "ratio", "file");
+  for (size_t i = 0; i < u.files.size(); ++i) {
+    const auto& f = u.files[i];
+    std::printf("%10.2f %12.1f %12.1f %12.1f %8.2f  %s\n", double(f.bytes) / 1e6, f.parse_mb_s, f.read_mb_s, cat[i], f.ratio,
+                std::filesystem::path(f.path).filename().c_str());
+  }
+  return kExitOk;
+}
+
+}  // namespace alight::apps

@@ -1,0 +1,113 @@
+// alight eval: pilots flown on the same held-out episodes of scenario files; report JSON and Markdown
+// (docs/eval.md), trajectory plots on request.
+#include <cstdio>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "apps/cli.h"
+#include "apps/commands.h"
+#include "apps/pilots.h"
+#include "apps/revision.h"
+#include "engine/atomic_file.h"
+#include "engine/input_error.h"
+#include "learning/evaluator.h"
+#include "learning/plots.h"
+#include "scenarios/scenario_file.h"
+#include "scenarios/scenario_spec.h"
+
+namespace alight::apps {
+
+int RunEval(int argc, char** argv) {
+  CLI::App app("Flies pilots on the same held-out episodes of scenario files and reports success, touchdown "
+               "error, relative speeds, time to land and target loss with 95 % intervals (docs/eval.md).",
+               "eval");
+  std::string pilot;
+  std::vector<std::string> scenario_paths, more_pilots;
+  std::string report, plots_dir;
+  int episodes = 200, trajectories = 20;
+  int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  std::optional<std::uint64_t> seed;
+  std::uint64_t first_episode = 0;
+  bool baselines = false, quiet = false;
+  app.add_option("pilot", pilot, std::string("the pilot to evaluate: a policy file, or ") + kPilotHelp)->required();
+  app.add_option("scenarios", scenario_paths, "scenario files")->required();
+  app.add_option("--pilot", more_pilots, "another pilot to fly on the same episodes (repeatable)");
+  app.add_flag("--baselines", baselines, "also fly the pid and cheater baselines");
+  app.add_option("--episodes", episodes, "episodes per scenario")->capture_default_str();
+  app.add_option("--seed", seed, "scenario seed (default: each file's own; training never draws from it)");
+  app.add_option("--first-episode", first_episode, "first episode index")->capture_default_str();
+  app.add_option("--threads", threads, "threads (the results do not depend on it)")->capture_default_str();
+  app.add_option("--report", report, "report to write (JSON; a Markdown table beside it, .md)")->required();
+  app.add_option("--plots", plots_dir, "folder for trajectory plots (PNG, gnuplot), top and side views");
+  app.add_option("--trajectories", trajectories, "episodes per scenario and pilot drawn in the plots")->capture_default_str();
+  app.add_flag("--quiet", quiet, "print only errors and the table");
+  if (int rc = ParseArgs(app, argc, argv); rc >= 0) return rc;
+  if (episodes < 1 || episodes > 1000000) throw engine::InputError("--episodes (" + std::to_string(episodes) + ") must be in [1, 1000000]");
+  if (threads < 1 || threads > 256) throw engine::InputError("--threads (" + std::to_string(threads) + ") must be in [1, 256]");
+
+  std::vector<std::string> pilots = {pilot};
+  for (const auto& p : more_pilots) pilots.push_back(p);
+  if (baselines) {
+    pilots.push_back("pid");
+    pilots.push_back("cheater");
+  }
+  std::vector<learning::PilotFactory> factories;
+  for (const auto& p : pilots) factories.push_back(MakePilotFactory(p));
+  // Validate every scenario before flying anything.
+  for (const auto& path : scenario_paths) scenarios::ParseScenario(scenarios::Sample(scenarios::LoadScenarioSpec(path), 0, 0));
+
+  learning::EvalOptions options;
+  options.episodes = episodes;
+  options.seed = seed;
+  options.first_episode = first_episode;
+  options.threads = threads;
+  options.trajectories = plots_dir.empty() ? 0 : trajectories;
+  std::vector<learning::ScenarioEval> results;
+  for (const auto& path : scenario_paths) {
+    const scenarios::ScenarioSpec spec = scenarios::LoadScenarioSpec(path);
+    learning::ScenarioEval se;
+    se.scenario_path = path;
+    se.scenario_name = std::filesystem::path(path).stem().string();
+    se.seed = seed.value_or(spec.seed);
+    for (size_t i = 0; i < pilots.size(); ++i) {
+      const auto trials = learning::Evaluate(path, factories[i], options);
+      const learning::EvalSummary s = learning::Summarise(trials);
+      const std::string name = PilotDisplayName(pilots[i]);
+      if (!quiet)
+        std::printf("%-26s %-22s success %5.1f %% [%5.1f, %5.1f]  error %.2f m (p95 %.2f)  lost %4.1f %%\n",
+                    se.scenario_name.c_str(), name.c_str(), 100 * s.success_rate.value, 100 * s.success_rate.lo,
+                    100 * s.success_rate.hi, s.touchdown_error.value, s.touchdown_error_p95,
+                    100 * s.target_lost_share.value);
+      if (!plots_dir.empty()) {
+        std::filesystem::create_directories(plots_dir);
+        std::string file = se.scenario_name + "_" + name;
+        for (char& c : file)
+          if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_' && c != '-') c = '_';
+        const std::string png = (std::filesystem::path(plots_dir) / (file + ".png")).string();
+        const std::string note = learning::PlotTrajectories(trials, se.scenario_name + ", " + name, png);
+        if (!quiet) std::printf("  %s\n", note.c_str());
+      }
+      se.pilots.emplace_back(name, s);
+    }
+    results.push_back(std::move(se));
+  }
+  {
+    engine::AtomicFile f(report);
+    f.stream() << learning::EvalReportJson(results, episodes, SourceRevision());
+    f.Commit();
+  }
+  const std::string md = (std::filesystem::path(report).replace_extension(".md")).string();
+  {
+    engine::AtomicFile f(md);
+    f.stream() << learning::EvalReportMarkdown(results, episodes);
+    f.Commit();
+  }
+  std::printf("\n%s\nreport %s, table %s\n", learning::EvalReportMarkdown(results, episodes).c_str(), report.c_str(),
+              md.c_str());
+  return kExitOk;
+}
+
+}  // namespace alight::apps

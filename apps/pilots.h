@@ -1,0 +1,21 @@
+// The pilots a subcommand can fly, by name: hold, follow, script:FILE, policy:FILE (or a policy
+// file's path), pid, cheater (docs/pilots.md). One place for simulate, render and eval.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "learning/evaluator.h"
+
+namespace alight::apps {
+
+/// The pilot factory for `spec`; loads files once (throws engine::InputError on a bad name or file).
+learning::PilotFactory MakePilotFactory(const std::string& spec);
+/// A short name for reports ("policy:out/policy.yaml" -> "policy.yaml").
+std::string PilotDisplayName(const std::string& spec);
+/// The names known, for --help.
+inline constexpr const char* kPilotHelp =
+    "hold, follow (keep the start offset over the deck), pid (visual-servoing baseline), cheater "
+    "(true-state upper bound), script:FILE (attitude-level script), policy:FILE (a trained policy)";
+
+}  // namespace alight::apps

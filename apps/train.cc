@@ -1,0 +1,80 @@
+// alight train: trains a landing pilot on scenario files (docs/training.md).
+#include <cstdio>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "apps/cli.h"
+#include "apps/commands.h"
+#include "apps/revision.h"
+#include "engine/input_error.h"
+#include "learning/trainer.h"
+
+namespace alight::apps {
+
+int RunTrain(int argc, char** argv) {
+  CLI::App app("Trains an actor-critic landing pilot on scenario files (docs/training.md): metrics.csv, "
+               "checkpoint.bin (atomic, every --checkpoint-every episodes), policy.yaml in --out.",
+               "train");
+  std::vector<std::string> scenarios;
+  std::string out, preset = "default", algo, observation;
+  std::optional<int> episodes, envs, checkpoint_every;
+  std::optional<std::uint64_t> seed;
+  int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  double max_minutes = 0.0;
+  bool resume = false, quiet = false;
+  app.add_option("scenarios", scenarios, "scenario files (episode k draws from file k mod count)")->required();
+  app.add_option("--out", out, "output folder")->required();
+  app.add_option("--config", preset, "default (TD3, 64-64) or paper (the paper's DDPG)")->capture_default_str();
+  app.add_option("--algo", algo, "ddpg or td3 (overrides the preset's)");
+  app.add_option("--episodes", episodes, "episodes in all (rounded up to a multiple of --envs)");
+  app.add_option("--envs", envs, "environments stepped together (the results depend on this)");
+  app.add_option("--threads", threads, "threads stepping them (the results do not depend on this)")->capture_default_str();
+  app.add_option("--seed", seed, "training seed");
+  app.add_option("--observation", observation, "scenario, paper or extended (overrides the preset's)");
+  app.add_option("--checkpoint-every", checkpoint_every, "[episodes] between checkpoints");
+  app.add_option("--max-minutes", max_minutes, "stop (with a checkpoint) after this much wall time; --resume continues");
+  app.add_flag("--resume", resume, "continue from --out/checkpoint.bin");
+  app.add_flag("--quiet", quiet, "print only errors and the summary");
+  if (int rc = ParseArgs(app, argc, argv); rc >= 0) return rc;
+
+  learning::TrainConfig config = learning::PresetConfig(preset);
+  if (!algo.empty()) {
+    if (algo != "ddpg" && algo != "td3") throw engine::InputError("--algo (" + algo + ") must be ddpg or td3");
+    config.algo = algo == "ddpg" ? learning::Algo::kDdpg : learning::Algo::kTd3;
+  }
+  if (episodes) config.episodes = *episodes;
+  if (envs) config.envs = *envs;
+  if (seed) config.seed = *seed;
+  if (!observation.empty()) config.observation = observation;
+  if (checkpoint_every) config.checkpoint_every = *checkpoint_every;
+  if (threads < 1 || threads > 256) throw engine::InputError("--threads (" + std::to_string(threads) + ") must be in [1, 256]");
+  if (max_minutes < 0) throw engine::InputError("--max-minutes must be >= 0");
+
+  learning::TrainOptions options;
+  options.scenarios = scenarios;
+  options.out_dir = out;
+  options.resume = resume;
+  options.threads = threads;
+  options.revision = SourceRevision();
+  options.max_wall_seconds = max_minutes * 60.0;
+  if (!quiet) options.progress = [](const std::string& line) { std::printf("%s\n", line.c_str()), std::fflush(stdout); };
+  if (!quiet)
+    std::printf("train: %s (%s), %d episodes on %d environment%s, %d thread%s, seed %llu -> %s\n",
+                config.preset.c_str(), learning::AlgoName(config.algo).c_str(), config.episodes, config.envs,
+                config.envs == 1 ? "" : "s", threads, threads == 1 ? "" : "s", (unsigned long long)config.seed,
+                out.c_str());
+  const learning::TrainResult r = learning::Train(config, options);
+  const double other = r.wall_s - r.env_seconds - r.update_seconds - r.act_seconds - r.validate_seconds;
+  std::printf("train: %s %zu episodes in %.1f s: %lld env steps (%.0f/s), %lld updates (%.0f/s)\n",
+              r.finished ? "finished," : "stopped (resume with --resume),", r.episodes.size(), r.wall_s, r.env_steps,
+              r.wall_s > 0 ? r.env_steps / r.wall_s : 0.0, r.updates, r.wall_s > 0 ? r.updates / r.wall_s : 0.0);
+  std::printf("train: time in environments %.1f s, updates %.1f s, acting %.1f s, validation %.1f s, other %.1f s\n",
+              r.env_seconds, r.update_seconds, r.act_seconds, r.validate_seconds, other);
+  std::printf("train: policy %s\n", r.policy_path.c_str());
+  return kExitOk;
+}
+
+}  // namespace alight::apps

@@ -1,0 +1,164 @@
+// Sample selection and the derived measurements of the fit.
+#include "calibration/fit_samples.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "engine/input_error.h"
+#include "vehicles/rigid_body.h"
+
+namespace alight::calibration {
+namespace {
+
+constexpr double kMinDuration = 1.0;   // [s] of used samples
+constexpr long long kMinSamples = 100;
+
+bool AllFinite(const Eigen::VectorXd& v) { return v.allFinite(); }
+
+}  // namespace
+
+FitSamples PrepareSamples(const FlightData& d, const vehicles::MulticopterModel& model, const CalibrationConfig& c,
+                          const std::array<double, kParameterCount>& p) {
+  const std::string& src = d.source;
+  const int n = model.RotorCount();
+  const double rpm_max = model.params.rpm_max, rpm_min = model.params.rpm_min;
+  if (d.size() < 3) throw engine::InputError(src + ": log (" + std::to_string(d.size()) + " samples) is too short to fit");
+  if (d.q_WB.empty()) throw engine::InputError(src + ": attitude (quaternion) is missing: the fit needs it");
+  if (d.w_B.empty()) throw engine::InputError(src + ": body rates are missing: the fit needs them");
+  if (d.rotors != n)
+    throw engine::InputError(src + ": motors (" + std::to_string(d.rotors) + " in the log) must match the vehicle's rotors (" +
+                             std::to_string(n) + ", " + model.params.name + ")");
+  if (d.rpm.empty())
+    throw engine::InputError(src + ": measured rotor speeds (rpm) are missing: this fitter needs them (commands alone "
+                                   "give no one-step residuals; see docs/calibration.md)");
+  if (d.acc_B.empty() && d.v_W.empty())
+    throw engine::InputError(src + ": specific force is missing: the log needs acc columns or velocity to differentiate");
+
+  FitSamples s;
+  SampleStats& st = s.stats;
+  const long long N = static_cast<long long>(d.size());
+  st.total = N;
+  std::vector<double> steps(N - 1);
+  for (long long k = 0; k + 1 < N; ++k) steps[k] = d.t[k + 1] - d.t[k];
+  std::nth_element(steps.begin(), steps.begin() + steps.size() / 2, steps.end());
+  st.dt = steps[steps.size() / 2];
+  st.specific_force_source = d.acc_B.empty() ? "differentiated velocity" : "acc columns";
+  s.half_span = std::max(1, static_cast<int>(std::lround(c.derivative_half_span / st.dt)));
+  const int h = s.half_span;
+
+  // Per-sample checks; ok[k] = usable as a centre or a neighbour.
+  const bool normalised = d.command_kind == CommandKind::kNormalised;
+  const double margin = c.saturation_margin;
+  const double weight = p[kMass] * vehicles::kGravity;
+  std::vector<char> ok(N, 1);
+  for (long long k = 0; k < N; ++k) {
+    const bool finite = d.q_WB[k].coeffs().allFinite() && d.w_B[k].allFinite() && AllFinite(d.rpm[k]) &&
+                        (d.acc_B.empty() ? d.v_W[k].allFinite() : d.acc_B[k].allFinite()) &&
+                        (d.v_W.empty() || d.v_W[k].allFinite());
+    if (!finite) {
+      ok[k] = 0;
+      ++st.non_finite;
+      continue;
+    }
+    if (c.time_range && (d.t[k] < (*c.time_range)[0] || d.t[k] > (*c.time_range)[1])) {
+      ok[k] = 0;
+      ++st.outside_time_range;
+      continue;
+    }
+    if (!d.armed.empty() && !d.armed[k]) {
+      ok[k] = 0;
+      ++st.disarmed;
+      continue;
+    }
+    if (p[kKThrust] * d.rpm[k].squaredNorm() < c.min_thrust_to_weight * weight) {
+      ok[k] = 0;
+      ++st.landed;
+      continue;
+    }
+    bool saturated = d.rpm[k].maxCoeff() >= rpm_max * (1.0 - margin);
+    if (!d.command.empty() && d.command[k].allFinite()) {
+      for (int i = 0; i < n; ++i) {
+        const double u = d.command[k][i];
+        if (normalised) saturated = saturated || u >= 1.0 - margin || u <= margin;
+        else saturated = saturated || u >= rpm_max - margin * (rpm_max - rpm_min) || u <= rpm_min + margin * (rpm_max - rpm_min);
+      }
+    }
+    if (saturated) {
+      ok[k] = 0;
+      ++st.saturated;
+    }
+  }
+  // A centre needs its whole central-difference span.
+  std::vector<long long> bad(N + 1, 0);
+  for (long long k = 0; k < N; ++k) bad[k + 1] = bad[k] + (ok[k] ? 0 : 1);
+  auto span_ok = [&](long long a, long long b) { return a >= 0 && b < N && bad[b + 1] - bad[a] == 0; };
+  const Eigen::Vector3d g_W(0.0, 0.0, vehicles::kGravity);
+  // Rotor moments per unit k_F and per unit k_M, through the vehicle's own equations.
+  vehicles::RigidBodyModel<double> unit_f = vehicles::RigidBodyModel<double>::FromModel(model), unit_m = unit_f;
+  unit_f.k_thrust = 1.0;
+  unit_f.k_moment = 0.0;
+  unit_m.k_thrust = 0.0;
+  unit_m.k_moment = 1.0;
+  for (long long k = h; k + h < N; k += 2 * h) {
+    if (!span_ok(k - h, k + h)) {
+      k -= 2 * h - 1;  // slide by one sample until a whole span fits
+      continue;
+    }
+    const double span_t = d.t[k + h] - d.t[k - h];
+    Eigen::Vector3d acc = Eigen::Vector3d::Zero(), v_B = Eigen::Vector3d::Zero(), m_F = Eigen::Vector3d::Zero(),
+                    m_M = Eigen::Vector3d::Zero(), prod = Eigen::Vector3d::Zero();
+    double sum2 = 0.0;
+    for (long long j = k - h; j < k + h; ++j) {  // the samples whose step lies inside the span
+      const Eigen::Matrix3d Rj = d.q_WB[j].toRotationMatrix();
+      if (!d.acc_B.empty()) acc += d.acc_B[j];
+      if (!d.v_W.empty()) v_B += Rj.transpose() * d.v_W[j];
+      sum2 += d.rpm[j].squaredNorm();
+      m_F += vehicles::RotorWrench<double>(unit_f, d.rpm[j]).moment_B;
+      m_M += vehicles::RotorWrench<double>(unit_m, d.rpm[j]).moment_B;
+      const Eigen::Vector3d& w = d.w_B[j];
+      prod += Eigen::Vector3d(w[1] * w[2], w[0] * w[2], w[0] * w[1]);
+    }
+    const double inv = 1.0 / double(2 * h);
+    const Eigen::Matrix3d R = d.q_WB[k].toRotationMatrix();
+    s.index.push_back(static_cast<int>(k));
+    s.w_dot_meas.push_back((d.w_B[k + h] - d.w_B[k - h]) / span_t);
+    if (!d.acc_B.empty()) s.f_meas.push_back(acc * inv);
+    else s.f_meas.push_back(R.transpose() * ((d.v_W[k + h] - d.v_W[k - h]) / span_t + g_W));
+    s.v_B.push_back(v_B * inv);
+    s.sum_rpm2.push_back(sum2 * inv);
+    s.m_F.push_back(m_F * inv);
+    s.m_M.push_back(m_M * inv);
+    s.products.push_back(prod * inv);
+  }
+  st.used = static_cast<long long>(s.index.size()) * 2 * h;
+  const double used_s = double(st.used) * st.dt;
+  if (st.used < kMinSamples || used_s < kMinDuration)
+    throw engine::InputError(src + ": usable flight (" + std::to_string(st.used) + " samples, " + vehicles::FormatValue(used_s) +
+                             " s of " + vehicles::FormatValue(d.duration()) + " s: " + std::to_string(st.landed) + " landed, " +
+                             std::to_string(st.saturated) + " saturated, " + std::to_string(st.non_finite) +
+                             " non-finite, " + std::to_string(st.disarmed) + " disarmed) must be at least " +
+                             vehicles::FormatValue(kMinDuration) + " s");
+
+  // Motor windows: uniform steps, finite commands over the lead, usable samples inside.
+  if (!d.command.empty()) {
+    s.window_steps = std::max(1, static_cast<int>(std::lround(c.motor_window / st.dt)));
+    const double max_delay = c.parameters[kDelay].fit ? c.parameters[kDelay].upper.value_or(0.2) : p[kDelay];
+    s.window_lead = static_cast<int>(std::ceil(max_delay / st.dt)) + 2;
+    for (long long k = s.window_lead; k + s.window_steps < N;) {
+      const long long a = k - s.window_lead, b = k + s.window_steps;
+      bool good = span_ok(k, b);
+      for (long long j = a; good && j <= b; ++j) good = d.command[j].allFinite();
+      for (long long j = a; good && j < b; ++j) good = std::abs(d.t[j + 1] - d.t[j] - st.dt) <= 0.01 * st.dt;
+      if (!good) {
+        ++k;
+        continue;
+      }
+      s.window_start.push_back(static_cast<int>(k));
+      k += s.window_steps;
+    }
+    st.motor_windows = static_cast<int>(s.window_start.size());
+  }
+  return s;
+}
+
+}  // namespace alight::calibration

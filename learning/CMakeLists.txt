@@ -1,0 +1,25 @@
+# alight::learning: the environment over scenarios, MLPs on Eigen, DDPG/TD3, the trainer, evaluation,
+# the classical baseline pilots, policy files and ONNX export.
+set(ALIGHT_LEARNING_SOURCES
+  mlp.cc
+  env.cc
+  env_pool.cc
+  train_config.cc
+  agent.cc
+  checkpoint.cc
+  policy_file.cc
+  trainer.cc
+  baselines.cc
+  evaluator.cc
+  plots.cc)
+# ONNX export of a policy's actor (libonnx's schema through protobuf).
+set(ALIGHT_LEARNING_ONNX_SOURCES
+  onnx_export.cc)
+
+add_library(alight_learning ${ALIGHT_LEARNING_SOURCES} ${ALIGHT_LEARNING_ONNX_SOURCES})
+add_library(alight::learning ALIAS alight_learning)
+target_link_libraries(alight_learning PUBLIC alight::scenarios alight::engine Threads::Threads)
+# ONNX export: Debian's libonnx (generated onnx-ml protobuf classes, onnx::checker) over libprotobuf.
+find_package(Protobuf REQUIRED)
+find_package(ONNX REQUIRED CONFIG)
+target_link_libraries(alight_learning PRIVATE onnx onnx_proto protobuf::libprotobuf)

@@ -1,0 +1,62 @@
+// The classical guidance the learned pilot is compared with (docs/baselines.md): a gain-scheduled
+// PID visual-servoing law on the pad's pixel deviation, and a state-feedback "cheater" that sees
+// the true relative position and velocity (an upper bound no camera-based pilot should beat).
+#pragma once
+
+#include <string>
+
+#include <Eigen/Core>
+
+#include "engine/pilot.h"
+#include "engine/scenario.h"
+
+namespace alight::learning {
+
+struct PidGuidanceGains {
+  double kp = 0.9;    ///< [1/s^2] relative position -> desired acceleration
+  double ki = 0.08;   ///< [1/s^3] its integral (drag, wind and the carrier's speed)
+  double kd = 1.5;    ///< [1/s] relative velocity -> desired acceleration
+  double i_limit = 2.0;         ///< [m/s^2] bound of the integral term
+  double carrier_tau = 0.8;     ///< [s] time constant of the carrier velocity estimate
+  double min_height = 0.3;      ///< [m] the height used for pixel scaling never drops below this
+};
+
+/// Visual servoing on (dX_I, dY_I): pixels become metres through the rangefinder height and the
+/// camera's focal lengths (the gain schedule by altitude: K_px(h) = K * h / f), the frame's age is
+/// compensated by prediction, the carrier's velocity is estimated from the image motion plus the
+/// UAV's own velocity, and a PID law gives the desired acceleration, hence roll and pitch.
+class PidGuidancePilot : public engine::Pilot {
+ public:
+  PidGuidancePilot(const engine::Scenario& scenario, PidGuidanceGains gains = {});
+  engine::PilotAction Act(const engine::Observation& observation) override;
+  std::string Name() const override { return "pid"; }
+
+ private:
+  PidGuidanceGains g_;
+  double fx_, fy_, max_tilt_, blind_height_;
+  double last_t_ = -1.0, last_frame_t_ = -1.0;
+  bool have_fix_ = false;
+  Eigen::Vector2d rel_ = Eigen::Vector2d::Zero();       // pad from UAV at the last frame, heading axes [m]
+  Eigen::Vector2d carrier_v_ = Eigen::Vector2d::Zero();  // carrier velocity estimate, heading axes [m/s]
+  Eigen::Vector2d integral_ = Eigen::Vector2d::Zero();
+  bool have_velocity_ = false;
+};
+
+/// The state-feedback upper bound: PD plus integral on the true relative position and velocity.
+class StateFeedbackPilot : public engine::Pilot {
+ public:
+  explicit StateFeedbackPilot(const engine::Scenario& scenario, double kp = 1.2, double kd = 1.8, double ki = 0.1);
+  engine::PilotAction Act(const engine::Observation& observation) override;
+  std::string Name() const override { return "cheater"; }
+
+ private:
+  double kp_, kd_, ki_, max_tilt_;
+  double last_t_ = -1.0;
+  Eigen::Vector2d integral_ = Eigen::Vector2d::Zero();
+};
+
+/// Roll and pitch (normalised by max_tilt [rad]) that give the horizontal acceleration a_W at heading
+/// yaw: pitch accelerates along the nose (a = g tan theta), roll toward the right wing.
+engine::PilotAction TiltFor(const Eigen::Vector2d& a_heading, double max_tilt);
+
+}  // namespace alight::learning

@@ -1,0 +1,141 @@
+// LandingEnv: scenario sampling, the pilot period loop and eq. (11)'s reward.
+#include "learning/env.h"
+
+#include <algorithm>
+#include <numbers>
+#include <cmath>
+#include <stdexcept>
+
+#include "engine/input_error.h"
+#include "scenarios/scenario_file.h"
+
+namespace alight::learning {
+
+ObservationKind ObservationKindFromName(const std::string& name) {
+  if (name == "scenario") return ObservationKind::kScenario;
+  if (name == "paper") return ObservationKind::kPaper;
+  if (name == "extended") return ObservationKind::kExtended;
+  throw engine::InputError("observation (" + name + ") must be scenario, paper or extended");
+}
+
+std::string ObservationKindName(ObservationKind kind) {
+  switch (kind) {
+    case ObservationKind::kScenario: return "scenario";
+    case ObservationKind::kPaper: return "paper";
+    case ObservationKind::kExtended: return "extended";
+  }
+  return "?";
+}
+
+int ObservationSize(ObservationKind resolved) { return resolved == ObservationKind::kExtended ? 13 : 9; }
+
+ObservationKind Resolve(ObservationKind kind, const engine::Scenario& scenario) {
+  if (kind != ObservationKind::kScenario) return kind;
+  return scenario.episode_spec.observation == "extended" ? ObservationKind::kExtended : ObservationKind::kPaper;
+}
+
+Eigen::VectorXf ObservationVector(const engine::Observation& o, ObservationKind resolved) {
+  if (resolved == ObservationKind::kExtended) return o.extended.cast<float>();
+  return o.paper.cast<float>();
+}
+
+LandingEnv::LandingEnv(const std::vector<std::string>& scenario_paths, ObservationKind observation)
+    : kind_(observation) {
+  if (scenario_paths.empty()) throw engine::InputError("the environment needs at least one scenario file");
+  for (const auto& p : scenario_paths) specs_.push_back(scenarios::LoadScenarioSpec(p));
+  // Resolve the observation from the first episode of each file; they must agree.
+  ObservationKind resolved = ObservationKind::kScenario;
+  for (size_t i = 0; i < specs_.size(); ++i) {
+    const engine::Scenario s = scenarios::ParseScenario(scenarios::Sample(specs_[i], specs_[i].seed, 0));
+    const ObservationKind k = Resolve(kind_, s);
+    if (i > 0 && k != resolved)
+      throw engine::InputError(scenario_paths[i] + ": task.observation (" + s.episode_spec.observation +
+                               ") differs from " + scenario_paths[0] + "'s; choose one with --observation");
+    resolved = k;
+  }
+  kind_ = resolved;
+  obs_size_ = ObservationSize(kind_);
+}
+
+LandingEnv::~LandingEnv() = default;
+
+void LandingEnv::Reset(int scenario, std::uint64_t seed, std::uint64_t episode) {
+  const auto& spec = specs_.at(scenario);
+  engine::Scenario s = scenarios::ParseScenario(scenarios::Sample(spec, seed, episode));
+  const double dt = 0.001;
+  pilot_every_ = std::max(1LL, std::llround(1.0 / (s.episode_spec.pilot_rate * dt)));
+  others_.clear();
+  for (size_t i = 0; i < s.uavs.size(); ++i) others_.emplace_back(s.episode_spec.max_tilt_deg, /*follow=*/true);
+  handoff_ = std::make_unique<BlindHandoff>(s.episode_spec.blind_height, s.episode_spec.max_tilt_deg * std::numbers::pi / 180.0);
+  episode_ = std::make_unique<engine::Episode>(s);
+  done_ = false;
+  // A learner that starts late waits (the episode holds it) until its start time.
+  while (!episode_->Active(0) && !episode_->Done()) episode_->StepPhysics();
+  if (!episode_->Active(0)) {
+    done_ = true;
+    obs_.setZero(obs_size_);
+    return;
+  }
+  ObserveLearner();
+}
+
+void LandingEnv::ObserveLearner() {
+  raw_ = episode_->Observe(0);
+  obs_ = ObservationVector(raw_, kind_);
+}
+
+void LandingEnv::FlyHandoff() {
+  engine::Episode& ep = *episode_;
+  while (ep.Active(0)) {
+    const engine::Observation o = ep.Observe(0);
+    handoff_->Engaged(o);
+    ep.SetAction(0, handoff_->Act(o), o);
+    for (int i = 1; i < ep.UavCount(); ++i)
+      if (ep.Active(i)) {
+        const engine::Observation oi = ep.Observe(i);
+        ep.SetAction(i, others_[i].Act(oi), oi);
+      }
+    for (long long k = 0; k < pilot_every_ && ep.Active(0); ++k) ep.StepPhysics();
+  }
+}
+
+EnvStep LandingEnv::Step(const Eigen::Vector2f& action) {
+  if (done_) throw std::logic_error("LandingEnv::Step after the episode ended; call Reset");
+  engine::Episode& ep = *episode_;
+  engine::PilotAction a;
+  a.roll = std::clamp(static_cast<double>(action.x()), -1.0, 1.0);
+  a.pitch = std::clamp(static_cast<double>(action.y()), -1.0, 1.0);
+  ep.SetAction(0, a, raw_);
+  for (int i = 1; i < ep.UavCount(); ++i)
+    if (ep.Active(i)) {
+      const engine::Observation o = ep.Observe(i);
+      ep.SetAction(i, others_[i].Act(o), o);
+    }
+  for (long long k = 0; k < pilot_every_ && ep.Active(0); ++k) ep.StepPhysics();
+
+  EnvStep r;
+  const engine::UavOutcome& o = ep.outcome(0);
+  if (ep.Active(0)) {
+    ObserveLearner();
+    r.reward = raw_.target_seen ? static_cast<float>(engine::PaperReward(raw_.d_norm)) : 0.0f;
+    if (!handoff_->Engaged(raw_)) return r;
+    // Below the blind height: the hand-off flies to the end; the learner's episode ends here.
+    FlyHandoff();
+    done_ = true;
+    r.terminal = true;
+    return r;
+  }
+  done_ = true;
+  r.truncated = o.reason == engine::EndReason::kTimeLimit;
+  r.terminal = !r.truncated;
+  // The final state: what the camera shows now (the pad's reward if still seen, else nothing).
+  raw_ = ep.Observe(0);
+  obs_ = ObservationVector(raw_, kind_);
+  if (!obs_.allFinite()) obs_.setZero();  // a non-finite end: nothing of it may reach the networks
+  r.reward = raw_.target_seen && o.reason != engine::EndReason::kTargetLost
+                 ? static_cast<float>(engine::PaperReward(raw_.d_norm))
+                 : 0.0f;
+  return r;
+}
+
+}  // namespace alight::learning

@@ -1,0 +1,214 @@
+// Evaluate, Summarise and the reports.
+#include "learning/evaluator.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <exception>
+#include <map>
+#include <sstream>
+#include <thread>
+
+#include "engine/episode.h"
+#include "scenarios/scenario_file.h"
+#include "scenarios/scenario_spec.h"
+
+namespace alight::learning {
+
+std::vector<TrialResult> Evaluate(const std::string& path, const PilotFactory& factory, const EvalOptions& o) {
+  const scenarios::ScenarioSpec probe = scenarios::LoadScenarioSpec(path);
+  const std::uint64_t seed = o.seed.value_or(probe.seed);
+  const int n = std::max(0, o.episodes);
+  std::vector<std::vector<TrialResult>> per_episode(n);
+  const int threads = std::clamp(o.threads, 1, std::max(1, n));
+  std::vector<std::exception_ptr> errors(threads);
+  auto work = [&](int t) {
+    try {
+      const scenarios::ScenarioSpec spec = t == 0 ? probe : scenarios::LoadScenarioSpec(path);
+      const int begin = static_cast<int>(static_cast<long long>(n) * t / threads);
+      const int end = static_cast<int>(static_cast<long long>(n) * (t + 1) / threads);
+      for (int k = begin; k < end; ++k) {
+        const std::uint64_t episode = o.first_episode + static_cast<std::uint64_t>(k);
+        const engine::Scenario s = scenarios::ParseScenario(scenarios::Sample(spec, seed, episode));
+        engine::Episode ep(s);
+        std::vector<std::unique_ptr<engine::Pilot>> pilots;
+        std::vector<engine::Pilot*> raw;
+        for (int u = 0; u < ep.UavCount(); ++u) {
+          pilots.push_back(factory(s, u));
+          raw.push_back(pilots.back().get());
+        }
+        std::vector<TrialResult> trials(ep.UavCount());
+        const bool keep = k < o.trajectories;
+        engine::RunEpisode(&ep, raw, nullptr, 1, [&](int u, const engine::Observation& seen, const engine::PilotAction&) {
+          if (keep) {
+            const Eigen::Vector3d rel = seen.p_W - seen.pad_W;
+            trials[u].trajectory.emplace_back(seen.t, rel.x(), rel.y(), rel.z());
+          }
+        });
+        for (int u = 0; u < ep.UavCount(); ++u) {
+          const engine::UavOutcome& out = ep.outcome(u);
+          TrialResult& r = trials[u];
+          r.episode = episode;
+          r.uav = u;
+          r.end = engine::EndReasonName(out.reason);
+          r.touched_down = out.touched_down;
+          r.success = out.touched_down && out.touchdown.success;
+          r.distance = out.touchdown.distance;
+          r.vertical_speed = out.touchdown.vertical_speed;
+          r.horizontal_speed = out.touchdown.horizontal_speed;
+          r.tilt_deg = out.touchdown.tilt_deg;
+          r.time = out.t_end;
+          r.target_lost = out.target_ever_lost;
+          r.episode_return = out.total_reward;
+        }
+        per_episode[k] = std::move(trials);
+      }
+    } catch (...) {
+      errors[t] = std::current_exception();
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(work, t);
+  work(0);
+  for (auto& th : pool) th.join();
+  for (auto& e : errors)
+    if (e) std::rethrow_exception(e);
+  std::vector<TrialResult> all;
+  for (auto& v : per_episode)
+    for (auto& r : v) all.push_back(std::move(r));
+  return all;
+}
+
+Interval Wilson(int k, int n) {
+  if (n == 0) return {};
+  const double z = 1.959963984540054, p = static_cast<double>(k) / n, z2 = z * z;
+  const double centre = (p + z2 / (2 * n)) / (1 + z2 / n);
+  const double half = z * std::sqrt(p * (1 - p) / n + z2 / (4.0 * n * n)) / (1 + z2 / n);
+  return {p, std::max(0.0, centre - half), std::min(1.0, centre + half)};
+}
+
+EvalSummary Summarise(const std::vector<TrialResult>& trials) {
+  EvalSummary s;
+  s.trials = static_cast<int>(trials.size());
+  std::vector<double> err;
+  double vz = 0, vh = 0, t_land = 0, ret = 0;
+  int lost = 0;
+  std::map<std::string, int> ends;
+  for (const auto& r : trials) {
+    ++ends[r.end];
+    ret += r.episode_return;
+    lost += r.target_lost;
+    if (r.touched_down) {
+      err.push_back(r.distance);
+      vz += r.vertical_speed;
+      vh += r.horizontal_speed;
+    }
+    if (r.success) {
+      ++s.successes;
+      t_land += r.time;
+    }
+  }
+  s.touchdowns = static_cast<int>(err.size());
+  s.success_rate = Wilson(s.successes, s.trials);
+  s.target_lost_share = Wilson(lost, s.trials);
+  if (!err.empty()) {
+    double mean = 0, var = 0;
+    for (double e : err) mean += e;
+    mean /= err.size();
+    for (double e : err) var += (e - mean) * (e - mean);
+    const double sd = err.size() > 1 ? std::sqrt(var / (err.size() - 1)) : 0.0;
+    const double half = 1.959963984540054 * sd / std::sqrt(static_cast<double>(err.size()));
+    s.touchdown_error = {mean, mean - half, mean + half};
+    s.touchdown_error_std = sd;
+    std::vector<double> sorted = err;
+    std::sort(sorted.begin(), sorted.end());
+    // The 95th percentile by linear interpolation between order statistics.
+    const double pos = 0.95 * (sorted.size() - 1);
+    const size_t lo = static_cast<size_t>(pos);
+    const double frac = pos - lo;
+    s.touchdown_error_p95 = lo + 1 < sorted.size() ? sorted[lo] * (1 - frac) + sorted[lo + 1] * frac : sorted[lo];
+    s.vertical_speed_mean = vz / err.size();
+    s.horizontal_speed_mean = vh / err.size();
+  }
+  if (s.successes) s.time_to_land_mean = t_land / s.successes;
+  if (s.trials) s.return_mean = ret / s.trials;
+  for (const auto& [k, v] : ends) s.ends.emplace_back(k, v);
+  return s;
+}
+
+namespace {
+
+std::string Num(double v) {
+  if (!std::isfinite(v)) return "null";
+  char b[32];
+  std::snprintf(b, sizeof(b), "%.6g", v);
+  return b;
+}
+
+std::string Str(const std::string& s) {
+  std::string o = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') o += '\\';
+    if (static_cast<unsigned char>(c) < 0x20) {
+      char b[8];
+      std::snprintf(b, sizeof(b), "\\u%04x", c);
+      o += b;
+      continue;
+    }
+    o += c;
+  }
+  return o + "\"";
+}
+
+std::string IntervalJson(const Interval& i) {
+  return "{\"value\": " + Num(i.value) + ", \"ci95\": [" + Num(i.lo) + ", " + Num(i.hi) + "]}";
+}
+
+}  // namespace
+
+std::string EvalReportJson(const std::vector<ScenarioEval>& scenarios, int episodes, const std::string& revision) {
+  std::ostringstream o;
+  o << "{\n  \"report\": \"alight eval\",\n  \"revision\": " << Str(revision) << ",\n  \"episodes\": " << episodes
+    << ",\n  \"scenarios\": [\n";
+  for (size_t i = 0; i < scenarios.size(); ++i) {
+    const auto& sc = scenarios[i];
+    o << "    {\"scenario\": " << Str(sc.scenario_path) << ", \"name\": " << Str(sc.scenario_name)
+      << ", \"seed\": " << sc.seed << ", \"pilots\": [\n";
+    for (size_t j = 0; j < sc.pilots.size(); ++j) {
+      const auto& [name, s] = sc.pilots[j];
+      o << "      {\"pilot\": " << Str(name) << ", \"trials\": " << s.trials << ", \"successes\": " << s.successes
+        << ", \"success_rate\": " << IntervalJson(s.success_rate)
+        << ", \"target_lost_share\": " << IntervalJson(s.target_lost_share) << ", \"touchdowns\": " << s.touchdowns
+        << ", \"touchdown_error_m\": {\"mean\": " << Num(s.touchdown_error.value) << ", \"ci95\": ["
+        << Num(s.touchdown_error.lo) << ", " << Num(s.touchdown_error.hi) << "], \"std\": " << Num(s.touchdown_error_std)
+        << ", \"p95\": " << Num(s.touchdown_error_p95) << "}, \"vertical_speed_mean\": " << Num(s.vertical_speed_mean)
+        << ", \"horizontal_speed_mean\": " << Num(s.horizontal_speed_mean)
+        << ", \"time_to_land_mean\": " << Num(s.time_to_land_mean) << ", \"return_mean\": " << Num(s.return_mean)
+        << ", \"ends\": {";
+      for (size_t k = 0; k < s.ends.size(); ++k) o << (k ? ", " : "") << Str(s.ends[k].first) << ": " << s.ends[k].second;
+      o << "}}" << (j + 1 < sc.pilots.size() ? "," : "") << "\n";
+    }
+    o << "    ]}" << (i + 1 < scenarios.size() ? "," : "") << "\n";
+  }
+  o << "  ]\n}\n";
+  return o.str();
+}
+
+std::string EvalReportMarkdown(const std::vector<ScenarioEval>& scenarios, int episodes) {
+  std::ostringstream o;
+  o << "| scenario | pilot | success (95 % CI) | touchdown error mean / p95 [m] | v_z / v_h [m/s] | time to land [s] | target lost |\n"
+    << "|---|---|---|---|---|---|---|\n";
+  char b[512];
+  for (const auto& sc : scenarios)
+    for (const auto& [name, s] : sc.pilots) {
+      std::snprintf(b, sizeof(b), "| %s | %s | %.1f %% (%.1f-%.1f) | %.2f / %.2f | %.2f / %.2f | %.1f | %.1f %% |\n",
+                    sc.scenario_name.c_str(), name.c_str(), 100 * s.success_rate.value, 100 * s.success_rate.lo,
+                    100 * s.success_rate.hi, s.touchdown_error.value, s.touchdown_error_p95, s.vertical_speed_mean,
+                    s.horizontal_speed_mean, s.time_to_land_mean, 100 * s.target_lost_share.value);
+      o << b;
+    }
+  o << "\n" << episodes << " episodes per scenario, the same seeds for every pilot.\n";
+  return o.str();
+}
+
+}  // namespace alight::learning

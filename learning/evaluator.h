@@ -1,0 +1,84 @@
+// Evaluation (`alight eval`): pilots flown on the same held-out episodes of scenario files, with
+// success, touchdown error, relative speeds, time to land and target-loss shares, and 95 % confidence
+// intervals (docs/eval.md).
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "engine/pilot.h"
+#include "engine/scenario.h"
+
+namespace alight::learning {
+
+/// Makes the pilot of one UAV for one episode (called on the evaluating thread).
+using PilotFactory = std::function<std::unique_ptr<engine::Pilot>(const engine::Scenario&, int uav)>;
+
+struct EvalOptions {
+  int episodes = 200;
+  std::optional<std::uint64_t> seed;  ///< default: the scenario file's seed (training never uses it)
+  std::uint64_t first_episode = 0;
+  int threads = 2;                    ///< the results do not depend on it
+  int trajectories = 0;               ///< keep the trajectories of the first this many episodes
+};
+
+/// One UAV's landing attempt.
+struct TrialResult {
+  std::uint64_t episode = 0;
+  int uav = 0;
+  std::string end;                 ///< engine::EndReasonName
+  bool success = false;            ///< touchdown within the task's radius, speed and tilt limits, target never lost
+  bool touched_down = false;
+  double distance = 0.0;           ///< [m] touchdown offset from the pad centre
+  double vertical_speed = 0.0;     ///< [m/s] relative to the deck
+  double horizontal_speed = 0.0;   ///< [m/s] relative to the deck
+  double tilt_deg = 0.0;
+  double time = 0.0;               ///< [s] at the end
+  bool target_lost = false;        ///< the pad left the view at some point (above the blind height)
+  double episode_return = 0.0;     ///< sum of eq. (11)
+  /// Pilot steps: t [s], then the UAV minus the pad centre [m] in W (x, y, z).
+  std::vector<Eigen::Vector4d> trajectory;
+};
+
+/// Flies `episodes` episodes of the scenario file with the factory's pilots (every UAV flown by one).
+std::vector<TrialResult> Evaluate(const std::string& scenario_path, const PilotFactory& factory, const EvalOptions& options);
+
+struct Interval {
+  double value = 0.0, lo = 0.0, hi = 0.0;
+};
+
+struct EvalSummary {
+  int trials = 0, successes = 0, touchdowns = 0;
+  Interval success_rate;        ///< Wilson score interval
+  Interval target_lost_share;   ///< Wilson
+  Interval touchdown_error;     ///< [m] mean with a normal-approximation interval (touchdowns only)
+  double touchdown_error_std = 0.0, touchdown_error_p95 = 0.0;
+  double vertical_speed_mean = 0.0, horizontal_speed_mean = 0.0;  ///< [m/s] touchdowns only
+  double time_to_land_mean = 0.0;  ///< [s] successes only
+  double return_mean = 0.0;
+  std::vector<std::pair<std::string, int>> ends;  ///< end reason -> count
+};
+
+EvalSummary Summarise(const std::vector<TrialResult>& trials);
+/// Wilson score interval for k successes in n trials at 95 %.
+Interval Wilson(int k, int n);
+
+/// One scenario's results for several pilots, for the report.
+struct ScenarioEval {
+  std::string scenario_path, scenario_name;
+  std::uint64_t seed = 0;
+  std::vector<std::pair<std::string, EvalSummary>> pilots;  ///< pilot name -> summary
+};
+
+/// The report as JSON.
+std::string EvalReportJson(const std::vector<ScenarioEval>& scenarios, int episodes, const std::string& revision);
+/// The report as a Markdown table (one row per scenario and pilot).
+std::string EvalReportMarkdown(const std::vector<ScenarioEval>& scenarios, int episodes);
+
+}  // namespace alight::learning

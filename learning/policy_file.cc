@@ -1,0 +1,198 @@
+// Policy files: YAML out and in, and PolicyPilot.
+#include "learning/policy_file.h"
+
+#include <charconv>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+
+#include <yaml-cpp/yaml.h>
+
+#include "engine/atomic_file.h"
+#include "engine/input_error.h"
+
+namespace alight::learning {
+
+Eigen::Vector2f Policy::Act(const Eigen::VectorXf& obs) const {
+  Eigen::MatrixXf x = ((obs - obs_mean).cwiseQuotient(obs_scale)).cwiseMax(-obs_clip).cwiseMin(obs_clip);
+  Eigen::MatrixXf y;
+  actor.Predict(x, &y);
+  return {y(0, 0), y(1, 0)};
+}
+
+namespace {
+
+void AppendFloat(std::string* out, float v) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof(buf), v);
+  out->append(buf, r.ptr);
+}
+
+template <typename V>
+std::string FloatList(const V& v) {
+  std::string s = "[";
+  for (Eigen::Index i = 0; i < v.size(); ++i) {
+    if (i) s += ", ";
+    AppendFloat(&s, v[i]);
+  }
+  return s + "]";
+}
+
+std::string Quoted(const std::string& s) {
+  YAML::Emitter e;
+  e << YAML::DoubleQuoted << s;
+  return e.c_str();
+}
+
+}  // namespace
+
+void SavePolicy(const Policy& p, const std::string& path) {
+  std::ostringstream o;
+  o << "# alight policy file (docs/policy-format.md): fly it with --pilot policy:FILE\n"
+    << "format: alight-policy\nversion: 1\n"
+    << "observation: " << ObservationKindName(p.observation) << "\n"
+    << "inputs: " << p.actor.inputs() << "\noutputs: " << p.actor.outputs() << "\n"
+    << "normalisation:\n  mean: " << FloatList(p.obs_mean) << "\n  scale: " << FloatList(p.obs_scale)
+    << "\n  clip: ";
+  std::string clip;
+  AppendFloat(&clip, p.obs_clip);
+  o << clip << "\nactor:\n";
+  for (const DenseLayer& l : p.actor.Layers()) {
+    Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> w = l.w;
+    o << "  - activation: " << ActivationName(l.act) << "\n    rows: " << l.w.rows() << "\n    cols: " << l.w.cols()
+      << "\n    weights: " << FloatList(Eigen::Map<const Eigen::VectorXf>(w.data(), w.size()))
+      << "\n    bias: " << FloatList(l.b) << "\n";
+  }
+  o << "training:\n  scenarios: [";
+  for (size_t i = 0; i < p.scenarios.size(); ++i) o << (i ? ", " : "") << Quoted(p.scenarios[i]);
+  o << "]\n  episodes: " << p.episodes << "\n  seed: " << p.seed << "\n  revision: " << Quoted(p.revision)
+    << "\n  wall_s: " << p.wall_s << "\n  config:\n";
+  std::istringstream cfg(p.config_yaml);
+  for (std::string line; std::getline(cfg, line);) o << "    " << line << "\n";
+  engine::AtomicFile f(path);
+  f.stream() << o.str();
+  f.Commit();
+}
+
+namespace {
+
+[[noreturn]] void Bad(const std::string& path, const YAML::Node& n, const std::string& key, const std::string& rule) {
+  const int line = n.IsDefined() ? n.Mark().line + 1 : 0;
+  throw engine::InputError(path + (line > 0 ? ":" + std::to_string(line) : "") + ": " + key + " " + rule);
+}
+
+YAML::Node Need(const std::string& path, const YAML::Node& parent, const std::string& key) {
+  const YAML::Node n = parent[key];
+  if (!n.IsDefined()) Bad(path, parent, key, "is missing");
+  return n;
+}
+
+Eigen::VectorXf Floats(const std::string& path, const YAML::Node& n, const std::string& key, Eigen::Index size) {
+  if (!n.IsSequence()) Bad(path, n, key, "must be a list of numbers");
+  if (static_cast<Eigen::Index>(n.size()) != size)
+    Bad(path, n, key, "(" + std::to_string(n.size()) + " values) must have " + std::to_string(size));
+  Eigen::VectorXf v(size);
+  for (Eigen::Index i = 0; i < size; ++i) {
+    try {
+      v[i] = n[static_cast<size_t>(i)].as<float>();
+    } catch (const YAML::Exception&) {
+      Bad(path, n[static_cast<size_t>(i)], key + "[" + std::to_string(i) + "]", "must be a number");
+    }
+    if (!std::isfinite(v[i])) Bad(path, n, key + "[" + std::to_string(i) + "]", "must be finite");
+  }
+  return v;
+}
+
+}  // namespace
+
+Policy LoadPolicy(const std::string& path) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::BadFile&) {
+    throw engine::InputError(path + ": cannot read the policy file");
+  } catch (const YAML::Exception& e) {
+    throw engine::InputError(path + ":" + std::to_string(e.mark.line + 1) + ": not valid YAML: " + e.msg);
+  }
+  try {
+    if (!root.IsMap() || !root["format"] || root["format"].as<std::string>() != "alight-policy")
+      Bad(path, root, "format", "must be alight-policy (is this a policy file?)");
+    if (Need(path, root, "version").as<int>() != 1) Bad(path, root["version"], "version", "must be 1");
+    Policy p;
+    const std::string obs = Need(path, root, "observation").as<std::string>();
+    if (obs != "paper" && obs != "extended") Bad(path, root["observation"], "observation (" + obs + ")", "must be paper or extended");
+    p.observation = ObservationKindFromName(obs);
+    const int inputs = Need(path, root, "inputs").as<int>();
+    const int outputs = Need(path, root, "outputs").as<int>();
+    if (inputs != ObservationSize(p.observation))
+      Bad(path, root["inputs"], "inputs (" + std::to_string(inputs) + ")",
+          "must be " + std::to_string(ObservationSize(p.observation)) + " for the " + obs + " observation");
+    if (outputs != 2) Bad(path, root["outputs"], "outputs (" + std::to_string(outputs) + ")", "must be 2 (roll, pitch)");
+    const YAML::Node norm = Need(path, root, "normalisation");
+    p.obs_mean = Floats(path, Need(path, norm, "mean"), "normalisation.mean", inputs);
+    p.obs_scale = Floats(path, Need(path, norm, "scale"), "normalisation.scale", inputs);
+    for (int i = 0; i < inputs; ++i)
+      if (!(p.obs_scale[i] > 0)) Bad(path, norm["scale"], "normalisation.scale[" + std::to_string(i) + "]", "must be > 0");
+    p.obs_clip = Need(path, norm, "clip").as<float>();
+    if (!(p.obs_clip > 0)) Bad(path, norm["clip"], "normalisation.clip", "must be > 0");
+    const YAML::Node layers = Need(path, root, "actor");
+    if (!layers.IsSequence() || layers.size() == 0) Bad(path, layers, "actor", "must be a list of layers");
+    std::vector<LayerShape> shape;
+    std::vector<DenseLayer> dense;
+    int in = inputs;
+    for (size_t k = 0; k < layers.size(); ++k) {
+      const YAML::Node l = layers[k];
+      const std::string where = "actor[" + std::to_string(k) + "]";
+      DenseLayer d;
+      const std::string act = Need(path, l, "activation").as<std::string>();
+      try {
+        d.act = ActivationFromName(act);
+      } catch (const std::invalid_argument&) {
+        Bad(path, l["activation"], where + ".activation (" + act + ")", "must be linear, relu or tanh");
+      }
+      const int rows = Need(path, l, "rows").as<int>(), cols = Need(path, l, "cols").as<int>();
+      if (cols != in) Bad(path, l["cols"], where + ".cols (" + std::to_string(cols) + ")", "must be " + std::to_string(in) + " (the previous layer's rows)");
+      if (rows < 1 || rows > 4096) Bad(path, l["rows"], where + ".rows (" + std::to_string(rows) + ")", "must be in [1, 4096]");
+      const Eigen::VectorXf w = Floats(path, Need(path, l, "weights"), where + ".weights", static_cast<Eigen::Index>(rows) * cols);
+      d.w = Eigen::Map<const Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(w.data(), rows, cols);
+      d.b = Floats(path, Need(path, l, "bias"), where + ".bias", rows);
+      shape.push_back({rows, d.act});
+      dense.push_back(std::move(d));
+      in = rows;
+    }
+    if (in != outputs) Bad(path, layers, "actor", "must end in " + std::to_string(outputs) + " outputs");
+    p.actor = Mlp(inputs, shape);
+    p.actor.SetLayers(dense);
+    if (const YAML::Node t = root["training"]; t && t.IsMap()) {
+      if (t["scenarios"]) p.scenarios = t["scenarios"].as<std::vector<std::string>>();
+      if (t["episodes"]) p.episodes = t["episodes"].as<long long>();
+      if (t["seed"]) p.seed = t["seed"].as<std::uint64_t>();
+      if (t["revision"]) p.revision = t["revision"].as<std::string>();
+      if (t["wall_s"]) p.wall_s = t["wall_s"].as<double>();
+      if (t["config"]) {
+        YAML::Emitter e;
+        e << t["config"];
+        p.config_yaml = std::string(e.c_str()) + "\n";
+      }
+    }
+    return p;
+  } catch (const YAML::Exception& e) {
+    throw engine::InputError(path + ":" + std::to_string(e.mark.line + 1) + ": " + e.msg);
+  }
+}
+
+PolicyPilot::PolicyPilot(std::shared_ptr<const Policy> policy, const engine::Scenario& scenario, std::string name)
+    : policy_(std::move(policy)),
+      handoff_(scenario.episode_spec.blind_height, scenario.episode_spec.max_tilt_deg * std::numbers::pi / 180.0),
+      name_(std::move(name)) {}
+
+engine::PilotAction PolicyPilot::Act(const engine::Observation& o) {
+  if (handoff_.Engaged(o)) return handoff_.Act(o);
+  const Eigen::Vector2f a = policy_->Act(ObservationVector(o, policy_->observation));
+  engine::PilotAction act;
+  act.roll = a.x();
+  act.pitch = a.y();
+  return act;
+}
+
+}  // namespace alight::learning

@@ -1,0 +1,54 @@
+// The policy file (docs/policy-format.md): a trained actor with its observation normalisation and
+// the configuration that made it (YAML, numbers in shortest round-trip form), and the pilot that
+// flies it (`policy:FILE`).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "engine/pilot.h"
+#include "learning/env.h"
+#include "learning/handoff.h"
+#include "learning/mlp.h"
+
+namespace alight::learning {
+
+struct Policy {
+  ObservationKind observation = ObservationKind::kPaper;  ///< paper or extended (resolved)
+  Mlp actor;                                              ///< tanh output: normalised roll, pitch
+  Eigen::VectorXf obs_mean, obs_scale;                    ///< x_n = clip((x - mean) / scale, +-obs_clip)
+  float obs_clip = 5.0f;
+  // Provenance.
+  std::string config_yaml;              ///< DescribeConfig of the run
+  std::vector<std::string> scenarios;   ///< what it was trained on
+  long long episodes = 0;
+  std::uint64_t seed = 0;
+  std::string revision = "unknown";
+  double wall_s = 0.0;
+
+  /// The normalised action for one raw observation vector.
+  Eigen::Vector2f Act(const Eigen::VectorXf& obs) const;
+};
+
+/// Writes the policy atomically.
+void SavePolicy(const Policy& policy, const std::string& path);
+/// Reads a policy; throws engine::InputError "FILE:LINE: key (value) rule".
+Policy LoadPolicy(const std::string& path);
+
+/// Flies a policy: picks the observation vector it was trained on, normalises, runs the actor; below
+/// the task's blind height it hands over to the velocity hold (learning/handoff.h).
+class PolicyPilot : public engine::Pilot {
+ public:
+  PolicyPilot(std::shared_ptr<const Policy> policy, const engine::Scenario& scenario, std::string name = "policy");
+  engine::PilotAction Act(const engine::Observation& observation) override;
+  std::string Name() const override { return name_; }
+
+ private:
+  std::shared_ptr<const Policy> policy_;
+  BlindHandoff handoff_;
+  std::string name_;
+};
+
+}  // namespace alight::learning

@@ -1,0 +1,183 @@
+// Presets, validation and the YAML form of TrainConfig.
+#include "learning/train_config.h"
+
+#include <sstream>
+
+#include <yaml-cpp/yaml.h>
+
+#include "engine/input_error.h"
+#include "engine/flight_log.h"
+
+namespace alight::learning {
+
+std::string AlgoName(Algo a) { return a == Algo::kDdpg ? "ddpg" : "td3"; }
+
+TrainConfig PresetConfig(const std::string& name) {
+  TrainConfig c;
+  if (name == "default") return c;
+  if (name != "paper") throw engine::InputError("--config (" + name + ") must be default or paper");
+  c.preset = "paper";
+  c.algo = Algo::kDdpg;
+  c.actor_hidden = {300, 300};
+  c.critic_hidden = {600, 300};
+  c.critic_split_state = 300;
+  c.actor_lr = c.critic_lr = 1e-3f;
+  c.tau = 0.001f;
+  c.batch = 64;
+  c.buffer_capacity = 1000000;
+  c.start_steps = 0;
+  c.update_after = 64;
+  c.updates_per_step = 1.0f;
+  c.exploration = Exploration::kOrnsteinUhlenbeck;
+  c.exploration_sigma = 0.2f;
+  c.ou_theta = 0.15f;
+  c.observation = "paper";
+  c.episodes = 3000;
+  c.envs = 1;
+  return c;
+}
+
+namespace {
+
+std::string Num(double v) {
+  std::string s;
+  engine::AppendNumber(&s, v);
+  return s;
+}
+
+std::string List(const std::vector<int>& v) {
+  std::string s = "[";
+  for (size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + std::to_string(v[i]);
+  return s + "]";
+}
+
+[[noreturn]] void Fail(const std::string& field, const std::string& value, const std::string& rule) {
+  throw engine::InputError("training config: " + field + " (" + value + ") " + rule);
+}
+
+}  // namespace
+
+std::string DescribeConfig(const TrainConfig& c) {
+  std::ostringstream o;
+  o << "preset: " << c.preset << "\n"
+    << "algo: " << AlgoName(c.algo) << "\n"
+    << "actor_hidden: " << List(c.actor_hidden) << "\n"
+    << "critic_hidden: " << List(c.critic_hidden) << "\n"
+    << "critic_split_state: " << c.critic_split_state << "\n"
+    << "actor_lr: " << Num(c.actor_lr) << "\n"
+    << "critic_lr: " << Num(c.critic_lr) << "\n"
+    << "adam_beta1: " << Num(c.adam_beta1) << "\n"
+    << "adam_beta2: " << Num(c.adam_beta2) << "\n"
+    << "adam_eps: " << Num(c.adam_eps) << "\n"
+    << "gamma: " << Num(c.gamma) << "\n"
+    << "tau: " << Num(c.tau) << "\n"
+    << "batch: " << c.batch << "\n"
+    << "buffer_capacity: " << c.buffer_capacity << "\n"
+    << "start_steps: " << c.start_steps << "\n"
+    << "update_after: " << c.update_after << "\n"
+    << "updates_per_step: " << Num(c.updates_per_step) << "\n"
+    << "policy_delay: " << c.policy_delay << "\n"
+    << "target_noise: " << Num(c.target_noise) << "\n"
+    << "target_noise_clip: " << Num(c.target_noise_clip) << "\n"
+    << "exploration: " << (c.exploration == Exploration::kGaussian ? "gaussian" : "ornstein_uhlenbeck") << "\n"
+    << "exploration_sigma: " << Num(c.exploration_sigma) << "\n"
+    << "ou_theta: " << Num(c.ou_theta) << "\n"
+    << "running_normalisation: " << (c.running_normalisation ? "true" : "false") << "\n"
+    << "observation: " << c.observation << "\n"
+    << "episodes: " << c.episodes << "\n"
+    << "envs: " << c.envs << "\n"
+    << "seed: " << c.seed << "\n"
+    << "checkpoint_every: " << c.checkpoint_every << "\n"
+    << "validate_episodes: " << c.validate_episodes << "\n";
+  return o.str();
+}
+
+TrainConfig ParseConfig(const std::string& text, const std::string& source) {
+  TrainConfig c;
+  YAML::Node n;
+  try {
+    n = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw engine::InputError(source + ": training config is not valid YAML: " + e.what());
+  }
+  if (!n.IsMap()) throw engine::InputError(source + ": training config must be a map of key: value");
+  for (const auto& kv : n) {
+    const std::string key = kv.first.as<std::string>();
+    const YAML::Node& v = kv.second;
+    try {
+      if (key == "preset") c.preset = v.as<std::string>();
+      else if (key == "algo") {
+        const auto a = v.as<std::string>();
+        if (a != "ddpg" && a != "td3") Fail(key, a, "must be ddpg or td3");
+        c.algo = a == "ddpg" ? Algo::kDdpg : Algo::kTd3;
+      } else if (key == "actor_hidden") c.actor_hidden = v.as<std::vector<int>>();
+      else if (key == "critic_hidden") c.critic_hidden = v.as<std::vector<int>>();
+      else if (key == "critic_split_state") c.critic_split_state = v.as<int>();
+      else if (key == "actor_lr") c.actor_lr = v.as<float>();
+      else if (key == "critic_lr") c.critic_lr = v.as<float>();
+      else if (key == "adam_beta1") c.adam_beta1 = v.as<float>();
+      else if (key == "adam_beta2") c.adam_beta2 = v.as<float>();
+      else if (key == "adam_eps") c.adam_eps = v.as<float>();
+      else if (key == "gamma") c.gamma = v.as<float>();
+      else if (key == "tau") c.tau = v.as<float>();
+      else if (key == "batch") c.batch = v.as<int>();
+      else if (key == "buffer_capacity") c.buffer_capacity = v.as<int>();
+      else if (key == "start_steps") c.start_steps = v.as<int>();
+      else if (key == "update_after") c.update_after = v.as<int>();
+      else if (key == "updates_per_step") c.updates_per_step = v.as<float>();
+      else if (key == "policy_delay") c.policy_delay = v.as<int>();
+      else if (key == "target_noise") c.target_noise = v.as<float>();
+      else if (key == "target_noise_clip") c.target_noise_clip = v.as<float>();
+      else if (key == "exploration") {
+        const auto e = v.as<std::string>();
+        if (e != "gaussian" && e != "ornstein_uhlenbeck") Fail(key, e, "must be gaussian or ornstein_uhlenbeck");
+        c.exploration = e == "gaussian" ? Exploration::kGaussian : Exploration::kOrnsteinUhlenbeck;
+      } else if (key == "exploration_sigma") c.exploration_sigma = v.as<float>();
+      else if (key == "ou_theta") c.ou_theta = v.as<float>();
+      else if (key == "running_normalisation") c.running_normalisation = v.as<bool>();
+      else if (key == "observation") c.observation = v.as<std::string>();
+      else if (key == "episodes") c.episodes = v.as<int>();
+      else if (key == "envs") c.envs = v.as<int>();
+      else if (key == "seed") c.seed = v.as<std::uint64_t>();
+      else if (key == "checkpoint_every") c.checkpoint_every = v.as<int>();
+      else if (key == "validate_episodes") c.validate_episodes = v.as<int>();
+      else throw engine::InputError(source + ": training config: unknown key '" + key + "'");
+    } catch (const YAML::Exception&) {
+      throw engine::InputError(source + ":" + std::to_string(v.Mark().line + 1) + ": " + key + " (" +
+                               YAML::Dump(v) + ") has the wrong type");
+    }
+  }
+  return c;
+}
+
+void Validate(const TrainConfig& c) {
+  auto positive = [](const char* f, double v) {
+    if (!(v > 0)) Fail(f, Num(v), "must be > 0");
+  };
+  if (c.actor_hidden.empty()) Fail("actor_hidden", "[]", "needs at least one layer");
+  if (c.critic_hidden.empty()) Fail("critic_hidden", "[]", "needs at least one layer");
+  for (int w : c.actor_hidden) positive("actor_hidden", w);
+  for (int w : c.critic_hidden) positive("critic_hidden", w);
+  if (c.critic_split_state < 0 || (c.critic_split_state > 0 && c.critic_split_state >= c.critic_hidden[0]))
+    Fail("critic_split_state", std::to_string(c.critic_split_state), "must be 0 or in (0, critic_hidden[0])");
+  positive("actor_lr", c.actor_lr);
+  positive("critic_lr", c.critic_lr);
+  if (!(c.gamma > 0 && c.gamma < 1)) Fail("gamma", Num(c.gamma), "must be in (0, 1)");
+  if (!(c.tau > 0 && c.tau <= 1)) Fail("tau", Num(c.tau), "must be in (0, 1]");
+  if (c.batch < 1) Fail("batch", std::to_string(c.batch), "must be >= 1");
+  if (c.buffer_capacity < c.batch) Fail("buffer_capacity", std::to_string(c.buffer_capacity), "must be >= batch");
+  if (c.update_after < c.batch) Fail("update_after", std::to_string(c.update_after), "must be >= batch");
+  if (!(c.updates_per_step > 0 && c.updates_per_step <= 16))
+    Fail("updates_per_step", Num(c.updates_per_step), "must be in (0, 16]");
+  if (c.policy_delay < 1) Fail("policy_delay", std::to_string(c.policy_delay), "must be >= 1");
+  if (!(c.exploration_sigma >= 0)) Fail("exploration_sigma", Num(c.exploration_sigma), "must be >= 0");
+  if (c.episodes < 1) Fail("episodes", std::to_string(c.episodes), "must be >= 1");
+  if (c.envs < 1 || c.envs > 256) Fail("envs", std::to_string(c.envs), "must be in [1, 256]");
+  if (c.checkpoint_every < 1) Fail("checkpoint_every", std::to_string(c.checkpoint_every), "must be >= 1");
+  if (c.validate_episodes < 0 || c.validate_episodes > 10000)
+    Fail("validate_episodes", std::to_string(c.validate_episodes), "must be in [0, 10000]");
+  if (c.observation != "scenario" && c.observation != "paper" && c.observation != "extended")
+    Fail("observation", c.observation, "must be scenario, paper or extended");
+}
+
+}  // namespace alight::learning

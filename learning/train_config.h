@@ -1,0 +1,66 @@
+// Every hyperparameter of a training run in one struct (CleanRL's habit), saved in each checkpoint
+// and policy file: `paper` is the paper's DDPG (Section III.A), the default is TD3.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace alight::learning {
+
+enum class Algo { kDdpg, kTd3 };
+enum class Exploration { kGaussian, kOrnsteinUhlenbeck };
+
+struct TrainConfig {
+  std::string preset = "default";  ///< "default" (TD3) or "paper" (the paper's DDPG)
+  Algo algo = Algo::kTd3;
+  // Networks.
+  std::vector<int> actor_hidden = {64, 64};   ///< ReLU layers; tanh output
+  std::vector<int> critic_hidden = {64, 64};  ///< ReLU layers after the input; linear output
+  /// >0: the paper's critic: the first layer splits into `critic_split_state` units from the state
+  /// and critic_hidden[0] - critic_split_state from the action, concatenated.
+  int critic_split_state = 0;
+  // Optimisation.
+  float actor_lr = 1e-3f, critic_lr = 1e-3f;
+  float adam_beta1 = 0.9f, adam_beta2 = 0.999f, adam_eps = 1e-8f;
+  float gamma = 0.99f;
+  float tau = 0.005f;           ///< target network soft update
+  int batch = 128;
+  int buffer_capacity = 400000;
+  int start_steps = 4000;       ///< uniform random actions before the policy acts
+  int update_after = 2000;      ///< transitions in the buffer before the first update
+  float updates_per_step = 0.5f;  ///< gradient steps per environment step
+  // TD3.
+  int policy_delay = 2;
+  float target_noise = 0.2f, target_noise_clip = 0.5f;
+  // Exploration.
+  Exploration exploration = Exploration::kGaussian;
+  float exploration_sigma = 0.2f;  ///< Gaussian std, or OU sigma
+  float ou_theta = 0.15f;
+  // Observation normalisation: `running` keeps a running mean/std (frozen in the policy file);
+  // `none` uses the scenario's [-1, 1] normalisation as the paper does.
+  bool running_normalisation = false;
+  // The run.
+  std::string observation = "scenario";  ///< scenario, paper or extended
+  int episodes = 1000;
+  int envs = 8;                  ///< environments stepped together (results depend on this, not on threads)
+  std::uint64_t seed = 1;
+  int checkpoint_every = 50;     ///< [episodes]
+  /// Episodes (per scenario file) on validation seeds flown by the deterministic policy at every
+  /// checkpoint; the best so far is policy.yaml (0: no validation, policy.yaml is the latest).
+  int validate_episodes = 16;
+};
+
+/// The named presets: "default" (TD3, 64-64) and "paper" (DDPG, actor 300-300, critic 300+300 -> 300,
+/// Adam 1e-3, OU noise, tau 0.001, batch 64, as in the paper and its reference [12]).
+TrainConfig PresetConfig(const std::string& name);
+
+std::string AlgoName(Algo a);
+/// Lines "key: value" (YAML), for checkpoints, policy files and metrics headers.
+std::string DescribeConfig(const TrainConfig& c);
+/// Reads what DescribeConfig wrote; throws engine::InputError naming `source`, the key and the rule.
+TrainConfig ParseConfig(const std::string& yaml_text, const std::string& source);
+/// Throws engine::InputError naming the field, the value and the rule.
+void Validate(const TrainConfig& c);
+
+}  // namespace alight::learning

@@ -1,0 +1,142 @@
+// The fit: known-answer recovery from alight's own noisy excitation flights, and bad logs.
+#include <catch2/catch.hpp>
+
+#include <cstdio>
+
+#include "calibration/excitation.h"
+#include "calibration/fit.h"
+#include "calibration/replay.h"
+#include "engine/input_error.h"
+#include "engine/world.h"
+#include "scenarios/vehicle_file.h"
+
+using namespace alight;
+using calibration::ParameterNames;
+
+namespace {
+
+std::shared_ptr<const vehicles::MulticopterModel> Truth() {
+  vehicles::MulticopterParams p;  // the paper quad
+  p.name = "truth";
+  p.inertia[2] = 5.4e-4;  // below Ixx + Iyy, so that a fit a little above the truth is still a body
+  return std::make_shared<const vehicles::MulticopterModel>(vehicles::Compile(p));
+}
+
+// Up to +-40 % away from the truth.
+vehicles::MulticopterParams Perturbed(const vehicles::MulticopterParams& t) {
+  vehicles::MulticopterParams p = t;
+  p.name = "perturbed";
+  p.k_thrust *= 1.3;
+  p.k_moment *= 0.65;
+  p.inertia = t.inertia.cwiseProduct(Eigen::Vector3d(0.7, 1.3, 0.75));
+  p.motor_gain *= 0.6;
+  return p;
+}
+
+calibration::ExcitationOptions Noisy(double duration) {
+  calibration::ExcitationOptions o;
+  o.duration = duration;
+  o.noise_gyro = 0.003;
+  o.noise_acc = 0.03;
+  o.noise_rpm = 5.0;
+  o.noise_position = 0.01;
+  o.noise_velocity = 0.02;
+  return o;
+}
+
+double RelError(double fitted, double truth) { return std::abs(fitted - truth) / std::abs(truth); }
+
+}  // namespace
+
+TEST_CASE("the fit recovers a perturbed vehicle from a noisy excitation flight", "[calibration]") {
+  const auto truth = Truth();
+  const calibration::FlightData log = calibration::SimulateExcitationFlight(truth, Noisy(20.0));
+  const vehicles::MulticopterParams start = Perturbed(truth->params);
+  const calibration::FitResult r = calibration::Fit(log, start, calibration::DefaultCalibrationConfig());
+  INFO(r.why << " / " << r.termination);
+  REQUIRE(r.usable);
+  const auto& t = truth->params;
+  const double e_kf = RelError(r.vehicle.k_thrust, t.k_thrust), e_km = RelError(r.vehicle.k_moment, t.k_moment);
+  const double e_ix = RelError(r.vehicle.inertia[0], t.inertia[0]), e_iy = RelError(r.vehicle.inertia[1], t.inertia[1]);
+  const double e_iz = RelError(r.vehicle.inertia[2], t.inertia[2]), e_km_gain = RelError(r.vehicle.motor_gain, t.motor_gain);
+  std::printf("known answer: k_thrust %.3f %%, k_moment %.3f %%, inertia %.3f %% %.3f %% %.3f %%, motor_gain %.3f %% "
+              "(%d iterations, %.3f s solve, %.3f s total)\n",
+              100 * e_kf, 100 * e_km, 100 * e_ix, 100 * e_iy, 100 * e_iz, 100 * e_km_gain, r.iterations, r.solve_seconds,
+              r.total_seconds);
+  for (const auto& s : r.residuals) std::printf("  rms %s: %.4g -> %.4g %s\n", s.name.c_str(), s.rms_before, s.rms_after, s.unit.c_str());
+  for (const auto& w : r.warnings) std::printf("  warning: %s\n", w.c_str());
+  CHECK(e_kf < 0.02);
+  CHECK(e_km < 0.02);
+  CHECK(e_ix < 0.05);
+  CHECK(e_iy < 0.05);
+  CHECK(e_iz < 0.05);
+  CHECK(e_km_gain < 0.05);
+  // The stated uncertainty covers the error (3 sigma).
+  CHECK(std::abs(r.vehicle.k_thrust - t.k_thrust) < 3 * r.parameters[calibration::kKThrust].std + 1e-3 * t.k_thrust);
+  for (const auto& s : r.residuals) CHECK(s.rms_after < s.rms_before);
+
+  // Replay: the fitted vehicle predicts the log far better than the perturbed one.
+  const auto before = calibration::Replay(log, std::make_shared<const vehicles::MulticopterModel>(vehicles::Compile(start)));
+  const auto after = calibration::Replay(log, std::make_shared<const vehicles::MulticopterModel>(vehicles::Compile(r.vehicle)));
+  const auto exact = calibration::Replay(log, truth);
+  for (size_t h = 0; h < before.horizons.size(); ++h) {
+    const auto &b = before.horizons[h], &a = after.horizons[h], &e = exact.horizons[h];
+    std::printf("replay %.2f s: position rms %.4f -> %.4f m (truth %.4f), velocity %.4f -> %.4f m/s, attitude %.3f -> %.3f deg\n",
+                b.horizon, b.position_rms, a.position_rms, e.position_rms, b.velocity_rms, a.velocity_rms, b.attitude_rms_deg,
+                a.attitude_rms_deg);
+    // The gap to what the true vehicle achieves (sensor noise in the starting state) closes by 90 %.
+    CHECK(a.position_rms - e.position_rms < 0.1 * (b.position_rms - e.position_rms) + 1e-4);
+    CHECK(a.attitude_rms_deg - e.attitude_rms_deg < 0.1 * (b.attitude_rms_deg - e.attitude_rms_deg) + 1e-3);
+  }
+}
+
+TEST_CASE("a fitted vehicle file loads and flies", "[calibration]") {
+  const auto truth = Truth();
+  const calibration::FlightData log = calibration::SimulateExcitationFlight(truth, Noisy(6.0));
+  const calibration::FitResult r = calibration::Fit(log, Perturbed(truth->params), calibration::DefaultCalibrationConfig());
+  REQUIRE(r.usable);
+  const auto model = std::make_shared<const vehicles::MulticopterModel>(
+      vehicles::Compile(scenarios::ParseVehicle(scenarios::EmitVehicle(r.vehicle), "fitted.yaml")));
+  engine::World world;
+  world.AddUav(model, {});
+  for (int k = 0; k < 2000; ++k) REQUIRE(world.Step());
+  CHECK(world.Uav(0).p_W.z() == Approx(10.0).margin(0.05));
+}
+
+TEST_CASE("bad logs get a clear error", "[calibration]") {
+  const auto truth = Truth();
+  const auto cfg = calibration::DefaultCalibrationConfig();
+  calibration::FlightData log = calibration::SimulateExcitationFlight(truth, Noisy(3.0));
+  log.source = "flight.csv";
+  SECTION("too short") {
+    calibration::ExcitationOptions o = Noisy(0.5);
+    calibration::FlightData s = calibration::SimulateExcitationFlight(truth, o);
+    s.source = "short.csv";
+    CHECK_THROWS_WITH(calibration::Fit(s, truth->params, cfg), Catch::Contains("short.csv: usable flight") && Catch::Contains("must be at least 1 s"));
+  }
+  SECTION("missing channels") {
+    calibration::FlightData a = log;
+    a.rpm.clear();
+    CHECK_THROWS_WITH(calibration::Fit(a, truth->params, cfg), Catch::Contains("flight.csv: measured rotor speeds (rpm) are missing"));
+    calibration::FlightData b = log;
+    b.q_WB.clear();
+    CHECK_THROWS_WITH(calibration::Fit(b, truth->params, cfg), Catch::Contains("attitude"));
+    calibration::FlightData c = log;
+    c.acc_B.clear();
+    c.v_W.clear();
+    CHECK_THROWS_WITH(calibration::Fit(c, truth->params, cfg), Catch::Contains("specific force is missing"));
+  }
+  SECTION("the wrong vehicle") {
+    CHECK_THROWS_WITH(calibration::Fit(log, scenarios::LoadVehicle("t810-hexa"), cfg),
+                      Catch::Contains("motors (4 in the log) must match the vehicle's rotors (6"));
+  }
+  SECTION("no excitation: a hover") {
+    calibration::ExcitationOptions o = Noisy(4.0);
+    o.tilt_deg = 0.0;
+    o.yaw_deg = 0.0;
+    o.climb_rate = 0.0;
+    const calibration::FitResult r = calibration::Fit(calibration::SimulateExcitationFlight(truth, o), truth->params, cfg);
+    CHECK_FALSE(r.usable);
+    CHECK_THAT(r.why, Catch::Contains("the log does not excite") && Catch::Contains("inertia_z"));
+  }
+}

@@ -1,0 +1,94 @@
+// DDPG and TD3 learn a small control task: the 1-D double integrator, to a stated return within a
+// fixed number of updates.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include "learning/agent.h"
+
+using namespace alight::learning;
+
+namespace {
+
+// x'' = u, u = a in [-1, 1], dt = 0.1, 50 steps from x0 in [-1, 1], v0 = 0; reward -(x^2 + 0.1 v^2 + 0.01 u^2).
+struct DoubleIntegrator {
+  float x = 0, v = 0;
+  int t = 0;
+  Eigen::VectorXf Obs() const { return (Eigen::VectorXf(2) << x, v).finished(); }
+  float Step(float u) {
+    v += 0.1f * u;
+    x += 0.1f * v;
+    ++t;
+    return -(x * x + 0.1f * v * v + 0.01f * u * u);
+  }
+  bool Done() const { return t >= 50; }
+};
+
+// The mean return of the deterministic policy over fixed starts.
+double EvaluatePolicy(const Agent& agent) {
+  double total = 0.0;
+  const float starts[] = {-1.0f, -0.6f, -0.2f, 0.3f, 0.7f, 1.0f};
+  for (float x0 : starts) {
+    DoubleIntegrator env;
+    env.x = x0;
+    while (!env.Done()) {
+      Eigen::MatrixXf a;
+      agent.Act(env.Obs(), &a);
+      total += env.Step(a(0, 0));
+    }
+  }
+  return total / 6.0;
+}
+
+double Train(TrainConfig c, int episodes) {
+  Agent agent(2, 1, c, 42);
+  ReplayBuffer buffer(100000, 2, 1);
+  Normaliser norm(2);
+  Rng rng(5);
+  long long steps = 0;
+  for (int e = 0; e < episodes; ++e) {
+    DoubleIntegrator env;
+    env.x = static_cast<float>(rng.Uniform(-1, 1));
+    while (!env.Done()) {
+      const Eigen::VectorXf s = env.Obs();
+      Eigen::MatrixXf a(1, 1);
+      if (steps < c.start_steps) {
+        a(0, 0) = static_cast<float>(rng.Uniform(-1, 1));
+      } else {
+        agent.Act(s, &a);
+        a(0, 0) = std::clamp(a(0, 0) + 0.2f * static_cast<float>(rng.Normal()), -1.0f, 1.0f);
+      }
+      const float r = env.Step(a(0, 0));
+      // The time limit is not a terminal state.
+      buffer.Add(s, a.col(0), r, env.Obs(), false);
+      ++steps;
+      if (buffer.size() >= c.update_after) agent.Update(buffer, norm);
+    }
+  }
+  return EvaluatePolicy(agent);
+}
+
+}  // namespace
+
+TEST_CASE("TD3 (6,000 updates) and DDPG (12,000) learn the double integrator", "[learning][agents]") {
+  // Doing nothing from these starts returns about -23.8; the LQR-like optimum is about -4.
+  TrainConfig c;
+  c.actor_hidden = {32, 32};
+  c.critic_hidden = {32, 32};
+  c.batch = 64;
+  c.start_steps = 500;
+  c.update_after = 500;
+  c.gamma = 0.95f;
+  c.tau = 0.01f;
+  Agent untrained(2, 1, c, 42);
+  const double before = EvaluatePolicy(untrained);
+  INFO("untrained return " << before);
+  CHECK(before < -15.0);
+  for (Algo algo : {Algo::kTd3, Algo::kDdpg}) {
+    c.algo = algo;
+    // 50 steps an episode, one update a step from step 500: 6,000 updates for TD3, 12,000 for DDPG.
+    const double ret = Train(c, algo == Algo::kTd3 ? 130 : 250);
+    INFO(AlgoName(algo) << " return " << ret);
+    CHECK(ret > -8.0);
+  }
+}

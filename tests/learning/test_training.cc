@@ -1,0 +1,243 @@
+// The environment (reward, termination, hand-off), training determinism across thread counts,
+// checkpoint/resume, policy files, evaluation statistics and the baselines.
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "engine/input_error.h"
+#include "learning/baselines.h"
+#include "learning/env.h"
+#include "learning/evaluator.h"
+#include "learning/policy_file.h"
+#include "learning/trainer.h"
+#include "scenarios/scenario_file.h"
+
+using namespace alight;
+using namespace alight::learning;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string Library(const std::string& name) { return std::string(ALIGHT_SOURCE_DIR) + "/scenarios/library/" + name; }
+
+fs::path TempDir(const std::string& name) {
+  fs::path p = fs::temp_directory_path() / ("alight_test_training_" + std::to_string(::getpid())) / name;
+  fs::remove_all(p);
+  fs::create_directories(p);
+  return p;
+}
+
+std::string Slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// A policy file without its wall-time line (the only thing that may differ between runs).
+std::string PolicyText(const fs::path& p) {
+  std::istringstream in(Slurp(p));
+  std::string out;
+  for (std::string line; std::getline(in, line);)
+    if (line.find("wall_s:") == std::string::npos) out += line + "\n";
+  return out;
+}
+
+TrainConfig SmallConfig() {
+  TrainConfig c;
+  c.actor_hidden = {16, 16};
+  c.critic_hidden = {16, 16};
+  c.batch = 32;
+  c.start_steps = 300;
+  c.update_after = 200;
+  c.envs = 4;
+  c.episodes = 8;
+  c.checkpoint_every = 4;
+  return c;
+}
+
+TrainResult RunSmall(const TrainConfig& c, const fs::path& out, int threads, bool resume = false) {
+  TrainOptions o;
+  o.scenarios = {Library("paper_fixed_target.yaml")};
+  o.out_dir = out.string();
+  o.threads = threads;
+  o.resume = resume;
+  o.revision = "test";
+  return Train(c, o);
+}
+
+}  // namespace
+
+TEST_CASE("The environment's reward is eq. (11) of what the camera shows", "[learning][env]") {
+  LandingEnv env({Library("paper_fixed_target.yaml")}, ObservationKind::kScenario);
+  REQUIRE(env.observation_size() == 9);
+  env.Reset(0, 5, 0);
+  int seen = 0;
+  for (int k = 0; k < 40 && !env.done(); ++k) {
+    const EnvStep s = env.Step(Eigen::Vector2f(0.0f, 0.0f));
+    const auto& o = env.raw_observation();
+    if (o.target_seen) {
+      ++seen;
+      CHECK(s.reward == Approx(engine::PaperReward(o.d_norm)).epsilon(1e-6));
+    } else {
+      CHECK(s.reward == 0.0f);
+    }
+    CHECK(env.observation().cast<double>().isApprox(o.paper, 1e-6));
+  }
+  CHECK(seen > 30);
+}
+
+TEST_CASE("The episode ends when the pad leaves the field of view", "[learning][env]") {
+  LandingEnv env({Library("paper_fixed_target.yaml")}, ObservationKind::kPaper);
+  env.Reset(0, 5, 1);
+  EnvStep s;
+  int steps = 0;
+  while (!env.done() && steps < 400) {
+    s = env.Step(Eigen::Vector2f(1.0f, 0.0f));  // full roll: flies out of view
+    ++steps;
+  }
+  REQUIRE(env.done());
+  CHECK(s.terminal);
+  CHECK(s.reward == 0.0f);
+  CHECK(env.outcome().reason == engine::EndReason::kTargetLost);
+  CHECK(steps < 120);
+}
+
+TEST_CASE("Below the blind height the hand-off lands and the learner's episode ends", "[learning][env]") {
+  LandingEnv env({Library("paper_fixed_target.yaml")}, ObservationKind::kPaper);
+  env.Reset(0, 5, 2);
+  // A pilot from the true state stands in for a trained one.
+  StateFeedbackPilot cheat(scenarios::LoadScenario(Library("paper_fixed_target.yaml"), 5, 2));
+  EnvStep s;
+  while (!env.done()) {
+    const engine::PilotAction a = cheat.Act(env.raw_observation());
+    s = env.Step(Eigen::Vector2f(static_cast<float>(a.roll), static_cast<float>(a.pitch)));
+  }
+  CHECK(s.terminal);
+  CHECK(env.outcome().reason == engine::EndReason::kTouchdown);
+  CHECK(env.outcome().touchdown.success);
+  CHECK(env.outcome().touchdown.distance < 0.2);
+}
+
+TEST_CASE("Training is bit-identical for a seed, whatever the thread count", "[learning][train]") {
+  const TrainConfig c = SmallConfig();
+  const fs::path a = TempDir("threads1"), b = TempDir("threads2");
+  const TrainResult ra = RunSmall(c, a, 1);
+  const TrainResult rb = RunSmall(c, b, 2);
+  REQUIRE(ra.episodes.size() == 8);
+  CHECK(ra.updates > 0);
+  CHECK(PolicyText(a / "policy.yaml") == PolicyText(b / "policy.yaml"));
+  // metrics.csv differs only in wall times: compare every other column.
+  const auto ma = ReadMetrics((a / "metrics.csv").string()), mb = ReadMetrics((b / "metrics.csv").string());
+  REQUIRE(ma.size() == mb.size());
+  for (size_t i = 0; i < ma.size(); ++i) {
+    CHECK(ma[i].episode_return == mb[i].episode_return);
+    CHECK(ma[i].end == mb[i].end);
+    CHECK(ma[i].updates == mb[i].updates);
+    CHECK(ma[i].critic_loss == mb[i].critic_loss);
+  }
+}
+
+TEST_CASE("A resumed run continues exactly where the checkpoint left it", "[learning][train]") {
+  TrainConfig c = SmallConfig();
+  const fs::path whole = TempDir("whole"), split = TempDir("split");
+  RunSmall(c, whole, 2);
+  // The "killed" run: the first half, then --resume to the full count.
+  TrainConfig half = c;
+  half.episodes = 4;
+  RunSmall(half, split, 2);
+  const TrainResult resumed = RunSmall(c, split, 2, /*resume=*/true);
+  CHECK(resumed.episodes.size() == 8);
+  CHECK(PolicyText(whole / "policy.yaml") == PolicyText(split / "policy.yaml"));
+  const auto mw = ReadMetrics((whole / "metrics.csv").string()), ms = ReadMetrics((split / "metrics.csv").string());
+  REQUIRE(mw.size() == ms.size());
+  for (size_t i = 0; i < mw.size(); ++i) CHECK(mw[i].episode_return == ms[i].episode_return);
+  // A different config is refused with the key that differs; a corrupt checkpoint is refused.
+  TrainConfig other = c;
+  other.gamma = 0.9f;
+  CHECK_THROWS_WITH(RunSmall(other, split, 2, true), Catch::Contains("gamma"));
+  {
+    std::fstream f(split / "checkpoint.bin", std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(100);
+    f.put('\x55');
+  }
+  CHECK_THROWS_WITH(RunSmall(c, split, 2, true), Catch::Contains("checksum"));
+  CHECK_THROWS_WITH(RunSmall(c, TempDir("none"), 2, true), Catch::Contains("no checkpoint"));
+}
+
+TEST_CASE("Policy files round-trip exactly and bad ones are refused by file, line and key", "[learning][policy]") {
+  Policy p;
+  p.observation = ObservationKind::kExtended;
+  p.actor = Mlp(13, {{8, Activation::kRelu}, {2, Activation::kTanh}});
+  Rng rng(9);
+  p.actor.Init(&rng, 0.3f);
+  p.obs_mean = Eigen::VectorXf::Constant(13, 0.1f);
+  p.obs_scale = Eigen::VectorXf::Constant(13, 0.7f);
+  p.obs_clip = 4.0f;
+  p.config_yaml = "preset: default\nalgo: td3\n";
+  p.scenarios = {"a.yaml"};
+  const fs::path dir = TempDir("policy");
+  const std::string path = (dir / "p.yaml").string();
+  SavePolicy(p, path);
+  const Policy q = LoadPolicy(path);
+  CHECK(q.observation == ObservationKind::kExtended);
+  const Eigen::VectorXf x = Eigen::VectorXf::LinSpaced(13, -1.0f, 1.0f);
+  CHECK(q.Act(x) == p.Act(x));
+  // Bad files.
+  std::string text = Slurp(path);
+  auto write_bad = [&](const std::string& from, const std::string& to) {
+    std::string t = text;
+    const size_t at = t.find(from);
+    REQUIRE(at != std::string::npos);
+    t.replace(at, from.size(), to);
+    std::ofstream(dir / "bad.yaml") << t;
+    return (dir / "bad.yaml").string();
+  };
+  CHECK_THROWS_WITH(LoadPolicy(write_bad("inputs: 13", "inputs: 9")), Catch::Contains("bad.yaml:") && Catch::Contains("inputs (9)"));
+  CHECK_THROWS_WITH(LoadPolicy(write_bad("activation: relu", "activation: gelu")), Catch::Contains("actor[0].activation (gelu)"));
+  CHECK_THROWS_WITH(LoadPolicy(write_bad("format: alight-policy", "format: other")), Catch::Contains("format"));
+  CHECK_THROWS_WITH(LoadPolicy((dir / "missing.yaml").string()), Catch::Contains("cannot read"));
+}
+
+TEST_CASE("Wilson intervals and summaries", "[learning][eval]") {
+  const Interval w = Wilson(95, 100);
+  CHECK(w.value == 0.95);
+  CHECK(w.lo == Approx(0.8882).margin(1e-3));  // the textbook interval for 95/100
+  CHECK(w.hi == Approx(0.9785).margin(1e-3));
+  const Interval all = Wilson(200, 200);
+  CHECK(all.hi == 1.0);
+  CHECK(all.lo == Approx(0.9812).margin(1e-3));
+  std::vector<TrialResult> t(4);
+  for (int i = 0; i < 4; ++i) {
+    t[i].touched_down = true;
+    t[i].distance = 0.1 * (i + 1);
+    t[i].success = i < 3;
+    t[i].time = 20.0;
+    t[i].end = "touchdown";
+  }
+  const EvalSummary s = Summarise(t);
+  CHECK(s.successes == 3);
+  CHECK(s.touchdown_error.value == Approx(0.25));
+  CHECK(s.touchdown_error_p95 == Approx(0.385));
+}
+
+TEST_CASE("Evaluation flies the same episodes for any thread count; the PID baseline lands", "[learning][eval]") {
+  const PilotFactory pid = [](const engine::Scenario& s, int) { return std::make_unique<PidGuidancePilot>(s); };
+  EvalOptions o;
+  o.episodes = 6;
+  o.threads = 1;
+  o.trajectories = 2;
+  const auto a = Evaluate(Library("paper_fixed_target.yaml"), pid, o);
+  o.threads = 3;
+  const auto b = Evaluate(Library("paper_fixed_target.yaml"), pid, o);
+  REQUIRE(a.size() == 6);
+  for (size_t i = 0; i < a.size(); ++i) {
+    CHECK(a[i].distance == b[i].distance);
+    CHECK(a[i].episode == i);
+  }
+  CHECK(!a[0].trajectory.empty());
+  CHECK(a[3].trajectory.empty());
+  CHECK(Summarise(a).successes == 6);
+}
