@@ -8,6 +8,8 @@ add_executable(alight
   render.cc
   bench.cc
   train.cc
+  export.cc
+  bench_train.cc
   eval.cc
   pilots.cc
   revision.cc

@@ -102,15 +102,21 @@ int RunBench(int argc, char** argv) {
   bool json = false;
   double seconds = 0.4;
   int repeats = 3;
-  app.add_option("benchmark", which, "physics, render or calibrate")->required()->check(CLI::IsMember({"physics", "render", "calibrate"}));
+  app.add_option("benchmark", which, "physics, render, train or calibrate")->required()->check(CLI::IsMember({"physics", "render", "train", "calibrate"}));
   app.add_flag("--json", json, "print JSON instead of a table");
   app.add_option("--vehicle", vehicle, "vehicle file or shipped name")->capture_default_str();
   app.add_option("--seconds", seconds, "[s] stepping per measurement")->capture_default_str()->check(CLI::PositiveNumber);
   app.add_option("--repeats", repeats, "best of this many measurements")->capture_default_str()->check(CLI::Range(1, 100));
   std::string data_dir;
   app.add_option("--data", data_dir, "calibrate: folder of .ulg files (default: ../shared/data/px4-ulog beside the source)");
+  std::string task = "all", train_out = "out/bench-train";
+  int eval_episodes = 200;
+  app.add_option("--task", task, "train: paper, truck or all")->capture_default_str()->check(CLI::IsMember({"paper", "truck", "all"}));
+  app.add_option("--out", train_out, "train: folder for the runs (policies, metrics)")->capture_default_str();
+  app.add_option("--eval-episodes", eval_episodes, "train: held-out episodes per task")->capture_default_str()->check(CLI::Range(1, 100000));
   if (int rc = ParseArgs(app, argc, argv); rc >= 0) return rc;
   if (which == "calibrate") return RunCalibrateBench(json, data_dir);
+  if (which == "train") return RunTrainBenchCommand(json, task, train_out, eval_episodes);
 
   if (which == "render") {
     if (!json) std::fprintf(stderr, "measuring (about %.0f s)...\n", 6.0 * seconds * repeats + 1.0);

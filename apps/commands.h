@@ -15,10 +15,13 @@ int RunSimulateScenario(int argc, char** argv);
 int RunLog(int argc, char** argv);
 int RunTrain(int argc, char** argv);
 int RunEval(int argc, char** argv);
+int RunExport(int argc, char** argv);
 int RunCalibrate(int argc, char** argv);
 int RunReplay(int argc, char** argv);
 /// `bench calibrate`: fit timing and ULog parse speed (bench_calibrate.cc); data_dir holds the .ulg files.
 int RunCalibrateBench(bool json, const std::string& data_dir);
+/// `bench train` (bench_train.cc).
+int RunTrainBenchCommand(bool json, const std::string& task, const std::string& out_dir, int eval_episodes);
 
 /// Exit codes shared by every subcommand.
 inline constexpr int kExitOk = 0;

@@ -10,6 +10,7 @@
 #include "apps/commands.h"
 #include "apps/revision.h"
 #include "engine/input_error.h"
+#include "learning/plots.h"
 #include "learning/trainer.h"
 
 namespace alight::apps {
@@ -25,6 +26,7 @@ int RunTrain(int argc, char** argv) {
   int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   double max_minutes = 0.0;
   bool resume = false, quiet = false;
+  std::vector<std::string> sets;
   app.add_option("scenarios", scenarios, "scenario files (episode k draws from file k mod count)")->required();
   app.add_option("--out", out, "output folder")->required();
   app.add_option("--config", preset, "default (TD3, 64-64) or paper (the paper's DDPG)")->capture_default_str();
@@ -36,6 +38,7 @@ int RunTrain(int argc, char** argv) {
   app.add_option("--observation", observation, "scenario, paper or extended (overrides the preset's)");
   app.add_option("--checkpoint-every", checkpoint_every, "[episodes] between checkpoints");
   app.add_option("--max-minutes", max_minutes, "stop (with a checkpoint) after this much wall time; --resume continues");
+  app.add_option("--set", sets, "KEY=VALUE: any training-config key (docs/training.md), repeatable");
   app.add_flag("--resume", resume, "continue from --out/checkpoint.bin");
   app.add_flag("--quiet", quiet, "print only errors and the summary");
   if (int rc = ParseArgs(app, argc, argv); rc >= 0) return rc;
@@ -50,6 +53,11 @@ int RunTrain(int argc, char** argv) {
   if (seed) config.seed = *seed;
   if (!observation.empty()) config.observation = observation;
   if (checkpoint_every) config.checkpoint_every = *checkpoint_every;
+  for (const auto& kv : sets) {
+    const auto eq = kv.find('=');
+    if (eq == std::string::npos) throw engine::InputError("--set (" + kv + ") must be KEY=VALUE");
+    config = learning::ParseConfig(kv.substr(0, eq) + ": " + kv.substr(eq + 1), "--set", config);
+  }
   if (threads < 1 || threads > 256) throw engine::InputError("--threads (" + std::to_string(threads) + ") must be in [1, 256]");
   if (max_minutes < 0) throw engine::InputError("--max-minutes must be >= 0");
 
@@ -73,7 +81,11 @@ int RunTrain(int argc, char** argv) {
               r.wall_s > 0 ? r.env_steps / r.wall_s : 0.0, r.updates, r.wall_s > 0 ? r.updates / r.wall_s : 0.0);
   std::printf("train: time in environments %.1f s, updates %.1f s, acting %.1f s, validation %.1f s, other %.1f s\n",
               r.env_seconds, r.update_seconds, r.act_seconds, r.validate_seconds, other);
-  std::printf("train: policy %s\n", r.policy_path.c_str());
+  std::printf("train: policy %s (best on validation), %s/last.yaml (latest)\n", r.policy_path.c_str(), out.c_str());
+  const std::string curve = (std::filesystem::path(out) / "learning_curve.png").string();
+  std::printf("train: %s\n", learning::PlotLearningCurve(r.episodes, "alight train: " + config.preset + " (" +
+                                                            learning::AlgoName(config.algo) + "), seed " +
+                                                            std::to_string(config.seed), curve).c_str());
   return kExitOk;
 }
 

@@ -22,7 +22,7 @@ constexpr std::uint8_t kMagic[7] = {0x55, 0x4c, 0x6f, 0x67, 0x01, 0x12, 0x35};
 constexpr std::uint8_t kSync[8] = {0x2f, 0x73, 0x13, 0x20, 0x25, 0x0c, 0xbb, 0x12};
 constexpr std::uint32_t kMaxSampleSize = 65535;  // a data message cannot carry more
 constexpr int kMaxNesting = 16;                  // nested type depth
-constexpr int kMaxFlattenSteps = 200000;         // fields visited while flattening one subscription
+constexpr int kMaxFlattenSteps = 2000000;        // fields visited flattening all subscriptions of a file
 constexpr size_t kMaxWarnings = 50;              // further warnings are counted, not kept
 
 template <typename T>
@@ -101,9 +101,7 @@ struct FormatField {
 class Parser {
  public:
   Parser(std::shared_ptr<const std::vector<std::uint8_t>> bytes, Ulog* out)
-      : bytes_(std::move(bytes)), d_(bytes_->data()), size_(bytes_->size()), u_(*out) {
-    topic_of_id_.assign(65536, -1);
-  }
+      : bytes_(std::move(bytes)), d_(bytes_->data()), size_(bytes_->size()), u_(*out) {}
 
   void Run() {
     ReadHeader();
@@ -164,8 +162,10 @@ class Parser {
   [[noreturn]] void Fail(size_t offset, const std::string& what) {
     throw engine::InputError(u_.source + ": byte " + std::to_string(offset) + ": " + what);
   }
+  // Warnings quote the file's bytes too: escaped like InputError's messages, so each stays one line.
   void Warn(size_t offset, const std::string& what) {
-    if (u_.warnings.size() < kMaxWarnings) u_.warnings.push_back(u_.source + ": byte " + std::to_string(offset) + ": " + what);
+    if (u_.warnings.size() < kMaxWarnings)
+      u_.warnings.push_back(engine::InputError(u_.source + ": byte " + std::to_string(offset) + ": " + what).what());
     else ++dropped_warnings_;
   }
   void Corrupt(size_t offset, const std::string& what) {
@@ -189,11 +189,14 @@ class Parser {
   // Hops over the message headers once, counting the data samples per message id, so that each
   // topic's offsets are allocated once.
   void EstimateTopicSizes() {
-    samples_of_id_.assign(65536, 0);
     for (size_t pos = 16; pos + 5 <= size_;) {
       const size_t n = Load<std::uint16_t>(d_ + pos);
       if (pos + 3 + n > size_) break;
-      if (d_[pos + 2] == 'D' && n >= 2) ++samples_of_id_[Load<std::uint16_t>(d_ + pos + 3)];
+      if (d_[pos + 2] == 'D' && n >= 2) {
+        const std::uint16_t id = Load<std::uint16_t>(d_ + pos + 3);
+        if (id >= samples_of_id_.size()) samples_of_id_.resize(id + 1, 0);
+        ++samples_of_id_[id];
+      }
       pos += 3 + n;
     }
   }
@@ -233,7 +236,7 @@ class Parser {
   void Data(const std::uint8_t* p, size_t n, size_t pos) {
     if (n < 2) return Corrupt(pos, "data message of " + std::to_string(n) + " bytes has no message id");
     const std::uint16_t id = Load<std::uint16_t>(p);
-    const int ti = topic_of_id_[id];
+    const int ti = id < topic_of_id_.size() ? topic_of_id_[id] : -1;
     if (ti < 0) {
       u_.corrupt = true;
       if (unknown_ids_.insert(id).second)
@@ -265,7 +268,7 @@ class Parser {
       case 'A': definitions_ = false; Subscribe(p, n, pos); return true;
       case 'R':
         if (n < 2) Corrupt(pos, "remove-subscription message of " + std::to_string(n) + " bytes");
-        else topic_of_id_[Load<std::uint16_t>(p)] = -1;
+        else if (Load<std::uint16_t>(p) < topic_of_id_.size()) topic_of_id_[Load<std::uint16_t>(p)] = -1;
         return true;
       case 'L': case 'C': {
         definitions_ = false;
@@ -385,26 +388,27 @@ class Parser {
     t.multi_id = p[0];
     t.msg_id = Load<std::uint16_t>(p + 1);
     t.name.assign(reinterpret_cast<const char*>(p + 3), n - 3);
+    if (static_cast<size_t>(t.msg_id) >= topic_of_id_.size()) topic_of_id_.resize(t.msg_id + 1, -1);
     std::uint32_t offset = 0;
-    int steps = 0;
-    Flatten(t.name, "", 0, pos, &t.fields, &offset, &steps);
+    Flatten(t.name, "", 0, pos, &t.fields, &offset, &flatten_steps_);
     t.padded_size = offset;
     while (!t.fields.empty() && t.fields.back().name.rfind("_padding", 0) == 0) t.fields.pop_back();
     t.sample_size = t.fields.empty() ? 0 : t.fields.back().offset + UlogTypeSize(t.fields.back().type);
     for (size_t k = 0; k < t.fields.size(); ++k)
       if (t.fields[k].name == "timestamp") t.timestamp_field = static_cast<int>(k);
     // A topic subscribed again (after a removal, or in appended data) keeps its samples.
-    for (size_t k = 0; k < u_.topics.size(); ++k) {
-      const UlogTopic& o = u_.topics[k];
-      if (o.name == t.name && o.multi_id == t.multi_id && o.sample_size == t.sample_size &&
-          o.fields.size() == t.fields.size()) {
-        topic_of_id_[t.msg_id] = static_cast<int>(k);
-        u_.topics[k].msg_id = t.msg_id;
+    const auto [it, added] = topic_of_name_.try_emplace({t.name, t.multi_id}, static_cast<int>(u_.topics.size()));
+    if (!added) {
+      UlogTopic& o = u_.topics[it->second];
+      if (o.sample_size == t.sample_size && o.fields.size() == t.fields.size()) {
+        topic_of_id_[t.msg_id] = it->second;
+        o.msg_id = t.msg_id;
         return;
       }
+      it->second = static_cast<int>(u_.topics.size());  // a new layout: a new topic of that name
     }
     topic_of_id_[t.msg_id] = static_cast<int>(u_.topics.size());
-    t.offsets.reserve(samples_of_id_[t.msg_id]);
+    if (static_cast<size_t>(t.msg_id) < samples_of_id_.size()) t.offsets.reserve(samples_of_id_[t.msg_id]);
     t.bytes = bytes_;
     u_.topics.push_back(std::move(t));
   }
@@ -418,7 +422,7 @@ class Parser {
       const std::optional<UlogType> basic = BasicType(f.type);
       for (int k = 0; k < f.array; ++k) {
         if (++*steps > kMaxFlattenSteps)
-          Fail(pos, "type '" + type + "' expands to more than " + std::to_string(kMaxFlattenSteps) + " fields");
+          Fail(pos, "subscriptions expand to more than " + std::to_string(kMaxFlattenSteps) + " fields in all (at type '" + type + "')");
         const std::string name = prefix + f.name + (f.is_array ? "[" + std::to_string(k) + "]" : "");
         if (basic) {
           out->push_back({name, *basic, *offset});
@@ -439,7 +443,9 @@ class Parser {
   Ulog& u_;
   bool definitions_ = true;
   std::map<std::string, std::vector<FormatField>> formats_;
-  std::vector<int> topic_of_id_;
+  std::vector<int> topic_of_id_;                // message id -> index in u_.topics, -1: none
+  std::map<std::pair<std::string, int>, int> topic_of_name_;  // (name, multi id) -> latest index in u_.topics
+  int flatten_steps_ = 0;
   std::vector<std::uint32_t> samples_of_id_;  // data messages per message id (to reserve)
   std::set<int> unknown_ids_, bad_size_topics_, unknown_types_;
   size_t dropped_warnings_ = 0;

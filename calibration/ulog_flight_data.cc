@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <string>
 
@@ -125,7 +126,7 @@ int RotorsFromParameters(const Ulog& log, std::string* why) {
     *why = "CA_ROTOR_COUNT";
     return static_cast<int>(*n);
   }
-  if (const auto t = log.Parameter("MAV_TYPE")) {
+  if (const auto t = log.Parameter("MAV_TYPE"); t && *t >= 0 && *t <= 255) {
     const int type = static_cast<int>(*t);
     const int rotors = type == 2 ? 4 : type == 13 ? 6 : type == 14 ? 8 : type == 15 ? 3 : type == 3 ? 2 : 0;
     if (rotors) {
@@ -268,8 +269,9 @@ FlightData FlightDataFromUlog(const Ulog& log, const UlogConversionOptions& opti
         if (l && h) { lo[c] = *l; hi[c] = *h; range = "PWM_MAIN_MINn..PWM_MAIN_MAXn per channel"; }
         else if (global_lo && global_hi) {
           lo[c] = *global_lo; hi[c] = *global_hi;
-          range = std::to_string(static_cast<int>(*global_lo)) + ".." + std::to_string(static_cast<int>(*global_hi)) +
-                  " us (" + (log.Parameter("PWM_MAIN_MIN") ? "PWM_MAIN_MIN/MAX" : "PWM_MIN/MAX") + ")";
+          char text[64];
+          std::snprintf(text, sizeof text, "%g..%g us", *global_lo, *global_hi);
+          range = text + std::string(log.Parameter("PWM_MAIN_MIN") ? " (PWM_MAIN_MIN/MAX)" : " (PWM_MIN/MAX)");
         }
         if (!(hi[c] > lo[c])) { lo[c] = 1000.0; hi[c] = 2000.0; }
       }

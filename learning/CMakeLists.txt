@@ -11,7 +11,8 @@ set(ALIGHT_LEARNING_SOURCES
   trainer.cc
   baselines.cc
   evaluator.cc
-  plots.cc)
+  plots.cc
+  train_bench.cc)
 # ONNX export of a policy's actor (libonnx's schema through protobuf).
 set(ALIGHT_LEARNING_ONNX_SOURCES
   onnx_export.cc)

@@ -13,9 +13,9 @@
 namespace alight::learning {
 
 struct PidGuidanceGains {
-  double kp = 0.9;    ///< [1/s^2] relative position -> desired acceleration
-  double ki = 0.08;   ///< [1/s^3] its integral (drag, wind and the carrier's speed)
-  double kd = 1.5;    ///< [1/s] relative velocity -> desired acceleration
+  double kp = 1.5;    ///< [1/s^2] relative position -> desired acceleration
+  double ki = 0.2;    ///< [1/s^3] its integral (drag, wind and the carrier's speed)
+  double kd = 2.0;    ///< [1/s] relative velocity -> desired acceleration
   double i_limit = 2.0;         ///< [m/s^2] bound of the integral term
   double carrier_tau = 0.8;     ///< [s] time constant of the carrier velocity estimate
   double min_height = 0.3;      ///< [m] the height used for pixel scaling never drops below this
@@ -45,7 +45,7 @@ class PidGuidancePilot : public engine::Pilot {
 /// The state-feedback upper bound: PD plus integral on the true relative position and velocity.
 class StateFeedbackPilot : public engine::Pilot {
  public:
-  explicit StateFeedbackPilot(const engine::Scenario& scenario, double kp = 1.2, double kd = 1.8, double ki = 0.1);
+  explicit StateFeedbackPilot(const engine::Scenario& scenario, double kp = 3.0, double kd = 3.5, double ki = 0.5);
   engine::PilotAction Act(const engine::Observation& observation) override;
   std::string Name() const override { return "cheater"; }
 

@@ -92,8 +92,8 @@ std::string DescribeConfig(const TrainConfig& c) {
   return o.str();
 }
 
-TrainConfig ParseConfig(const std::string& text, const std::string& source) {
-  TrainConfig c;
+TrainConfig ParseConfig(const std::string& text, const std::string& source, const TrainConfig& base) {
+  TrainConfig c = base;
   YAML::Node n;
   try {
     n = YAML::Load(text);

@@ -1,6 +1,7 @@
 // The alight binary end to end: the default flight, determinism of logs, one-line errors.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -159,5 +160,6 @@ TEST_CASE("a scenario episode is logged beside its concrete scenario, which re-r
   CHECK_THAT(r.err, Catch::Contains("must be attitude-level"));
   r = Run("simulate " + scenario + " --pilot genius --log " + (Dir() / "s.csv").string());
   CHECK(r.code == 2);
-  CHECK(r.err == "alight simulate: --pilot (genius) must be hold or script:FILE (learned pilots: alight eval)\n");
+  CHECK_THAT(r.err, Catch::StartsWith("alight simulate: pilot (genius) must be one of: hold, follow ("));
+  CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
 }

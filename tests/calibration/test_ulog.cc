@@ -625,3 +625,16 @@ TEST_CASE("ulog bench: parse and byte-read speeds", "[ulog]") {
   CHECK(r.files[0].parse_mb_s > 0);
   CHECK(r.files[0].ratio == Approx(r.files[0].parse_mb_s / r.files[0].read_mb_s));
 }
+
+// Inputs the fuzzer (fuzz/ulog_fuzzer.cc) found, reduced to what matters.
+TEST_CASE("ulog fuzz regressions", "[ulog][fuzz]") {
+  SECTION("a warning quoting a key with a line break stays one line") {
+    auto b = Header();
+    const std::vector<std::uint8_t> p = {0x07, 'f', 'l', 'o', 'a', 't', '\n', 'X', 0, 0, 0, 0};  // 'P', key "float\nX"
+    Append(&b, 'P', p);
+    const c::Ulog u = Parse(b);
+    REQUIRE(u.warnings.size() == 1);
+    CHECK(u.warnings[0].find('\n') == std::string::npos);
+    CHECK_THAT(u.warnings[0], Catch::Contains("key (float\\nX) must read TYPE NAME"));
+  }
+}
