@@ -9,6 +9,7 @@ add_executable(alight
   bench.cc
   train.cc
   export.cc
+  plot.cc
   bench_train.cc
   eval.cc
   pilots.cc

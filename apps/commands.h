@@ -16,6 +16,7 @@ int RunLog(int argc, char** argv);
 int RunTrain(int argc, char** argv);
 int RunEval(int argc, char** argv);
 int RunExport(int argc, char** argv);
+int RunPlot(int argc, char** argv);
 int RunCalibrate(int argc, char** argv);
 int RunReplay(int argc, char** argv);
 /// `bench calibrate`: fit timing and ULog parse speed (bench_calibrate.cc); data_dir holds the .ulg files.

@@ -20,6 +20,7 @@ void Usage(FILE* out) {
                "  train      train a landing pilot (DDPG/TD3) on scenario files\n"
                "  eval       fly pilots (policies, baselines) on held-out episodes: success, errors, 95%% intervals\n"
                "  export     a policy's actor as ONNX\n"
+               "  plot       the learning curve of a training run (metrics.csv -> PNG)\n"
                "  render     a scenario episode through the renderer and tracker: video, frames, log\n"
                "  bench      benchmarks: bench physics|render [--json]\n"
                "  log        log info FILE: a flight log's topics, rates and what calibration can use\n"
@@ -50,6 +51,7 @@ int main(int argc, char** argv) {
     if (command == "bench") return alight::apps::RunBench(argc - 1, argv + 1);
     if (command == "scenario") return alight::apps::RunScenario(argc - 1, argv + 1);
     if (command == "render") return alight::apps::RunRender(argc - 1, argv + 1);
+    if (command == "plot") return alight::apps::RunPlot(argc - 1, argv + 1);
     if (command == "export") return alight::apps::RunExport(argc - 1, argv + 1);
     if (command == "eval") return alight::apps::RunEval(argc - 1, argv + 1);
     if (command == "train") return alight::apps::RunTrain(argc - 1, argv + 1);

@@ -14,7 +14,7 @@ std::vector<TrainBenchTask> TrainBenchTasks(const std::string& source_dir) {
   const std::string lib = source_dir + "/scenarios/library/";
   return {
       {"paper", lib + "paper_fixed_target.yaml", 1200, 600.0, 0.95},
-      {"truck", lib + "truck_moderate_turbulence.yaml", 2400, 1800.0, 0.90},
+      {"truck", lib + "truck_moderate_turbulence.yaml", 12000, 1800.0, 0.90},
   };
 }
 

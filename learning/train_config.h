@@ -27,7 +27,7 @@ struct TrainConfig {
   float tau = 0.005f;           ///< target network soft update
   int batch = 128;
   int buffer_capacity = 400000;
-  int start_steps = 4000;       ///< uniform random actions before the policy acts
+  int start_steps = 0;          ///< uniform random actions before the policy acts
   int update_after = 2000;      ///< transitions in the buffer before the first update
   float updates_per_step = 0.5f;  ///< gradient steps per environment step
   // TD3.
@@ -35,7 +35,7 @@ struct TrainConfig {
   float target_noise = 0.2f, target_noise_clip = 0.5f;
   // Exploration.
   Exploration exploration = Exploration::kGaussian;
-  float exploration_sigma = 0.2f;  ///< Gaussian std, or OU sigma
+  float exploration_sigma = 0.1f;  ///< Gaussian std, or OU sigma
   float ou_theta = 0.15f;
   // Observation normalisation: `running` keeps a running mean/std (frozen in the policy file);
   // `none` uses the scenario's [-1, 1] normalisation as the paper does.

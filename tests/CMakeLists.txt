@@ -28,7 +28,7 @@ alight_test(test_scenarios
           scenarios/test_scenario_file.cc scenarios/test_shipped_scenarios.cc scenarios/test_fuzz_regressions.cc
   LIBS alight::scenarios)
 alight_test(test_apps
-  SOURCES apps/test_cli.cc
+  SOURCES apps/test_cli.cc apps/test_learning_cli.cc
   LIBS alight::scenarios)
 add_dependencies(test_apps alight)
 target_compile_definitions(test_apps PRIVATE ALIGHT_BINARY="$<TARGET_FILE:alight>")
@@ -58,3 +58,8 @@ alight_test(test_learning SOURCES ${ALIGHT_TEST_LEARNING_SOURCES} ${ALIGHT_TEST_
 find_package(OpenCV 4 REQUIRED COMPONENTS core dnn)
 target_link_libraries(test_learning PRIVATE ${OpenCV_LIBS})
 target_include_directories(test_learning SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+
+# ctest splits discovered test names at ';' and then runs filters that match nothing (and pass):
+# keep ';' out of TEST_CASE names.
+add_test(NAME test_case_names_have_no_semicolons
+         COMMAND sh -c "! grep -rn 'TEST_CASE(\"[^\"]*;' '${CMAKE_CURRENT_SOURCE_DIR}'")

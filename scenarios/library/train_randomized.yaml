@@ -51,3 +51,5 @@ appearance:
   glare: {uniform: [0, 0.3]}
   image_noise: {uniform: [0, 6]}
   blur: {uniform: [0, 1.2]}
+task:
+  normalisation: {velocity: 10}   # [m/s] trucks up to 8 m/s must not saturate eq. (9)

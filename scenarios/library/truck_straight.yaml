@@ -16,3 +16,5 @@ carrier:
     speed: {profile: constant, speed: 5}
     vibration: {heave: 0.01, roll_deg: 0.3, pitch_deg: 0.3, frequency: [1.5, 8], components: 6, reference_speed: 10}
 appearance: {ground: asphalt}
+task:
+  normalisation: {velocity: 10}   # [m/s] u, v over this: a deck at 5 m/s must not saturate eq. (9)

@@ -1,58 +1,9 @@
 // The alight binary end to end: the default flight, determinism of logs, one-line errors.
 #include <catch2/catch.hpp>
 
-#include <algorithm>
-#include <cstdio>
-#include <cstdlib>
-#include <filesystem>
-#include <fstream>
-#include <sstream>
-#include <sys/wait.h>
+#include "tests/apps/cli_runner.h"
 
-namespace fs = std::filesystem;
-
-namespace {
-
-struct Result {
-  int code = -1;
-  std::string out;
-  std::string err;
-};
-
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-const fs::path& Dir() {
-  static const fs::path d = [] {
-    fs::path p = fs::temp_directory_path() / ("alight_test_cli_" + std::to_string(::getpid()));
-    fs::create_directories(p);
-    return p;
-  }();
-  return d;
-}
-
-Result Run(const std::string& args) {
-  const fs::path out = Dir() / "stdout.txt", err = Dir() / "stderr.txt";
-  const std::string cmd = std::string(ALIGHT_BINARY) + " " + args + " >" + out.string() + " 2>" + err.string();
-  const int status = std::system(cmd.c_str());
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, Slurp(out), Slurp(err)};
-}
-
-fs::path Write(const std::string& name, const std::string& text) {
-  const fs::path p = Dir() / name;
-  std::ofstream(p) << text;
-  return p;
-}
-
-int Lines(const std::string& s) { return static_cast<int>(std::count(s.begin(), s.end(), '\n')); }
-
-const std::string kSource = ALIGHT_SOURCE_DIR;
-
-}  // namespace
+using namespace alight_test;
 
 TEST_CASE("simulate flies the default demo and writes the log", "[apps]") {
   const fs::path log = Dir() / "demo.csv";

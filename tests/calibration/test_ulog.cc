@@ -522,7 +522,7 @@ TEST_CASE("ulog flight data: sample_px4_events in alight's frames", "[ulog]") {
   CHECK(std::find(notes.begin(), notes.end(), "rotors: 4 (from CA_ROTOR_COUNT)") != notes.end());
 }
 
-TEST_CASE("ulog flight data: every sample converts; PWM outputs map to [0, 1]", "[ulog]") {
+TEST_CASE("ulog flight data: every sample converts - PWM outputs map to [0, 1]", "[ulog]") {
   REQUIRE_SHARED_DATA();
   for (const char* name : kSamples) {
     INFO(name);

@@ -52,7 +52,7 @@ class TrackPilot : public engine::Pilot {
 
 }  // namespace
 
-TEST_CASE("a tracking pilot touches down on a fixed pad; touchdown is recorded", "[engine][episode]") {
+TEST_CASE("a tracking pilot touches down on a fixed pad - touchdown is recorded", "[engine][episode]") {
   engine::Scenario s = Base();
   engine::Episode ep(s);
   TrackPilot pilot;
@@ -178,7 +178,7 @@ TEST_CASE("the extended observation carries the pad's image-plane rate and the l
   CHECK(o.extended[12] == 0.0);
 }
 
-TEST_CASE("the same scenario and seed give bit-identical episodes; another seed does not", "[engine][episode]") {
+TEST_CASE("the same scenario and seed give bit-identical episodes - another seed does not", "[engine][episode]") {
   auto run = [](std::uint64_t seed) {
     engine::Scenario s = Base();
     s.seed = seed;
@@ -214,7 +214,7 @@ TEST_CASE("the same scenario and seed give bit-identical episodes; another seed 
   CHECK((a.size() != c.size() || std::memcmp(a.data(), c.data(), a.size() * sizeof(double)) != 0));
 }
 
-TEST_CASE("two UAVs land one after the other; the waiting one follows the deck", "[engine][episode]") {
+TEST_CASE("two UAVs land one after the other - the waiting one follows the deck", "[engine][episode]") {
   engine::Scenario s = Base();
   s.carrier.kind = engine::CarrierSpec::Kind::kBoat;
   s.carrier.deck_size = {8.0, 6.0};

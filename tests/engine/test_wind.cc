@@ -407,7 +407,7 @@ TEST_CASE("Random gust schedule: reproducible, seed-dependent, Poisson count, in
   CHECK(e::WindModel(p, 42, horizon).gusts().size() == 1);
 }
 
-TEST_CASE("Wind model is deterministic: same seed, bit-identical; other seed, different", "[engine][wind]") {
+TEST_CASE("Wind model is deterministic: same seed, bit-identical - other seed, different", "[engine][wind]") {
   e::WindParams p = Moderate(6.0);
   p.mean.profile = e::MeanWindParams::Profile::kPowerLaw;
   p.mean.direction_deg = 30.0;

@@ -63,7 +63,7 @@ TEST_CASE("MLP gradients match central finite differences", "[learning][mlp]") {
   }
 }
 
-TEST_CASE("Forward and Predict agree; layers round-trip", "[learning][mlp]") {
+TEST_CASE("Forward and Predict agree - layers round-trip", "[learning][mlp]") {
   Rng rng(3);
   Mlp net(4, {{8, Activation::kRelu}, {2, Activation::kTanh}});
   net.Init(&rng);

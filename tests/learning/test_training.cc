@@ -223,7 +223,7 @@ TEST_CASE("Wilson intervals and summaries", "[learning][eval]") {
   CHECK(s.touchdown_error_p95 == Approx(0.385));
 }
 
-TEST_CASE("Evaluation flies the same episodes for any thread count; the PID baseline lands", "[learning][eval]") {
+TEST_CASE("Evaluation flies the same episodes for any thread count - the PID baseline lands", "[learning][eval]") {
   const PilotFactory pid = [](const engine::Scenario& s, int) { return std::make_unique<PidGuidancePilot>(s); };
   EvalOptions o;
   o.episodes = 6;

@@ -87,7 +87,7 @@ TEST_CASE("the marker is found from 10 m down to 1 m with the shipped camera", "
   }
 }
 
-TEST_CASE("a pad half out of frame is still tracked; an absent one is lost", "[render][pipeline]") {
+TEST_CASE("a pad half out of frame is still tracked - an absent one is lost", "[render][pipeline]") {
   const engine::CameraSpec cam = ShippedCamera(false);
   render::Renderer renderer(&Context(), cam, render::Appearance{});
   render::PadTracker tracker("DICT_4X4_50", 0);

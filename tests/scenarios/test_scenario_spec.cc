@@ -65,7 +65,7 @@ e: [{uniform: [-1, 1]}, 7, {normal: [0, 1]}]
   CHECK(double(z) / n == Approx(0.75).margin(0.03));
 }
 
-TEST_CASE("the same seed and episode draw the same scenario; others differ", "[scenarios][spec]") {
+TEST_CASE("the same seed and episode draw the same scenario - others differ", "[scenarios][spec]") {
   const auto spec = Spec("a: {uniform: [0, 1]}\nb: {choice: [{x: {normal: [0, 1]}}, {y: 2}]}\n");
   const auto one = scenarios::EmitConcrete(scenarios::Sample(spec, 7, 3));
   CHECK(one == scenarios::EmitConcrete(scenarios::Sample(spec, 7, 3)));

@@ -151,7 +151,7 @@ double Correlation(const std::vector<double>& a, const std::vector<double>& b) {
 
 }  // namespace
 
-TEST_CASE("a fixed pad stands still; the moving target moves at constant ground velocity",
+TEST_CASE("a fixed pad stands still - the moving target moves at constant ground velocity",
           "[vehicles][carrier]") {
   PadMotionParams fixed;
   fixed.position = {3.0, -2.0, 0.1};
@@ -284,7 +284,7 @@ TEST_CASE("a truck on an arc keeps its radius, heads along the tangent and yaws 
   }
 }
 
-TEST_CASE("a spline road passes through its waypoints at unit speed in arc length; the truck stops at its end",
+TEST_CASE("a spline road passes through its waypoints at unit speed in arc length - the truck stops at its end",
           "[vehicles][carrier]") {
   TruckParams p = QuietTruck();
   p.path.kind = PathParams::Kind::kPolyline;

@@ -20,7 +20,7 @@ TEST_CASE("the controller holds a level hover at the hover speed", "[vehicles]")
   CHECK((rpm.array() - m.hover_rpm).abs().maxCoeff() < 1e-9);
 }
 
-TEST_CASE("attitude errors give deltas of the right sign; the tilt is clipped", "[vehicles]") {
+TEST_CASE("attitude errors give deltas of the right sign - the tilt is clipped", "[vehicles]") {
   const MulticopterModel m = Compile(MulticopterParams{});
   ControllerState s = InitialControllerState(10.0);
   ControllerMeasurement me;
@@ -54,7 +54,7 @@ TEST_CASE("yaw error wraps the short way round", "[vehicles]") {
   CHECK(ControllerStep(m, c, me, 0.001, &s).yaw > 0);
 }
 
-TEST_CASE("a commanded descent rate is flown; zero rate then holds that altitude", "[vehicles]") {
+TEST_CASE("a commanded descent rate is flown - zero rate then holds that altitude", "[vehicles]") {
   const MulticopterModel m = Compile(MulticopterParams{});
   ReferenceSimulator sim(m, {0, 0, 10}, {0, 0, 0}, {0, 0, 0}, {0, 0, 0}, {});
   ControllerState s = InitialControllerState(10.0);

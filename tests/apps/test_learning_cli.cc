@@ -1,0 +1,62 @@
+// train, eval, export and simulate --pilot policy: end to end through the binary, and their one-line errors.
+#include <catch2/catch.hpp>
+
+#include "tests/apps/cli_runner.h"
+
+using namespace alight_test;
+
+namespace {
+const std::string kPaper = kSource + "/scenarios/library/paper_fixed_target.yaml";
+}
+
+TEST_CASE("train writes a policy that eval, simulate and export use", "[apps][learning]") {
+  const fs::path out = Dir() / "train";
+  fs::remove_all(out);
+  Result r = Run("train " + kPaper + " --out " + out.string() +
+                 " --episodes 4 --envs 2 --threads 2 --set start_steps=60 --set update_after=32 --set batch=32"
+                 " --set validate_episodes=1 --set checkpoint_every=2");
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  CHECK_THAT(r.out, Catch::Contains("finished, 4 episodes") && Catch::Contains("env steps"));
+  for (const char* f : {"policy.yaml", "last.yaml", "metrics.csv", "checkpoint.bin", "config.yaml"})
+    CHECK(fs::exists(out / f));
+  CHECK(Lines(Slurp(out / "metrics.csv")) == 2 + 4);  // comment, header, one row an episode
+
+  const fs::path report = Dir() / "eval.json";
+  r = Run("eval " + (out / "policy.yaml").string() + " " + kPaper + " --episodes 2 --baselines --report " +
+          report.string() + " --quiet");
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  const std::string json = Slurp(report);
+  CHECK_THAT(json, Catch::Contains("\"pilot\": \"policy:policy.yaml\"") && Catch::Contains("\"pilot\": \"pid\"") &&
+                       Catch::Contains("\"pilot\": \"cheater\"") && Catch::Contains("\"success_rate\""));
+  CHECK(fs::exists(Dir() / "eval.md"));
+
+  r = Run("simulate " + kPaper + " --pilot policy:" + (out / "policy.yaml").string() + " --duration 3 --quiet --log " +
+          (Dir() / "policy_flight.csv").string());
+  CHECK(r.code == 0);
+  r = Run("export " + (out / "policy.yaml").string() + " --onnx " + (Dir() / "actor.onnx").string());
+  INFO(r.err);
+  CHECK(r.code == 0);
+  CHECK_THAT(r.out, Catch::Contains("onnx::checker passed"));
+}
+
+TEST_CASE("train and eval refuse bad input in one line", "[apps][learning]") {
+  Result r = Run("train " + kPaper + " --out " + (Dir() / "bad").string() + " --set gamma=2");
+  CHECK(r.code == 2);
+  CHECK(r.err == "alight train: training config: gamma (2) must be in (0, 1)\n");
+  r = Run("train " + kPaper + " --out " + (Dir() / "bad").string() + " --set colour=red");
+  CHECK(r.code == 2);
+  CHECK_THAT(r.err, Catch::Contains("unknown key 'colour'"));
+  r = Run("train " + (Dir() / "missing.yaml").string() + " --out " + (Dir() / "bad").string());
+  CHECK(r.code == 2);
+  CHECK(Lines(r.err) == 1);
+  r = Run("eval genius " + kPaper + " --report " + (Dir() / "r.json").string());
+  CHECK(r.code == 2);
+  CHECK_THAT(r.err, Catch::StartsWith("alight eval: pilot (genius) must be one of"));
+  const fs::path bad = Write("bad_policy.yaml", "format: alight-policy\nversion: 1\nobservation: sideways\n");
+  r = Run("eval " + bad.string() + " " + kPaper + " --report " + (Dir() / "r.json").string());
+  CHECK(r.code == 2);
+  CHECK_THAT(r.err, Catch::Contains("bad_policy.yaml:3: observation (sideways) must be paper or extended"));
+  CHECK_FALSE(fs::exists(Dir() / "r.json"));
+}
