@@ -27,16 +27,21 @@ std::vector<std::string> UlogFiles(const std::string& dir) {
   return files;
 }
 
-// [MB/s] of `cat FILE > /dev/null`, best of 3.
+// [MB/s] of `cat FILE > /dev/null`, best of 3. One cat process reads the file kCopies times
+// (`cat F F F ... > /dev/null`), so that the process start (10-15 ms here, more than reading these
+// small logs) is spread over enough bytes to measure cat's reading rather than its start.
 double CatMbPerS(const std::string& path, size_t bytes) {
+  constexpr int kCopies = 200;
+  std::string cmd = "cat";
+  for (int i = 0; i < kCopies; ++i) cmd += " '" + path + "'";
+  cmd += " > /dev/null";
   double best = 1e30;
   for (int i = 0; i < 3; ++i) {
     const auto t0 = std::chrono::steady_clock::now();
-    const std::string cmd = "cat '" + path + "' > /dev/null";
     if (std::system(cmd.c_str()) != 0) return 0.0;
     best = std::min(best, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   }
-  return double(bytes) / 1e6 / best;
+  return double(bytes) * kCopies / 1e6 / best;
 }
 
 }  // namespace
@@ -82,12 +87,13 @@ int RunCalibrateBench(bool json, const std::string& data_dir) {
     std::printf("\nULog: no .ulg files in %s (skipped; give --data DIR)\n", ulog_dir.c_str());
     return kExitOk;
   }
-  std::printf("\nULog parse speed against reading the bytes, same run:\n%10s %12s %12s %12s %8s  %s\n", "MB", "parse MB/s",
-              "read MB/s", "cat MB/s", "ratio", "file");
+  std::printf("\nULog parse speed, same run, beside `cat FILE > /dev/null` (one cat reading the file 200 times) and\n"
+              "beside copying the bytes from the page cache into memory (read; ratio = parse / read):\n"
+              "%10s %12s %12s %12s %8s %10s  %s\n", "MB", "parse MB/s", "read MB/s", "cat MB/s", "ratio", "x cat", "file");
   for (size_t i = 0; i < u.files.size(); ++i) {
     const auto& f = u.files[i];
-    std::printf("%10.2f %12.1f %12.1f %12.1f %8.2f  %s\n", double(f.bytes) / 1e6, f.parse_mb_s, f.read_mb_s, cat[i], f.ratio,
-                std::filesystem::path(f.path).filename().c_str());
+    std::printf("%10.2f %12.1f %12.1f %12.1f %8.2f %9.2fx  %s\n", double(f.bytes) / 1e6, f.parse_mb_s, f.read_mb_s, cat[i],
+                f.ratio, cat[i] > 0 ? f.parse_mb_s / cat[i] : 0.0, std::filesystem::path(f.path).filename().c_str());
   }
   return kExitOk;
 }

@@ -12,6 +12,8 @@
 #include "apps/pilots.h"
 #include "apps/revision.h"
 #include "engine/atomic_file.h"
+#include "engine/render/egl_context.h"
+#include "engine/render/rendered_source.h"
 #include "engine/input_error.h"
 #include "learning/evaluator.h"
 #include "learning/plots.h"
@@ -32,6 +34,8 @@ int RunEval(int argc, char** argv) {
   std::optional<std::uint64_t> seed;
   std::uint64_t first_episode = 0;
   bool baselines = false, quiet = false;
+  std::string camera = "oracle";
+  double processing = 0.01;
   app.add_option("pilot", pilot, std::string("the pilot to evaluate: a policy file, or ") + kPilotHelp)->required();
   app.add_option("scenarios", scenario_paths, "scenario files")->required();
   app.add_option("--pilot", more_pilots, "another pilot to fly on the same episodes (repeatable)");
@@ -43,6 +47,10 @@ int RunEval(int argc, char** argv) {
   app.add_option("--report", report, "report to write (JSON; a Markdown table beside it, .md)")->required();
   app.add_option("--plots", plots_dir, "folder for trajectory plots (PNG, gnuplot), top and side views");
   app.add_option("--trajectories", trajectories, "episodes per scenario and pilot drawn in the plots")->capture_default_str();
+  app.add_option("--camera", camera, "oracle (the camera model: fast) or rendered (EGL renderer + tracker for every "
+                 "UAV; about 1 s per simulated 10 s)")->capture_default_str()->check(CLI::IsMember({"oracle", "rendered"}));
+  app.add_option("--processing-latency", processing, "rendered: [s] render+track time added to the camera latency "
+                 "(fixed, so that runs are reproducible)")->capture_default_str()->check(CLI::Range(0.0, 2.0));
   app.add_flag("--quiet", quiet, "print only errors and the table");
   if (int rc = ParseArgs(app, argc, argv); rc >= 0) return rc;
   if (episodes < 1 || episodes > 1000000) throw engine::InputError("--episodes (" + std::to_string(episodes) + ") must be in [1, 1000000]");
@@ -65,6 +73,20 @@ int RunEval(int argc, char** argv) {
   options.first_episode = first_episode;
   options.threads = threads;
   options.trajectories = plots_dir.empty() ? 0 : trajectories;
+  if (camera == "rendered") {
+    // One EGL context per evaluating thread (a context is current on one thread), a renderer per
+    // episode (its appearance is the episode's); every UAV sees through it.
+    options.attach = [processing](engine::Episode& ep, const engine::Scenario& s) -> std::shared_ptr<void> {
+      thread_local std::unique_ptr<render::EglContext> context;
+      if (!context) context = std::make_unique<render::EglContext>();
+      auto sources = std::make_shared<std::vector<std::unique_ptr<render::RenderedSource>>>();
+      for (int u = 0; u < ep.UavCount(); ++u) {
+        sources->push_back(std::make_unique<render::RenderedSource>(context.get(), s, render::AppearanceFor(s), processing));
+        ep.SetFrameSource(u, sources->back().get());
+      }
+      return sources;
+    };
+  }
   std::vector<learning::ScenarioEval> results;
   for (const auto& path : scenario_paths) {
     const scenarios::ScenarioSpec spec = scenarios::LoadScenarioSpec(path);

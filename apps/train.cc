@@ -39,6 +39,8 @@ int RunTrain(int argc, char** argv) {
   app.add_option("--checkpoint-every", checkpoint_every, "[episodes] between checkpoints");
   app.add_option("--max-minutes", max_minutes, "stop (with a checkpoint) after this much wall time; --resume continues");
   app.add_option("--set", sets, "KEY=VALUE: any training-config key (docs/training.md), repeatable");
+  std::string init;
+  app.add_option("--init", init, "start the actor from this policy file (fine-tuning; the critics start fresh)");
   app.add_flag("--resume", resume, "continue from --out/checkpoint.bin");
   app.add_flag("--quiet", quiet, "print only errors and the summary");
   if (int rc = ParseArgs(app, argc, argv); rc >= 0) return rc;
@@ -65,6 +67,7 @@ int RunTrain(int argc, char** argv) {
   options.scenarios = scenarios;
   options.out_dir = out;
   options.resume = resume;
+  options.init_policy = init;
   options.threads = threads;
   options.revision = SourceRevision();
   options.max_wall_seconds = max_minutes * 60.0;

@@ -5,6 +5,7 @@ find_package(Ceres REQUIRED)
 set(ALIGHT_CALIBRATION_LOG_SOURCES
   flight_data.cc
   ulog.cc
+  ulog_events.cc
   ulog_flight_data.cc
   log_info.cc
   ulog_bench.cc)
@@ -23,3 +24,7 @@ set(ALIGHT_CALIBRATION_FIT_SOURCES
 add_library(alight_calibration ${ALIGHT_CALIBRATION_LOG_SOURCES} ${ALIGHT_CALIBRATION_FIT_SOURCES})
 add_library(alight::calibration ALIAS alight_calibration)
 target_link_libraries(alight_calibration PUBLIC alight::vehicles alight::engine Ceres::ceres)
+
+# PX4 event definitions in ULogs are xz-compressed (Debian's liblzma-dev).
+find_package(LibLZMA REQUIRED)
+target_link_libraries(alight_calibration PRIVATE LibLZMA::LibLZMA)

@@ -1,8 +1,10 @@
-// The ULog parser: one pass over the bytes in memory; data samples are copied as they are into one
-// buffer per topic, so parsing costs little more than reading the file.
+// The ULog parser: one pass over the bytes in memory; data samples stay in the file's bytes (a topic
+// keeps their offsets), and definitions are read as views into those bytes, so parsing costs little
+// more than reading the file.
 #include "calibration/ulog.h"
 
 #include <bit>
+#include <charconv>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -10,6 +12,7 @@
 #include <limits>
 #include <set>
 #include <stdexcept>
+#include <unordered_map>
 
 #include "engine/input_error.h"
 
@@ -90,12 +93,21 @@ std::string TypeChar(std::uint8_t t) {
   return b;
 }
 
-// One field of a format message: "type[array] name".
+// One field of a format message: "type[array] name" (views into the file's bytes).
 struct FormatField {
-  std::string type;
-  int array = 1;  // 1 also for a plain field (and, as pyulog reads it, for "[0]")
+  std::string_view type;               // without the array suffix
+  std::string_view name;
+  int array = 1;                       // 1 also for a plain field (and, as pyulog reads it, for "[0]")
   bool is_array = false;
-  std::string name;
+  std::optional<UlogType> basic;       // the scalar type, or none for a nested type
+};
+
+// What a data message for one message id needs (kept apart from UlogTopic so the hot path stays small).
+struct IdSlot {
+  int topic = -1;                      // index in Ulog::topics, -1: no subscription
+  std::uint32_t min_size = 0, max_size = 0;  // [bytes] sample_size, padded_size
+  std::int32_t ts_offset = -1;         // [bytes] of the timestamp field, -1: none
+  UlogType ts_type = UlogType::kUint64;
 };
 
 class Parser {
@@ -105,7 +117,8 @@ class Parser {
 
   void Run() {
     ReadHeader();
-    EstimateTopicSizes();
+    formats_.reserve(512);
+    format_fields_.reserve(4096);
     size_t pos = 16;
     size_t seg_end = size_;
     size_t next_offset = 0;  // index into u_.appended_offsets of the next segment
@@ -186,21 +199,6 @@ class Parser {
       Warn(7, "version (" + std::to_string(u_.version) + ") is newer than 1: read as version 1");
   }
 
-  // Hops over the message headers once, counting the data samples per message id, so that each
-  // topic's offsets are allocated once.
-  void EstimateTopicSizes() {
-    for (size_t pos = 16; pos + 5 <= size_;) {
-      const size_t n = Load<std::uint16_t>(d_ + pos);
-      if (pos + 3 + n > size_) break;
-      if (d_[pos + 2] == 'D' && n >= 2) {
-        const std::uint16_t id = Load<std::uint16_t>(d_ + pos + 3);
-        if (id >= samples_of_id_.size()) samples_of_id_.resize(id + 1, 0);
-        ++samples_of_id_[id];
-      }
-      pos += 3 + n;
-    }
-  }
-
   void FlagBits(const std::uint8_t* p, size_t n, size_t pos, bool first) {
     if (!first) Warn(pos, "flag bits message is not the first message: applied anyway");
     if (n < 40) Fail(pos, "flag bits message size (" + std::to_string(n) + ") must be at least 40 bytes");
@@ -236,26 +234,27 @@ class Parser {
   void Data(const std::uint8_t* p, size_t n, size_t pos) {
     if (n < 2) return Corrupt(pos, "data message of " + std::to_string(n) + " bytes has no message id");
     const std::uint16_t id = Load<std::uint16_t>(p);
-    const int ti = id < topic_of_id_.size() ? topic_of_id_[id] : -1;
+    const IdSlot* s = id < slots_.size() ? &slots_[id] : nullptr;
+    const int ti = s ? s->topic : -1;
     if (ti < 0) {
       u_.corrupt = true;
       if (unknown_ids_.insert(id).second)
         Warn(pos, "data for message id " + std::to_string(id) + " with no subscription: skipped (file most likely damaged)");
       return;
     }
-    UlogTopic& t = u_.topics[ti];
     const size_t len = n - 2;
-    if (len < t.sample_size || len > t.padded_size) {
+    if (len < s->min_size || len > s->max_size) {
+      const UlogTopic& t = u_.topics[ti];
       u_.corrupt = true;
       if (bad_size_topics_.insert(ti).second)
         Warn(pos, "data for '" + t.name + "' of " + std::to_string(len) + " bytes, expected " +
                       std::to_string(t.sample_size) + ": skipped");
       return;
     }
-    t.offsets.push_back(static_cast<size_t>(p + 2 - d_));
-    if (t.timestamp_field >= 0) {
-      const UlogField& f = t.fields[t.timestamp_field];
-      const std::uint64_t ts = LoadAsU64(p + 2 + f.offset, f.type);
+    u_.topics[ti].offsets.push_back(static_cast<size_t>(p + 2 - d_));
+    if (s->ts_offset >= 0) {
+      const std::uint8_t* q = p + 2 + s->ts_offset;
+      const std::uint64_t ts = s->ts_type == UlogType::kUint64 ? Load<std::uint64_t>(q) : LoadAsU64(q, s->ts_type);
       if (ts > u_.last_timestamp) u_.last_timestamp = ts;
     }
   }
@@ -268,7 +267,7 @@ class Parser {
       case 'A': definitions_ = false; Subscribe(p, n, pos); return true;
       case 'R':
         if (n < 2) Corrupt(pos, "remove-subscription message of " + std::to_string(n) + " bytes");
-        else if (Load<std::uint16_t>(p) < topic_of_id_.size()) topic_of_id_[Load<std::uint16_t>(p)] = -1;
+        else if (Load<std::uint16_t>(p) < slots_.size()) slots_[Load<std::uint16_t>(p)].topic = -1;
         return true;
       case 'L': case 'C': {
         definitions_ = false;
@@ -306,44 +305,48 @@ class Parser {
   }
 
   void Format(const std::uint8_t* p, size_t n, size_t pos) {
-    const std::string s(reinterpret_cast<const char*>(p), n);
+    const std::string_view s(reinterpret_cast<const char*>(p), n);
     const size_t colon = s.find(':');
-    if (colon == std::string::npos || colon == 0)
-      Fail(pos, "format (" + s.substr(0, 60) + ") must read NAME:TYPE FIELD;...");
-    const std::string name = s.substr(0, colon);
+    if (colon == std::string_view::npos || colon == 0)
+      Fail(pos, "format (" + std::string(s.substr(0, 60)) + ") must read NAME:TYPE FIELD;...");
+    const std::string_view name = s.substr(0, colon);
     const size_t stop = s.find(':', colon + 1);
-    const std::string body = s.substr(colon + 1, stop == std::string::npos ? std::string::npos : stop - colon - 1);
-    std::vector<FormatField> fields;
+    const std::string_view body = s.substr(colon + 1, stop == std::string_view::npos ? std::string_view::npos : stop - colon - 1);
+    const auto begin = static_cast<std::uint32_t>(format_fields_.size());
     size_t start = 0;
     while (start < body.size()) {
       size_t semi = body.find(';', start);
-      if (semi == std::string::npos) semi = body.size();
-      const std::string item = body.substr(start, semi - start);
+      if (semi == std::string_view::npos) semi = body.size();
+      const std::string_view item = body.substr(start, semi - start);
       start = semi + 1;
       if (item.empty()) continue;
       const size_t space = item.find(' ');
-      if (space == std::string::npos || space == 0 || space + 1 >= item.size())
-        Fail(pos, "format '" + name + "' field (" + item + ") must read TYPE NAME");
+      if (space == std::string_view::npos || space == 0 || space + 1 >= item.size())
+        Fail(pos, "format '" + std::string(name) + "' field (" + std::string(item) + ") must read TYPE NAME");
       FormatField f;
-      std::string type = item.substr(0, space);
+      std::string_view type = item.substr(0, space);
       const size_t end_name = item.find(' ', space + 1);
-      f.name = item.substr(space + 1, end_name == std::string::npos ? std::string::npos : end_name - space - 1);
+      f.name = item.substr(space + 1, end_name == std::string_view::npos ? std::string_view::npos : end_name - space - 1);
       const size_t bracket = type.find('[');
-      if (bracket != std::string::npos) {
+      if (bracket != std::string_view::npos) {
         const size_t close = type.find(']', bracket);
-        const std::string digits = close == std::string::npos ? "" : type.substr(bracket + 1, close - bracket - 1);
-        if (digits.empty() || digits.size() > 5 || digits.find_first_not_of("0123456789") != std::string::npos ||
-            std::stoi(digits) > 65535)
-          Fail(pos, "format '" + name + "' field type (" + type + ") must be TYPE or TYPE[N] with N <= 65535");
-        f.array = std::max(1, std::stoi(digits));
-        f.is_array = std::stoi(digits) > 1;
+        const std::string_view digits = close == std::string_view::npos ? std::string_view() : type.substr(bracket + 1, close - bracket - 1);
+        int count = 0;
+        const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), count);
+        if (digits.empty() || digits.size() > 5 || digits.find_first_not_of("0123456789") != std::string_view::npos ||
+            ec != std::errc() || end != digits.data() + digits.size() || count > 65535)
+          Fail(pos, "format '" + std::string(name) + "' field type (" + std::string(type) +
+                        ") must be TYPE or TYPE[N] with N <= 65535");
+        f.array = std::max(1, count);
+        f.is_array = count > 1;
         type = type.substr(0, bracket);
       }
-      if (type.empty()) Fail(pos, "format '" + name + "' field (" + item + ") has no type");
-      f.type = std::move(type);
-      fields.push_back(std::move(f));
+      if (type.empty()) Fail(pos, "format '" + std::string(name) + "' field (" + std::string(item) + ") has no type");
+      f.type = type;
+      f.basic = BasicType(type);
+      format_fields_.push_back(f);
     }
-    formats_[name] = std::move(fields);
+    formats_[name] = {begin, static_cast<std::uint32_t>(format_fields_.size()) - begin};
   }
 
   // Info, multi-info, parameter and default parameter: [is_continued | default_types] key_len "type key" value.
@@ -360,26 +363,39 @@ class Parser {
     if (i + key_len > n)
       return Corrupt(pos, "message " + TypeChar(type) + " key length (" + std::to_string(key_len) + ") exceeds its " +
                               std::to_string(n) + " bytes");
-    const std::string key(reinterpret_cast<const char*>(p + i), key_len);
+    const std::string_view key(reinterpret_cast<const char*>(p + i), key_len);
     i += key_len;
     const size_t space = key.find(' ');
-    if (space == std::string::npos || space == 0)
-      return Corrupt(pos, "message " + TypeChar(type) + " key (" + key + ") must read TYPE NAME");
+    if (space == std::string_view::npos || space == 0)
+      return Corrupt(pos, "message " + TypeChar(type) + " key (" + std::string(key) + ") must read TYPE NAME");
     const size_t end_name = key.find(' ', space + 1);
-    const std::string name = key.substr(space + 1, end_name == std::string::npos ? std::string::npos : end_name - space - 1);
-    UlogValue v{key.substr(0, space), std::string(reinterpret_cast<const char*>(p + i), n - i)};
+    const std::string_view name = key.substr(space + 1, end_name == std::string_view::npos ? std::string_view::npos : end_name - space - 1);
+    UlogValue v{std::string(key.substr(0, space)), std::string(reinterpret_cast<const char*>(p + i), n - i)};
     if (type == 'I') {
-      u_.info[name] = std::move(v);
+      Put(&u_.info, name, std::move(v));
     } else if (type == 'M') {
-      auto& lists = u_.info_multiple[name];
+      auto it = u_.info_multiple.find(name);
+      if (it == u_.info_multiple.end()) it = u_.info_multiple.emplace(std::string(name), std::vector<std::vector<UlogValue>>()).first;
+      auto& lists = it->second;
       if (extra && !lists.empty()) lists.back().push_back(std::move(v));
       else lists.push_back({std::move(v)});
     } else if (type == 'P') {
-      if (definitions_) u_.parameters[name] = std::move(v);
-      else u_.parameter_changes.push_back({u_.last_timestamp, name, std::move(v)});
+      if (definitions_) Put(&u_.parameters, name, std::move(v));
+      else u_.parameter_changes.push_back({u_.last_timestamp, std::string(name), std::move(v)});
     } else {
-      u_.default_parameters.push_back({name, extra, std::move(v)});
+      u_.default_parameters.push_back({std::string(name), extra, std::move(v)});
     }
+  }
+
+  // Sets map[name]: PX4 writes parameters in name order, so most go at the end without a search.
+  static void Put(std::map<std::string, UlogValue, std::less<>>* m, std::string_view name, UlogValue v) {
+    if (m->empty() || m->rbegin()->first < name) {
+      m->emplace_hint(m->end(), std::string(name), std::move(v));
+      return;
+    }
+    const auto it = m->find(name);
+    if (it != m->end()) it->second = std::move(v);
+    else m->emplace(std::string(name), std::move(v));
   }
 
   void Subscribe(const std::uint8_t* p, size_t n, size_t pos) {
@@ -388,9 +404,10 @@ class Parser {
     t.multi_id = p[0];
     t.msg_id = Load<std::uint16_t>(p + 1);
     t.name.assign(reinterpret_cast<const char*>(p + 3), n - 3);
-    if (static_cast<size_t>(t.msg_id) >= topic_of_id_.size()) topic_of_id_.resize(t.msg_id + 1, -1);
+    if (static_cast<size_t>(t.msg_id) >= slots_.size()) slots_.resize(t.msg_id + 1);
     std::uint32_t offset = 0;
-    Flatten(t.name, "", 0, pos, &t.fields, &offset, &flatten_steps_);
+    name_buffer_.clear();
+    Flatten(t.name, 0, pos, &t.fields, &offset);
     t.padded_size = offset;
     while (!t.fields.empty() && t.fields.back().name.rfind("_padding", 0) == 0) t.fields.pop_back();
     t.sample_size = t.fields.empty() ? 0 : t.fields.back().offset + UlogTypeSize(t.fields.back().type);
@@ -398,43 +415,64 @@ class Parser {
       if (t.fields[k].name == "timestamp") t.timestamp_field = static_cast<int>(k);
     // A topic subscribed again (after a removal, or in appended data) keeps its samples.
     const auto [it, added] = topic_of_name_.try_emplace({t.name, t.multi_id}, static_cast<int>(u_.topics.size()));
+    int index = static_cast<int>(u_.topics.size());
     if (!added) {
       UlogTopic& o = u_.topics[it->second];
       if (o.sample_size == t.sample_size && o.fields.size() == t.fields.size()) {
-        topic_of_id_[t.msg_id] = it->second;
         o.msg_id = t.msg_id;
-        return;
+        index = it->second;
+      } else {
+        it->second = index;  // a new layout: a new topic of that name
       }
-      it->second = static_cast<int>(u_.topics.size());  // a new layout: a new topic of that name
     }
-    topic_of_id_[t.msg_id] = static_cast<int>(u_.topics.size());
-    if (static_cast<size_t>(t.msg_id) < samples_of_id_.size()) t.offsets.reserve(samples_of_id_[t.msg_id]);
+    const UlogTopic& kept = index < static_cast<int>(u_.topics.size()) ? u_.topics[index] : t;
+    IdSlot& slot = slots_[t.msg_id];
+    slot.topic = index;
+    slot.min_size = kept.sample_size;
+    slot.max_size = kept.padded_size;
+    slot.ts_offset = kept.timestamp_field >= 0 ? static_cast<std::int32_t>(kept.fields[kept.timestamp_field].offset) : -1;
+    slot.ts_type = kept.timestamp_field >= 0 ? kept.fields[kept.timestamp_field].type : UlogType::kUint64;
+    if (index < static_cast<int>(u_.topics.size())) return;
     t.bytes = bytes_;
+    t.offsets.reserve(256);
     u_.topics.push_back(std::move(t));
   }
 
-  void Flatten(const std::string& type, const std::string& prefix, int depth, size_t pos,
-               std::vector<UlogField>* out, std::uint32_t* offset, int* steps) {
+  // Appends the scalar fields of `type` to `out`, named name_buffer_ + field name (the buffer is
+  // restored on return, so names are built without temporaries).
+  void Flatten(std::string_view type, int depth, size_t pos, std::vector<UlogField>* out, std::uint32_t* offset) {
     const auto it = formats_.find(type);
-    if (it == formats_.end()) Fail(pos, "type '" + type + "' (in subscription) has no format message");
-    if (depth > kMaxNesting) Fail(pos, "type '" + type + "' nests deeper than " + std::to_string(kMaxNesting) + " levels");
-    for (const FormatField& f : it->second) {
-      const std::optional<UlogType> basic = BasicType(f.type);
+    if (it == formats_.end()) Fail(pos, "type '" + std::string(type) + "' (in subscription) has no format message");
+    if (depth > kMaxNesting) Fail(pos, "type '" + std::string(type) + "' nests deeper than " + std::to_string(kMaxNesting) + " levels");
+    const size_t base = name_buffer_.size();
+    for (std::uint32_t j = it->second.begin; j < it->second.begin + it->second.count; ++j) {
+      const FormatField& f = format_fields_[j];  // (Flatten adds no formats: the reference stays valid)
       for (int k = 0; k < f.array; ++k) {
-        if (++*steps > kMaxFlattenSteps)
-          Fail(pos, "subscriptions expand to more than " + std::to_string(kMaxFlattenSteps) + " fields in all (at type '" + type + "')");
-        const std::string name = prefix + f.name + (f.is_array ? "[" + std::to_string(k) + "]" : "");
-        if (basic) {
-          out->push_back({name, *basic, *offset});
-          *offset += UlogTypeSize(*basic);
+        if (++flatten_steps_ > kMaxFlattenSteps)
+          Fail(pos, "subscriptions expand to more than " + std::to_string(kMaxFlattenSteps) + " fields in all (at type '" +
+                        std::string(type) + "')");
+        name_buffer_.resize(base);
+        name_buffer_ += f.name;
+        if (f.is_array) {
+          char b[16];
+          const auto r = std::to_chars(b, b + sizeof b, k);
+          name_buffer_ += '[';
+          name_buffer_.append(b, r.ptr);
+          name_buffer_ += ']';
+        }
+        if (f.basic) {
+          out->push_back({name_buffer_, *f.basic, *offset});
+          *offset += UlogTypeSize(*f.basic);
           if (*offset > kMaxSampleSize)
-            Fail(pos, "subscription to '" + type + "' has samples larger (" + std::to_string(*offset) +
+            Fail(pos, "subscription to '" + std::string(type) + "' has samples larger (" + std::to_string(*offset) +
                           " bytes) than a message can carry (65535)");
         } else {
-          Flatten(f.type, name + ".", depth + 1, pos, out, offset, steps);
+          name_buffer_ += '.';
+          Flatten(f.type, depth + 1, pos, out, offset);
         }
       }
     }
+    name_buffer_.resize(base);
   }
 
   std::shared_ptr<const std::vector<std::uint8_t>> bytes_;
@@ -442,11 +480,13 @@ class Parser {
   size_t size_;
   Ulog& u_;
   bool definitions_ = true;
-  std::map<std::string, std::vector<FormatField>> formats_;
-  std::vector<int> topic_of_id_;                // message id -> index in u_.topics, -1: none
+  struct FormatRange { std::uint32_t begin = 0, count = 0; };  // into format_fields_
+  std::vector<FormatField> format_fields_;      // the fields of every format, one after another
+  std::unordered_map<std::string_view, FormatRange> formats_;  // name (a view into the file's bytes) -> its fields
+  std::vector<IdSlot> slots_;                   // by message id
   std::map<std::pair<std::string, int>, int> topic_of_name_;  // (name, multi id) -> latest index in u_.topics
+  std::string name_buffer_;                     // the field name being built by Flatten
   int flatten_steps_ = 0;
-  std::vector<std::uint32_t> samples_of_id_;  // data messages per message id (to reserve)
   std::set<int> unknown_ids_, bad_size_topics_, unknown_types_;
   size_t dropped_warnings_ = 0;
 };
@@ -538,7 +578,7 @@ const UlogTopic* Ulog::Find(std::string_view name, int multi_id) const {
 }
 
 std::optional<double> Ulog::Parameter(std::string_view name) const {
-  const auto it = parameters.find(std::string(name));
+  const auto it = parameters.find(name);
   if (it == parameters.end() || !it->second.IsNumber()) return std::nullopt;
   const double v = it->second.AsDouble();
   if (std::isnan(v)) return std::nullopt;
@@ -546,7 +586,7 @@ std::optional<double> Ulog::Parameter(std::string_view name) const {
 }
 
 std::string Ulog::InfoString(std::string_view key) const {
-  const auto it = info.find(std::string(key));
+  const auto it = info.find(key);
   if (it == info.end()) return "";
   const UlogValue& v = it->second;
   if (v.IsString()) return v.bytes;

@@ -108,9 +108,9 @@ struct Ulog {
   std::uint8_t compat_flags[8] = {};
   std::uint8_t incompat_flags[8] = {};
   std::vector<std::uint64_t> appended_offsets;  ///< [bytes] DATA_APPENDED offsets (non-zero ones)
-  std::map<std::string, UlogValue> info;                            ///< 'I', key without the type
-  std::map<std::string, std::vector<std::vector<UlogValue>>> info_multiple;  ///< 'M': lists of continued parts
-  std::map<std::string, UlogValue> parameters;                      ///< initial 'P'
+  std::map<std::string, UlogValue, std::less<>> info;               ///< 'I', key without the type
+  std::map<std::string, std::vector<std::vector<UlogValue>>, std::less<>> info_multiple;  ///< 'M': lists of continued parts
+  std::map<std::string, UlogValue, std::less<>> parameters;         ///< initial 'P'
   std::vector<UlogParameterChange> parameter_changes;               ///< 'P' in the data section
   std::vector<UlogDefaultParameter> default_parameters;             ///< 'Q'
   std::vector<UlogTopic> topics;

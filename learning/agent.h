@@ -77,7 +77,12 @@ class Agent {
     g(updates_);
   }
   Rng& rng() { return rng_; }
-  Mlp& actor_mut() { return actor_; }
+  /// Starts from another actor's weights (and its target from the same); throws
+  /// std::invalid_argument when the shapes differ.
+  void InitActor(const Mlp& actor) {
+    actor_.SetLayers(actor.Layers());
+    actor_target_ = actor_;
+  }
 
  private:
   TrainConfig config_;

@@ -31,6 +31,7 @@ std::vector<TrialResult> Evaluate(const std::string& path, const PilotFactory& f
         const std::uint64_t episode = o.first_episode + static_cast<std::uint64_t>(k);
         const engine::Scenario s = scenarios::ParseScenario(scenarios::Sample(spec, seed, episode));
         engine::Episode ep(s);
+        const std::shared_ptr<void> attached = o.attach ? o.attach(ep, s) : nullptr;
         std::vector<std::unique_ptr<engine::Pilot>> pilots;
         std::vector<engine::Pilot*> raw;
         for (int u = 0; u < ep.UavCount(); ++u) {

@@ -12,6 +12,7 @@
 
 #include <Eigen/Core>
 
+#include "engine/episode.h"
 #include "engine/pilot.h"
 #include "engine/scenario.h"
 
@@ -26,6 +27,9 @@ struct EvalOptions {
   std::uint64_t first_episode = 0;
   int threads = 2;                    ///< the results do not depend on it
   int trajectories = 0;               ///< keep the trajectories of the first this many episodes
+  /// Called on the evaluating thread after each episode is built, before it runs (e.g. to switch its
+  /// cameras to the rendered pipeline); what it returns is kept alive until the episode is done.
+  std::function<std::shared_ptr<void>(engine::Episode&, const engine::Scenario&)> attach;
 };
 
 /// One UAV's landing attempt.

@@ -252,6 +252,18 @@ TrainResult Train(const TrainConfig& config_in, const TrainOptions& o) {
   if (o.resume) {
     if (!std::filesystem::exists(ckpt)) throw engine::InputError(ckpt + ": --resume but there is no checkpoint");
     LoadCheckpoint(ckpt, c, o, &st, &agent, &norm, &buffer);
+  } else if (!o.init_policy.empty()) {
+    const Policy init = LoadPolicy(o.init_policy);
+    if (init.observation != kind)
+      throw engine::InputError(o.init_policy + ": observation (" + ObservationKindName(init.observation) +
+                               ") must be the run's (" + ObservationKindName(kind) + ")");
+    try {
+      agent.InitActor(init.actor);
+    } catch (const std::invalid_argument&) {
+      throw engine::InputError(o.init_policy + ": actor layers must match the run's actor_hidden (" +
+                               std::to_string(c.actor_hidden.size()) + " hidden layers)");
+    }
+    norm.Set(init.obs_mean, init.obs_scale, init.obs_clip);
   }
 
   TrainResult result;

@@ -16,6 +16,9 @@ struct TrainOptions {
   std::vector<std::string> scenarios;  ///< spec files; episode k draws from file k mod count
   std::string out_dir;                 ///< checkpoint.bin, metrics.csv, policy.yaml, ...
   bool resume = false;                 ///< continue from out_dir/checkpoint.bin
+  /// A policy file whose actor (and normalisation) start the run (fine-tuning, a curriculum); the
+  /// critics start fresh. Ignored on --resume (the checkpoint has everything).
+  std::string init_policy;
   int threads = 2;                     ///< environment threads (results do not depend on it)
   std::string revision = "unknown";    ///< the source revision, written in every metrics file
   /// Stop (with a checkpoint) after this much wall time [s] (0: no limit); the run can be resumed.

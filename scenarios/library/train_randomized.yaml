@@ -1,6 +1,10 @@
 # Domain randomisation across every shipped situation: the carrier (fixed pad, moving pad, truck on a
 # straight, curved or stop-and-go road, boat in sea state 3 to 5), wind, turbulence and gusts, the
 # start, the camera's latency, noise and dropouts, and the drag. Train on this; evaluate on the others.
+# The ranges stop short of the hardest evaluation cases (severe turbulence, 6 m/s crosswinds: see
+# truck_severe_turbulence.yaml) so that most training episodes can be landed: with mean winds to
+# 8 m/s and severe turbulence, the true-state upper bound landed only 67 % and a learner never left
+# the first two seconds (docs/training.md).
 extends: base.yaml
 name: train_randomized
 seed: 1000
@@ -36,11 +40,11 @@ carrier:
         deck_height: 2.0
         sea: {state: {choice: [3, 4, 5]}, direction_deg: {uniform: [0, 360]}}
 wind:
-  mean: {speed: {uniform: [0, 8]}, direction_deg: {uniform: [0, 360]}, profile: power_law, reference_height: 10, exponent: 0.143}
-  turbulence: {severity: {choice: [none, light, moderate, severe]}}
-  random_gusts: {rate: {uniform: [0, 0.2]}, amplitude: [1, 3], duration: [0.5, 2], vertical_fraction: 0.2}
+  mean: {speed: {uniform: [0, 5]}, direction_deg: {uniform: [0, 360]}, profile: power_law, reference_height: 10, exponent: 0.143}
+  turbulence: {severity: {choice: [none, light, moderate]}}
+  random_gusts: {rate: {uniform: [0, 0.1]}, amplitude: [1, 2.5], duration: [0.5, 2], vertical_fraction: 0.2}
 camera:
-  latency: {uniform: [0.02, 0.2]}
+  latency: {uniform: [0.02, 0.12]}
   pixel_noise: {log_uniform: [0.2, 3]}
   dropout: {uniform: [0, 0.1]}
 appearance:

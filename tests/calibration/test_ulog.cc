@@ -9,6 +9,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -18,6 +19,7 @@
 #include "calibration/log_info.h"
 #include "calibration/ulog.h"
 #include "calibration/ulog_bench.h"
+#include "calibration/ulog_events.h"
 #include "calibration/ulog_flight_data.h"
 #include "engine/input_error.h"
 
@@ -51,24 +53,6 @@ std::string Hms(double seconds) {
   char b[64];
   std::snprintf(b, sizeof b, "%ld:%02ld:%02ld", s / 3600, (s / 60) % 60, s % 60);
   return b;
-}
-
-const char* LevelName(int level) {
-  static const char* const kNames[] = {"EMERGENCY", "ALERT", "CRITICAL", "ERROR", "WARNING", "NOTICE", "INFO", "DEBUG"};
-  return level >= '0' && level <= '7' ? kNames[level - '0'] : "UNKNOWN";
-}
-
-// pyulog's ulog_messages for the string messages: untagged strings; in a PX4 log those ending in a
-// tab are dropped (PX4 logs the same text as an event).
-std::vector<std::string> PyulogMessages(const c::Ulog& u) {
-  const bool px4 = u.InfoString("sys_name") == "PX4";
-  std::vector<std::string> out;
-  for (const c::UlogLogged& m : u.logged) {
-    if (m.tag) continue;
-    if (px4 && !m.message.empty() && m.message.back() == '\t') continue;
-    out.push_back(Hms(m.timestamp / 1e6) + " " + LevelName(m.level) + ": " + m.message);
-  }
-  return out;
 }
 
 // Python's repr() of a str (ASCII escapes; other bytes pass through as UTF-8).
@@ -204,32 +188,61 @@ c::Ulog Parse(const std::vector<std::uint8_t>& b) { return c::ParseUlog(b.data()
 
 TEST_CASE("ulog: logged messages of every sample match pyulog's", "[ulog]") {
   REQUIRE_SHARED_DATA();
+  // pyulog decodes PX4 events with the definitions the log embeds; sample_logging_tagged_and_default_params
+  // embeds none (pyulog downloaded PX4's), so the ones embedded in sample_px4_events (same PX4
+  // generation) stand in for them here (docs/ulog.md).
+  const std::optional<c::UlogEventDefinitions> fallback =
+      c::UlogEventDefinitions::FromLog(c::ReadUlogFile(kDir + "/sample_px4_events.ulg"));
+  REQUIRE(fallback);
   for (const char* name : kSamples) {
     INFO(name);
     const c::Ulog u = c::ReadUlogFile(kDir + "/" + name + ".ulg");
-    const std::vector<std::string> got = PyulogMessages(u);
-    const std::vector<std::string> want = ReadLines(kDir + "/" + name + "_messages.txt");
-    const c::UlogTopic* events = u.Find("event");
-    if (!events || events->size() == 0) {
-      RequireSameLines(got, want);
-      continue;
-    }
-    // PX4 events (their text needs the log's xz-compressed event definitions, see docs/ulog.md) are
-    // merged into pyulog's listing by time: every string message must appear, in order, and every
-    // other line must sit at the time of a logged event.
-    std::vector<std::string> event_times;
-    const auto ts = events->Timestamps();
-    const auto levels = events->Values("log_levels");
-    for (size_t i = 0; i < ts.size(); ++i)
-      if ((static_cast<int>(levels[i]) >> 4) < 8) event_times.push_back(Hms(ts[i] / 1e6));
-    size_t g = 0;
-    for (const std::string& line : want) {
-      if (g < got.size() && line == got[g]) { ++g; continue; }
-      INFO("golden line not a string message: " << line);
-      REQUIRE(std::find(event_times.begin(), event_times.end(), line.substr(0, line.find(' '))) != event_times.end());
-    }
-    REQUIRE(g == got.size());
+    std::vector<std::string> got;
+    for (const c::UlogMessage& m : c::UlogMessages(u, &*fallback))
+      got.push_back(Hms(m.timestamp / 1e6) + " " + m.level + ": " + m.message);
+    RequireSameLines(got, ReadLines(kDir + "/" + name + "_messages.txt"));
   }
+}
+
+TEST_CASE("ulog events: definitions, formatting and the pyulog listing", "[ulog]") {
+  REQUIRE_SHARED_DATA();
+  const c::Ulog u = c::ReadUlogFile(kDir + "/sample_px4_events.ulg");
+  const std::optional<c::UlogEventDefinitions> defs = c::UlogEventDefinitions::FromLog(u);
+  REQUIRE(defs);
+  CHECK(defs->size() > 100);
+  const std::vector<c::UlogEvent> events = c::DecodeUlogEvents(u, &*defs);
+  REQUIRE(events.size() == u.Find("event")->size());
+  size_t health = 0;
+  for (const c::UlogEvent& e : events) health += e.group == "health";
+  CHECK(health > 0);  // decoded but not listed (pyulog lists only the default group)
+  // Without definitions every event is unknown, as in pyulog.
+  CHECK(c::DecodeUlogEvents(u, nullptr).at(0).message.rfind("[Unknown event with ID ", 0) == 0);
+  // A log without embedded definitions has none of its own.
+  CHECK_FALSE(c::UlogEventDefinitions::FromLog(c::ReadUlogFile(kDir + "/sample_logging_tagged_and_default_params.ulg")));
+
+  // libevents' formatting on crafted definitions (version 2 layout: ids as object keys).
+  const std::string json = R"({"version": 2, "components": {"1": {"namespace": "px4",
+    "enums": {"reason_t": {"type": "uint8_t", "entries": {"3": {"name": "x", "description": "internal command"}}},
+              "bits_t": {"type": "uint16_t", "is_bitfield": true,
+                         "entries": {"1": {"name": "a", "description": "A"}, "4": {"name": "c", "description": "C\u00e9"}}}},
+    "event_groups": {"default": {"events": {
+      "10": {"name": "e1", "message": "Armed by {1}, alt {2:.2m}, h {3m_v}, {4} \\{5} <param>P_X</param>",
+             "arguments": [{"type": "reason_t"}, {"type": "float"}, {"type": "int32_t"}, {"type": "px4::bits_t"}]},
+      "11": {"name": "e2", "message": " x <profile name=\"dev\">dev</profile><profile name=\"normal\">user</profile> {1} {2} ",
+             "arguments": [{"type": "float"}, {"type": "uint8_t"}]}}}}}}})";
+  const c::UlogEventDefinitions d = c::UlogEventDefinitions::FromJson(json, "crafted.json");
+  CHECK(d.size() == 2);
+  std::vector<std::uint8_t> args = {3, 0, 0, 0x20, 0x40, 0xeb, 0x01, 0, 0, 0x07, 0x00};  // 3, 2.5f, 491, 0b111
+  std::string group;
+  CHECK(d.Format((1u << 24) | 10, args.data(), args.size(), &group) ==
+        "Armed by internal command, alt 2.50 m, h 491 m, A|(unknown: 7)|C\xc3\xa9 {5} P_X");
+  CHECK(group == "default");
+  const std::vector<std::uint8_t> args2 = {0xcd, 0xcc, 0xcc, 0x3d, 9};  // 0.1f, 9
+  CHECK(d.Format((1u << 24) | 11, args2.data(), args2.size()) == "x dev 0.10000000149011612 9");
+  CHECK_FALSE(d.Format(12, args.data(), args.size()));
+  REQUIRE_THROWS_WITH(c::UlogEventDefinitions::FromJson("{\"version\": 0}", "crafted.json"),
+                      Catch::Contains("crafted.json: events JSON: version (0) must be 1 or more"));
+  REQUIRE_THROWS_WITH(c::UlogEventDefinitions::FromXz("not xz", "crafted.ulg"), Catch::Contains("do not decompress"));
 }
 
 TEST_CASE("ulog: info, topics and dropouts match pyulog's ulog_info", "[ulog]") {
