@@ -3,6 +3,8 @@
 // multiply by the scales they keep. Residuals are divided by their stated standard deviation sigma.
 #pragma once
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <vector>
 
@@ -10,6 +12,7 @@
 #include <ceres/jet.h>
 #include <Eigen/Core>
 
+#include "calibration/calibration_config.h"
 #include "vehicles/motor.h"
 #include "vehicles/rigid_body.h"
 
@@ -188,6 +191,168 @@ class TiedMotorWindowResidual {
 
  private:
   MotorWindowResidual window_;
+};
+
+/// What a log shows over one span of a command window (the one-step residuals' span means).
+struct CommandSpan {
+  Eigen::Vector3d f_meas;      ///< [m/s^2] span mean of the specific force in B
+  Eigen::Vector3d w_dot_meas;  ///< [rad/s^2] (w(t + h) - w(t - h)) / 2h
+  Eigen::Vector3d v_B;         ///< [m/s] span mean of R_WB^T v_W (zero without velocity)
+  Eigen::Vector3d products;    ///< [rad^2/s^2] span means of q r, p r, p q of the logged rates
+};
+
+/// Body accelerations from the motor commands alone, for logs without measured rotor speeds
+/// (multiple shooting over windows of spans). The motor model predicts the speeds from the logged
+/// commands: starting at the steady state of the (mapped, delayed) command `warmup` samples before
+/// the window, equation (7) runs exactly over each sample step as in MotorWindowResidual,
+///   c(s) = a0 + a1 u(s - tau) + a2 u(s - tau)^2,   w' = k (c - w),  k = k_up if c > w else k_down,
+/// so that at the window's start the speed is the response to the commands, its starting error
+/// decayed by exp(-k warmup dt) (no per-window free state). Over span q of the window (samples
+/// k-h .. k+h, side by side, as the one-step residuals) with the predicted speeds w(t_j):
+///   S     = mean_j sum_i w_i^2,   m_F = mean_j A_F w^2,   m_M = mean_j A_M w^2
+///   f_B   = (k_F S - D (.) v_B) / m                          r[6q + a]     = (f_meas_a - f_B,a) / sigma_f
+///   w_dot = I^-1 (k_F m_F + k_M m_M - g),                    r[6q + 3 + a] = (w_dot_meas_a - w_dot_a) / sigma_w
+///   g     = ((Iz - Iy) qr, (Ix - Iz) pr, (Iy - Ix) pq)       (logged rates' span means)
+/// A_F, A_M [3 x rotors]: each rotor's moment per unit k_F and k_M per rpm^2 (vehicles::RotorWrench).
+/// k_F and the map's scale enter only as k_F c^2: scaling the map by s and k_F, k_M by 1/s^2 changes
+/// nothing, so one of them must be held. Blocks: every parameter, in ParameterId order (k_thrust ..
+/// command_a2); TiedCommandWindowResidual drops motor_gain_down.
+class CommandWindowResidual {
+ public:
+  /// u: raw commands from `lead + warmup` samples before the window's start to its last step
+  /// (lead + warmup + 2h Spans() rows; row `lead` is the run-in's first sample, the rows before it
+  /// the delay's history); spans: the log's span means, in order; h [samples]; dt [s];
+  /// sigmas [m/s^2], [rad/s^2]; scales: one per ParameterId, in its unit.
+  CommandWindowResidual(std::vector<Eigen::VectorXd> u, std::vector<CommandSpan> spans, Eigen::Matrix<double, 3, Eigen::Dynamic> a_F,
+                        Eigen::Matrix<double, 3, Eigen::Dynamic> a_M, int lead, int warmup, int half_span, double dt,
+                        double sigma_f, double sigma_w, const std::array<double, kParameterCount>& scales)
+      : u_(std::move(u)), spans_(std::move(spans)), a_F_(std::move(a_F)), a_M_(std::move(a_M)), lead_(lead), warmup_(warmup),
+        h_(half_span), dt_(dt), inv_sigma_f_(1.0 / sigma_f), inv_sigma_w_(1.0 / sigma_w), scales_(scales) {}
+
+  int Spans() const { return static_cast<int>(spans_.size()); }
+  int Rotors() const { return static_cast<int>(a_F_.cols()); }
+  int ResidualCount() const { return 6 * Spans(); }
+
+  /// v: the parameters in physical units, in ParameterId order.
+  template <typename T>
+  bool Evaluate(const std::array<T, kParameterCount>& v, T* r) const {
+    using std::exp;
+    using std::floor;
+    const int n = Rotors(), rows = static_cast<int>(u_.size());
+    const T tau_steps = v[kDelay] / dt_;
+    const int m = std::clamp(static_cast<int>(floor(RealPart(tau_steps))), 0, lead_ - 1);
+    const T f = tau_steps - double(m);
+    const T one_minus_f = T(1.0) - f;
+    // Mapped commands, once per row.
+    std::vector<T> c(static_cast<size_t>(rows) * n);
+    for (int row = 0; row < rows; ++row)
+      for (int i = 0; i < n; ++i) {
+        const double x = u_[row][i];
+        c[row * n + i] = v[kCommandA0] + v[kCommandA1] * x + v[kCommandA2] * x * x;
+      }
+    // The motor model from the steady state warmup samples before the window.
+    std::vector<T> w(n), sum_w2(n);
+    for (int i = 0; i < n; ++i) w[i] = c[(lead_ - m) * n + i];
+    const T k_up = v[kMotorGain], k_down = v[kMotorGainDown];
+    const T kf = v[kKThrust], km = v[kKMoment], mass = v[kMass];
+    const T I[3] = {v[kInertiaX], v[kInertiaY], v[kInertiaZ]};
+    const T d[3] = {v[kDragX], v[kDragY], v[kDragZ]};
+    const double inv = 1.0 / double(2 * h_);
+    int p = 0;  // samples since the start of the run-in; w is the speed at sample p
+    auto step = [&]() {
+      for (int i = 0; i < n; ++i) {
+        const T& c_old = c[(lead_ + p - m - 1) * n + i];
+        const T& c_new = c[(lead_ + p - m) * n + i];
+        const T k1 = c_old > w[i] ? k_up : k_down;
+        w[i] = c_old + (w[i] - c_old) * exp(-k1 * f * dt_);
+        const T k2 = c_new > w[i] ? k_up : k_down;
+        w[i] = c_new + (w[i] - c_new) * exp(-k2 * one_minus_f * dt_);
+      }
+      ++p;
+    };
+    while (p < warmup_) step();
+    for (int q = 0; q < Spans(); ++q) {
+      for (int i = 0; i < n; ++i) sum_w2[i] = T(0.0);
+      for (int j = 0; j < 2 * h_; ++j) {  // the samples whose step lies inside the span
+        for (int i = 0; i < n; ++i) sum_w2[i] += w[i] * w[i];
+        if (q + 1 < Spans() || j + 1 < 2 * h_) step();  // the last sample's step is not needed
+      }
+      T S(0.0), m_F[3] = {T(0.0), T(0.0), T(0.0)}, m_M[3] = {T(0.0), T(0.0), T(0.0)};
+      for (int i = 0; i < n; ++i) {
+        const T w2 = sum_w2[i] * inv;
+        S += w2;
+        for (int a = 0; a < 3; ++a) {
+          m_F[a] += a_F_(a, i) * w2;
+          m_M[a] += a_M_(a, i) * w2;
+        }
+      }
+      const CommandSpan& sp = spans_[q];
+      const T g[3] = {(I[2] - I[1]) * sp.products[0], (I[0] - I[2]) * sp.products[1], (I[1] - I[0]) * sp.products[2]};
+      for (int a = 0; a < 3; ++a) {
+        T force = -d[a] * sp.v_B[a];
+        if (a == 2) force += kf * S;
+        r[6 * q + a] = (sp.f_meas[a] - force / mass) * inv_sigma_f_;
+        r[6 * q + 3 + a] = (sp.w_dot_meas[a] - (kf * m_F[a] + km * m_M[a] - g[a]) / I[a]) * inv_sigma_w_;
+      }
+    }
+    return true;
+  }
+
+  template <typename T>
+  bool operator()(const T* k_thrust, const T* k_moment, const T* mass, const T* ix, const T* iy, const T* iz, const T* dx,
+                  const T* dy, const T* dz, const T* k_up, const T* k_down, const T* delay, const T* a0, const T* a1,
+                  const T* a2, T* r) const {
+    const T* x[kParameterCount] = {k_thrust, k_moment, mass, ix, iy, iz, dx, dy, dz, k_up, k_down, delay, a0, a1, a2};
+    std::array<T, kParameterCount> v;
+    for (int id = 0; id < kParameterCount; ++id) v[id] = x[id][0] * scales_[id];
+    return Evaluate(v, r);
+  }
+
+  static ceres::CostFunction* Create(std::vector<Eigen::VectorXd> u, std::vector<CommandSpan> spans,
+                                     Eigen::Matrix<double, 3, Eigen::Dynamic> a_F, Eigen::Matrix<double, 3, Eigen::Dynamic> a_M,
+                                     int lead, int warmup, int half_span, double dt, double sigma_f, double sigma_w,
+                                     const std::array<double, kParameterCount>& scales) {
+    auto* f = new CommandWindowResidual(std::move(u), std::move(spans), std::move(a_F), std::move(a_M), lead, warmup, half_span,
+                                        dt, sigma_f, sigma_w, scales);
+    return new ceres::AutoDiffCostFunction<CommandWindowResidual, ceres::DYNAMIC, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1>(
+        f, f->ResidualCount());
+  }
+
+ private:
+  std::vector<Eigen::VectorXd> u_;
+  std::vector<CommandSpan> spans_;
+  Eigen::Matrix<double, 3, Eigen::Dynamic> a_F_, a_M_;
+  int lead_, warmup_, h_;
+  double dt_;
+  double inv_sigma_f_, inv_sigma_w_;
+  std::array<double, kParameterCount> scales_;
+};
+
+/// CommandWindowResidual with one motor gain for both directions (k_down = k_up): every block but
+/// motor_gain_down, in ParameterId order.
+class TiedCommandWindowResidual {
+ public:
+  explicit TiedCommandWindowResidual(CommandWindowResidual window) : window_(std::move(window)) {}
+
+  template <typename T>
+  bool operator()(const T* k_thrust, const T* k_moment, const T* mass, const T* ix, const T* iy, const T* iz, const T* dx,
+                  const T* dy, const T* dz, const T* k, const T* delay, const T* a0, const T* a1, const T* a2, T* r) const {
+    return window_(k_thrust, k_moment, mass, ix, iy, iz, dx, dy, dz, k, k, delay, a0, a1, a2, r);
+  }
+
+  static ceres::CostFunction* Create(std::vector<Eigen::VectorXd> u, std::vector<CommandSpan> spans,
+                                     Eigen::Matrix<double, 3, Eigen::Dynamic> a_F, Eigen::Matrix<double, 3, Eigen::Dynamic> a_M,
+                                     int lead, int warmup, int half_span, double dt, double sigma_f, double sigma_w,
+                                     std::array<double, kParameterCount> scales) {
+    scales[kMotorGainDown] = scales[kMotorGain];
+    auto* f = new TiedCommandWindowResidual(CommandWindowResidual(std::move(u), std::move(spans), std::move(a_F), std::move(a_M),
+                                                                  lead, warmup, half_span, dt, sigma_f, sigma_w, scales));
+    return new ceres::AutoDiffCostFunction<TiedCommandWindowResidual, ceres::DYNAMIC, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1>(
+        f, f->window_.ResidualCount());
+  }
+
+ private:
+  CommandWindowResidual window_;
 };
 
 }  // namespace alight::calibration

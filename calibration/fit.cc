@@ -17,7 +17,15 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-enum class Kind { kSpecificForce, kAngular, kMotor };
+enum class Kind { kSpecificForce, kAngular, kMotor, kCommand };
+
+// Residual families of the report: the kinds, with a command window's residuals split into its
+// specific-force and angular-acceleration parts (6 a span: 3 and 3).
+constexpr int kFamilies = 5;
+int Family(Kind kind, size_t residual) {
+  if (kind != Kind::kCommand) return int(kind);
+  return residual % 6 < 3 ? 3 : 4;
+}
 
 struct Block {
   Kind kind;
@@ -150,13 +158,18 @@ FitResult Fit(const FlightData& data, const vehicles::MulticopterParams& vehicle
   po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
   ceres::Problem problem(po);
   const std::unique_ptr<ceres::LossFunction> loss = MakeLoss(config.loss);
+  // A command window holds 2 (3-residual) groups a span where a one-step block holds one: its loss
+  // acts on the whole block's norm, so its scale grows by sqrt(groups) to leave clean windows alone.
+  RobustLoss window_loss_spec = config.loss;
+  window_loss_spec.scale *= std::sqrt(2.0 * std::max(1, s.command_window_spans));
+  const std::unique_ptr<ceres::LossFunction> window_loss = MakeLoss(window_loss_spec);
   std::vector<Block> blocks;
   blocks.reserve(2 * s.index.size() + s.window_start.size());
   auto add = [&](Kind kind, int sample, int slot, ceres::CostFunction* cost, std::vector<double*> params) {
-    problem.AddResidualBlock(cost, loss.get(), params);
+    problem.AddResidualBlock(cost, kind == Kind::kCommand ? window_loss.get() : loss.get(), params);
     blocks.push_back({kind, sample, slot, cost, std::move(params)});
   };
-  for (size_t j = 0; j < s.index.size(); ++j) {
+  for (size_t j = 0; j < (s.commands_only ? 0 : s.index.size()); ++j) {
     const int k = s.index[j];
     add(Kind::kSpecificForce, k, static_cast<int>(j),
         SpecificForceResidual::Create(s.sum_rpm2[j], s.v_B[j], s.f_meas[j], config.sigma_specific_force,
@@ -166,6 +179,43 @@ FitResult Fit(const FlightData& data, const vehicles::MulticopterParams& vehicle
         AngularAccelerationResidual::Create(s.m_F[j], s.m_M[j], s.products[j], s.w_dot_meas[j],
                                             config.sigma_angular_acceleration, {scale[kKThrust], scale[kKMoment], scale[kInertiaX], scale[kInertiaY], scale[kInertiaZ]}),
         {&x[kKThrust], &x[kKMoment], &x[kInertiaX], &x[kInertiaY], &x[kInertiaZ]});
+  }
+  if (s.commands_only) {
+    // Each rotor's moment per unit k_F and per unit k_M per rpm^2, through the vehicle's equations.
+    vehicles::RigidBodyModel<double> unit_f = vehicles::RigidBodyModel<double>::FromModel(model), unit_m = unit_f;
+    unit_f.k_thrust = unit_m.k_moment = 1.0;
+    unit_f.k_moment = unit_m.k_thrust = 0.0;
+    Eigen::Matrix<double, 3, Eigen::Dynamic> a_F(3, n), a_M(3, n);
+    for (int i = 0; i < n; ++i) {
+      const Eigen::VectorXd e = Eigen::VectorXd::Unit(n, i);
+      a_F.col(i) = vehicles::RotorWrench<double>(unit_f, e).moment_B;
+      a_M.col(i) = vehicles::RotorWrench<double>(unit_m, e).moment_B;
+    }
+    const int spans = s.command_window_spans, before = s.window_lead + s.command_warmup;
+    for (size_t w = 0; w < s.command_window_start.size(); ++w) {
+      const int start = s.command_window_start[w], first = s.command_window_first[w];
+      std::vector<Eigen::VectorXd> u(data.command.begin() + (start - before),
+                                     data.command.begin() + (start + 2 * s.half_span * spans));
+      std::vector<CommandSpan> sp;
+      for (int q = first; q < first + spans; ++q) sp.push_back({s.f_meas[q], s.w_dot_meas[q], s.v_B[q], s.products[q]});
+      std::vector<double*> params;
+      for (int id = 0; id < kParameterCount; ++id)
+        if (!(tied && id == kMotorGainDown)) params.push_back(&x[id]);
+      if (tied)
+        add(Kind::kCommand, start, first,
+            TiedCommandWindowResidual::Create(std::move(u), std::move(sp), a_F, a_M, s.window_lead, s.command_warmup, s.half_span,
+                                              res.samples.dt, config.sigma_specific_force, config.sigma_angular_acceleration, scale),
+            std::move(params));
+      else
+        add(Kind::kCommand, start, first,
+            CommandWindowResidual::Create(std::move(u), std::move(sp), a_F, a_M, s.window_lead, s.command_warmup, s.half_span,
+                                          res.samples.dt, config.sigma_specific_force, config.sigma_angular_acceleration, scale),
+            std::move(params));
+    }
+    res.residual_families = {"command_windows"};
+  } else {
+    res.residual_families = {"specific_force", "angular_acceleration"};
+    if (!s.window_start.empty()) res.residual_families.push_back("rpm");
   }
   const std::array<double, 6> motor_scales = {scale[kMotorGain], scale[kMotorGainDown], scale[kDelay],
                                               scale[kCommandA0], scale[kCommandA1], scale[kCommandA2]};
@@ -207,12 +257,19 @@ FitResult Fit(const FlightData& data, const vehicles::MulticopterParams& vehicle
   if (res.free.empty()) throw engine::InputError("calibration config: parameters (none fitted) must fit at least one");
 
   // Residuals before.
-  Accumulator before[3];
-  const double sigma[3] = {config.sigma_specific_force, config.sigma_angular_acceleration, config.sigma_rpm};
+  const double sigma[kFamilies] = {config.sigma_specific_force, config.sigma_angular_acceleration, config.sigma_rpm,
+                                   config.sigma_specific_force, config.sigma_angular_acceleration};
+  auto accumulate = [&](Accumulator* acc, const Block& b, const std::vector<double>& r) {
+    for (size_t i = 0; i < r.size(); ++i) {
+      const int fam = Family(b.kind, i);
+      acc[fam].Add({r[i]}, sigma[fam]);
+    }
+  };
+  Accumulator before[kFamilies];
   std::vector<std::vector<double>> r_before(blocks.size());
   for (size_t b = 0; b < blocks.size(); ++b) {
     r_before[b] = Residuals(blocks[b]);
-    before[int(blocks[b].kind)].Add(r_before[b], sigma[int(blocks[b].kind)]);
+    accumulate(before, blocks[b], r_before[b]);
   }
 
   // Solve.
@@ -241,7 +298,7 @@ FitResult Fit(const FlightData& data, const vehicles::MulticopterParams& vehicle
   for (int id = 0; id < kParameterCount; ++id) res.parameters[id].value = value[id];
 
   // Residuals after, and the traces of the plots (the first 5 s of used samples, decimated).
-  Accumulator after[3];
+  Accumulator after[kFamilies];
   const double t_trace0 = data.t[s.index.front()];
   const double t_trace1 = t_trace0 + 5.0;
   auto trace = [](const char* name, const char* unit) {
@@ -257,9 +314,26 @@ FitResult Fit(const FlightData& data, const vehicles::MulticopterParams& vehicle
     const Block& bl = blocks[b];
     const std::vector<double> r = Residuals(bl);
     const int kind = int(bl.kind);
-    after[kind].Add(r, sigma[kind]);
+    accumulate(after, bl, r);
     const double t = data.t[bl.sample];
     if (t > t_trace1) continue;
+    if (bl.kind == Kind::kCommand) {
+      for (int q = 0; q < s.command_window_spans; ++q) {
+        const int slot = bl.slot + q;
+        const double ts = data.t[s.index[slot]];
+        auto push = [&](FitTrace& tr, double logged, int i) {
+          tr.t.push_back(ts);
+          tr.logged.push_back(logged);
+          tr.before.push_back(logged - r_before[b][6 * q + i] * sigma[Family(bl.kind, i)]);
+          tr.after.push_back(logged - r[6 * q + i] * sigma[Family(bl.kind, i)]);
+        };
+        push(tr_fz, s.f_meas[slot][2], 2);
+        push(tr_wx, s.w_dot_meas[slot][0], 3);
+        push(tr_wy, s.w_dot_meas[slot][1], 4);
+        push(tr_wz, s.w_dot_meas[slot][2], 5);
+      }
+      continue;
+    }
     if (bl.kind == Kind::kMotor) {
       for (int j = 0; j < s.window_steps; ++j) {
         const int k = bl.sample + j + 1;
@@ -287,9 +361,10 @@ FitResult Fit(const FlightData& data, const vehicles::MulticopterParams& vehicle
     }
   }
   res.traces = {tr_fz, tr_wx, tr_wy, tr_wz, tr_rpm};
-  const char* names[3] = {"specific_force", "angular_acceleration", "rpm"};
-  const char* units[3] = {"m/s^2", "rad/s^2", "rpm"};
-  for (int k = 0; k < 3; ++k)
+  const char* names[kFamilies] = {"specific_force", "angular_acceleration", "rpm", "command_specific_force",
+                                  "command_angular_acceleration"};
+  const char* units[kFamilies] = {"m/s^2", "rad/s^2", "rpm", "m/s^2", "rad/s^2"};
+  for (int k = 0; k < kFamilies; ++k)
     if (before[k].n > 0) res.residuals.push_back({names[k], units[k], before[k].n, before[k].Rms(), after[k].Rms()});
 
   res.vehicle = ApplyParameters(vehicle, value);
@@ -301,6 +376,23 @@ FitResult Fit(const FlightData& data, const vehicles::MulticopterParams& vehicle
   if (!summary.IsSolutionUsable()) {
     res.why = "the solve is not usable: " + summary.message;
     return finish();
+  }
+
+  // Without measured speeds thrust is k_F c(u)^2: scaling every non-zero coefficient of the command
+  // map by s and k_F (and k_M) by 1/s^2 changes nothing, so fitting all of them with k_thrust is
+  // rank-deficient by construction. Say so before the covariance finds it numerically.
+  if (s.commands_only) {
+    bool any_map = false, whole_map = true;
+    for (int id = kCommandA0; id <= kCommandA2; ++id) {
+      any_map = any_map || specs[id].fit;
+      if (initial[id] != 0.0 && !specs[id].fit) whole_map = false;
+    }
+    if (specs[kKThrust].fit && any_map && whole_map) {
+      res.why = "k_thrust and the command map are confounded without measured rotor speeds (thrust is k_F (a0 + a1 u + "
+                "a2 u^2)^2: scaling the map by s and k_thrust, k_moment by 1/s^2 changes nothing the log shows): hold "
+                "one of them (parameters.k_thrust.fit: false, or parameters.command_a*.fit: false)";
+      return finish();
+    }
   }
 
   // Covariance of the free parameters, scaled by the reduced chi-square of the residuals.
@@ -353,6 +445,15 @@ FitResult Fit(const FlightData& data, const vehicles::MulticopterParams& vehicle
         res.warnings.push_back(std::string(ParameterNames()[res.free[a]]) + " and " + ParameterNames()[res.free[b]] +
                                " are strongly correlated (" + vehicles::FormatValue(res.correlation(a, b)) +
                                "): the log barely tells them apart");
+  if (s.commands_only) {
+    std::string map = vehicles::FormatValue(value[kCommandA0]) + ", " + vehicles::FormatValue(value[kCommandA1]) + ", " +
+                      vehicles::FormatValue(value[kCommandA2]);
+    res.warnings.push_back(
+        "no measured rotor speeds: the speeds are predicted from the commands through the motor model and the command "
+        "map [" + map + "] rpm, so k_thrust and k_moment are only as right as the map's scale (a map off by a factor s "
+        "gives them off by 1/s^2)" +
+        std::string(specs[kKThrust].fit ? "" : "; k_thrust is held, so the map's scale comes from it"));
+  }
   if (!specs[kMass].fit)
     res.warnings.push_back("mass is held at " + vehicles::FormatValue(value[kMass]) +
                            " kg: specific force alone fixes only k_thrust / mass, so k_thrust and inertia scale with it");

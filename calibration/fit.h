@@ -25,7 +25,7 @@ struct ParameterResult {
 
 /// RMS of one residual kind before and after the fit, in its physical unit.
 struct ResidualStats {
-  std::string name;  ///< "specific_force", "angular_acceleration", "rpm"
+  std::string name;  ///< "specific_force", "angular_acceleration", "rpm", "command_specific_force", "command_angular_acceleration"
   std::string unit;
   long long count = 0;  ///< scalar residuals
   double rms_before = 0.0;
@@ -50,7 +50,9 @@ struct SampleStats {
   long long saturated = 0;  ///< a command or rotor speed at an end of its range
   double dt = 0.0;          ///< [s] median sample step
   std::string specific_force_source;  ///< "acc columns" or "differentiated velocity"
-  int motor_windows = 0;
+  int motor_windows = 0;     ///< motor windows, or command windows for a log without measured speeds
+  std::string rotor_speed_source;  ///< "measured" or "commands through the motor model"
+  int command_warmup = 0;    ///< [samples] motor-model run-in before each command window (commands only)
 };
 
 struct FitResult {
@@ -59,6 +61,9 @@ struct FitResult {
   vehicles::MulticopterParams vehicle;  ///< the input vehicle with the fitted values (valid when usable)
   std::array<ParameterResult, kParameterCount> parameters;
   std::vector<ResidualStats> residuals;
+  /// The residual families in the problem: "specific_force", "angular_acceleration" and "rpm" (motor
+  /// windows) with measured rotor speeds; "command_windows" (CommandWindowResidual) without.
+  std::vector<std::string> residual_families;
   std::vector<std::string> warnings;  ///< identifiability and model warnings
   std::vector<int> free;              ///< ParameterIds fitted, in correlation order
   Eigen::MatrixXd correlation;        ///< of the free parameters

@@ -82,7 +82,9 @@ std::string ReportJson(const FitResult& r, const ReportContext& c, const ReportF
          ", \"rms_before\": " + Num(s.rms_before) + ", \"rms_after\": " + Num(s.rms_after) + "}" +
          (i + 1 < r.residuals.size() ? ",\n" : "\n");
   }
-  j += "  ],\n  \"correlation\": {\"parameters\": [";
+  j += "  ],\n  \"residual_families\": [";
+  for (size_t i = 0; i < r.residual_families.size(); ++i) j += (i ? ", " : "") + Str(r.residual_families[i]);
+  j += "],\n  \"correlation\": {\"parameters\": [";
   for (size_t i = 0; i < r.free.size(); ++i) j += (i ? ", " : "") + Str(ParameterNames()[r.free[i]]);
   j += "], \"matrix\": [";
   for (int a = 0; a < r.correlation.rows(); ++a) {
@@ -98,7 +100,9 @@ std::string ReportJson(const FitResult& r, const ReportContext& c, const ReportF
        ", \"disarmed\": " + std::to_string(s.disarmed) + ", \"landed\": " + std::to_string(s.landed) +
        ", \"saturated\": " + std::to_string(s.saturated) + ", \"dt\": " + Num(s.dt) +
        ", \"motor_windows\": " + std::to_string(s.motor_windows) +
-       ", \"specific_force_source\": " + Str(s.specific_force_source) + "},\n";
+       ", \"specific_force_source\": " + Str(s.specific_force_source) +
+       ", \"rotor_speed_source\": " + Str(s.rotor_speed_source) + ", \"command_warmup\": " + std::to_string(s.command_warmup) +
+       "},\n";
   j += "  \"solver\": {\"iterations\": " + std::to_string(r.iterations) + ", \"solve_seconds\": " + Num(r.solve_seconds) +
        ", \"total_seconds\": " + Num(r.total_seconds) + ", \"residual_blocks\": " + std::to_string(r.residual_blocks) +
        ", \"residual_evaluations\": " + std::to_string(r.residual_evaluations) +
@@ -143,7 +147,11 @@ std::string ReportMarkdown(const FitResult& r, const ReportContext& c, const Rep
        " ms; left out: " + std::to_string(s.landed) + " landed, " + std::to_string(s.saturated) + " saturated, " +
        std::to_string(s.non_finite) + " non-finite, " + std::to_string(s.disarmed) + " disarmed, " +
        std::to_string(s.outside_time_range) + " outside the time range); specific force from " + s.specific_force_source +
-       "; " + std::to_string(s.motor_windows) + " motor windows.\n\n";
+       "; rotor speeds " + s.rotor_speed_source + "; " + std::to_string(s.motor_windows) +
+       (s.rotor_speed_source == "measured" ? std::string(" motor windows") : " command windows (run-in " + std::to_string(s.command_warmup) + " samples)") +
+       ".\n\nResidual families: ";
+  for (size_t i = 0; i < r.residual_families.size(); ++i) m += (i ? ", " : "") + r.residual_families[i];
+  m += ".\n\n";
   m += "## Solver\n\n" + std::to_string(r.iterations) + " iterations, " + Sig(r.solve_seconds) + " s in ceres::Solve, " +
        Sig(r.total_seconds) + " s in all; " + std::to_string(r.residual_blocks) + " residual blocks.\n\n    " + r.termination + "\n";
   m += "\n## Plots\n\n";

@@ -28,9 +28,9 @@ FitSamples PrepareSamples(const FlightData& d, const vehicles::MulticopterModel&
   if (d.rotors != n)
     throw engine::InputError(src + ": motors (" + std::to_string(d.rotors) + " in the log) must match the vehicle's rotors (" +
                              std::to_string(n) + ", " + model.params.name + ")");
-  if (d.rpm.empty())
-    throw engine::InputError(src + ": measured rotor speeds (rpm) are missing: this fitter needs them (commands alone "
-                                   "give no one-step residuals; see docs/calibration.md)");
+  if (d.rpm.empty() && d.command.empty())
+    throw engine::InputError(src + ": measured rotor speeds (rpm) and motor commands are missing: the fit needs one of them");
+  const bool commands_only = d.rpm.empty();
   if (d.acc_B.empty() && d.v_W.empty())
     throw engine::InputError(src + ": specific force is missing: the log needs acc columns or velocity to differentiate");
 
@@ -43,6 +43,7 @@ FitSamples PrepareSamples(const FlightData& d, const vehicles::MulticopterModel&
   std::nth_element(steps.begin(), steps.begin() + steps.size() / 2, steps.end());
   st.dt = steps[steps.size() / 2];
   st.specific_force_source = d.acc_B.empty() ? "differentiated velocity" : "acc columns";
+  st.rotor_speed_source = commands_only ? "commands through the motor model" : "measured";
   s.half_span = std::max(1, static_cast<int>(std::lround(c.derivative_half_span / st.dt)));
   const int h = s.half_span;
 
@@ -52,7 +53,8 @@ FitSamples PrepareSamples(const FlightData& d, const vehicles::MulticopterModel&
   const double weight = p[kMass] * vehicles::kGravity;
   std::vector<char> ok(N, 1);
   for (long long k = 0; k < N; ++k) {
-    const bool finite = d.q_WB[k].coeffs().allFinite() && d.w_B[k].allFinite() && AllFinite(d.rpm[k]) &&
+    const bool finite = d.q_WB[k].coeffs().allFinite() && d.w_B[k].allFinite() &&
+                        (commands_only ? AllFinite(d.command[k]) : AllFinite(d.rpm[k])) &&
                         (d.acc_B.empty() ? d.v_W[k].allFinite() : d.acc_B[k].allFinite()) &&
                         (d.v_W.empty() || d.v_W[k].allFinite());
     if (!finite) {
@@ -70,12 +72,17 @@ FitSamples PrepareSamples(const FlightData& d, const vehicles::MulticopterModel&
       ++st.disarmed;
       continue;
     }
-    if (p[kKThrust] * d.rpm[k].squaredNorm() < c.min_thrust_to_weight * weight) {
+    double sum_rpm2 = 0.0;  // measured, or the commanded speeds through the starting map
+    if (commands_only)
+      for (int i = 0; i < n; ++i) sum_rpm2 += std::pow(MapCommand(p, d.command[k][i]), 2);
+    else
+      sum_rpm2 = d.rpm[k].squaredNorm();
+    if (p[kKThrust] * sum_rpm2 < c.min_thrust_to_weight * weight) {
       ok[k] = 0;
       ++st.landed;
       continue;
     }
-    bool saturated = d.rpm[k].maxCoeff() >= rpm_max * (1.0 - margin);
+    bool saturated = !commands_only && d.rpm[k].maxCoeff() >= rpm_max * (1.0 - margin);
     if (!d.command.empty() && d.command[k].allFinite()) {
       for (int i = 0; i < n; ++i) {
         const double u = d.command[k][i];
@@ -99,11 +106,8 @@ FitSamples PrepareSamples(const FlightData& d, const vehicles::MulticopterModel&
   unit_f.k_moment = 0.0;
   unit_m.k_thrust = 0.0;
   unit_m.k_moment = 1.0;
-  for (long long k = h; k + h < N; k += 2 * h) {
-    if (!span_ok(k - h, k + h)) {
-      k -= 2 * h - 1;  // slide by one sample until a whole span fits
-      continue;
-    }
+  // The span centred on k: its measurements, and (with measured speeds) the rotor terms.
+  auto add_span = [&](long long k) {
     const double span_t = d.t[k + h] - d.t[k - h];
     Eigen::Vector3d acc = Eigen::Vector3d::Zero(), v_B = Eigen::Vector3d::Zero(), m_F = Eigen::Vector3d::Zero(),
                     m_M = Eigen::Vector3d::Zero(), prod = Eigen::Vector3d::Zero();
@@ -112,9 +116,11 @@ FitSamples PrepareSamples(const FlightData& d, const vehicles::MulticopterModel&
       const Eigen::Matrix3d Rj = d.q_WB[j].toRotationMatrix();
       if (!d.acc_B.empty()) acc += d.acc_B[j];
       if (!d.v_W.empty()) v_B += Rj.transpose() * d.v_W[j];
-      sum2 += d.rpm[j].squaredNorm();
-      m_F += vehicles::RotorWrench<double>(unit_f, d.rpm[j]).moment_B;
-      m_M += vehicles::RotorWrench<double>(unit_m, d.rpm[j]).moment_B;
+      if (!commands_only) {
+        sum2 += d.rpm[j].squaredNorm();
+        m_F += vehicles::RotorWrench<double>(unit_f, d.rpm[j]).moment_B;
+        m_M += vehicles::RotorWrench<double>(unit_m, d.rpm[j]).moment_B;
+      }
       const Eigen::Vector3d& w = d.w_B[j];
       prod += Eigen::Vector3d(w[1] * w[2], w[0] * w[2], w[0] * w[1]);
     }
@@ -125,10 +131,48 @@ FitSamples PrepareSamples(const FlightData& d, const vehicles::MulticopterModel&
     if (!d.acc_B.empty()) s.f_meas.push_back(acc * inv);
     else s.f_meas.push_back(R.transpose() * ((d.v_W[k + h] - d.v_W[k - h]) / span_t + g_W));
     s.v_B.push_back(v_B * inv);
+    s.products.push_back(prod * inv);
+    if (commands_only) return;
     s.sum_rpm2.push_back(sum2 * inv);
     s.m_F.push_back(m_F * inv);
     s.m_M.push_back(m_M * inv);
-    s.products.push_back(prod * inv);
+  };
+  if (!commands_only) {
+    for (long long k = h; k + h < N; k += 2 * h) {
+      if (!span_ok(k - h, k + h)) {
+        k -= 2 * h - 1;  // slide by one sample until a whole span fits
+        continue;
+      }
+      add_span(k);
+    }
+  } else {
+    // Command windows: whole spans side by side, the motor model run in from the commands over
+    // five time constants (at the slower starting gain) before each, plus the delay's history.
+    const double k_slow = std::min(p[kMotorGain], p[kMotorGainDown]);
+    if (!(k_slow > 0.0))
+      throw engine::InputError(src + ": motor_gain (" + vehicles::FormatValue(k_slow) +
+                               " 1/s at the start) must be > 0 to predict rotor speeds from the commands");
+    s.commands_only = true;
+    s.command_window_spans = std::max(1, static_cast<int>(std::lround(c.motor_window / (2 * h * st.dt))));
+    s.command_warmup = static_cast<int>(std::ceil(5.0 / k_slow / st.dt));
+    st.command_warmup = s.command_warmup;
+    const double max_delay = c.parameters[kDelay].fit ? c.parameters[kDelay].upper.value_or(0.2) : p[kDelay];
+    s.window_lead = static_cast<int>(std::ceil(max_delay / st.dt)) + 2;
+    const long long W = 2LL * h * s.command_window_spans, before = s.window_lead + s.command_warmup;
+    for (long long k = before; k + W < N;) {
+      bool good = span_ok(k, k + W);
+      for (long long j = k - before; good && j < k + W; ++j) good = d.command[j].allFinite();
+      for (long long j = k - before; good && j < k + W; ++j) good = std::abs(d.t[j + 1] - d.t[j] - st.dt) <= 0.01 * st.dt;
+      if (!good) {
+        ++k;
+        continue;
+      }
+      s.command_window_start.push_back(static_cast<int>(k));
+      s.command_window_first.push_back(static_cast<int>(s.index.size()));
+      for (int q = 0; q < s.command_window_spans; ++q) add_span(k + 2LL * h * q + h);
+      k += W;
+    }
+    st.motor_windows = static_cast<int>(s.command_window_start.size());
   }
   st.used = static_cast<long long>(s.index.size()) * 2 * h;
   const double used_s = double(st.used) * st.dt;
@@ -140,7 +184,7 @@ FitSamples PrepareSamples(const FlightData& d, const vehicles::MulticopterModel&
                              vehicles::FormatValue(kMinDuration) + " s");
 
   // Motor windows: uniform steps, finite commands over the lead, usable samples inside.
-  if (!d.command.empty()) {
+  if (!d.command.empty() && !commands_only) {
     s.window_steps = std::max(1, static_cast<int>(std::lround(c.motor_window / st.dt)));
     const double max_delay = c.parameters[kDelay].fit ? c.parameters[kDelay].upper.value_or(0.2) : p[kDelay];
     s.window_lead = static_cast<int>(std::ceil(max_delay / st.dt)) + 2;

@@ -45,7 +45,7 @@ add_dependencies(test_ulog alight)
 target_compile_definitions(test_ulog PRIVATE ALIGHT_BINARY="$<TARGET_FILE:alight>")
 
 # Calibration: CSV logs, cost functors, the fit, replay.
-set(ALIGHT_TEST_CALIBRATION_SOURCES calibration/test_fit.cc calibration/test_cost_functors.cc calibration/test_csv_log.cc
+set(ALIGHT_TEST_CALIBRATION_SOURCES calibration/test_fit.cc calibration/test_fit_commands.cc calibration/test_cost_functors.cc calibration/test_csv_log.cc
     calibration/test_config_file.cc)
 alight_test(test_calibration SOURCES ${ALIGHT_TEST_CALIBRATION_SOURCES} LIBS alight::calibration alight::scenarios)
 

@@ -116,8 +116,10 @@ TEST_CASE("bad logs get a clear error", "[calibration]") {
   }
   SECTION("missing channels") {
     calibration::FlightData a = log;
-    a.rpm.clear();
-    CHECK_THROWS_WITH(calibration::Fit(a, truth->params, cfg), Catch::Contains("flight.csv: measured rotor speeds (rpm) are missing"));
+    a.rpm.clear();  // commands alone are fitted (test_fit_commands.cc); neither is an error
+    a.command.clear();
+    CHECK_THROWS_WITH(calibration::Fit(a, truth->params, cfg),
+                      Catch::Contains("flight.csv: measured rotor speeds (rpm) and motor commands are missing"));
     calibration::FlightData b = log;
     b.q_WB.clear();
     CHECK_THROWS_WITH(calibration::Fit(b, truth->params, cfg), Catch::Contains("attitude"));

@@ -14,7 +14,7 @@ namespace {
 struct DoubleIntegrator {
   float x = 0, v = 0;
   int t = 0;
-  Eigen::VectorXf Obs() const { return (Eigen::VectorXf(2) << x, v).finished(); }
+  Eigen::VectorXf Obs() const { return Eigen::Vector2f(x, v); }
   float Step(float u) {
     v += 0.1f * u;
     x += 0.1f * v;
