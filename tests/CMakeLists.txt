@@ -54,6 +54,9 @@ set(ALIGHT_TEST_LEARNING_SOURCES learning/test_mlp.cc learning/test_agents.cc le
 set(ALIGHT_TEST_LEARNING_ONNX_SOURCES learning/test_onnx.cc)
 alight_test(test_learning SOURCES ${ALIGHT_TEST_LEARNING_SOURCES} ${ALIGHT_TEST_LEARNING_ONNX_SOURCES}
             LIBS alight::learning)
+# GCC 12 reports a false -Warray-bounds when Eigen's 4-float packet copy is inlined for 2-element
+# vectors (the double-integrator test); Eigen reads within its allocation.
+target_compile_options(test_learning PRIVATE -Wno-array-bounds)
 # The ONNX export test loads the exported file with OpenCV's dnn module.
 find_package(OpenCV 4 REQUIRED COMPONENTS core dnn)
 target_link_libraries(test_learning PRIVATE ${OpenCV_LIBS})
