@@ -4,6 +4,7 @@
 #include <thread>
 
 #include "apps/commands.h"
+#include "apps/revision.h"
 #include "learning/train_bench.h"
 
 namespace alight::apps {
@@ -31,7 +32,7 @@ int RunTrainBenchCommand(bool json, const std::string& task, const std::string& 
   const auto progress = json ? std::function<void(const std::string&)>() : [](const std::string& line) {
     std::fprintf(stderr, "  %s\n", line.c_str());
   };
-  const learning::TrainBenchResult r = learning::RunTrainBench(tasks, out_dir, threads, eval_episodes, progress);
+  const learning::TrainBenchResult r = learning::RunTrainBench(tasks, out_dir, threads, eval_episodes, progress, SourceRevision());
   if (json) {
     std::printf("{\n  \"benchmark\": \"train\",\n  \"threads\": %d,\n  \"updates_per_s\": {\"default\": %.1f, \"paper\": %.1f},\n  \"tasks\": [\n",
                 threads, r.default_updates_per_s, r.paper_updates_per_s);

@@ -41,7 +41,8 @@ double MeasureUpdatesPerSecond(const TrainConfig& config, int obs_size, double s
 }
 
 TrainBenchResult RunTrainBench(const std::vector<TrainBenchTask>& tasks, const std::string& out_dir, int threads,
-                               int eval_episodes, const std::function<void(const std::string&)>& progress) {
+                               int eval_episodes, const std::function<void(const std::string&)>& progress,
+                               const std::string& revision) {
   TrainBenchResult result;
   // The speed baseline: the paper's configuration against the default, on the same machine now.
   result.paper_updates_per_s = MeasureUpdatesPerSecond(PresetConfig("paper"), 9, 3.0);
@@ -58,7 +59,7 @@ TrainBenchResult RunTrainBench(const std::vector<TrainBenchTask>& tasks, const s
     o.threads = threads;
     o.max_wall_seconds = task.budget_s;
     o.progress = progress;
-    o.revision = "bench";
+    o.revision = revision;
     row.train = Train(c, o);
     // Held-out evaluation: the scenario file's own seed (training and validation never draw from it).
     auto policy = std::make_shared<const Policy>(LoadPolicy(row.train.policy_path));

@@ -37,8 +37,10 @@ struct TrainBenchResult {
 };
 
 /// Runs the tasks; `out_dir` keeps each run's folder (policy, metrics); progress lines to `progress`.
+/// `revision` goes into the metrics and policy files.
 TrainBenchResult RunTrainBench(const std::vector<TrainBenchTask>& tasks, const std::string& out_dir, int threads,
-                               int eval_episodes, const std::function<void(const std::string&)>& progress);
+                               int eval_episodes, const std::function<void(const std::string&)>& progress,
+                               const std::string& revision = "unknown");
 
 /// Gradient steps per second of `config`'s agent on random transitions (one thread).
 double MeasureUpdatesPerSecond(const TrainConfig& config, int obs_size, double seconds);
