@@ -5,6 +5,7 @@
 #include <ceres/gradient_checker.h>
 
 #include "calibration/cost_functors.h"
+#include "tests/calibration/gradient_check.h"
 
 // glog (through Ceres) defines CHECK too: Catch's must win in this file.
 #undef CHECK
@@ -18,21 +19,10 @@ using calibration::TiedMotorWindowResidual;
 
 namespace {
 
-// Probes `cost` at `x` (one scalar block each); true when the Jacobians agree.
+// The checker's Ridders extrapolation starts at a 1 % step, too coarse for a 20-step motor window
+// (central differences from 1e-3 to 1e-9 all agree with the Jets); start it small.
 bool Check(ceres::CostFunction* cost, std::vector<double> x, std::string* why) {
-  std::unique_ptr<ceres::CostFunction> owned(cost);
-  const std::vector<const ceres::Manifold*>* manifolds = nullptr;
-  ceres::NumericDiffOptions numeric;
-  // The checker's Ridders extrapolation starts at a 1 % step, too coarse for a 20-step motor window
-  // (central differences from 1e-3 to 1e-9 all agree with the Jets); start it small.
-  numeric.ridders_relative_initial_step_size = 1e-6;
-  ceres::GradientChecker checker(cost, manifolds, numeric);
-  std::vector<const double*> blocks;
-  for (double& v : x) blocks.push_back(&v);
-  ceres::GradientChecker::ProbeResults results;
-  const bool ok = checker.Probe(blocks.data(), 1e-6, &results);
-  *why = results.error_log;
-  return ok;
+  return alight_test::GradientCheck(cost, std::move(x), 1e-6, why);
 }
 
 }  // namespace

@@ -9,29 +9,15 @@
 #include "engine/input_error.h"
 #include "engine/world.h"
 #include "scenarios/vehicle_file.h"
+#include "tests/calibration/fixtures.h"
 
 using namespace alight;
 using calibration::ParameterNames;
 
 namespace {
 
-std::shared_ptr<const vehicles::MulticopterModel> Truth() {
-  vehicles::MulticopterParams p;  // the paper quad
-  p.name = "truth";
-  p.inertia[2] = 5.4e-4;  // below Ixx + Iyy, so that a fit a little above the truth is still a body
-  return std::make_shared<const vehicles::MulticopterModel>(vehicles::Compile(p));
-}
-
-// Up to +-40 % away from the truth.
-vehicles::MulticopterParams Perturbed(const vehicles::MulticopterParams& t) {
-  vehicles::MulticopterParams p = t;
-  p.name = "perturbed";
-  p.k_thrust *= 1.3;
-  p.k_moment *= 0.65;
-  p.inertia = t.inertia.cwiseProduct(Eigen::Vector3d(0.7, 1.3, 0.75));
-  p.motor_gain *= 0.6;
-  return p;
-}
+using alight_test::Perturbed;
+using alight_test::Truth;
 
 calibration::ExcitationOptions Noisy(double duration) {
   calibration::ExcitationOptions o;

@@ -11,6 +11,8 @@
 #include "calibration/excitation.h"
 #include "calibration/fit.h"
 #include "calibration/fit_samples.h"
+#include "tests/calibration/fixtures.h"
+#include "tests/calibration/gradient_check.h"
 
 // glog (through Ceres) defines CHECK too: Catch's must win in this file.
 #undef CHECK
@@ -23,18 +25,9 @@ using calibration::TiedCommandWindowResidual;
 
 namespace {
 
+// A short window: a first step smaller than Ceres' 1 %, larger than round-off.
 bool Check(ceres::CostFunction* cost, std::vector<double> x, std::string* why) {
-  std::unique_ptr<ceres::CostFunction> owned(cost);
-  const std::vector<const ceres::Manifold*>* manifolds = nullptr;
-  ceres::NumericDiffOptions numeric;
-  numeric.ridders_relative_initial_step_size = 1e-4;  // a short window: smaller than the default 1 %, larger than round-off
-  ceres::GradientChecker checker(cost, manifolds, numeric);
-  std::vector<const double*> blocks;
-  for (double& v : x) blocks.push_back(&v);
-  ceres::GradientChecker::ProbeResults results;
-  const bool ok = checker.Probe(blocks.data(), 1e-6, &results);
-  *why = results.error_log;
-  return ok;
+  return alight_test::GradientCheck(cost, std::move(x), 1e-4, why);
 }
 
 // Two rotors of an arbitrary layout: moments per unit k_F and k_M per rpm^2.
@@ -109,22 +102,8 @@ TEST_CASE("a command window under constant commands predicts the steady-state wr
 
 namespace {
 
-std::shared_ptr<const vehicles::MulticopterModel> Truth() {
-  vehicles::MulticopterParams p;  // the paper quad, as test_fit.cc
-  p.name = "truth";
-  p.inertia[2] = 5.4e-4;
-  return std::make_shared<const vehicles::MulticopterModel>(vehicles::Compile(p));
-}
-
-vehicles::MulticopterParams Perturbed(const vehicles::MulticopterParams& t) {
-  vehicles::MulticopterParams p = t;
-  p.name = "perturbed";
-  p.k_thrust *= 1.3;
-  p.k_moment *= 0.65;
-  p.inertia = t.inertia.cwiseProduct(Eigen::Vector3d(0.7, 1.3, 0.75));
-  p.motor_gain *= 0.6;
-  return p;
-}
+using alight_test::Perturbed;
+using alight_test::Truth;
 
 // The noisy excitation flight of test_fit.cc without its rpm channel.
 calibration::FlightData CommandsOnly(const std::shared_ptr<const vehicles::MulticopterModel>& truth, double duration) {
