@@ -9,6 +9,8 @@ set(ALIGHT_LEARNING_SOURCES
   checkpoint.cc
   policy_file.cc
   trainer.cc
+  pad_estimator.cc
+  handoff.cc
   baselines.cc
   evaluator.cc
   plots.cc

@@ -133,15 +133,18 @@ UpdateStats Agent::Update(const ReplayBuffer& buffer, const Normaliser& norm) {
   ++updates_;
 
   // Actor (every policy_delay updates for TD3): maximise Q_1(s, pi(s)); then the targets follow.
+  // During the burn-in only the critics learn (they first learn the value of the initial actor).
   if (updates_ % (td3 ? c.policy_delay : 1) == 0) {
-    pi_ = actor_.Forward(s_);
-    const Eigen::MatrixXf& q = critics_[0].Forward(s_, pi_);
-    stats.actor_q = q.mean();
-    dq_.setConstant(1, n, -1.0f / static_cast<float>(n));
-    const Eigen::MatrixXf& da = critics_[0].Backward(dq_, false);
-    actor_.Backward(da, actor_grad_.data());
-    actor_opt_.Step(actor_.params(), actor_grad_.data());
-    actor_target_.SoftUpdate(actor_, c.tau);
+    if (updates_ > c.actor_burn_in) {
+      pi_ = actor_.Forward(s_);
+      const Eigen::MatrixXf& q = critics_[0].Forward(s_, pi_);
+      stats.actor_q = q.mean();
+      dq_.setConstant(1, n, -1.0f / static_cast<float>(n));
+      const Eigen::MatrixXf& da = critics_[0].Backward(dq_, false);
+      actor_.Backward(da, actor_grad_.data());
+      actor_opt_.Step(actor_.params(), actor_grad_.data());
+      actor_target_.SoftUpdate(actor_, c.tau);
+    }
     for (size_t k = 0; k < critics_.size(); ++k) critic_targets_[k].SoftUpdate(critics_[k], c.tau);
   }
   return stats;

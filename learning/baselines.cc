@@ -5,7 +5,6 @@
 #include <cmath>
 #include <numbers>
 
-#include "engine/camera.h"
 #include "vehicles/multicopter.h"
 
 namespace alight::learning {
@@ -26,39 +25,19 @@ engine::PilotAction TiltFor(const Eigen::Vector2d& a, double max_tilt) {
 }
 
 PidGuidancePilot::PidGuidancePilot(const engine::Scenario& s, PidGuidanceGains gains)
-    : g_(gains), max_tilt_(s.episode_spec.max_tilt_deg * kDeg), blind_height_(s.episode_spec.blind_height) {
-  const engine::CameraModel camera(s.camera);
-  fx_ = camera.spec().fx;
-  fy_ = camera.spec().fy;
-}
+    : g_(gains),
+      max_tilt_(s.episode_spec.max_tilt_deg * kDeg),
+      handoff_(s) {}
 
 engine::PilotAction PidGuidancePilot::Act(const engine::Observation& o) {
   const double dt = last_t_ < 0 ? 0.0 : o.t - last_t_;
   last_t_ = o.t;
-  // The UAV's own velocity in heading axes (body u, v are close to it at small tilt).
-  const Eigen::Vector2d v_uav = o.uv_B;
-  const double h = std::max(std::isnan(o.h) ? 10.0 : o.h, g_.min_height);
-  const double frame_t = o.t - o.frame_age;
-  if (o.target_seen && frame_t != last_frame_t_) {
-    // Image x is the right wing, image y the tail: the pad from the UAV in (forward, left) metres.
-    const Eigen::Vector2d rel(-o.d_px.y() * h / fy_, -o.d_px.x() * h / fx_);
-    if (have_fix_ && frame_t > last_frame_t_) {
-      // Carrier velocity = own velocity + the rate of the relative position, low-passed.
-      const double fdt = frame_t - last_frame_t_;
-      const Eigen::Vector2d v_meas = v_uav + (rel - rel_) / fdt;
-      const double k = have_velocity_ ? std::min(1.0, fdt / g_.carrier_tau) : 1.0;
-      carrier_v_ += k * (v_meas - carrier_v_);
-      have_velocity_ = true;
-    }
-    rel_ = rel;
-    last_frame_t_ = frame_t;
-    have_fix_ = true;
-  }
-  const Eigen::Vector2d rel_v = carrier_v_ - v_uav;
-  Eigen::Vector2d a = g_.kd * rel_v;
-  if (have_fix_ && h > blind_height_ * 0.5) {
+  if (handoff_.Engaged(o)) return handoff_.Act(o);
+  const PadEstimator& pad_ = handoff_.pad();
+  Eigen::Vector2d a = g_.kd * pad_.RelativeVelocity();
+  if (pad_.HasFix()) {
     // The pad now: the last fix carried forward by the relative velocity over its age.
-    const Eigen::Vector2d rel_now = rel_ + rel_v * std::clamp(o.t - last_frame_t_, 0.0, 0.5);
+    const Eigen::Vector2d rel_now = pad_.RelativePosition();
     integral_ += g_.ki * rel_now * dt;
     const double lim = g_.i_limit;
     integral_ = integral_.cwiseMax(-lim).cwiseMin(lim);

@@ -9,6 +9,7 @@
 
 #include "engine/pilot.h"
 #include "engine/scenario.h"
+#include "learning/handoff.h"
 
 namespace alight::learning {
 
@@ -17,8 +18,6 @@ struct PidGuidanceGains {
   double ki = 0.2;    ///< [1/s^3] its integral (drag, wind and the carrier's speed)
   double kd = 2.0;    ///< [1/s] relative velocity -> desired acceleration
   double i_limit = 2.0;         ///< [m/s^2] bound of the integral term
-  double carrier_tau = 0.8;     ///< [s] time constant of the carrier velocity estimate
-  double min_height = 0.3;      ///< [m] the height used for pixel scaling never drops below this
 };
 
 /// Visual servoing on (dX_I, dY_I): pixels become metres through the rangefinder height and the
@@ -33,13 +32,10 @@ class PidGuidancePilot : public engine::Pilot {
 
  private:
   PidGuidanceGains g_;
-  double fx_, fy_, max_tilt_, blind_height_;
-  double last_t_ = -1.0, last_frame_t_ = -1.0;
-  bool have_fix_ = false;
-  Eigen::Vector2d rel_ = Eigen::Vector2d::Zero();       // pad from UAV at the last frame, heading axes [m]
-  Eigen::Vector2d carrier_v_ = Eigen::Vector2d::Zero();  // carrier velocity estimate, heading axes [m/s]
+  double max_tilt_;
+  BlindHandoff handoff_;  // below the blind height, as for every camera pilot; its pad estimate above
+  double last_t_ = -1.0;
   Eigen::Vector2d integral_ = Eigen::Vector2d::Zero();
-  bool have_velocity_ = false;
 };
 
 /// The state-feedback upper bound: PD plus integral on the true relative position and velocity.

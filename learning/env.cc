@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "engine/input_error.h"
+#include "learning/baselines.h"
 #include "scenarios/scenario_file.h"
 
 namespace alight::learning {
@@ -39,8 +40,46 @@ Eigen::VectorXf ObservationVector(const engine::Observation& o, ObservationKind 
   return o.paper.cast<float>();
 }
 
-LandingEnv::LandingEnv(const std::vector<std::string>& scenario_paths, ObservationKind observation)
-    : kind_(observation) {
+BasePilot BasePilotFromName(const std::string& name) {
+  if (name == "none") return BasePilot::kNone;
+  if (name == "pid") return BasePilot::kPid;
+  throw engine::InputError("base_pilot (" + name + ") must be none or pid");
+}
+
+std::string BasePilotName(BasePilot base) { return base == BasePilot::kPid ? "pid" : "none"; }
+
+BaseCommand::BaseCommand(const BaseSpec& base, const engine::Scenario& scenario) {
+  if (base.pilot == BasePilot::kPid) {
+    pid_ = std::make_unique<PidGuidancePilot>(scenario);
+    scale_ = base.residual_scale;
+  }
+}
+
+BaseCommand::~BaseCommand() = default;
+
+int PolicyInputs(ObservationKind resolved, BasePilot base) {
+  return ObservationSize(resolved) + (base == BasePilot::kNone ? 0 : 2);
+}
+
+void BaseCommand::Observe(const engine::Observation& o) {
+  if (!pid_) return;
+  const engine::PilotAction b = pid_->Act(o);
+  base_ = Eigen::Vector2d(b.roll, b.pitch);
+}
+
+Eigen::VectorXf BaseCommand::Extend(const Eigen::VectorXf& observation) const {
+  if (!pid_) return observation;
+  Eigen::VectorXf x(observation.size() + 2);
+  x << observation, base_.cast<float>();
+  return x;
+}
+
+Eigen::Vector2d BaseCommand::Apply(const Eigen::Vector2d& residual) const {
+  return (base_ + scale_ * residual).cwiseMax(-1.0).cwiseMin(1.0);
+}
+
+LandingEnv::LandingEnv(const std::vector<std::string>& scenario_paths, ObservationKind observation, BaseSpec base)
+    : kind_(observation), base_(base) {
   if (scenario_paths.empty()) throw engine::InputError("the environment needs at least one scenario file");
   for (const auto& p : scenario_paths) specs_.push_back(scenarios::LoadScenarioSpec(p));
   // Resolve the observation from the first episode of each file; they must agree.
@@ -54,7 +93,7 @@ LandingEnv::LandingEnv(const std::vector<std::string>& scenario_paths, Observati
     resolved = k;
   }
   kind_ = resolved;
-  obs_size_ = ObservationSize(kind_);
+  obs_size_ = PolicyInputs(kind_, base_.pilot);
 }
 
 LandingEnv::~LandingEnv() = default;
@@ -66,7 +105,8 @@ void LandingEnv::Reset(int scenario, std::uint64_t seed, std::uint64_t episode) 
   pilot_every_ = std::max(1LL, std::llround(1.0 / (s.episode_spec.pilot_rate * dt)));
   others_.clear();
   for (size_t i = 0; i < s.uavs.size(); ++i) others_.emplace_back(s.episode_spec.max_tilt_deg, /*follow=*/true);
-  handoff_ = std::make_unique<BlindHandoff>(s.episode_spec.blind_height, s.episode_spec.max_tilt_deg * std::numbers::pi / 180.0);
+  handoff_ = std::make_unique<BlindHandoff>(s);
+  base_command_ = std::make_unique<BaseCommand>(base_, s);
   episode_ = std::make_unique<engine::Episode>(s);
   done_ = false;
   // A learner that starts late waits (the episode holds it) until its start time.
@@ -77,11 +117,13 @@ void LandingEnv::Reset(int scenario, std::uint64_t seed, std::uint64_t episode) 
     return;
   }
   ObserveLearner();
+  handoff_->Engaged(raw_);  // the hand-off follows the pad from the first observation
 }
 
 void LandingEnv::ObserveLearner() {
   raw_ = episode_->Observe(0);
-  obs_ = ObservationVector(raw_, kind_);
+  base_command_->Observe(raw_);
+  obs_ = base_command_->Extend(ObservationVector(raw_, kind_));
 }
 
 void LandingEnv::FlyHandoff() {
@@ -102,9 +144,10 @@ void LandingEnv::FlyHandoff() {
 EnvStep LandingEnv::Step(const Eigen::Vector2f& action) {
   if (done_) throw std::logic_error("LandingEnv::Step after the episode ended; call Reset");
   engine::Episode& ep = *episode_;
+  const Eigen::Vector2d command = base_command_->Apply(action.cast<double>());
   engine::PilotAction a;
-  a.roll = std::clamp(static_cast<double>(action.x()), -1.0, 1.0);
-  a.pitch = std::clamp(static_cast<double>(action.y()), -1.0, 1.0);
+  a.roll = command.x();
+  a.pitch = command.y();
   ep.SetAction(0, a, raw_);
   for (int i = 1; i < ep.UavCount(); ++i)
     if (ep.Active(i)) {
@@ -130,7 +173,7 @@ EnvStep LandingEnv::Step(const Eigen::Vector2f& action) {
   r.terminal = !r.truncated;
   // The final state: what the camera shows now (the pad's reward if still seen, else nothing).
   raw_ = ep.Observe(0);
-  obs_ = ObservationVector(raw_, kind_);
+  obs_ = base_command_->Extend(ObservationVector(raw_, kind_));
   if (!obs_.allFinite()) obs_.setZero();  // a non-finite end: nothing of it may reach the networks
   r.reward = raw_.target_seen && o.reason != engine::EndReason::kTargetLost
                  ? static_cast<float>(engine::PaperReward(raw_.d_norm))

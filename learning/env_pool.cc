@@ -6,11 +6,12 @@
 
 namespace alight::learning {
 
-EnvPool::EnvPool(int count, const std::vector<std::string>& paths, ObservationKind observation, int threads)
-    : threads_(std::clamp(threads, 1, count)), envs_(count), errors_(count) {
+EnvPool::EnvPool(int count, const std::vector<std::string>& paths, ObservationKind observation, int threads,
+                 BaseSpec base)
+    : threads_(std::clamp(threads, 1, count)), base_(base), envs_(count), errors_(count) {
   for (int t = 0; t <= threads_; ++t) begin_.push_back(static_cast<int>((static_cast<long long>(count) * t) / threads_));
   if (threads_ == 1) {
-    for (auto& e : envs_) e = std::make_unique<LandingEnv>(paths, observation);
+    for (auto& e : envs_) e = std::make_unique<LandingEnv>(paths, observation, base_);
     return;
   }
   // Each worker builds its own block; wait until all are built (and rethrow a build error).
@@ -47,7 +48,7 @@ EnvPool::~EnvPool() {
 void EnvPool::Worker(int t, const std::vector<std::string>* paths, ObservationKind observation) {
   for (int i = begin_[t]; i < begin_[t + 1]; ++i) {
     try {
-      envs_[i] = std::make_unique<LandingEnv>(*paths, observation);
+      envs_[i] = std::make_unique<LandingEnv>(*paths, observation, base_);
     } catch (...) {
       errors_[i] = std::current_exception();
     }

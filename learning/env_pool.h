@@ -17,7 +17,8 @@ namespace alight::learning {
 class EnvPool {
  public:
   /// `count` environments over `scenario_paths`, on `threads` threads (1: the caller's thread).
-  EnvPool(int count, const std::vector<std::string>& scenario_paths, ObservationKind observation, int threads);
+  EnvPool(int count, const std::vector<std::string>& scenario_paths, ObservationKind observation, int threads,
+          BaseSpec base = {});
   ~EnvPool();
   EnvPool(const EnvPool&) = delete;
   EnvPool& operator=(const EnvPool&) = delete;
@@ -35,6 +36,7 @@ class EnvPool {
   void RunBlock(int t);
 
   int threads_;
+  BaseSpec base_;
   std::vector<std::unique_ptr<LandingEnv>> envs_;
   std::vector<int> begin_;  // block of thread t: [begin_[t], begin_[t + 1])
   std::vector<std::thread> workers_;

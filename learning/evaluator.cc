@@ -60,6 +60,11 @@ std::vector<TrialResult> Evaluate(const std::string& path, const PilotFactory& f
           r.tilt_deg = out.touchdown.tilt_deg;
           r.time = out.t_end;
           r.target_lost = out.target_ever_lost;
+          if (out.touched_down) {
+            const engine::EpisodeSpec& e = s.episode_spec;
+            r.missed = {r.distance > e.success_radius, std::abs(r.vertical_speed) > e.max_vertical_speed,
+                        r.horizontal_speed > e.max_horizontal_speed, r.tilt_deg > e.max_tilt_at_touchdown_deg};
+          }
           r.episode_return = out.total_reward;
         }
         per_episode[k] = std::move(trials);
@@ -99,6 +104,7 @@ EvalSummary Summarise(const std::vector<TrialResult>& trials) {
     ++ends[r.end];
     ret += r.episode_return;
     lost += r.target_lost;
+    for (size_t c = 0; c < r.missed.size(); ++c) s.missed[c] += r.missed[c];
     if (r.touched_down) {
       err.push_back(r.distance);
       vz += r.vertical_speed;
@@ -187,6 +193,8 @@ std::string EvalReportJson(const std::vector<ScenarioEval>& scenarios, int episo
         << ", \"time_to_land_mean\": " << Num(s.time_to_land_mean) << ", \"return_mean\": " << Num(s.return_mean)
         << ", \"ends\": {";
       for (size_t k = 0; k < s.ends.size(); ++k) o << (k ? ", " : "") << Str(s.ends[k].first) << ": " << s.ends[k].second;
+      o << "}, \"touchdowns_missing\": {\"radius\": " << s.missed[0] << ", \"vertical_speed\": " << s.missed[1]
+        << ", \"horizontal_speed\": " << s.missed[2] << ", \"tilt\": " << s.missed[3];
       o << "}}" << (j + 1 < sc.pilots.size() ? "," : "") << "\n";
     }
     o << "    ]}" << (i + 1 < scenarios.size() ? "," : "") << "\n";
@@ -197,15 +205,17 @@ std::string EvalReportJson(const std::vector<ScenarioEval>& scenarios, int episo
 
 std::string EvalReportMarkdown(const std::vector<ScenarioEval>& scenarios, int episodes) {
   std::ostringstream o;
-  o << "| scenario | pilot | success (95 % CI) | touchdown error mean / p95 [m] | v_z / v_h [m/s] | time to land [s] | target lost |\n"
-    << "|---|---|---|---|---|---|---|\n";
+  o << "| scenario | pilot | success (95 % CI) | touchdown error mean / p95 [m] | v_z / v_h [m/s] | time to land [s] | "
+       "target lost | touchdowns missing r / v_z / v_h / tilt |\n"
+    << "|---|---|---|---|---|---|---|---|\n";
   char b[512];
   for (const auto& sc : scenarios)
     for (const auto& [name, s] : sc.pilots) {
-      std::snprintf(b, sizeof(b), "| %s | %s | %.1f %% (%.1f-%.1f) | %.2f / %.2f | %.2f / %.2f | %.1f | %.1f %% |\n",
+      std::snprintf(b, sizeof(b), "| %s | %s | %.1f %% (%.1f-%.1f) | %.2f / %.2f | %.2f / %.2f | %.1f | %.1f %% | %d / %d / %d / %d |\n",
                     sc.scenario_name.c_str(), name.c_str(), 100 * s.success_rate.value, 100 * s.success_rate.lo,
                     100 * s.success_rate.hi, s.touchdown_error.value, s.touchdown_error_p95, s.vertical_speed_mean,
-                    s.horizontal_speed_mean, s.time_to_land_mean, 100 * s.target_lost_share.value);
+                    s.horizontal_speed_mean, s.time_to_land_mean, 100 * s.target_lost_share.value, s.missed[0],
+                    s.missed[1], s.missed[2], s.missed[3]);
       o << b;
     }
   o << "\n" << episodes << " episodes per scenario, the same seeds for every pilot.\n";

@@ -3,6 +3,7 @@
 // intervals (docs/eval.md).
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -45,6 +46,9 @@ struct TrialResult {
   double tilt_deg = 0.0;
   double time = 0.0;               ///< [s] at the end
   bool target_lost = false;        ///< the pad left the view at some point (above the blind height)
+  /// Which of the task's touchdown limits this touchdown broke (all false without a touchdown):
+  /// radius, vertical speed, horizontal speed, tilt.
+  std::array<bool, 4> missed = {false, false, false, false};
   double episode_return = 0.0;     ///< sum of eq. (11)
   /// Pilot steps: t [s], then the UAV minus the pad centre [m] in W (x, y, z).
   std::vector<Eigen::Vector4d> trajectory;
@@ -67,6 +71,9 @@ struct EvalSummary {
   double time_to_land_mean = 0.0;  ///< [s] successes only
   double return_mean = 0.0;
   std::vector<std::pair<std::string, int>> ends;  ///< end reason -> count
+  /// Touchdowns that broke each limit (one may break several): radius, vertical speed,
+  /// horizontal speed, tilt.
+  std::array<int, 4> missed = {0, 0, 0, 0};
 };
 
 EvalSummary Summarise(const std::vector<TrialResult>& trials);

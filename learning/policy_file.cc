@@ -50,8 +50,14 @@ void SavePolicy(const Policy& p, const std::string& path) {
   std::ostringstream o;
   o << "# alight policy file (docs/policy-format.md): fly it with --pilot policy:FILE\n"
     << "format: alight-policy\nversion: 1\n"
-    << "observation: " << ObservationKindName(p.observation) << "\n"
-    << "inputs: " << p.actor.inputs() << "\noutputs: " << p.actor.outputs() << "\n"
+    << "observation: " << ObservationKindName(p.observation) << "\n";
+  // Absent means none: files written before residual policies stay valid.
+  if (p.base.pilot != BasePilot::kNone) {
+    std::string scale;
+    AppendFloat(&scale, p.base.residual_scale);
+    o << "base_pilot: " << BasePilotName(p.base.pilot) << "\nresidual_scale: " << scale << "\n";
+  }
+  o << "inputs: " << p.actor.inputs() << "\noutputs: " << p.actor.outputs() << "\n"
     << "normalisation:\n  mean: " << FloatList(p.obs_mean) << "\n  scale: " << FloatList(p.obs_scale)
     << "\n  clip: ";
   std::string clip;
@@ -122,11 +128,21 @@ Policy LoadPolicy(const std::string& path) {
     const std::string obs = Need(path, root, "observation").as<std::string>();
     if (obs != "paper" && obs != "extended") Bad(path, root["observation"], "observation (" + obs + ")", "must be paper or extended");
     p.observation = ObservationKindFromName(obs);
+    if (root["base_pilot"]) {
+      const std::string base = root["base_pilot"].as<std::string>();
+      if (base != "none" && base != "pid") Bad(path, root["base_pilot"], "base_pilot (" + base + ")", "must be none or pid");
+      p.base.pilot = BasePilotFromName(base);
+      p.base.residual_scale = Need(path, root, "residual_scale").as<float>();
+      if (!(p.base.residual_scale > 0.0f && p.base.residual_scale <= 1.0f))
+        Bad(path, root["residual_scale"], "residual_scale (" + root["residual_scale"].as<std::string>() + ")",
+            "must be in (0, 1]");
+    }
     const int inputs = Need(path, root, "inputs").as<int>();
     const int outputs = Need(path, root, "outputs").as<int>();
-    if (inputs != ObservationSize(p.observation))
+    if (inputs != PolicyInputs(p.observation, p.base.pilot))
       Bad(path, root["inputs"], "inputs (" + std::to_string(inputs) + ")",
-          "must be " + std::to_string(ObservationSize(p.observation)) + " for the " + obs + " observation");
+          "must be " + std::to_string(PolicyInputs(p.observation, p.base.pilot)) + " for the " + obs + " observation" +
+              (p.base.pilot == BasePilot::kNone ? "" : " and the base pilot's command"));
     if (outputs != 2) Bad(path, root["outputs"], "outputs (" + std::to_string(outputs) + ")", "must be 2 (roll, pitch)");
     const YAML::Node norm = Need(path, root, "normalisation");
     p.obs_mean = Floats(path, Need(path, norm, "mean"), "normalisation.mean", inputs);
@@ -183,12 +199,15 @@ Policy LoadPolicy(const std::string& path) {
 
 PolicyPilot::PolicyPilot(std::shared_ptr<const Policy> policy, const engine::Scenario& scenario, std::string name)
     : policy_(std::move(policy)),
-      handoff_(scenario.episode_spec.blind_height, scenario.episode_spec.max_tilt_deg * std::numbers::pi / 180.0),
+      handoff_(scenario),
+      base_(policy_->base, scenario),
       name_(std::move(name)) {}
 
 engine::PilotAction PolicyPilot::Act(const engine::Observation& o) {
   if (handoff_.Engaged(o)) return handoff_.Act(o);
-  const Eigen::Vector2f a = policy_->Act(ObservationVector(o, policy_->observation));
+  base_.Observe(o);
+  const Eigen::Vector2f residual = policy_->Act(base_.Extend(ObservationVector(o, policy_->observation)));
+  const Eigen::Vector2d a = base_.Apply(residual.cast<double>());
   engine::PilotAction act;
   act.roll = a.x();
   act.pitch = a.y();

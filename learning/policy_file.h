@@ -17,6 +17,7 @@ namespace alight::learning {
 
 struct Policy {
   ObservationKind observation = ObservationKind::kPaper;  ///< paper or extended (resolved)
+  BaseSpec base;                                          ///< what the actor's output is added to
   Mlp actor;                                              ///< tanh output: normalised roll, pitch
   Eigen::VectorXf obs_mean, obs_scale;                    ///< x_n = clip((x - mean) / scale, +-obs_clip)
   float obs_clip = 5.0f;
@@ -48,6 +49,7 @@ class PolicyPilot : public engine::Pilot {
  private:
   std::shared_ptr<const Policy> policy_;
   BlindHandoff handoff_;
+  BaseCommand base_;
   std::string name_;
 };
 

@@ -76,6 +76,8 @@ std::string DescribeConfig(const TrainConfig& c) {
     << "start_steps: " << c.start_steps << "\n"
     << "update_after: " << c.update_after << "\n"
     << "updates_per_step: " << Num(c.updates_per_step) << "\n"
+    << "actor_burn_in: " << c.actor_burn_in << "\n"
+    << "lost_penalty: " << Num(c.lost_penalty) << "\n"
     << "policy_delay: " << c.policy_delay << "\n"
     << "target_noise: " << Num(c.target_noise) << "\n"
     << "target_noise_clip: " << Num(c.target_noise_clip) << "\n"
@@ -84,6 +86,8 @@ std::string DescribeConfig(const TrainConfig& c) {
     << "ou_theta: " << Num(c.ou_theta) << "\n"
     << "running_normalisation: " << (c.running_normalisation ? "true" : "false") << "\n"
     << "observation: " << c.observation << "\n"
+    << "base_pilot: " << c.base_pilot << "\n"
+    << "residual_scale: " << Num(c.residual_scale) << "\n"
     << "episodes: " << c.episodes << "\n"
     << "envs: " << c.envs << "\n"
     << "seed: " << c.seed << "\n"
@@ -136,6 +140,10 @@ TrainConfig ParseConfig(const std::string& text, const std::string& source, cons
       else if (key == "ou_theta") c.ou_theta = v.as<float>();
       else if (key == "running_normalisation") c.running_normalisation = v.as<bool>();
       else if (key == "observation") c.observation = v.as<std::string>();
+      else if (key == "base_pilot") c.base_pilot = v.as<std::string>();
+      else if (key == "residual_scale") c.residual_scale = v.as<float>();
+      else if (key == "actor_burn_in") c.actor_burn_in = v.as<int>();
+      else if (key == "lost_penalty") c.lost_penalty = v.as<float>();
       else if (key == "episodes") c.episodes = v.as<int>();
       else if (key == "envs") c.envs = v.as<int>();
       else if (key == "seed") c.seed = v.as<std::uint64_t>();
@@ -178,6 +186,12 @@ void Validate(const TrainConfig& c) {
     Fail("validate_episodes", std::to_string(c.validate_episodes), "must be in [0, 10000]");
   if (c.observation != "scenario" && c.observation != "paper" && c.observation != "extended")
     Fail("observation", c.observation, "must be scenario, paper or extended");
+  if (!(c.lost_penalty >= -1e6f && c.lost_penalty <= 0.0f))
+    Fail("lost_penalty", Num(c.lost_penalty), "must be in [-1e6, 0]");
+  if (c.actor_burn_in < 0) Fail("actor_burn_in", std::to_string(c.actor_burn_in), "must be >= 0");
+  if (!(c.residual_scale > 0.0f && c.residual_scale <= 1.0f))
+    Fail("residual_scale", Num(c.residual_scale), "must be in (0, 1]");
+  if (c.base_pilot != "none" && c.base_pilot != "pid") Fail("base_pilot", c.base_pilot, "must be none or pid");
 }
 
 }  // namespace alight::learning

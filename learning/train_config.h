@@ -24,12 +24,19 @@ struct TrainConfig {
   float actor_lr = 1e-3f, critic_lr = 1e-3f;
   float adam_beta1 = 0.9f, adam_beta2 = 0.999f, adam_eps = 1e-8f;
   float gamma = 0.99f;
+  /// Added to the reward of the step on which the pad leaves the view (0: eq. 11 alone, the paper's).
+  /// Eq. (11) is negative near the image edges, so without it ending the episode by losing the pad
+  /// is worth more to the learner than staying near an edge (docs/training.md).
+  float lost_penalty = 0.0f;
   float tau = 0.005f;           ///< target network soft update
   int batch = 128;
   int buffer_capacity = 400000;
   int start_steps = 0;          ///< uniform random actions before the policy acts
   int update_after = 2000;      ///< transitions in the buffer before the first update
   float updates_per_step = 0.5f;  ///< gradient steps per environment step
+  /// Gradient steps that train only the critics before the actor learns (the burn-in of residual
+  /// policy learning, Silver et al. 2018: a good initial actor is not spoiled by an untrained critic).
+  int actor_burn_in = 0;
   // TD3.
   int policy_delay = 2;
   float target_noise = 0.2f, target_noise_clip = 0.5f;
@@ -42,6 +49,10 @@ struct TrainConfig {
   bool running_normalisation = false;
   // The run.
   std::string observation = "scenario";  ///< scenario, paper or extended
+  /// none, or pid: the actor learns a residual added to the PID baseline's command (docs/training.md)
+  std::string base_pilot = "none";
+  /// With a base pilot: the command is base + residual_scale * the actor's output, in (0, 1].
+  float residual_scale = 1.0f;
   int episodes = 1000;
   int envs = 8;                  ///< environments stepped together (results depend on this, not on threads)
   std::uint64_t seed = 1;

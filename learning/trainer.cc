@@ -211,6 +211,7 @@ Policy MakePolicy(const Agent& agent, const Normaliser& norm, ObservationKind ki
                   const TrainOptions& o, const RunState& st) {
   Policy p;
   p.observation = kind;
+  p.base = {BasePilotFromName(c.base_pilot), c.residual_scale};
   p.actor = agent.actor();
   p.obs_mean = norm.mean();
   p.obs_scale = norm.scale();
@@ -241,7 +242,8 @@ TrainResult Train(const TrainConfig& config_in, const TrainOptions& o) {
     f.Commit();
   }
 
-  EnvPool pool(c.envs, o.scenarios, ObservationKindFromName(c.observation), o.threads);
+  const BaseSpec base = {BasePilotFromName(c.base_pilot), c.residual_scale};
+  EnvPool pool(c.envs, o.scenarios, ObservationKindFromName(c.observation), o.threads, base);
   const ObservationKind kind = pool.env(0).observation_kind();
   const int obs_size = pool.env(0).observation_size(), act_size = 2;
   const int scen_count = pool.env(0).scenario_count();
@@ -257,6 +259,10 @@ TrainResult Train(const TrainConfig& config_in, const TrainOptions& o) {
     if (init.observation != kind)
       throw engine::InputError(o.init_policy + ": observation (" + ObservationKindName(init.observation) +
                                ") must be the run's (" + ObservationKindName(kind) + ")");
+    if (init.base != base)
+      throw engine::InputError(o.init_policy + ": base_pilot (" + BasePilotName(init.base.pilot) + ", residual_scale " +
+                               std::to_string(init.base.residual_scale) + ") must be the run's (" + c.base_pilot +
+                               ", " + std::to_string(c.residual_scale) + ")");
     try {
       agent.InitActor(init.actor);
     } catch (const std::invalid_argument&) {
@@ -348,7 +354,11 @@ TrainResult Train(const TrainConfig& config_in, const TrainOptions& o) {
       for (int i = 0; i < n; ++i) {
         if (!active[i]) continue;
         const LandingEnv& env = pool.env(i);
-        buffer.Add(prev[i], actions.col(column[i]), steps[i].reward, env.observation(), steps[i].terminal);
+        // The learner's reward: eq. (11), plus lost_penalty when the pad left the view (the metrics keep
+        // eq. (11)'s return).
+        const bool lost = steps[i].terminal && env.outcome().reason == engine::EndReason::kTargetLost;
+        const float learner_reward = steps[i].reward + (lost ? c.lost_penalty : 0.0f);
+        buffer.Add(prev[i], actions.col(column[i]), learner_reward, env.observation(), steps[i].terminal);
         if (c.running_normalisation) norm.Update(prev[i]);
         returns[i] += steps[i].reward;
         ++pilot_steps[i];

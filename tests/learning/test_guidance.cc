@@ -1,0 +1,180 @@
+// The camera pilots' shared parts: the pad estimate against the truth, the terminal guidance on a
+// moving truck, residual policies over the PID baseline, the actor's burn-in, and the evaluator's
+// per-limit touchdown counts.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <filesystem>
+
+#include "learning/agent.h"
+#include "learning/baselines.h"
+#include "learning/env.h"
+#include "learning/evaluator.h"
+#include "learning/pad_estimator.h"
+#include "learning/policy_file.h"
+#include "learning/train_config.h"
+#include "scenarios/scenario_file.h"
+
+using namespace alight;
+using namespace alight::learning;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string Library(const std::string& name) { return std::string(ALIGHT_SOURCE_DIR) + "/scenarios/library/" + name; }
+
+// The true pad-from-UAV offset and relative velocity in heading axes (forward, left).
+Eigen::Vector2d ToHeading(const Eigen::Vector3d& w, double yaw) {
+  const double c = std::cos(yaw), s = std::sin(yaw);
+  return {c * w.x() + s * w.y(), -s * w.x() + c * w.y()};
+}
+
+// Flies the true-state pilot through the environment, calling fn on every observation.
+template <class Fn>
+const engine::UavOutcome& FlyCheater(LandingEnv* env, const std::string& file, std::uint64_t seed, std::uint64_t episode,
+                                     Fn fn) {
+  env->Reset(0, seed, episode);
+  StateFeedbackPilot cheat(scenarios::LoadScenario(Library(file), seed, episode));
+  while (!env->done()) {
+    fn(env->raw_observation());
+    const engine::PilotAction a = cheat.Act(env->raw_observation());
+    env->Step(Eigen::Vector2f(static_cast<float>(a.roll), static_cast<float>(a.pitch)));
+  }
+  return env->outcome();
+}
+
+}  // namespace
+
+TEST_CASE("The pad estimate follows the truth on a moving truck in turbulence", "[learning][guidance]") {
+  const std::string file = "truck_moderate_turbulence.yaml";
+  LandingEnv env({Library(file)}, ObservationKind::kScenario);
+  PadEstimator pad(scenarios::LoadScenario(Library(file), 3, 1));
+  double pos_sq = 0.0, vel_sq = 0.0;
+  int n = 0;
+  FlyCheater(&env, file, 3, 1, [&](const engine::Observation& o) {
+    pad.Update(o);
+    if (o.t < 2.0 || !pad.HasFix()) return;  // the deck-velocity filter settles in about a second
+    const double yaw = o.euler[2];
+    pos_sq += (pad.RelativePosition() - ToHeading(o.pad_W - o.p_W, yaw)).squaredNorm();
+    vel_sq += (pad.RelativeVelocity() - ToHeading(o.pad_v_W - o.v_W, yaw)).squaredNorm();
+    ++n;
+  });
+  REQUIRE(n > 100);
+  // Measured: about 2 cm and 4 cm/s (0.5 px noise, 50 ms latency, 5 m/s deck, 0.02 m/s velocity noise).
+  CHECK(std::sqrt(pos_sq / n) < 0.1);
+  CHECK(std::sqrt(vel_sq / n) < 0.15);
+}
+
+TEST_CASE("The terminal guidance lands on the moving truck from where the approach leaves it", "[learning][guidance]") {
+  // The true-state pilot brings the UAV to the blind height; the hand-off lands it on a 5 m/s deck.
+  const std::string file = "truck_moderate_turbulence.yaml";
+  LandingEnv env({Library(file)}, ObservationKind::kScenario);
+  int landed = 0;
+  for (std::uint64_t episode = 0; episode < 6; ++episode) {
+    const engine::UavOutcome& out = FlyCheater(&env, file, 11, episode, [](const engine::Observation&) {});
+    landed += out.touched_down && out.touchdown.success;
+  }
+  // Measured 6 of 6; the velocity hold it replaced landed about half of such episodes.
+  CHECK(landed >= 5);
+}
+
+TEST_CASE("A residual policy adds its output to the PID's command", "[learning][guidance]") {
+  const engine::Scenario s = scenarios::LoadScenario(Library("paper_moving_target.yaml"), 1, 0);
+  LandingEnv env({Library("paper_moving_target.yaml")}, ObservationKind::kPaper);
+  env.Reset(0, 1, 0);
+  PidGuidancePilot pid(s);
+  BaseCommand none({}, s), base({BasePilot::kPid, 0.5f}, s);
+  const engine::Observation& o = env.raw_observation();
+  const Eigen::Vector2d r(0.1, -0.2);  // times the residual scale 0.5
+  const engine::PilotAction p = pid.Act(o);
+  base.Observe(o);
+  none.Observe(o);
+  const Eigen::Vector2d sum = base.Apply(r);
+  CHECK(base.Extend(Eigen::VectorXf::Zero(9)).size() == 11);
+  CHECK(base.Extend(Eigen::VectorXf::Zero(9))[10] == static_cast<float>(p.pitch));
+  CHECK(none.Extend(Eigen::VectorXf::Zero(9)).size() == 9);
+  CHECK(sum.x() == Approx(std::clamp(p.roll + 0.05, -1.0, 1.0)));
+  CHECK(sum.y() == Approx(std::clamp(p.pitch - 0.1, -1.0, 1.0)));
+  CHECK(none.Apply(Eigen::Vector2d(3.0, -0.2)) == Eigen::Vector2d(1.0, -0.2));  // clipped
+  CHECK(BasePilotFromName("pid") == BasePilot::kPid);
+  CHECK_THROWS_WITH(BasePilotFromName("lqr"), Catch::Contains("base_pilot (lqr)"));
+
+  // The policy file keeps the base pilot; a zero actor over the PID flies exactly the PID.
+  Policy zero;
+  zero.observation = ObservationKind::kPaper;
+  zero.base = {BasePilot::kPid, 0.25f};
+  zero.actor = Mlp(11, {{4, Activation::kRelu}, {2, Activation::kTanh}});
+  zero.obs_mean = Eigen::VectorXf::Zero(11);
+  zero.obs_scale = Eigen::VectorXf::Ones(11);
+  const fs::path dir = fs::temp_directory_path() / ("alight_test_guidance_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  SavePolicy(zero, (dir / "zero.yaml").string());
+  const auto loaded = std::make_shared<const Policy>(LoadPolicy((dir / "zero.yaml").string()));
+  CHECK(loaded->base == BaseSpec{BasePilot::kPid, 0.25f});
+  const PilotFactory as_policy = [&](const engine::Scenario& sc, int) { return std::make_unique<PolicyPilot>(loaded, sc); };
+  const PilotFactory as_pid = [](const engine::Scenario& sc, int) { return std::make_unique<PidGuidancePilot>(sc); };
+  EvalOptions eo;
+  eo.episodes = 3;
+  const auto a = Evaluate(Library("paper_moving_target.yaml"), as_policy, eo);
+  const auto b = Evaluate(Library("paper_moving_target.yaml"), as_pid, eo);
+  for (size_t i = 0; i < a.size(); ++i) CHECK(a[i].distance == b[i].distance);
+  fs::remove_all(dir);
+}
+
+TEST_CASE("During the actor's burn-in only the critics learn", "[learning][agents]") {
+  TrainConfig c;
+  c.actor_hidden = {8};
+  c.critic_hidden = {8};
+  c.batch = 16;
+  c.actor_burn_in = 20;
+  Agent agent(2, 1, c, 3);
+  ReplayBuffer buffer(1000, 2, 1);
+  Normaliser norm(2);
+  Rng rng(1);
+  for (int i = 0; i < 200; ++i) {
+    const Eigen::Vector2f s(static_cast<float>(rng.Uniform(-1, 1)), static_cast<float>(rng.Uniform(-1, 1)));
+    Eigen::VectorXf a(1);
+    a << static_cast<float>(rng.Uniform(-1, 1));
+    buffer.Add(s, a, -s.squaredNorm(), s, false);
+  }
+  const Eigen::Vector2f probe(0.3f, -0.4f);
+  Eigen::MatrixXf before, during, after;
+  agent.Act(probe, &before);
+  for (int i = 0; i < 20; ++i) agent.Update(buffer, norm);
+  agent.Act(probe, &during);
+  for (int i = 0; i < 20; ++i) agent.Update(buffer, norm);
+  agent.Act(probe, &after);
+  CHECK(during(0, 0) == before(0, 0));
+  CHECK(after(0, 0) != before(0, 0));
+  CHECK_THROWS_WITH(Validate([] { TrainConfig b; b.actor_burn_in = -1; return b; }()), Catch::Contains("actor_burn_in"));
+  CHECK_THROWS_WITH(Validate([] { TrainConfig b; b.lost_penalty = 5; return b; }()), Catch::Contains("lost_penalty"));
+  CHECK_THROWS_WITH(Validate([] { TrainConfig b; b.base_pilot = "lqr"; return b; }()), Catch::Contains("base_pilot"));
+  // The new keys survive the config's text form.
+  TrainConfig k;
+  k.base_pilot = "pid";
+  k.actor_burn_in = 123;
+  k.lost_penalty = -50.0f;
+  const TrainConfig back = ParseConfig(DescribeConfig(k), "test");
+  CHECK(back.base_pilot == "pid");
+  CHECK(back.actor_burn_in == 123);
+  CHECK(back.lost_penalty == -50.0f);
+}
+
+TEST_CASE("The evaluator counts which touchdown limit each failed landing broke", "[learning][eval]") {
+  std::vector<TrialResult> t(3);
+  t[0].touched_down = t[1].touched_down = true;
+  t[0].missed = {true, false, false, true};
+  t[1].missed = {true, false, true, false};
+  const EvalSummary s = Summarise(t);
+  CHECK(s.missed == std::array<int, 4>{2, 0, 1, 1});
+  // From real episodes: a success breaks no limit, a touchdown that is not a success (with the pad in
+  // view throughout) breaks at least one.
+  const PilotFactory hold = [](const engine::Scenario& sc, int) { return std::make_unique<engine::HoldPilot>(sc.episode_spec.max_tilt_deg); };
+  EvalOptions eo;
+  eo.episodes = 4;
+  for (const auto& r : Evaluate(Library("paper_moving_target.yaml"), hold, eo)) {
+    const bool any = r.missed[0] || r.missed[1] || r.missed[2] || r.missed[3];
+    if (r.success) CHECK(!any);
+    if (r.touched_down && !r.success && !r.target_lost) CHECK(any);
+  }
+}
