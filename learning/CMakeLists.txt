@@ -2,6 +2,7 @@
 # the classical baseline pilots, policy files and ONNX export.
 set(ALIGHT_LEARNING_SOURCES
   mlp.cc
+  policy_input.cc
   env.cc
   env_pool.cc
   train_config.cc

@@ -139,9 +139,19 @@ UpdateStats Agent::Update(const ReplayBuffer& buffer, const Normaliser& norm) {
       pi_ = actor_.Forward(s_);
       const Eigen::MatrixXf& q = critics_[0].Forward(s_, pi_);
       stats.actor_q = q.mean();
+      const float q_abs = q.array().abs().mean();
       dq_.setConstant(1, n, -1.0f / static_cast<float>(n));
       const Eigen::MatrixXf& da = critics_[0].Backward(dq_, false);
-      actor_.Backward(da, actor_grad_.data());
+      if (c.bc_alpha > 0.0f) {
+        // TD3+BC (Fujimoto and Gu 2021): maximise lambda Q(s, pi(s)) - (pi(s) - a)^2, lambda = alpha /
+        // mean |Q|: the actor stays near the actions in the buffer (demonstrations, its own past), where
+        // the critic has seen data, instead of chasing the critic's extrapolation.
+        const float lambda = c.bc_alpha / std::max(1e-6f, q_abs);
+        bc_da_ = lambda * da + (2.0f / static_cast<float>(n)) * (pi_ - a_);
+        actor_.Backward(bc_da_, actor_grad_.data());
+      } else {
+        actor_.Backward(da, actor_grad_.data());
+      }
       actor_opt_.Step(actor_.params(), actor_grad_.data());
       actor_target_.SoftUpdate(actor_, c.tau);
     }

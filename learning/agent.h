@@ -95,7 +95,7 @@ class Agent {
   Rng rng_;
   long long updates_ = 0;
   // Batch workspace (no allocation once sized).
-  Eigen::MatrixXf s_, a_, s2_, a2_, noise_, q_target_, dq_, pi_;
+  Eigen::MatrixXf s_, a_, s2_, a2_, noise_, q_target_, dq_, pi_, bc_da_;
   Eigen::RowVectorXf r_, d_;
 };
 

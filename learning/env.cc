@@ -12,72 +12,6 @@
 
 namespace alight::learning {
 
-ObservationKind ObservationKindFromName(const std::string& name) {
-  if (name == "scenario") return ObservationKind::kScenario;
-  if (name == "paper") return ObservationKind::kPaper;
-  if (name == "extended") return ObservationKind::kExtended;
-  throw engine::InputError("observation (" + name + ") must be scenario, paper or extended");
-}
-
-std::string ObservationKindName(ObservationKind kind) {
-  switch (kind) {
-    case ObservationKind::kScenario: return "scenario";
-    case ObservationKind::kPaper: return "paper";
-    case ObservationKind::kExtended: return "extended";
-  }
-  return "?";
-}
-
-int ObservationSize(ObservationKind resolved) { return resolved == ObservationKind::kExtended ? 13 : 9; }
-
-ObservationKind Resolve(ObservationKind kind, const engine::Scenario& scenario) {
-  if (kind != ObservationKind::kScenario) return kind;
-  return scenario.episode_spec.observation == "extended" ? ObservationKind::kExtended : ObservationKind::kPaper;
-}
-
-Eigen::VectorXf ObservationVector(const engine::Observation& o, ObservationKind resolved) {
-  if (resolved == ObservationKind::kExtended) return o.extended.cast<float>();
-  return o.paper.cast<float>();
-}
-
-BasePilot BasePilotFromName(const std::string& name) {
-  if (name == "none") return BasePilot::kNone;
-  if (name == "pid") return BasePilot::kPid;
-  throw engine::InputError("base_pilot (" + name + ") must be none or pid");
-}
-
-std::string BasePilotName(BasePilot base) { return base == BasePilot::kPid ? "pid" : "none"; }
-
-BaseCommand::BaseCommand(const BaseSpec& base, const engine::Scenario& scenario) {
-  if (base.pilot == BasePilot::kPid) {
-    pid_ = std::make_unique<PidGuidancePilot>(scenario);
-    scale_ = base.residual_scale;
-  }
-}
-
-BaseCommand::~BaseCommand() = default;
-
-int PolicyInputs(ObservationKind resolved, BasePilot base) {
-  return ObservationSize(resolved) + (base == BasePilot::kNone ? 0 : 2);
-}
-
-void BaseCommand::Observe(const engine::Observation& o) {
-  if (!pid_) return;
-  const engine::PilotAction b = pid_->Act(o);
-  base_ = Eigen::Vector2d(b.roll, b.pitch);
-}
-
-Eigen::VectorXf BaseCommand::Extend(const Eigen::VectorXf& observation) const {
-  if (!pid_) return observation;
-  Eigen::VectorXf x(observation.size() + 2);
-  x << observation, base_.cast<float>();
-  return x;
-}
-
-Eigen::Vector2d BaseCommand::Apply(const Eigen::Vector2d& residual) const {
-  return (base_ + scale_ * residual).cwiseMax(-1.0).cwiseMin(1.0);
-}
-
 LandingEnv::LandingEnv(const std::vector<std::string>& scenario_paths, ObservationKind observation, BaseSpec base)
     : kind_(observation), base_(base) {
   if (scenario_paths.empty()) throw engine::InputError("the environment needs at least one scenario file");
@@ -106,7 +40,8 @@ void LandingEnv::Reset(int scenario, std::uint64_t seed, std::uint64_t episode) 
   others_.clear();
   for (size_t i = 0; i < s.uavs.size(); ++i) others_.emplace_back(s.episode_spec.max_tilt_deg, /*follow=*/true);
   handoff_ = std::make_unique<BlindHandoff>(s);
-  base_command_ = std::make_unique<BaseCommand>(base_, s);
+  input_ = std::make_unique<PolicyInput>(kind_, base_, s);
+  demo_ = std::make_unique<PidGuidancePilot>(s);
   episode_ = std::make_unique<engine::Episode>(s);
   done_ = false;
   // A learner that starts late waits (the episode holds it) until its start time.
@@ -122,8 +57,7 @@ void LandingEnv::Reset(int scenario, std::uint64_t seed, std::uint64_t episode) 
 
 void LandingEnv::ObserveLearner() {
   raw_ = episode_->Observe(0);
-  base_command_->Observe(raw_);
-  obs_ = base_command_->Extend(ObservationVector(raw_, kind_));
+  obs_ = input_->Observe(raw_);
 }
 
 void LandingEnv::FlyHandoff() {
@@ -141,10 +75,15 @@ void LandingEnv::FlyHandoff() {
   }
 }
 
+Eigen::Vector2f LandingEnv::DemoAction() {
+  const engine::PilotAction a = demo_->Act(raw_);
+  return Eigen::Vector2f(static_cast<float>(a.roll), static_cast<float>(a.pitch));
+}
+
 EnvStep LandingEnv::Step(const Eigen::Vector2f& action) {
   if (done_) throw std::logic_error("LandingEnv::Step after the episode ended; call Reset");
   engine::Episode& ep = *episode_;
-  const Eigen::Vector2d command = base_command_->Apply(action.cast<double>());
+  const Eigen::Vector2d command = input_->Command(action.cast<double>());
   engine::PilotAction a;
   a.roll = command.x();
   a.pitch = command.y();
@@ -173,7 +112,7 @@ EnvStep LandingEnv::Step(const Eigen::Vector2f& action) {
   r.terminal = !r.truncated;
   // The final state: what the camera shows now (the pad's reward if still seen, else nothing).
   raw_ = ep.Observe(0);
-  obs_ = base_command_->Extend(ObservationVector(raw_, kind_));
+  obs_ = input_->Observe(raw_);
   if (!obs_.allFinite()) obs_.setZero();  // a non-finite end: nothing of it may reach the networks
   r.reward = raw_.target_seen && o.reason != engine::EndReason::kTargetLost
                  ? static_cast<float>(engine::PaperReward(raw_.d_norm))

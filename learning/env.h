@@ -13,56 +13,10 @@
 
 #include "engine/episode.h"
 #include "learning/handoff.h"
+#include "learning/policy_input.h"
 #include "scenarios/scenario_spec.h"
 
 namespace alight::learning {
-
-/// Which observation vector the pilot sees.
-enum class ObservationKind { kScenario, kPaper, kExtended };
-ObservationKind ObservationKindFromName(const std::string& name);  ///< "scenario", "paper", "extended"
-std::string ObservationKindName(ObservationKind kind);
-/// The size of the vector for `kind` once resolved (paper 9, extended 13).
-int ObservationSize(ObservationKind resolved);
-/// Resolves kScenario against a scenario's task.observation.
-ObservationKind Resolve(ObservationKind kind, const engine::Scenario& scenario);
-/// The observation vector of `kind` (resolved) as floats.
-Eigen::VectorXf ObservationVector(const engine::Observation& o, ObservationKind resolved);
-
-/// What the actor's output is added to (residual policy learning: Silver et al. 2018, Johannink et
-/// al. 2019): nothing, or the PID baseline's command for the same observation.
-enum class BasePilot { kNone, kPid };
-BasePilot BasePilotFromName(const std::string& name);  ///< "none", "pid"
-std::string BasePilotName(BasePilot base);
-/// The base pilot and the size of the residual: the command is base + residual_scale * actor output.
-struct BaseSpec {
-  BasePilot pilot = BasePilot::kNone;
-  float residual_scale = 1.0f;  ///< (0, 1]; a small residual keeps an untrained critic from spoiling the base
-  bool operator==(const BaseSpec&) const = default;
-};
-
-/// The actor's input size: the observation's, plus the base pilot's command (2) when there is one.
-int PolicyInputs(ObservationKind resolved, BasePilot base);
-
-/// The base pilot's part of the command, kept per episode (the PID has state). A residual actor also
-/// sees the base command: the PID's integral and deck-velocity estimate are state the observation
-/// does not hold, and its command carries them.
-class BaseCommand {
- public:
-  BaseCommand(const BaseSpec& base, const engine::Scenario& scenario);
-  ~BaseCommand();
-  /// Runs the base pilot on this pilot step's observation (once per step, in order).
-  void Observe(const engine::Observation& o);
-  /// The observation vector with the base command appended (unchanged without a base pilot).
-  Eigen::VectorXf Extend(const Eigen::VectorXf& observation) const;
-  /// The command (roll, pitch): the base command plus residual_scale times the actor's output,
-  /// clipped to [-1, 1] (without a base pilot: the actor's output, clipped).
-  Eigen::Vector2d Apply(const Eigen::Vector2d& residual) const;
-
- private:
-  std::unique_ptr<engine::Pilot> pid_;
-  double scale_ = 1.0;
-  Eigen::Vector2d base_ = Eigen::Vector2d::Zero();
-};
 
 struct EnvStep {
   float reward = 0.0f;     ///< eq. (11) of the observation after the step (0 when the pad is not seen)
@@ -94,6 +48,9 @@ class LandingEnv {
   const engine::Observation& raw_observation() const { return raw_; }
   /// Applies the normalised (roll, pitch) action for one pilot period.
   EnvStep Step(const Eigen::Vector2f& action);
+  /// The PID baseline's command for the current observation (demonstrations): call it at every step
+  /// of an episode or at none (the PID keeps state from step to step).
+  Eigen::Vector2f DemoAction();
 
   bool done() const { return done_; }
   const engine::Episode& episode() const { return *episode_; }
@@ -110,7 +67,8 @@ class LandingEnv {
   std::vector<engine::HoldPilot> others_;
   std::unique_ptr<BlindHandoff> handoff_;
   BaseSpec base_;
-  std::unique_ptr<BaseCommand> base_command_;
+  std::unique_ptr<PolicyInput> input_;
+  std::unique_ptr<engine::Pilot> demo_;
   long long pilot_every_ = 50;
   engine::Observation raw_;
   Eigen::VectorXf obs_;

@@ -126,7 +126,8 @@ Policy LoadPolicy(const std::string& path) {
     if (Need(path, root, "version").as<int>() != 1) Bad(path, root["version"], "version", "must be 1");
     Policy p;
     const std::string obs = Need(path, root, "observation").as<std::string>();
-    if (obs != "paper" && obs != "extended") Bad(path, root["observation"], "observation (" + obs + ")", "must be paper or extended");
+    if (obs != "paper" && obs != "extended" && obs != "estimated")
+      Bad(path, root["observation"], "observation (" + obs + ")", "must be paper, extended or estimated");
     p.observation = ObservationKindFromName(obs);
     if (root["base_pilot"]) {
       const std::string base = root["base_pilot"].as<std::string>();
@@ -200,14 +201,13 @@ Policy LoadPolicy(const std::string& path) {
 PolicyPilot::PolicyPilot(std::shared_ptr<const Policy> policy, const engine::Scenario& scenario, std::string name)
     : policy_(std::move(policy)),
       handoff_(scenario),
-      base_(policy_->base, scenario),
+      input_(policy_->observation, policy_->base, scenario),
       name_(std::move(name)) {}
 
 engine::PilotAction PolicyPilot::Act(const engine::Observation& o) {
   if (handoff_.Engaged(o)) return handoff_.Act(o);
-  base_.Observe(o);
-  const Eigen::Vector2f residual = policy_->Act(base_.Extend(ObservationVector(o, policy_->observation)));
-  const Eigen::Vector2d a = base_.Apply(residual.cast<double>());
+  const Eigen::Vector2f out = policy_->Act(input_.Observe(o));
+  const Eigen::Vector2d a = input_.Command(out.cast<double>());
   engine::PilotAction act;
   act.roll = a.x();
   act.pitch = a.y();

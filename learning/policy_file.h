@@ -49,7 +49,7 @@ class PolicyPilot : public engine::Pilot {
  private:
   std::shared_ptr<const Policy> policy_;
   BlindHandoff handoff_;
-  BaseCommand base_;
+  PolicyInput input_;
   std::string name_;
 };
 

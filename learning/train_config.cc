@@ -77,6 +77,8 @@ std::string DescribeConfig(const TrainConfig& c) {
     << "update_after: " << c.update_after << "\n"
     << "updates_per_step: " << Num(c.updates_per_step) << "\n"
     << "actor_burn_in: " << c.actor_burn_in << "\n"
+    << "demo_episodes: " << c.demo_episodes << "\n"
+    << "bc_alpha: " << Num(c.bc_alpha) << "\n"
     << "lost_penalty: " << Num(c.lost_penalty) << "\n"
     << "policy_delay: " << c.policy_delay << "\n"
     << "target_noise: " << Num(c.target_noise) << "\n"
@@ -143,6 +145,8 @@ TrainConfig ParseConfig(const std::string& text, const std::string& source, cons
       else if (key == "base_pilot") c.base_pilot = v.as<std::string>();
       else if (key == "residual_scale") c.residual_scale = v.as<float>();
       else if (key == "actor_burn_in") c.actor_burn_in = v.as<int>();
+      else if (key == "demo_episodes") c.demo_episodes = v.as<int>();
+      else if (key == "bc_alpha") c.bc_alpha = v.as<float>();
       else if (key == "lost_penalty") c.lost_penalty = v.as<float>();
       else if (key == "episodes") c.episodes = v.as<int>();
       else if (key == "envs") c.envs = v.as<int>();
@@ -184,10 +188,15 @@ void Validate(const TrainConfig& c) {
   if (c.checkpoint_every < 1) Fail("checkpoint_every", std::to_string(c.checkpoint_every), "must be >= 1");
   if (c.validate_episodes < 0 || c.validate_episodes > 10000)
     Fail("validate_episodes", std::to_string(c.validate_episodes), "must be in [0, 10000]");
-  if (c.observation != "scenario" && c.observation != "paper" && c.observation != "extended")
-    Fail("observation", c.observation, "must be scenario, paper or extended");
+  if (c.observation != "scenario" && c.observation != "paper" && c.observation != "extended" &&
+      c.observation != "estimated")
+    Fail("observation", c.observation, "must be scenario, paper, extended or estimated");
   if (!(c.lost_penalty >= -1e6f && c.lost_penalty <= 0.0f))
     Fail("lost_penalty", Num(c.lost_penalty), "must be in [-1e6, 0]");
+  if (!(c.bc_alpha >= 0.0f && c.bc_alpha <= 1e6f)) Fail("bc_alpha", Num(c.bc_alpha), "must be in [0, 1e6]");
+  if (c.demo_episodes < 0) Fail("demo_episodes", std::to_string(c.demo_episodes), "must be >= 0");
+  if (c.demo_episodes > 0 && c.base_pilot != "none")
+    Fail("demo_episodes", std::to_string(c.demo_episodes), "must be 0 with a base pilot (its actions are residuals)");
   if (c.actor_burn_in < 0) Fail("actor_burn_in", std::to_string(c.actor_burn_in), "must be >= 0");
   if (!(c.residual_scale > 0.0f && c.residual_scale <= 1.0f))
     Fail("residual_scale", Num(c.residual_scale), "must be in (0, 1]");

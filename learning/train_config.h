@@ -32,11 +32,15 @@ struct TrainConfig {
   int batch = 128;
   int buffer_capacity = 400000;
   int start_steps = 0;          ///< uniform random actions before the policy acts
+  int demo_episodes = 0;        ///< the first episodes are flown by the PID baseline (demonstrations)
   int update_after = 2000;      ///< transitions in the buffer before the first update
   float updates_per_step = 0.5f;  ///< gradient steps per environment step
   /// Gradient steps that train only the critics before the actor learns (the burn-in of residual
   /// policy learning, Silver et al. 2018: a good initial actor is not spoiled by an untrained critic).
   int actor_burn_in = 0;
+  /// > 0: TD3+BC's alpha (Fujimoto and Gu 2021): the actor's loss adds (pi(s) - a)^2 over the buffer's
+  /// actions, its Q term scaled by alpha / mean |Q| (2.5 in the paper). 0: plain TD3/DDPG.
+  float bc_alpha = 0.0f;
   // TD3.
   int policy_delay = 2;
   float target_noise = 0.2f, target_noise_clip = 0.5f;

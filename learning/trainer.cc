@@ -322,7 +322,14 @@ TrainResult Train(const TrainConfig& config_in, const TrainOptions& o) {
       for (int i = 0; i < n; ++i)
         if (active[i]) obs_batch.col(column[i]) = pool.env(i).observation();
       const bool random = st.env_steps < c.start_steps;
-      if (!random) {
+      // Demonstration rounds: the PID baseline flies (with the exploration noise), the learner learns
+      // from its transitions off-policy.
+      const bool demo = first < c.demo_episodes;
+      if (demo) {
+        actions.resize(act_size, count);
+        for (int i = 0; i < n; ++i)
+          if (active[i]) actions.col(column[i]) = pool.env(i).DemoAction();
+      } else if (!random) {
         Eigen::MatrixXf normed = obs_batch;
         norm.Apply(&normed);
         agent.Act(normed, &actions);
@@ -332,7 +339,7 @@ TrainResult Train(const TrainConfig& config_in, const TrainOptions& o) {
       for (int i = 0; i < n; ++i) {
         if (!active[i]) continue;
         auto a = actions.col(column[i]);
-        if (random) {
+        if (random && !demo) {
           for (int k = 0; k < act_size; ++k) a[k] = static_cast<float>(noise_rng[i].Uniform(-1.0, 1.0));
         } else if (c.exploration == Exploration::kGaussian) {
           for (int k = 0; k < act_size; ++k) a[k] += c.exploration_sigma * static_cast<float>(noise_rng[i].Normal());

@@ -429,7 +429,7 @@ void ParseTask(Fields& f, const YAML::Node& n, engine::EpisodeSpec* e) {
   f.Num(n, tp, "max_tilt_deg", &e->max_tilt_deg, 1, 45);
   f.Bool(n, tp, "end_on_target_lost", &e->end_on_target_lost);
   f.Num(n, tp, "blind_height", &e->blind_height, 0, 100);
-  e->observation = f.Enum(n, tp, "observation", {"paper", "extended"}, e->observation);
+  e->observation = f.Enum(n, tp, "observation", {"paper", "extended", "estimated"}, e->observation);
   if (const YAML::Node s = n["success"]) {
     const std::string sp = "task.success";
     f.r().RequireMap(s, sp, {"radius", "max_vertical_speed", "max_horizontal_speed", "max_tilt_deg"});

@@ -2,6 +2,7 @@
 // fixed number of updates.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 
 #include "learning/agent.h"
@@ -91,4 +92,37 @@ TEST_CASE("TD3 (6,000 updates) and DDPG (12,000) learn the double integrator", "
     INFO(AlgoName(algo) << " return " << ret);
     CHECK(ret > -8.0);
   }
+}
+
+TEST_CASE("TD3+BC with a vanishing Q weight clones the demonstrations in the buffer", "[learning][agents]") {
+  // Demonstrations of u = clip(-x - 1.5 v) on random states: the actor's loss is then
+  // (pi(s) - a)^2 and it must reproduce the demonstrator.
+  TrainConfig c;
+  c.actor_hidden = {32, 32};
+  c.critic_hidden = {32, 32};
+  c.bc_alpha = 1e-6f;
+  c.policy_delay = 1;
+  c.actor_lr = 3e-3f;
+  Agent agent(2, 1, c, 7);
+  ReplayBuffer buffer(4000, 2, 1);
+  Normaliser norm(2);
+  Rng rng(3);
+  auto demo = [](float x, float v) { return std::clamp(-x - 1.5f * v, -1.0f, 1.0f); };
+  for (int i = 0; i < 4000; ++i) {
+    const Eigen::Vector2f s(static_cast<float>(rng.Uniform(-1, 1)), static_cast<float>(rng.Uniform(-1, 1)));
+    Eigen::VectorXf a(1);
+    a << demo(s.x(), s.y());
+    buffer.Add(s, a, 0.0f, s, true);
+  }
+  for (int i = 0; i < 3000; ++i) agent.Update(buffer, norm);
+  double err = 0.0;
+  int n = 0;
+  for (float x = -0.8f; x <= 0.8f; x += 0.4f)
+    for (float v = -0.8f; v <= 0.8f; v += 0.4f) {
+      Eigen::MatrixXf a;
+      agent.Act(Eigen::Vector2f(x, v), &a);
+      err += std::abs(a(0, 0) - demo(x, v));
+      ++n;
+    }
+  CHECK(err / n < 0.1);
 }

@@ -65,17 +65,37 @@ TEST_CASE("The pad estimate follows the truth on a moving truck in turbulence", 
   CHECK(std::sqrt(vel_sq / n) < 0.15);
 }
 
+TEST_CASE("The estimated observation carries the pad estimate's relative velocity", "[learning][guidance]") {
+  const std::string file = "truck_moderate_turbulence.yaml";
+  const engine::Scenario s = scenarios::LoadScenario(Library(file), 3, 1);
+  LandingEnv env({Library(file)}, ObservationKind::kEstimated);
+  CHECK(env.observation_size() == 13);
+  PolicyInput input(ObservationKind::kEstimated, {}, s);
+  PadEstimator pad(s);
+  int checked = 0;
+  FlyCheater(&env, file, 3, 1, [&](const engine::Observation& o) {
+    const Eigen::VectorXf x = input.Observe(o);
+    pad.Update(o);
+    CHECK(x.head<9>() == o.paper.cast<float>());
+    CHECK(x.tail<2>() == o.extended.tail<2>().cast<float>());  // the previous action
+    const Eigen::Vector2d v = (pad.RelativeVelocity() / 2.0).cwiseMax(-1.0).cwiseMin(1.0);
+    CHECK(x.segment<2>(9) == v.cast<float>());
+    ++checked;
+  });
+  CHECK(checked > 100);
+}
+
 TEST_CASE("The terminal guidance lands on the moving truck from where the approach leaves it", "[learning][guidance]") {
   // The true-state pilot brings the UAV to the blind height; the hand-off lands it on a 5 m/s deck.
   const std::string file = "truck_moderate_turbulence.yaml";
   LandingEnv env({Library(file)}, ObservationKind::kScenario);
   int landed = 0;
-  for (std::uint64_t episode = 0; episode < 6; ++episode) {
+  for (std::uint64_t episode = 0; episode < 12; ++episode) {
     const engine::UavOutcome& out = FlyCheater(&env, file, 11, episode, [](const engine::Observation&) {});
     landed += out.touched_down && out.touchdown.success;
   }
-  // Measured 6 of 6; the velocity hold it replaced landed about half of such episodes.
-  CHECK(landed >= 5);
+  // Measured: 11 of 12 (the cheater itself, flown to touchdown, lands 99 % of this scenario).
+  CHECK(landed >= 9);
 }
 
 TEST_CASE("A residual policy adds its output to the PID's command", "[learning][guidance]") {
@@ -83,19 +103,20 @@ TEST_CASE("A residual policy adds its output to the PID's command", "[learning][
   LandingEnv env({Library("paper_moving_target.yaml")}, ObservationKind::kPaper);
   env.Reset(0, 1, 0);
   PidGuidancePilot pid(s);
-  BaseCommand none({}, s), base({BasePilot::kPid, 0.5f}, s);
+  PolicyInput none(ObservationKind::kPaper, {}, s), base(ObservationKind::kPaper, {BasePilot::kPid, 0.5f}, s);
   const engine::Observation& o = env.raw_observation();
   const Eigen::Vector2d r(0.1, -0.2);  // times the residual scale 0.5
   const engine::PilotAction p = pid.Act(o);
-  base.Observe(o);
-  none.Observe(o);
-  const Eigen::Vector2d sum = base.Apply(r);
-  CHECK(base.Extend(Eigen::VectorXf::Zero(9)).size() == 11);
-  CHECK(base.Extend(Eigen::VectorXf::Zero(9))[10] == static_cast<float>(p.pitch));
-  CHECK(none.Extend(Eigen::VectorXf::Zero(9)).size() == 9);
+  const Eigen::VectorXf with_base = base.Observe(o);
+  const Eigen::VectorXf plain = none.Observe(o);
+  const Eigen::Vector2d sum = base.Command(r);
+  CHECK(with_base.size() == 11);
+  CHECK(with_base[10] == static_cast<float>(p.pitch));
+  CHECK(plain.size() == 9);
+  CHECK(plain == o.paper.cast<float>());
   CHECK(sum.x() == Approx(std::clamp(p.roll + 0.05, -1.0, 1.0)));
   CHECK(sum.y() == Approx(std::clamp(p.pitch - 0.1, -1.0, 1.0)));
-  CHECK(none.Apply(Eigen::Vector2d(3.0, -0.2)) == Eigen::Vector2d(1.0, -0.2));  // clipped
+  CHECK(none.Command(Eigen::Vector2d(3.0, -0.2)) == Eigen::Vector2d(1.0, -0.2));  // clipped
   CHECK(BasePilotFromName("pid") == BasePilot::kPid);
   CHECK_THROWS_WITH(BasePilotFromName("lqr"), Catch::Contains("base_pilot (lqr)"));
 
@@ -149,15 +170,29 @@ TEST_CASE("During the actor's burn-in only the critics learn", "[learning][agent
   CHECK_THROWS_WITH(Validate([] { TrainConfig b; b.actor_burn_in = -1; return b; }()), Catch::Contains("actor_burn_in"));
   CHECK_THROWS_WITH(Validate([] { TrainConfig b; b.lost_penalty = 5; return b; }()), Catch::Contains("lost_penalty"));
   CHECK_THROWS_WITH(Validate([] { TrainConfig b; b.base_pilot = "lqr"; return b; }()), Catch::Contains("base_pilot"));
+  CHECK_THROWS_WITH(Validate([] { TrainConfig b; b.bc_alpha = -1; return b; }()), Catch::Contains("bc_alpha"));
+  CHECK_THROWS_WITH(Validate([] { TrainConfig b; b.demo_episodes = -3; return b; }()), Catch::Contains("demo_episodes"));
+  CHECK_THROWS_WITH(Validate([] { TrainConfig b; b.demo_episodes = 4; b.base_pilot = "pid"; return b; }()),
+                    Catch::Contains("with a base pilot"));
+  CHECK_THROWS_WITH(Validate([] { TrainConfig b; b.residual_scale = 0; return b; }()), Catch::Contains("residual_scale"));
   // The new keys survive the config's text form.
   TrainConfig k;
   k.base_pilot = "pid";
   k.actor_burn_in = 123;
   k.lost_penalty = -50.0f;
+  k.bc_alpha = 2.5f;
+  k.demo_episodes = 0;
+  k.residual_scale = 0.25f;
   const TrainConfig back = ParseConfig(DescribeConfig(k), "test");
   CHECK(back.base_pilot == "pid");
   CHECK(back.actor_burn_in == 123);
   CHECK(back.lost_penalty == -50.0f);
+  CHECK(back.bc_alpha == 2.5f);
+  CHECK(back.demo_episodes == 0);
+  TrainConfig d;
+  d.demo_episodes = 40;
+  CHECK(ParseConfig(DescribeConfig(d), "test").demo_episodes == 40);
+  CHECK(back.residual_scale == 0.25f);
 }
 
 TEST_CASE("The evaluator counts which touchdown limit each failed landing broke", "[learning][eval]") {

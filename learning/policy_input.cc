@@ -1,0 +1,88 @@
+// PolicyInput, the observation kinds and the base pilots.
+#include "learning/policy_input.h"
+
+#include "engine/input_error.h"
+#include "learning/baselines.h"
+
+namespace alight::learning {
+
+ObservationKind ObservationKindFromName(const std::string& name) {
+  if (name == "scenario") return ObservationKind::kScenario;
+  if (name == "paper") return ObservationKind::kPaper;
+  if (name == "extended") return ObservationKind::kExtended;
+  if (name == "estimated") return ObservationKind::kEstimated;
+  throw engine::InputError("observation (" + name + ") must be scenario, paper, extended or estimated");
+}
+
+std::string ObservationKindName(ObservationKind kind) {
+  switch (kind) {
+    case ObservationKind::kScenario: return "scenario";
+    case ObservationKind::kPaper: return "paper";
+    case ObservationKind::kExtended: return "extended";
+    case ObservationKind::kEstimated: return "estimated";
+  }
+  return "?";
+}
+
+int ObservationSize(ObservationKind resolved) { return resolved == ObservationKind::kPaper ? 9 : 13; }
+
+ObservationKind Resolve(ObservationKind kind, const engine::Scenario& scenario) {
+  if (kind != ObservationKind::kScenario) return kind;
+  const std::string& name = scenario.episode_spec.observation;
+  if (name == "extended") return ObservationKind::kExtended;
+  if (name == "estimated") return ObservationKind::kEstimated;
+  return ObservationKind::kPaper;
+}
+
+Eigen::VectorXf ObservationVector(const engine::Observation& o, ObservationKind resolved) {
+  if (resolved == ObservationKind::kExtended) return o.extended.cast<float>();
+  return o.paper.cast<float>();
+}
+
+BasePilot BasePilotFromName(const std::string& name) {
+  if (name == "none") return BasePilot::kNone;
+  if (name == "pid") return BasePilot::kPid;
+  throw engine::InputError("base_pilot (" + name + ") must be none or pid");
+}
+
+std::string BasePilotName(BasePilot base) { return base == BasePilot::kPid ? "pid" : "none"; }
+
+PolicyInput::PolicyInput(ObservationKind resolved, const BaseSpec& base, const engine::Scenario& scenario)
+    : kind_(resolved) {
+  if (kind_ == ObservationKind::kEstimated) pad_ = std::make_unique<PadEstimator>(scenario);
+  if (base.pilot == BasePilot::kPid) {
+    pid_ = std::make_unique<PidGuidancePilot>(scenario);
+    scale_ = base.residual_scale;
+  }
+}
+
+PolicyInput::~PolicyInput() = default;
+
+int PolicyInputs(ObservationKind resolved, BasePilot base) {
+  return ObservationSize(resolved) + (base == BasePilot::kNone ? 0 : 2);
+}
+
+const Eigen::VectorXf& PolicyInput::Observe(const engine::Observation& o) {
+  if (pid_) {
+    const engine::PilotAction b = pid_->Act(o);
+    base_ = Eigen::Vector2d(b.roll, b.pitch);
+  }
+  const int n = ObservationSize(kind_);
+  x_.resize(n + (pid_ ? 2 : 0));
+  if (kind_ == ObservationKind::kEstimated) {
+    pad_->Update(o);
+    x_.head<13>() = o.extended.cast<float>();
+    const Eigen::Vector2d rel_v = (pad_->RelativeVelocity() / kRelativeVelocityScale).cwiseMax(-1.0).cwiseMin(1.0);
+    x_.segment<2>(9) = rel_v.cast<float>();
+  } else {
+    x_.head(n) = ObservationVector(o, kind_);
+  }
+  if (pid_) x_.tail<2>() = base_.cast<float>();
+  return x_;
+}
+
+Eigen::Vector2d PolicyInput::Command(const Eigen::Vector2d& actor_output) const {
+  return (base_ + scale_ * actor_output).cwiseMax(-1.0).cwiseMin(1.0);
+}
+
+}  // namespace alight::learning

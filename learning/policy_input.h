@@ -1,0 +1,70 @@
+// What the actor sees and what its output means: the observation kinds (the paper's eq. 9 and the
+// larger ones for moving decks), residual policies over a base pilot, and the per-episode PolicyInput
+// that builds the actor's input and turns its output into a command (docs/training.md).
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include <Eigen/Core>
+
+#include "engine/pilot.h"
+#include "engine/scenario.h"
+#include "learning/pad_estimator.h"
+
+namespace alight::learning {
+
+/// Which observation vector the pilot sees.
+enum class ObservationKind { kScenario, kPaper, kExtended, kEstimated };
+/// "scenario", "paper", "extended", "estimated"
+ObservationKind ObservationKindFromName(const std::string& name);
+std::string ObservationKindName(ObservationKind kind);
+/// The size of the vector for `kind` once resolved (paper 9, extended and estimated 13).
+int ObservationSize(ObservationKind resolved);
+/// Resolves kScenario against a scenario's task.observation.
+ObservationKind Resolve(ObservationKind kind, const engine::Scenario& scenario);
+/// The observation vector of a stateless `kind` (paper or extended) as floats.
+Eigen::VectorXf ObservationVector(const engine::Observation& o, ObservationKind resolved);
+
+/// What the actor's output is added to (residual policy learning: Silver et al. 2018, Johannink et
+/// al. 2019): nothing, or the PID baseline's command for the same observation.
+enum class BasePilot { kNone, kPid };
+BasePilot BasePilotFromName(const std::string& name);  ///< "none", "pid"
+std::string BasePilotName(BasePilot base);
+/// The base pilot and the size of the residual: the command is base + residual_scale * actor output.
+struct BaseSpec {
+  BasePilot pilot = BasePilot::kNone;
+  float residual_scale = 1.0f;  ///< (0, 1]; a small residual keeps an untrained critic from spoiling the base
+  bool operator==(const BaseSpec&) const = default;
+};
+
+/// The actor's input size: the observation's, plus the base pilot's command (2) when there is one.
+int PolicyInputs(ObservationKind resolved, BasePilot base);
+
+/// What the actor sees and how its output becomes the command, kept per episode (the pad estimate
+/// and the PID have state): the observation vector of its kind (`estimated`: eq. 9, then the pad
+/// estimate's relative velocity of the deck in heading axes over kRelativeVelocityScale (2 m/s), clipped
+/// to [-1, 1], then the previous action), with the base pilot's command appended when there is one
+/// (the PID's integral and deck-velocity estimate are state the observation does not hold, and its
+/// command carries them). Used by the training environment and PolicyPilot alike.
+class PolicyInput {
+ public:
+  PolicyInput(ObservationKind resolved, const BaseSpec& base, const engine::Scenario& scenario);
+  ~PolicyInput();
+  /// The actor's input for this pilot step's observation (call once per step, in order).
+  const Eigen::VectorXf& Observe(const engine::Observation& o);
+  /// The command (roll, pitch): the base command plus residual_scale times the actor's output,
+  /// clipped to [-1, 1] (without a base pilot: the actor's output, clipped).
+  Eigen::Vector2d Command(const Eigen::Vector2d& actor_output) const;
+
+ private:
+  ObservationKind kind_;
+  static constexpr double kRelativeVelocityScale = 2.0;  // [m/s]: a matched deck moves within this
+  std::unique_ptr<PadEstimator> pad_;
+  std::unique_ptr<engine::Pilot> pid_;
+  double scale_ = 1.0;
+  Eigen::Vector2d base_ = Eigen::Vector2d::Zero();
+  Eigen::VectorXf x_;
+};
+
+}  // namespace alight::learning
