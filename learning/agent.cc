@@ -2,6 +2,7 @@
 #include "learning/agent.h"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 namespace alight::learning {
@@ -117,7 +118,9 @@ UpdateStats Agent::Update(const ReplayBuffer& buffer, const Normaliser& norm) {
   }
   q_target_ = critic_targets_[0].Forward(s2_, a2_);
   for (size_t k = 1; k < critic_targets_.size(); ++k) q_target_ = q_target_.cwiseMin(critic_targets_[k].Forward(s2_, a2_));
-  q_target_ = (r_.array() + c.gamma * (1.0f - d_.array()) * q_target_.row(0).array()).matrix();
+  // n-step transitions bootstrap with gamma^n (n = 1: gamma itself).
+  const float gamma_n = static_cast<float>(std::pow(static_cast<double>(c.gamma), c.n_step));
+  q_target_ = (r_.array() + gamma_n * (1.0f - d_.array()) * q_target_.row(0).array()).matrix();
 
   // Critics: minimise mean (Q_k(s, a) - y)^2.
   UpdateStats stats;

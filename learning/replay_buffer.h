@@ -70,6 +70,54 @@ class ReplayBuffer {
   int next_ = 0, size_ = 0;
 };
 
+/// n-step returns for one environment: transitions (s_t, a_t, r_t + g r_t+1 + ... + g^(n-1) r_t+n-1,
+/// s_t+n) go to the buffer as their window completes (the learner bootstraps them with g^n); at a
+/// terminal step every pending window is written with what it has (no bootstrap follows); at a
+/// truncation the incomplete windows are dropped (their bootstrap would need a shorter discount).
+/// n = 1 writes exactly the one-step transitions. Preallocated: nothing is allocated per step.
+class NStepWindow {
+ public:
+  NStepWindow() = default;
+  NStepWindow(int n, float gamma, int obs_size, int act_size)
+      : n_(n), gamma_(gamma), s_(n, Eigen::VectorXf(obs_size)), a_(n, Eigen::VectorXf(act_size)), r_(n) {}
+
+  void Clear() { first_ = count_ = 0; }
+
+  void Push(const Eigen::VectorXf& s, const Eigen::VectorXf& a, float r, const Eigen::VectorXf& s2, bool terminal,
+            bool truncated, ReplayBuffer* buffer) {
+    const int at = (first_ + count_) % n_;
+    s_[at] = s;
+    a_[at] = a;
+    r_[at] = r;
+    ++count_;
+    if (terminal) {
+      while (count_ > 0) Emit(s2, true, buffer);
+      return;
+    }
+    if (count_ == n_) Emit(s2, false, buffer);
+    if (truncated) count_ = 0;
+  }
+
+ private:
+  // Writes the oldest pending window ending at s2 and drops it.
+  void Emit(const Eigen::VectorXf& s2, bool terminal, ReplayBuffer* buffer) {
+    float ret = 0.0f, g = 1.0f;
+    for (int k = 0; k < count_; ++k) {
+      ret += g * r_[(first_ + k) % n_];
+      g *= gamma_;
+    }
+    buffer->Add(s_[first_], a_[first_], ret, s2, terminal);
+    first_ = (first_ + 1) % n_;
+    --count_;
+  }
+
+  int n_ = 1;
+  float gamma_ = 0.99f;
+  std::vector<Eigen::VectorXf> s_, a_;
+  std::vector<float> r_;
+  int first_ = 0, count_ = 0;
+};
+
 /// Observation normalisation x_n = clip((x - mean) / scale, -clip, clip). Either fixed (mean 0,
 /// scale 1: the scenario's own [-1, 1] normalisation) or running (Welford's mean and variance).
 class Normaliser {

@@ -24,6 +24,7 @@ struct TrainConfig {
   float actor_lr = 1e-3f, critic_lr = 1e-3f;
   float adam_beta1 = 0.9f, adam_beta2 = 0.999f, adam_eps = 1e-8f;
   float gamma = 0.99f;
+  int n_step = 1;  ///< n-step returns (Sutton and Barto ch. 7; D4PG and Ape-X use 3-5 with DDPG)
   /// Added to the reward of the step on which the pad leaves the view (0: eq. 11 alone, the paper's).
   /// Eq. (11) is negative near the image edges, so without it ending the episode by losing the pad
   /// is worth more to the learner than staying near an edge (docs/training.md).

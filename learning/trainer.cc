@@ -286,6 +286,7 @@ TrainResult Train(const TrainConfig& config_in, const TrainOptions& o) {
   std::vector<char> active(n);
   std::vector<EnvStep> steps(n);
   std::vector<Eigen::VectorXf> prev(n);
+  std::vector<NStepWindow> windows(n, NStepWindow(c.n_step, c.gamma, obs_size, act_size));
   std::vector<double> returns(n);
   std::vector<int> pilot_steps(n);
   std::vector<int> column(n);
@@ -307,6 +308,7 @@ TrainResult Train(const TrainConfig& config_in, const TrainOptions& o) {
       ou[i].setZero();
       active[i] = !pool.env(i).done();
       returns[i] = 0.0;
+      windows[i].Clear();
       pilot_steps[i] = 0;
     }
     double loss_sum = 0.0;
@@ -365,7 +367,8 @@ TrainResult Train(const TrainConfig& config_in, const TrainOptions& o) {
         // eq. (11)'s return).
         const bool lost = steps[i].terminal && env.outcome().reason == engine::EndReason::kTargetLost;
         const float learner_reward = steps[i].reward + (lost ? c.lost_penalty : 0.0f);
-        buffer.Add(prev[i], actions.col(column[i]), learner_reward, env.observation(), steps[i].terminal);
+        windows[i].Push(prev[i], actions.col(column[i]), learner_reward, env.observation(), steps[i].terminal,
+                        steps[i].truncated, &buffer);
         if (c.running_normalisation) norm.Update(prev[i]);
         returns[i] += steps[i].reward;
         ++pilot_steps[i];

@@ -126,3 +126,32 @@ TEST_CASE("TD3+BC with a vanishing Q weight clones the demonstrations in the buf
     }
   CHECK(err / n < 0.1);
 }
+
+TEST_CASE("n-step windows write discounted sums, flush at a terminal and drop at a truncation", "[learning][agents]") {
+  ReplayBuffer buffer(16, 1, 1);
+  NStepWindow w(3, 0.5f, 1, 1);
+  auto v = [](float x) { Eigen::VectorXf e(1); e << x; return e; };
+  // States 0, 1, 2, 3 with rewards 1, 2, 3, 4; the episode ends (terminal) on the fourth step.
+  for (int t = 0; t < 4; ++t) w.Push(v(t), v(0), static_cast<float>(t + 1), v(t + 1), t == 3, false, &buffer);
+  REQUIRE(buffer.size() == 4);
+  const float expect_r[] = {1 + 0.5f * 2 + 0.25f * 3, 2 + 0.5f * 3 + 0.25f * 4, 3 + 0.5f * 4, 4};
+  const float expect_s2[] = {3, 4, 4, 4};
+  const float expect_d[] = {0, 1, 1, 1};
+  for (int i = 0; i < 4; ++i) {
+    CHECK(buffer.states()(0, i) == static_cast<float>(i));
+    CHECK(buffer.rewards()[i] == expect_r[i]);
+    CHECK(buffer.next_states()(0, i) == expect_s2[i]);
+    CHECK(buffer.terminals()[i] == expect_d[i]);
+  }
+  // A truncation after two steps: no window of 3 completed, nothing is written.
+  w.Clear();
+  w.Push(v(0), v(0), 1.0f, v(1), false, false, &buffer);
+  w.Push(v(1), v(0), 1.0f, v(2), false, true, &buffer);
+  CHECK(buffer.size() == 4);
+  // n = 1 is the one-step transition.
+  NStepWindow one(1, 0.99f, 1, 1);
+  one.Push(v(7), v(0), 2.5f, v(8), false, false, &buffer);
+  CHECK(buffer.size() == 5);
+  CHECK(buffer.rewards()[4] == 2.5f);
+  CHECK(buffer.next_states()(0, 4) == 8.0f);
+}

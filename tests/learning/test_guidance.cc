@@ -171,6 +171,7 @@ TEST_CASE("During the actor's burn-in only the critics learn", "[learning][agent
   CHECK_THROWS_WITH(Validate([] { TrainConfig b; b.lost_penalty = 5; return b; }()), Catch::Contains("lost_penalty"));
   CHECK_THROWS_WITH(Validate([] { TrainConfig b; b.base_pilot = "lqr"; return b; }()), Catch::Contains("base_pilot"));
   CHECK_THROWS_WITH(Validate([] { TrainConfig b; b.bc_alpha = -1; return b; }()), Catch::Contains("bc_alpha"));
+  CHECK_THROWS_WITH(Validate([] { TrainConfig b; b.n_step = 0; return b; }()), Catch::Contains("n_step"));
   CHECK_THROWS_WITH(Validate([] { TrainConfig b; b.demo_episodes = -3; return b; }()), Catch::Contains("demo_episodes"));
   CHECK_THROWS_WITH(Validate([] { TrainConfig b; b.demo_episodes = 4; b.base_pilot = "pid"; return b; }()),
                     Catch::Contains("with a base pilot"));
