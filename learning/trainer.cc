@@ -330,7 +330,12 @@ TrainResult Train(const TrainConfig& config_in, const TrainOptions& o) {
       if (demo) {
         actions.resize(act_size, count);
         for (int i = 0; i < n; ++i)
-          if (active[i]) actions.col(column[i]) = pool.env(i).DemoAction();
+          if (active[i]) {
+            // Element by element: GCC 12 reports a false array-bounds warning on the vector copy.
+            const Eigen::Vector2f d = pool.env(i).DemoAction();
+            actions(0, column[i]) = d.x();
+            actions(1, column[i]) = d.y();
+          }
       } else if (!random) {
         Eigen::MatrixXf normed = obs_batch;
         norm.Apply(&normed);

@@ -45,6 +45,9 @@ TEST_CASE("train and eval refuse bad input in one line", "[apps][learning]") {
   Result r = Run("train " + kPaper + " --out " + (Dir() / "bad").string() + " --set gamma=2");
   CHECK(r.code == 2);
   CHECK(r.err == "alight train: training config: gamma (2) must be in (0, 1)\n");
+  r = Run("train " + kPaper + " --out " + (Dir() / "bad").string() + " --set base_pilot=lqr");
+  CHECK(r.code == 2);
+  CHECK(r.err == "alight train: training config: base_pilot (lqr) must be none or pid\n");
   r = Run("train " + kPaper + " --out " + (Dir() / "bad").string() + " --set colour=red");
   CHECK(r.code == 2);
   CHECK_THAT(r.err, Catch::Contains("unknown key 'colour'"));
@@ -57,6 +60,6 @@ TEST_CASE("train and eval refuse bad input in one line", "[apps][learning]") {
   const fs::path bad = Write("bad_policy.yaml", "format: alight-policy\nversion: 1\nobservation: sideways\n");
   r = Run("eval " + bad.string() + " " + kPaper + " --report " + (Dir() / "r.json").string());
   CHECK(r.code == 2);
-  CHECK_THAT(r.err, Catch::Contains("bad_policy.yaml:3: observation (sideways) must be paper or extended"));
+  CHECK_THAT(r.err, Catch::Contains("bad_policy.yaml:3: observation (sideways) must be paper, extended or estimated"));
   CHECK_FALSE(fs::exists(Dir() / "r.json"));
 }
