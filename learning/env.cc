@@ -2,7 +2,6 @@
 #include "learning/env.h"
 
 #include <algorithm>
-#include <numbers>
 #include <cmath>
 #include <stdexcept>
 

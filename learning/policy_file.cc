@@ -3,7 +3,6 @@
 
 #include <charconv>
 #include <fstream>
-#include <numbers>
 #include <sstream>
 
 #include <yaml-cpp/yaml.h>
