@@ -4,9 +4,9 @@
 
 #include "apps/cli.h"
 #include "apps/commands.h"
-#include "engine/input_error.h"
+#include "common/input_error.h"
 #include "engine/physics_bench.h"
-#include "engine/render/render_bench.h"
+#include "render/render_bench.h"
 #include "scenarios/vehicle_file.h"
 
 namespace alight::apps {

@@ -10,7 +10,7 @@
 
 #include "apps/commands.h"
 #include "calibration/calibration_bench.h"
-#include "calibration/ulog_bench.h"
+#include "logs/ulog_bench.h"
 
 namespace alight::apps {
 namespace {
@@ -51,10 +51,10 @@ int RunCalibrateBench(bool json, const std::string& data_dir) {
   const calibration::CalibrationBenchResult r = calibration::RunCalibrationBench(60.0);
   const std::string ulog_dir = data_dir.empty() ? std::string(ALIGHT_SOURCE_DIR) + "/../shared/data/px4-ulog" : data_dir;
   const std::vector<std::string> files = UlogFiles(ulog_dir);
-  calibration::UlogBenchResult u;
+  logs::UlogBenchResult u;
   std::vector<double> cat;
   if (!files.empty()) {
-    u = calibration::RunUlogBench(files);
+    u = logs::RunUlogBench(files);
     for (const auto& f : u.files) cat.push_back(CatMbPerS(f.path, f.bytes));
   }
   if (json) {

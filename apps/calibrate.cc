@@ -7,10 +7,10 @@
 #include "apps/commands.h"
 #include "calibration/fit.h"
 #include "calibration/fit_report.h"
-#include "calibration/load_log.h"
-#include "engine/atomic_file.h"
-#include "engine/input_error.h"
-#include "scenarios/calibration_config_file.h"
+#include "logs/load_log.h"
+#include "common/atomic_file.h"
+#include "common/input_error.h"
+#include "calibration/config_file.h"
 #include "scenarios/vehicle_file.h"
 
 namespace alight::apps {
@@ -45,9 +45,9 @@ int RunCalibrate(int argc, char** argv) {
 
   const vehicles::MulticopterParams vehicle = scenarios::LoadVehicle(vehicle_path);
   const calibration::CalibrationConfig config =
-      config_path.empty() ? calibration::DefaultCalibrationConfig() : scenarios::LoadCalibrationConfig(config_path);
+      config_path.empty() ? calibration::DefaultCalibrationConfig() : calibration::LoadCalibrationConfig(config_path);
   std::vector<std::string> notes;
-  const calibration::FlightData log = calibration::LoadFlightLog(log_path, config.log, &notes);
+  const logs::FlightData log = logs::LoadFlightLog(log_path, config.log, &notes);
   if (!quiet) std::fprintf(stderr, "fitting %zu samples (%.1f s)...\n", log.size(), log.duration());
   const calibration::FitResult fit = calibration::Fit(log, vehicle, config);
 
@@ -55,10 +55,8 @@ int RunCalibrate(int argc, char** argv) {
   const std::string stem = Stem(out_path);
   const calibration::ReportFiles files = calibration::WriteReport(fit, context, stem, config.plots && !no_plots);
   if (fit.usable) {
-    engine::AtomicFile out(out_path);
-    out.stream() << scenarios::EmitVehicle(fit.vehicle, "Fitted by alight calibrate from " + log_path + " (report: " +
-                                                            files.markdown + ")");
-    out.Commit();
+    common::WriteFileAtomic(out_path, scenarios::EmitVehicle(fit.vehicle, "Fitted by alight calibrate from " + log_path + " (report: " +
+                                                            files.markdown + ")"));
     scenarios::LoadVehicle(out_path);  // what was written loads
   }
   if (!quiet) {

@@ -11,10 +11,10 @@
 #include "apps/commands.h"
 #include "apps/pilots.h"
 #include "apps/revision.h"
-#include "engine/atomic_file.h"
-#include "engine/render/egl_context.h"
-#include "engine/render/rendered_source.h"
-#include "engine/input_error.h"
+#include "common/atomic_file.h"
+#include "render/egl_context.h"
+#include "render/rendered_source.h"
+#include "common/input_error.h"
 #include "learning/evaluator.h"
 #include "learning/plots.h"
 #include "scenarios/scenario_file.h"
@@ -53,8 +53,8 @@ int RunEval(int argc, char** argv) {
                  "(fixed, so that runs are reproducible)")->capture_default_str()->check(CLI::Range(0.0, 2.0));
   app.add_flag("--quiet", quiet, "print only errors and the table");
   if (int rc = ParseArgs(app, argc, argv); rc >= 0) return rc;
-  if (episodes < 1 || episodes > 1000000) throw engine::InputError("--episodes (" + std::to_string(episodes) + ") must be in [1, 1000000]");
-  if (threads < 1 || threads > 256) throw engine::InputError("--threads (" + std::to_string(threads) + ") must be in [1, 256]");
+  if (episodes < 1 || episodes > 1000000) throw common::InputError("--episodes (" + std::to_string(episodes) + ") must be in [1, 1000000]");
+  if (threads < 1 || threads > 256) throw common::InputError("--threads (" + std::to_string(threads) + ") must be in [1, 256]");
 
   std::vector<std::string> pilots = {pilot};
   for (const auto& p : more_pilots) pilots.push_back(p);
@@ -116,17 +116,9 @@ int RunEval(int argc, char** argv) {
     }
     results.push_back(std::move(se));
   }
-  {
-    engine::AtomicFile f(report);
-    f.stream() << learning::EvalReportJson(results, episodes, SourceRevision());
-    f.Commit();
-  }
+  common::WriteFileAtomic(report, learning::EvalReportJson(results, episodes, SourceRevision()));
   const std::string md = (std::filesystem::path(report).replace_extension(".md")).string();
-  {
-    engine::AtomicFile f(md);
-    f.stream() << learning::EvalReportMarkdown(results, episodes);
-    f.Commit();
-  }
+  common::WriteFileAtomic(md, learning::EvalReportMarkdown(results, episodes));
   std::printf("\n%s\nreport %s, table %s\n", learning::EvalReportMarkdown(results, episodes).c_str(), report.c_str(),
               md.c_str());
   return kExitOk;

@@ -4,7 +4,7 @@
 
 #include "apps/cli.h"
 #include "apps/commands.h"
-#include "calibration/log_info.h"
+#include "logs/log_info.h"
 
 namespace alight::apps {
 
@@ -16,8 +16,8 @@ int RunLog(int argc, char** argv) {
   app.add_option("action", action, "info")->required()->check(CLI::IsMember({"info"}));
   app.add_option("file", path, "flight log: .ulg (PX4 ULog) or .csv (docs/flight-log.md)")->required();
   if (int rc = ParseArgs(app, argc, argv); rc >= 0) return rc;
-  const calibration::LogSummary summary = calibration::SummariseLog(path);
-  std::fputs(calibration::FormatLogSummary(summary).c_str(), stdout);
+  const logs::LogSummary summary = logs::SummariseLog(path);
+  std::fputs(logs::FormatLogSummary(summary).c_str(), stdout);
   return kExitOk;
 }
 

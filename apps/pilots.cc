@@ -4,8 +4,8 @@
 #include <filesystem>
 
 #include "engine/command_script.h"
-#include "engine/input_error.h"
-#include "learning/baselines.h"
+#include "common/input_error.h"
+#include "guidance/baselines.h"
 #include "learning/policy_file.h"
 
 namespace alight::apps {
@@ -14,20 +14,20 @@ learning::PilotFactory MakePilotFactory(const std::string& spec) {
   if (spec == "hold" || spec == "follow") {
     const bool follow = spec == "follow";
     return [follow](const engine::Scenario& s, int) {
-      return std::make_unique<engine::HoldPilot>(s.episode_spec.max_tilt_deg, follow);
+      return std::make_unique<guidance::HoldPilot>(s.episode_spec.max_tilt_deg, follow);
     };
   }
   if (spec == "pid")
-    return [](const engine::Scenario& s, int) { return std::make_unique<learning::PidGuidancePilot>(s); };
+    return [](const engine::Scenario& s, int) { return std::make_unique<guidance::PidGuidancePilot>(s); };
   if (spec == "cheater")
-    return [](const engine::Scenario& s, int) { return std::make_unique<learning::StateFeedbackPilot>(s); };
+    return [](const engine::Scenario& s, int) { return std::make_unique<guidance::StateFeedbackPilot>(s); };
   if (spec.rfind("script:", 0) == 0) {
     const std::string file = spec.substr(7);
     return [file](const engine::Scenario& s, int uav) {
       const auto script = engine::LoadCommandScript(file, *s.uavs.at(uav).model);
       if (script.kind != engine::CommandScript::Kind::kAttitude)
-        throw engine::InputError(file + ": a pilot script must be attitude-level (t, roll_deg, pitch_deg, yaw_deg, climb_rate)");
-      return std::make_unique<engine::ScriptPilot>(script, s.episode_spec.max_tilt_deg);
+        throw common::InputError(file + ": a pilot script must be attitude-level (t, roll_deg, pitch_deg, yaw_deg, climb_rate)");
+      return std::make_unique<guidance::ScriptPilot>(script, s.episode_spec.max_tilt_deg);
     };
   }
   std::string file = spec.rfind("policy:", 0) == 0 ? spec.substr(7) : spec;
@@ -38,7 +38,20 @@ learning::PilotFactory MakePilotFactory(const std::string& spec) {
       return std::make_unique<learning::PolicyPilot>(policy, s, name);
     };
   }
-  throw engine::InputError("pilot (" + spec + ") must be one of: " + kPilotHelp);
+  throw common::InputError("pilot (" + spec + ") must be one of: " + kPilotHelp);
+}
+
+EpisodePilots MakeEpisodePilots(const std::string& spec, const engine::Scenario& scenario, bool others_follow) {
+  const learning::PilotFactory factory = MakePilotFactory(spec);
+  EpisodePilots out;
+  for (size_t i = 0; i < scenario.uavs.size(); ++i) {
+    if (i > 0 && others_follow)
+      out.owned.push_back(std::make_unique<guidance::HoldPilot>(scenario.episode_spec.max_tilt_deg, /*follow=*/true));
+    else
+      out.owned.push_back(factory(scenario, static_cast<int>(i)));
+    out.pilots.push_back(out.owned.back().get());
+  }
+  return out;
 }
 
 std::string PilotDisplayName(const std::string& spec) {

@@ -16,17 +16,83 @@
 #include "apps/cli.h"
 #include "apps/commands.h"
 #include "apps/pilots.h"
-#include "engine/atomic_file.h"
-#include "engine/command_script.h"
-#include "engine/csv.h"
+#include "common/atomic_file.h"
+#include "common/csv.h"
 #include "engine/episode.h"
-#include "engine/input_error.h"
-#include "engine/render/rendered_source.h"
+#include "guidance/pilot_loop.h"
+#include "common/input_error.h"
+#include "render/rendered_source.h"
 #include "scenarios/scenario_file.h"
 #include "scenarios/scenario_spec.h"
 
 namespace alight::apps {
 namespace fs = std::filesystem;
+namespace {
+
+// The camera's frames of UAV 0 as they come: the video with the overlay, every Nth frame as PNG, and
+// the tracked pixel against the oracle's for the log and the summary.
+class FrameRecorder {
+ public:
+  FrameRecorder(const std::string& out_dir, const engine::CameraSpec& camera, int png_every)
+      : out_dir_(out_dir), camera_(camera), png_every_(png_every),
+        video_path_((fs::path(out_dir) / "camera.avi").string()), video_tmp_(video_path_ + ".tmp.avi"),
+        video_(video_tmp_, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), camera.rate, cv::Size(camera.width, camera.height)) {
+    if (!video_.isOpened()) throw std::runtime_error(video_path_ + ": cannot open the video for writing");
+  }
+
+  /// After a physics step: records the frame the source rendered in it, if any.
+  void OnStep(const render::RenderedSource& source, const Eigen::Vector2d& oracle) {
+    if (source.frames() == last_frame_) return;
+    last_frame_ = source.frames();
+    const auto& d = source.last_detection();
+    track_d_ = d.found ? Eigen::Vector2d(d.center_px.x() - camera_.cx, d.center_px.y() - camera_.cy)
+                       : Eigen::Vector2d(NAN, NAN);
+    track_conf_ = d.found ? d.confidence : 0.0;
+    ++frames_seen_;
+    time_sum_ += source.last_processing_time();
+    if (!std::isnan(oracle.x())) {
+      ++frames_in_view_;
+      if (d.found) {
+        ++frames_found_;
+        err2_ += (track_d_ - oracle).squaredNorm();
+      }
+    }
+    video_.write(render::DrawOverlay(source.last_image(), d, camera_, source.last_request().v_B));
+    if (png_every_ > 0 && (frames_seen_ - 1) % png_every_ == 0) {
+      char name[64];
+      std::snprintf(name, sizeof(name), "frame_%05lld.png", frames_seen_ - 1);
+      cv::imwrite((fs::path(out_dir_) / name).string(), source.last_image());
+    }
+  }
+  /// [px] the newest tracked deviation (NaN: not found) and its confidence.
+  const Eigen::Vector2d& track_d() const { return track_d_; }
+  double track_confidence() const { return track_conf_; }
+
+  void Finish() { video_.release(); }
+  /// Moves the finished video into place (after the log: the video is the last file written).
+  void CommitVideo() { fs::rename(video_tmp_, video_path_); }
+  const std::string& video_path() const { return video_path_; }
+
+  void PrintSummary() const {
+    std::printf("frames       %lld rendered (%.2f ms each, render + track), pad in view in %lld, tracked in %lld (%.1f %%)\n",
+                frames_seen_, frames_seen_ ? 1e3 * time_sum_ / frames_seen_ : 0.0, frames_in_view_, frames_found_,
+                frames_in_view_ ? 100.0 * frames_found_ / frames_in_view_ : 0.0);
+    if (frames_found_) std::printf("tracker      %.2f px RMS from the oracle projection\n", std::sqrt(err2_ / frames_found_));
+  }
+
+ private:
+  std::string out_dir_;
+  engine::CameraSpec camera_;
+  int png_every_;
+  std::string video_path_, video_tmp_;
+  cv::VideoWriter video_;
+  long long frames_seen_ = 0, frames_in_view_ = 0, frames_found_ = 0, last_frame_ = 0;
+  double err2_ = 0.0, time_sum_ = 0.0;
+  Eigen::Vector2d track_d_{NAN, NAN};
+  double track_conf_ = 0.0;
+};
+
+}  // namespace
 
 int RunRender(int argc, char** argv) {
   CLI::App app("One scenario episode through the rendered pipeline (docs/render.md): DIR/camera.avi with "
@@ -59,12 +125,12 @@ int RunRender(int argc, char** argv) {
     return kExitOk;
   }
   if (scenario_path.empty() || out_dir.empty())
-    throw engine::InputError("a scenario file and --out DIR are required (or --info)");
+    throw common::InputError("a scenario file and --out DIR are required (or --info)");
   std::optional<double> fixed_latency;
   if (latency != "measured") {
     double v = -1;
-    if (!engine::ParseDouble(latency, &v) || !(v >= 0) || v > 2)
-      throw engine::InputError("--processing-latency (" + latency + ") must be measured or seconds in [0, 2]");
+    if (!common::ParseDouble(latency, &v) || !(v >= 0) || v > 2)
+      throw common::InputError("--processing-latency (" + latency + ") must be measured or seconds in [0, 2]");
     fixed_latency = v;
   }
   const scenarios::ScenarioSpec spec = scenarios::LoadScenarioSpec(scenario_path);
@@ -74,14 +140,7 @@ int RunRender(int argc, char** argv) {
   if (duration) scenario.episode_spec.time_limit = *duration;
   fs::create_directories(out_dir);
 
-  std::unique_ptr<engine::Pilot> pilot_impl = MakePilotFactory(pilot)(scenario, 0);
-  std::vector<std::unique_ptr<engine::HoldPilot>> others;
-  std::vector<engine::Pilot*> pilots = {pilot_impl.get()};
-  for (size_t i = 1; i < scenario.uavs.size(); ++i) {
-    others.push_back(std::make_unique<engine::HoldPilot>(scenario.episode_spec.max_tilt_deg, true));
-    pilots.push_back(others.back().get());
-  }
-
+  const EpisodePilots pilots = MakeEpisodePilots(pilot, scenario, /*others_follow=*/true);
   engine::Episode ep(scenario);
   render::RenderedSource source(&context, scenario, render::AppearanceFor(scenario), fixed_latency);
   ep.SetFrameSource(0, &source);  // UAV 0 sees through the renderer; any others keep the oracle
@@ -90,83 +149,39 @@ int RunRender(int argc, char** argv) {
   for (const char* c : {"oracle_dx_px", "oracle_dy_px", "track_dx_px", "track_dy_px", "track_confidence"}) columns.push_back(c);
   const std::string log_path = (fs::path(out_dir) / "log.csv").string();
   engine::FlightLogWriter log(log_path, ep.MaxRotors(), columns);
-  const std::string video_path = (fs::path(out_dir) / "camera.avi").string();
-  const std::string video_tmp = video_path + ".tmp.avi";
-  cv::VideoWriter video(video_tmp, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), scenario.camera.rate,
-                        cv::Size(scenario.camera.width, scenario.camera.height));
-  if (!video.isOpened()) throw std::runtime_error(video_path + ": cannot open the video for writing");
+  FrameRecorder frames(out_dir, scenario.camera, png_every);
 
-  // Per frame: tracked against oracle, for the summary.
-  long long frames_seen = 0, frames_in_view = 0, frames_found = 0;
-  double err2 = 0.0, time_sum = 0.0;
-  long long last_frame = 0;
-  const long long pilot_every = std::max(1LL, std::llround(1000.0 / scenario.episode_spec.pilot_rate));
-  Eigen::Vector2d track_d(NAN, NAN);
-  double track_conf = 0.0;
-  auto write_rows = [&] {
+  // Every physics step: the log rows before it, the newest frame (if one was rendered) after it.
+  engine::Episode::StepHooks hooks;
+  hooks.before_step = [&] {
     for (int i = 0; i < ep.UavCount(); ++i) {
       auto extra = ep.ExtraValues(i);
       const Eigen::Vector2d oracle = ep.TruePadPixel(i);
-      extra.insert(extra.end(), {oracle.x(), oracle.y(), i == 0 ? track_d.x() : NAN, i == 0 ? track_d.y() : NAN,
-                                 i == 0 ? track_conf : NAN});
+      const Eigen::Vector2d track = i == 0 ? frames.track_d() : Eigen::Vector2d(NAN, NAN);
+      extra.insert(extra.end(), {oracle.x(), oracle.y(), track.x(), track.y(), i == 0 ? frames.track_confidence() : NAN});
       log.Append(ep.time(), ep.Snapshot(i), extra);
     }
   };
+  hooks.after_step = [&] { frames.OnStep(source, ep.TruePadPixel(0)); };
   const auto wall0 = std::chrono::steady_clock::now();
-  for (long long k = 0; !ep.Done(); ++k) {
-    if (k % pilot_every == 0)
-      for (int i = 0; i < ep.UavCount(); ++i)
-        if (ep.Active(i)) {
-          const auto o = ep.Observe(i);
-          ep.SetAction(i, pilots[i]->Act(o), o);
-        }
-    write_rows();
-    ep.StepPhysics();
-    if (source.frames() != last_frame) {
-      last_frame = source.frames();
-      const auto& d = source.last_detection();
-      const Eigen::Vector2d oracle = ep.TruePadPixel(0);
-      track_d = d.found ? Eigen::Vector2d(d.center_px.x() - scenario.camera.cx, d.center_px.y() - scenario.camera.cy)
-                        : Eigen::Vector2d(NAN, NAN);
-      track_conf = d.found ? d.confidence : 0.0;
-      ++frames_seen;
-      time_sum += source.last_processing_time();
-      if (!std::isnan(oracle.x())) {
-        ++frames_in_view;
-        if (d.found) {
-          ++frames_found;
-          err2 += (track_d - oracle).squaredNorm();
-        }
-      }
-      video.write(render::DrawOverlay(source.last_image(), d, scenario.camera, source.last_request().v_B));
-      if (png_every > 0 && (frames_seen - 1) % png_every == 0) {
-        char name[64];
-        std::snprintf(name, sizeof(name), "frame_%05lld.png", frames_seen - 1);
-        cv::imwrite((fs::path(out_dir) / name).string(), source.last_image());
-      }
-    }
+  while (!ep.Done()) {
+    guidance::AskPilots(&ep, pilots.pilots);
+    ep.AdvancePilotPeriod(-1, hooks);
   }
-  write_rows();
+  hooks.before_step();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-  video.release();
-  {
-    engine::AtomicFile f((fs::path(out_dir) / "log.scenario.yaml").string());
-    f.stream() << scenarios::EmitConcrete(concrete);
-    f.Commit();
-  }
+  frames.Finish();
+  common::WriteFileAtomic((fs::path(out_dir) / "log.scenario.yaml").string(), scenarios::EmitConcrete(concrete));
   log.Commit();
-  fs::rename(video_tmp, video_path);
+  frames.CommitVideo();
 
   const auto& o = ep.outcome(0);
   std::printf("scenario     %s (seed %llu, episode %llu), rendered on %s\n", scenario.name.c_str(),
               (unsigned long long)scenario.seed, (unsigned long long)scenario.episode, context.platform().c_str());
   std::printf("episode      %.3f s simulated in %.2f s wall; uav 0: %s at t = %.3f s\n", ep.time(), wall,
               engine::EndReasonName(o.reason).c_str(), o.t_end);
-  std::printf("frames       %lld rendered (%.2f ms each, render + track), pad in view in %lld, tracked in %lld (%.1f %%)\n",
-              frames_seen, frames_seen ? 1e3 * time_sum / frames_seen : 0.0, frames_in_view, frames_found,
-              frames_in_view ? 100.0 * frames_found / frames_in_view : 0.0);
-  if (frames_found) std::printf("tracker      %.2f px RMS from the oracle projection\n", std::sqrt(err2 / frames_found));
-  std::printf("wrote        %s, %s, %s\n", video_path.c_str(), log_path.c_str(),
+  frames.PrintSummary();
+  std::printf("wrote        %s, %s, %s\n", frames.video_path().c_str(), log_path.c_str(),
               (fs::path(out_dir) / "frame_*.png").string().c_str());
   return kExitOk;
 }

@@ -5,11 +5,11 @@
 
 #include "apps/cli.h"
 #include "apps/commands.h"
-#include "calibration/load_log.h"
+#include "logs/load_log.h"
 #include "calibration/replay.h"
-#include "engine/atomic_file.h"
-#include "engine/input_error.h"
-#include "scenarios/calibration_config_file.h"
+#include "common/atomic_file.h"
+#include "common/input_error.h"
+#include "calibration/config_file.h"
 #include "scenarios/vehicle_file.h"
 
 namespace alight::apps {
@@ -33,17 +33,15 @@ int RunReplay(int argc, char** argv) {
   app.add_flag("--quiet", quiet, "print only errors");
   if (int rc = ParseArgs(app, argc, argv); rc >= 0) return rc;
   for (double h : options.horizons)
-    if (!(h > 0.0)) throw engine::InputError("--horizons (" + vehicles::FormatValue(h) + ") must all be > 0 s");
+    if (!(h > 0.0)) throw common::InputError("--horizons (" + common::FormatValue(h) + ") must all be > 0 s");
 
   const auto model = scenarios::LoadVehicleModel(vehicle_path);
   const calibration::CalibrationConfig config =
-      config_path.empty() ? calibration::DefaultCalibrationConfig() : scenarios::LoadCalibrationConfig(config_path);
+      config_path.empty() ? calibration::DefaultCalibrationConfig() : calibration::LoadCalibrationConfig(config_path);
   options.command_map = config.log.command.coefficients;
-  const calibration::FlightData log = calibration::LoadFlightLog(log_path, config.log);
+  const logs::FlightData log = logs::LoadFlightLog(log_path, config.log);
   const calibration::ReplayResult r = calibration::Replay(log, model, options);
-  engine::AtomicFile out(report_path);
-  out.stream() << calibration::ReplayJson(r);
-  out.Commit();
+  common::WriteFileAtomic(report_path, calibration::ReplayJson(r));
   if (!quiet) {
     std::printf("replay of %s with %s: %d windows of %.2f s every %.2f s (%d skipped)\n", log_path.c_str(),
                 r.vehicle.c_str(), r.windows, r.horizons.empty() ? 0.0 : r.horizons.back().horizon, options.stride, r.skipped);

@@ -8,9 +8,9 @@
 #include "apps/cli.h"
 #include "apps/commands.h"
 #include "engine/command_script.h"
-#include "engine/csv.h"
+#include "common/csv.h"
 #include "engine/flight_log.h"
-#include "engine/input_error.h"
+#include "common/input_error.h"
 #include "engine/world.h"
 #include "scenarios/vehicle_file.h"
 
@@ -20,12 +20,12 @@ namespace {
 constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 
 Eigen::Vector3d ParseStart(const std::string& text) {
-  const auto fields = engine::SplitCsvLine(text);
+  const auto fields = common::SplitCsvLine(text);
   Eigen::Vector3d p;
-  if (fields.size() != 3) throw engine::InputError("--start (" + text + ") must be x,y,z in metres");
+  if (fields.size() != 3) throw common::InputError("--start (" + text + ") must be x,y,z in metres");
   for (int i = 0; i < 3; ++i)
-    if (!engine::ParseDouble(fields[i], &p[i]) || !std::isfinite(p[i]))
-      throw engine::InputError("--start (" + text + ") must be x,y,z in metres");
+    if (!common::ParseDouble(fields[i], &p[i]) || !std::isfinite(p[i]))
+      throw common::InputError("--start (" + text + ") must be x,y,z in metres");
   return p;
 }
 
@@ -55,12 +55,12 @@ int RunSimulate(int argc, char** argv) {
   const engine::CommandScript script = engine::LoadCommandScript(commands_path, *model);
   if (duration < 0.0) duration = script.EndTime();
   if (!(duration > 0.0) || !std::isfinite(duration))
-    throw engine::InputError("--duration (" + vehicles::FormatValue(duration) +
+    throw common::InputError("--duration (" + common::FormatValue(duration) +
                              ") must be > 0 (the script ends at t = 0; give --duration)");
   engine::World world;
   const double dt = world.config().dt;
   if (!(log_rate > 0.0) || log_rate > 1.0 / dt)
-    throw engine::InputError("--log-rate (" + vehicles::FormatValue(log_rate) + ") must be in (0, 1000] Hz");
+    throw common::InputError("--log-rate (" + common::FormatValue(log_rate) + ") must be in (0, 1000] Hz");
   const long long log_every = std::max(1LL, std::llround(1.0 / (dt * log_rate)));
 
   engine::UavInitialState init;

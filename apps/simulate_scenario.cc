@@ -10,10 +10,11 @@
 #include "apps/cli.h"
 #include "apps/commands.h"
 #include "apps/pilots.h"
-#include "engine/atomic_file.h"
+#include "common/atomic_file.h"
 #include "engine/command_script.h"
 #include "engine/episode.h"
-#include "engine/input_error.h"
+#include "guidance/pilot_loop.h"
+#include "common/input_error.h"
 #include "scenarios/scenario_file.h"
 #include "scenarios/scenario_spec.h"
 
@@ -54,31 +55,24 @@ int RunSimulateScenario(int argc, char** argv) {
   engine::Scenario scenario = scenarios::ParseScenario(concrete);
   if (duration) {
     if (!(*duration > 0) || *duration > 86400)
-      throw engine::InputError("--duration (" + vehicles::FormatValue(*duration) + ") must be in (0, 86400] s");
+      throw common::InputError("--duration (" + common::FormatValue(*duration) + ") must be in (0, 86400] s");
     scenario.episode_spec.time_limit = *duration;
   }
   if (!(log_rate > 0.0) || log_rate > 1000.0)
-    throw engine::InputError("--log-rate (" + vehicles::FormatValue(log_rate) + ") must be in (0, 1000] Hz");
+    throw common::InputError("--log-rate (" + common::FormatValue(log_rate) + ") must be in (0, 1000] Hz");
   const int log_every = std::max(1, static_cast<int>(std::lround(1000.0 / log_rate)));
 
-  const learning::PilotFactory factory = MakePilotFactory(pilot);
-  std::vector<std::unique_ptr<engine::Pilot>> pilots;
-  for (size_t i = 0; i < scenario.uavs.size(); ++i) pilots.push_back(factory(scenario, static_cast<int>(i)));
-  std::vector<engine::Pilot*> raw;
-  for (auto& p : pilots) raw.push_back(p.get());
+  const EpisodePilots pilots = MakeEpisodePilots(pilot, scenario);
+  const std::vector<guidance::Pilot*>& raw = pilots.pilots;
 
   engine::Episode ep(scenario);
   engine::FlightLogWriter log(log_path, ep.MaxRotors(), engine::Episode::ExtraColumns());
   const auto wall0 = std::chrono::steady_clock::now();
-  engine::RunEpisode(&ep, raw, &log, log_every);
+  guidance::RunEpisode(&ep, raw, &log, log_every);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   // The concrete scenario first, then the log: a log is never without the scenario that made it.
   const std::string scenario_out = ScenarioPathFor(log_path);
-  {
-    engine::AtomicFile f(scenario_out);
-    f.stream() << scenarios::EmitConcrete(concrete);
-    f.Commit();
-  }
+  common::WriteFileAtomic(scenario_out, scenarios::EmitConcrete(concrete));
   log.Commit();
 
   bool non_finite = false;

@@ -9,7 +9,7 @@
 #include "apps/cli.h"
 #include "apps/commands.h"
 #include "apps/revision.h"
-#include "engine/input_error.h"
+#include "common/input_error.h"
 #include "learning/plots.h"
 #include "learning/trainer.h"
 
@@ -47,7 +47,7 @@ int RunTrain(int argc, char** argv) {
 
   learning::TrainConfig config = learning::PresetConfig(preset);
   if (!algo.empty()) {
-    if (algo != "ddpg" && algo != "td3") throw engine::InputError("--algo (" + algo + ") must be ddpg or td3");
+    if (algo != "ddpg" && algo != "td3") throw common::InputError("--algo (" + algo + ") must be ddpg or td3");
     config.algo = algo == "ddpg" ? learning::Algo::kDdpg : learning::Algo::kTd3;
   }
   if (episodes) config.episodes = *episodes;
@@ -57,11 +57,11 @@ int RunTrain(int argc, char** argv) {
   if (checkpoint_every) config.checkpoint_every = *checkpoint_every;
   for (const auto& kv : sets) {
     const auto eq = kv.find('=');
-    if (eq == std::string::npos) throw engine::InputError("--set (" + kv + ") must be KEY=VALUE");
+    if (eq == std::string::npos) throw common::InputError("--set (" + kv + ") must be KEY=VALUE");
     config = learning::ParseConfig(kv.substr(0, eq) + ": " + kv.substr(eq + 1), "--set", config);
   }
-  if (threads < 1 || threads > 256) throw engine::InputError("--threads (" + std::to_string(threads) + ") must be in [1, 256]");
-  if (max_minutes < 0) throw engine::InputError("--max-minutes must be >= 0");
+  if (threads < 1 || threads > 256) throw common::InputError("--threads (" + std::to_string(threads) + ") must be in [1, 256]");
+  if (max_minutes < 0) throw common::InputError("--max-minutes must be >= 0");
 
   learning::TrainOptions options;
   options.scenarios = scenarios;

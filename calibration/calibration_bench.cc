@@ -41,7 +41,7 @@ CalibrationBenchResult RunCalibrationBench(double log_seconds) {
   o.noise_rpm = 5.0;
   o.noise_velocity = 0.02;
   o.noise_position = 0.01;
-  FlightData log = SimulateExcitationFlight(model, o);
+  logs::FlightData log = SimulateExcitationFlight(model, o);
   // The logged command at t_k is the one the motors see 15 ms later: a known delay to find.
   for (size_t k = 0; k < log.command.size(); ++k)
     log.command[k] = k + kDelaySamples < log.command.size() ? log.command[k + kDelaySamples]

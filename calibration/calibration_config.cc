@@ -5,8 +5,8 @@
 
 namespace alight::calibration {
 
-using vehicles::FieldError;
-using vehicles::FormatValue;
+using common::FieldError;
+using common::FormatValue;
 
 const std::array<const char*, kParameterCount>& ParameterNames() {
   static const std::array<const char*, kParameterCount> names = {
@@ -38,60 +38,45 @@ CalibrationConfig DefaultCalibrationConfig() {
   return c;
 }
 
-std::optional<FieldError> Validate(const CalibrationConfig& c) {
-  using vehicles::Positive;
-  if (auto e = Positive("log.units.time_scale", c.log.units.time_scale)) return e;
-  if (auto e = Positive("log.units.angle_scale", c.log.units.angle_scale)) return e;
-  if (auto e = Positive("log.units.rpm_scale", c.log.units.rpm_scale)) return e;
-  for (int i = 0; i < 3; ++i)
-    if (!std::isfinite(c.log.command.coefficients[i]))
-      return FieldError{"log.command.coefficients[" + std::to_string(i) + "]", "non-finite", "must be finite"};
-  const auto& order = c.log.rotor_order;
-  for (size_t i = 0; i < order.size(); ++i) {
-    if (order[i] < 1 || order[i] > static_cast<int>(order.size()))
-      return FieldError{"log.rotor_order[" + std::to_string(i) + "]", std::to_string(order[i]),
-                        "must be in [1, " + std::to_string(order.size()) + "]"};
-    for (size_t j = 0; j < i; ++j)
-      if (order[j] == order[i])
-        return FieldError{"log.rotor_order[" + std::to_string(i) + "]", std::to_string(order[i]),
-                          "appears twice (each rotor once)"};
+std::optional<common::FieldError> Validate(const CalibrationConfig& c) {
+  if (auto e = logs::Validate(c.log)) {
+    e->field = "log." + e->field;
+    return e;
   }
-  if (c.log.units.frame == LogFrame::kNedFrd && c.log.columns.quaternion[0].empty())
-    return FieldError{"log.columns.quaternion", "empty", "is required with frame ned_frd (Euler angles are read in alight's Z-X-Y order only)"};
   for (int id = 0; id < kParameterCount; ++id) {
     const ParameterSpec& s = c.parameters[id];
     const std::string name = std::string("parameters.") + ParameterNames()[id];
     for (const auto& [v, what] : {std::pair{s.initial, ".initial"}, std::pair{s.lower, ".lower"}, std::pair{s.upper, ".upper"}})
-      if (v && !std::isfinite(*v)) return FieldError{name + what, FormatValue(*v), "must be finite"};
+      if (v && !std::isfinite(*v)) return common::FieldError{name + what, common::FormatValue(*v), "must be finite"};
     if (s.lower && s.upper && !(*s.lower < *s.upper))
-      return FieldError{name + ".lower", FormatValue(*s.lower), "must be < upper (" + FormatValue(*s.upper) + ")"};
+      return common::FieldError{name + ".lower", common::FormatValue(*s.lower), "must be < upper (" + common::FormatValue(*s.upper) + ")"};
     if (s.initial && s.lower && *s.initial < *s.lower)
-      return FieldError{name + ".initial", FormatValue(*s.initial), "must be >= lower (" + FormatValue(*s.lower) + ")"};
+      return common::FieldError{name + ".initial", common::FormatValue(*s.initial), "must be >= lower (" + common::FormatValue(*s.lower) + ")"};
     if (s.initial && s.upper && *s.initial > *s.upper)
-      return FieldError{name + ".initial", FormatValue(*s.initial), "must be <= upper (" + FormatValue(*s.upper) + ")"};
+      return common::FieldError{name + ".initial", common::FormatValue(*s.initial), "must be <= upper (" + common::FormatValue(*s.upper) + ")"};
   }
   if (c.parameters[kDelay].lower && *c.parameters[kDelay].lower < 0.0)
-    return FieldError{"parameters.delay.lower", FormatValue(*c.parameters[kDelay].lower), "must be >= 0 (a response cannot precede its command)"};
-  if (c.log.command.kind == CommandKind::kRpm)
+    return common::FieldError{"parameters.delay.lower", common::FormatValue(*c.parameters[kDelay].lower), "must be >= 0 (a response cannot precede its command)"};
+  if (c.log.command.kind == logs::CommandKind::kRpm)
     for (int id : {kCommandA0, kCommandA1, kCommandA2})
       if (c.parameters[id].fit)
-        return FieldError{std::string("parameters.") + ParameterNames()[id] + ".fit", "true",
+        return common::FieldError{std::string("parameters.") + ParameterNames()[id] + ".fit", "true",
                           "needs log.command.kind normalised (rpm commands need no map)"};
-  if (auto e = Positive("weights.specific_force", c.sigma_specific_force)) return e;
-  if (auto e = Positive("weights.angular_acceleration", c.sigma_angular_acceleration)) return e;
-  if (auto e = Positive("weights.rpm", c.sigma_rpm)) return e;
-  if (auto e = Positive("loss.scale", c.loss.scale)) return e;
-  if (auto e = Positive("derivative_half_span", c.derivative_half_span)) return e;
-  if (auto e = Positive("motor_window", c.motor_window)) return e;
+  if (auto e = common::Positive("weights.specific_force", c.sigma_specific_force)) return e;
+  if (auto e = common::Positive("weights.angular_acceleration", c.sigma_angular_acceleration)) return e;
+  if (auto e = common::Positive("weights.rpm", c.sigma_rpm)) return e;
+  if (auto e = common::Positive("loss.scale", c.loss.scale)) return e;
+  if (auto e = common::Positive("derivative_half_span", c.derivative_half_span)) return e;
+  if (auto e = common::Positive("motor_window", c.motor_window)) return e;
   if (c.time_range && !((*c.time_range)[0] < (*c.time_range)[1]))
-    return FieldError{"segments.time_range", FormatValue((*c.time_range)[0]) + ", " + FormatValue((*c.time_range)[1]),
+    return common::FieldError{"segments.time_range", common::FormatValue((*c.time_range)[0]) + ", " + common::FormatValue((*c.time_range)[1]),
                       "must be [start, end] with start < end"};
-  if (auto e = vehicles::NonNegative("segments.min_thrust_to_weight", c.min_thrust_to_weight)) return e;
+  if (auto e = common::NonNegative("segments.min_thrust_to_weight", c.min_thrust_to_weight)) return e;
   if (!(c.saturation_margin >= 0.0 && c.saturation_margin < 0.5))
-    return FieldError{"segments.saturation_margin", FormatValue(c.saturation_margin), "must be in [0, 0.5)"};
-  if (c.max_iterations < 1) return FieldError{"solver.max_iterations", std::to_string(c.max_iterations), "must be >= 1"};
-  if (c.threads < 1) return FieldError{"solver.threads", std::to_string(c.threads), "must be >= 1"};
-  if (auto e = Positive("identifiability.max_relative_std", c.max_relative_std)) return e;
+    return common::FieldError{"segments.saturation_margin", common::FormatValue(c.saturation_margin), "must be in [0, 0.5)"};
+  if (c.max_iterations < 1) return common::FieldError{"solver.max_iterations", std::to_string(c.max_iterations), "must be >= 1"};
+  if (c.threads < 1) return common::FieldError{"solver.threads", std::to_string(c.threads), "must be >= 1"};
+  if (auto e = common::Positive("identifiability.max_relative_std", c.max_relative_std)) return e;
   return std::nullopt;
 }
 

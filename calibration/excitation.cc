@@ -36,7 +36,7 @@ class Multisine {
 
 }  // namespace
 
-FlightData SimulateExcitationFlight(std::shared_ptr<const vehicles::MulticopterModel> model, const ExcitationOptions& o) {
+logs::FlightData SimulateExcitationFlight(std::shared_ptr<const vehicles::MulticopterModel> model, const ExcitationOptions& o) {
   std::mt19937_64 rng(o.seed);
   const double deg = kPi / 180.0;
   const Multisine roll({0.31, 0.73, 1.37, 2.11, 3.3}, o.tilt_deg * deg, &rng);
@@ -57,10 +57,10 @@ FlightData SimulateExcitationFlight(std::shared_ptr<const vehicles::MulticopterM
   std::optional<engine::FlightLogWriter> csv;
   if (!o.csv_path.empty()) csv.emplace(o.csv_path, n, o.specific_force ? engine::SpecificForceColumns() : std::vector<std::string>{});
 
-  FlightData d;
+  logs::FlightData d;
   d.source = o.csv_path.empty() ? "excitation flight" : o.csv_path;
   d.rotors = n;
-  d.command_kind = CommandKind::kRpm;
+  d.command_kind = logs::CommandKind::kRpm;
   auto log = [&](double t, engine::UavSnapshot s) {
     s.p_W += noise3(o.noise_position);
     s.v_W += noise3(o.noise_velocity);

@@ -6,7 +6,7 @@
 #include <memory>
 #include <string>
 
-#include "calibration/flight_data.h"
+#include "logs/flight_data.h"
 #include "vehicles/multicopter.h"
 
 namespace alight::calibration {
@@ -30,9 +30,9 @@ struct ExcitationOptions {
 };
 
 /// Flies `model` under its attitude loop from hover and logs every 1 ms step. Commands in the result
-/// are at the time they were issued (as ReadCsvLog returns an alight log). Throws std::runtime_error
+/// are at the time they were issued (as logs::ReadCsvLog returns an alight log). Throws std::runtime_error
 /// when the flight ends early (a runaway state).
-FlightData SimulateExcitationFlight(std::shared_ptr<const vehicles::MulticopterModel> model,
+logs::FlightData SimulateExcitationFlight(std::shared_ptr<const vehicles::MulticopterModel> model,
                                     const ExcitationOptions& options);
 
 }  // namespace alight::calibration

@@ -10,7 +10,7 @@
 
 #include "calibration/cost_functors.h"
 #include "calibration/fit_samples.h"
-#include "engine/input_error.h"
+#include "common/input_error.h"
 
 namespace alight::calibration {
 namespace {
@@ -133,9 +133,9 @@ vehicles::MulticopterParams ApplyParameters(const vehicles::MulticopterParams& v
   return v;
 }
 
-FitResult Fit(const FlightData& data, const vehicles::MulticopterParams& vehicle, const CalibrationConfig& config) {
+FitResult Fit(const logs::FlightData& data, const vehicles::MulticopterParams& vehicle, const CalibrationConfig& config) {
   const auto t_start = Clock::now();
-  if (auto e = Validate(config)) throw engine::InputError("calibration config: " + e->Message());
+  if (auto e = Validate(config)) throw common::InputError("calibration config: " + e->Message());
   data.CheckConsistent();
   const vehicles::MulticopterModel model = vehicles::Compile(vehicle);
   const auto& specs = config.parameters;
@@ -254,7 +254,7 @@ FitResult Fit(const FlightData& data, const vehicles::MulticopterParams& vehicle
     free_blocks.push_back(&x[id]);
     res.parameters[id].fitted = true;
   }
-  if (res.free.empty()) throw engine::InputError("calibration config: parameters (none fitted) must fit at least one");
+  if (res.free.empty()) throw common::InputError("calibration config: parameters (none fitted) must fit at least one");
 
   // Residuals before.
   const double sigma[kFamilies] = {config.sigma_specific_force, config.sigma_angular_acceleration, config.sigma_rpm,
@@ -431,23 +431,23 @@ FitResult Fit(const FlightData& data, const vehicles::MulticopterParams& vehicle
     pr.excited = pr.std <= config.max_relative_std * size;
     if (!pr.excited) {
       not_excited += std::string(not_excited.empty() ? "" : ", ") + ParameterNames()[id] + " (std " +
-                     vehicles::FormatValue(100.0 * pr.std / size) + " % of its value)";
+                     common::FormatValue(100.0 * pr.std / size) + " % of its value)";
     }
     const ParameterSpec& sp = specs[id];
     if ((sp.lower && std::abs(pr.value - *sp.lower) <= 1e-9 * scale[id]) ||
         (sp.upper && std::abs(pr.value - *sp.upper) <= 1e-9 * scale[id]))
-      res.warnings.push_back(std::string(ParameterNames()[id]) + " ended on a bound (" + vehicles::FormatValue(pr.value) +
+      res.warnings.push_back(std::string(ParameterNames()[id]) + " ended on a bound (" + common::FormatValue(pr.value) +
                              "): the model or the bound may be wrong");
   }
   for (int a = 0; a < f; ++a)
     for (int b = a + 1; b < f; ++b)
       if (std::abs(res.correlation(a, b)) > 0.95)
         res.warnings.push_back(std::string(ParameterNames()[res.free[a]]) + " and " + ParameterNames()[res.free[b]] +
-                               " are strongly correlated (" + vehicles::FormatValue(res.correlation(a, b)) +
+                               " are strongly correlated (" + common::FormatValue(res.correlation(a, b)) +
                                "): the log barely tells them apart");
   if (s.commands_only) {
-    std::string map = vehicles::FormatValue(value[kCommandA0]) + ", " + vehicles::FormatValue(value[kCommandA1]) + ", " +
-                      vehicles::FormatValue(value[kCommandA2]);
+    std::string map = common::FormatValue(value[kCommandA0]) + ", " + common::FormatValue(value[kCommandA1]) + ", " +
+                      common::FormatValue(value[kCommandA2]);
     res.warnings.push_back(
         "no measured rotor speeds: the speeds are predicted from the commands through the motor model and the command "
         "map [" + map + "] rpm, so k_thrust and k_moment are only as right as the map's scale (a map off by a factor s "
@@ -455,10 +455,10 @@ FitResult Fit(const FlightData& data, const vehicles::MulticopterParams& vehicle
         std::string(specs[kKThrust].fit ? "" : "; k_thrust is held, so the map's scale comes from it"));
   }
   if (!specs[kMass].fit)
-    res.warnings.push_back("mass is held at " + vehicles::FormatValue(value[kMass]) +
+    res.warnings.push_back("mass is held at " + common::FormatValue(value[kMass]) +
                            " kg: specific force alone fixes only k_thrust / mass, so k_thrust and inertia scale with it");
   if (!not_excited.empty()) {
-    res.why = "the log does not excite " + not_excited + " (limit " + vehicles::FormatValue(100.0 * config.max_relative_std) +
+    res.why = "the log does not excite " + not_excited + " (limit " + common::FormatValue(100.0 * config.max_relative_std) +
               " %): fly manoeuvres that move them, or hold them (parameters.NAME.fit: false)";
     return finish();
   }
@@ -470,9 +470,9 @@ FitResult Fit(const FlightData& data, const vehicles::MulticopterParams& vehicle
     const double excess = I[a] - others;
     const double std_a = res.parameters[kInertiaX + a].std;
     if (excess > 0.0 && excess <= 3.0 * std_a) {
-      res.warnings.push_back(std::string(ParameterNames()[kInertiaX + a]) + " (" + vehicles::FormatValue(I[a]) +
-                             ") exceeded the sum of the other two by " + vehicles::FormatValue(excess) +
-                             ", within 3 std: set to the flat-body limit " + vehicles::FormatValue(others));
+      res.warnings.push_back(std::string(ParameterNames()[kInertiaX + a]) + " (" + common::FormatValue(I[a]) +
+                             ") exceeded the sum of the other two by " + common::FormatValue(excess) +
+                             ", within 3 std: set to the flat-body limit " + common::FormatValue(others));
       I[a] = others;
       res.parameters[kInertiaX + a].value = others;
     }

@@ -9,7 +9,7 @@
 #include <Eigen/Core>
 
 #include "calibration/calibration_config.h"
-#include "calibration/flight_data.h"
+#include "logs/flight_data.h"
 #include "vehicles/multicopter.h"
 
 namespace alight::calibration {
@@ -80,10 +80,10 @@ struct FitResult {
   double thrust_to_weight = 0.0;  ///< n k_F rpm_max^2 / (m g) with the fitted values
 };
 
-/// Fits `vehicle`'s parameters to `data` as `config` says. Throws engine::InputError for a log that
+/// Fits `vehicle`'s parameters to `data` as `config` says. Throws common::InputError for a log that
 /// cannot be fitted at all (missing channels, rotor count, too short); a solve that is not usable
 /// (Ceres failed, or a parameter the log does not excite) returns usable = false with `why`.
-FitResult Fit(const FlightData& data, const vehicles::MulticopterParams& vehicle, const CalibrationConfig& config);
+FitResult Fit(const logs::FlightData& data, const vehicles::MulticopterParams& vehicle, const CalibrationConfig& config);
 
 /// The vehicle with the values of the parameters the vehicle file holds (k_thrust, k_moment, mass,
 /// inertia, drag, motor_gain; with up/down gains the vehicle file gets their mean).

@@ -6,7 +6,7 @@
 #include <cstdlib>
 #include <filesystem>
 
-#include "engine/atomic_file.h"
+#include "common/atomic_file.h"
 #include "engine/flight_log.h"
 
 namespace alight::calibration {
@@ -52,9 +52,7 @@ std::string ShellQuote(const std::string& s) {
 }
 
 void WriteFile(const std::string& path, const std::string& text) {
-  engine::AtomicFile f(path);
-  f.stream() << text;
-  f.Commit();
+  common::WriteFileAtomic(path, text);
 }
 
 }  // namespace

@@ -4,7 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "engine/input_error.h"
+#include "common/input_error.h"
 #include "vehicles/rigid_body.h"
 
 namespace alight::calibration {
@@ -17,22 +17,22 @@ bool AllFinite(const Eigen::VectorXd& v) { return v.allFinite(); }
 
 }  // namespace
 
-FitSamples PrepareSamples(const FlightData& d, const vehicles::MulticopterModel& model, const CalibrationConfig& c,
+FitSamples PrepareSamples(const logs::FlightData& d, const vehicles::MulticopterModel& model, const CalibrationConfig& c,
                           const std::array<double, kParameterCount>& p) {
   const std::string& src = d.source;
   const int n = model.RotorCount();
   const double rpm_max = model.params.rpm_max, rpm_min = model.params.rpm_min;
-  if (d.size() < 3) throw engine::InputError(src + ": log (" + std::to_string(d.size()) + " samples) is too short to fit");
-  if (d.q_WB.empty()) throw engine::InputError(src + ": attitude (quaternion) is missing: the fit needs it");
-  if (d.w_B.empty()) throw engine::InputError(src + ": body rates are missing: the fit needs them");
+  if (d.size() < 3) throw common::InputError(src + ": log (" + std::to_string(d.size()) + " samples) is too short to fit");
+  if (d.q_WB.empty()) throw common::InputError(src + ": attitude (quaternion) is missing: the fit needs it");
+  if (d.w_B.empty()) throw common::InputError(src + ": body rates are missing: the fit needs them");
   if (d.rotors != n)
-    throw engine::InputError(src + ": motors (" + std::to_string(d.rotors) + " in the log) must match the vehicle's rotors (" +
+    throw common::InputError(src + ": motors (" + std::to_string(d.rotors) + " in the log) must match the vehicle's rotors (" +
                              std::to_string(n) + ", " + model.params.name + ")");
   if (d.rpm.empty() && d.command.empty())
-    throw engine::InputError(src + ": measured rotor speeds (rpm) and motor commands are missing: the fit needs one of them");
+    throw common::InputError(src + ": measured rotor speeds (rpm) and motor commands are missing: the fit needs one of them");
   const bool commands_only = d.rpm.empty();
   if (d.acc_B.empty() && d.v_W.empty())
-    throw engine::InputError(src + ": specific force is missing: the log needs acc columns or velocity to differentiate");
+    throw common::InputError(src + ": specific force is missing: the log needs acc columns or velocity to differentiate");
 
   FitSamples s;
   SampleStats& st = s.stats;
@@ -48,7 +48,7 @@ FitSamples PrepareSamples(const FlightData& d, const vehicles::MulticopterModel&
   const int h = s.half_span;
 
   // Per-sample checks; ok[k] = usable as a centre or a neighbour.
-  const bool normalised = d.command_kind == CommandKind::kNormalised;
+  const bool normalised = d.command_kind == logs::CommandKind::kNormalised;
   const double margin = c.saturation_margin;
   const double weight = p[kMass] * vehicles::kGravity;
   std::vector<char> ok(N, 1);
@@ -150,7 +150,7 @@ FitSamples PrepareSamples(const FlightData& d, const vehicles::MulticopterModel&
     // five time constants (at the slower starting gain) before each, plus the delay's history.
     const double k_slow = std::min(p[kMotorGain], p[kMotorGainDown]);
     if (!(k_slow > 0.0))
-      throw engine::InputError(src + ": motor_gain (" + vehicles::FormatValue(k_slow) +
+      throw common::InputError(src + ": motor_gain (" + common::FormatValue(k_slow) +
                                " 1/s at the start) must be > 0 to predict rotor speeds from the commands");
     s.commands_only = true;
     s.command_window_spans = std::max(1, static_cast<int>(std::lround(c.motor_window / (2 * h * st.dt))));
@@ -177,11 +177,11 @@ FitSamples PrepareSamples(const FlightData& d, const vehicles::MulticopterModel&
   st.used = static_cast<long long>(s.index.size()) * 2 * h;
   const double used_s = double(st.used) * st.dt;
   if (st.used < kMinSamples || used_s < kMinDuration)
-    throw engine::InputError(src + ": usable flight (" + std::to_string(st.used) + " samples, " + vehicles::FormatValue(used_s) +
-                             " s of " + vehicles::FormatValue(d.duration()) + " s: " + std::to_string(st.landed) + " landed, " +
+    throw common::InputError(src + ": usable flight (" + std::to_string(st.used) + " samples, " + common::FormatValue(used_s) +
+                             " s of " + common::FormatValue(d.duration()) + " s: " + std::to_string(st.landed) + " landed, " +
                              std::to_string(st.saturated) + " saturated, " + std::to_string(st.non_finite) +
                              " non-finite, " + std::to_string(st.disarmed) + " disarmed) must be at least " +
-                             vehicles::FormatValue(kMinDuration) + " s");
+                             common::FormatValue(kMinDuration) + " s");
 
   // Motor windows: uniform steps, finite commands over the lead, usable samples inside.
   if (!d.command.empty() && !commands_only) {

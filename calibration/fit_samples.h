@@ -9,7 +9,7 @@
 
 #include "calibration/calibration_config.h"
 #include "calibration/fit.h"
-#include "calibration/flight_data.h"
+#include "logs/flight_data.h"
 #include "vehicles/multicopter.h"
 
 namespace alight::calibration {
@@ -39,9 +39,9 @@ struct FitSamples {
 };
 
 /// Selects and derives the samples; `initial` are the starting parameter values (for the landed test
-/// and the command map). Throws engine::InputError naming data.source when the log lacks what the
+/// and the command map). Throws common::InputError naming data.source when the log lacks what the
 /// fit needs or is too short.
-FitSamples PrepareSamples(const FlightData& data, const vehicles::MulticopterModel& model,
+FitSamples PrepareSamples(const logs::FlightData& data, const vehicles::MulticopterModel& model,
                           const CalibrationConfig& config, const std::array<double, kParameterCount>& initial);
 
 /// The commanded rotor speed [rpm] of a raw command u through the map a0 + a1 u + a2 u^2.

@@ -7,14 +7,14 @@
 
 #include "calibration/fit_report.h"
 #include "engine/flight_log.h"
-#include "engine/input_error.h"
+#include "common/input_error.h"
 #include "engine/world.h"
 #include "vehicles/rigid_body.h"
 
 namespace alight::calibration {
 namespace {
 
-bool Finite(const FlightData& d, size_t k) {
+bool Finite(const logs::FlightData& d, size_t k) {
   return d.p_W[k].allFinite() && d.v_W[k].allFinite() && d.q_WB[k].coeffs().allFinite() && d.w_B[k].allFinite() &&
          d.command[k].allFinite();
 }
@@ -28,19 +28,19 @@ std::string Num(double v) {
 
 }  // namespace
 
-ReplayResult Replay(const FlightData& d, std::shared_ptr<const vehicles::MulticopterModel> model, const ReplayOptions& o) {
+ReplayResult Replay(const logs::FlightData& d, std::shared_ptr<const vehicles::MulticopterModel> model, const ReplayOptions& o) {
   const std::string& src = d.source;
   if (d.p_W.empty() || d.v_W.empty() || d.q_WB.empty() || d.w_B.empty())
-    throw engine::InputError(src + ": replay needs position, velocity, attitude and body rates");
-  if (d.command.empty()) throw engine::InputError(src + ": replay needs the motor commands (rpm_cmd or a command column map)");
+    throw common::InputError(src + ": replay needs position, velocity, attitude and body rates");
+  if (d.command.empty()) throw common::InputError(src + ": replay needs the motor commands (rpm_cmd or a command column map)");
   if (d.rotors != model->RotorCount())
-    throw engine::InputError(src + ": motors (" + std::to_string(d.rotors) + ") must match the vehicle's rotors (" +
+    throw common::InputError(src + ": motors (" + std::to_string(d.rotors) + ") must match the vehicle's rotors (" +
                              std::to_string(model->RotorCount()) + ")");
-  if (o.horizons.empty()) throw engine::InputError("replay: horizons (none) must list at least one");
+  if (o.horizons.empty()) throw common::InputError("replay: horizons (none) must list at least one");
   const double h_max = *std::max_element(o.horizons.begin(), o.horizons.end());
   if (d.duration() < h_max)
-    throw engine::InputError(src + ": log (" + vehicles::FormatValue(d.duration()) + " s) is shorter than the longest horizon (" +
-                             vehicles::FormatValue(h_max) + " s)");
+    throw common::InputError(src + ": log (" + common::FormatValue(d.duration()) + " s) is shorter than the longest horizon (" +
+                             common::FormatValue(h_max) + " s)");
   const auto map = [&](double u) { return o.command_map[0] + o.command_map[1] * u + o.command_map[2] * u * u; };
 
   ReplayResult r;
@@ -122,7 +122,7 @@ ReplayResult Replay(const FlightData& d, std::shared_ptr<const vehicles::Multico
       e.attitude_max_deg = std::max(e.attitude_max_deg, errs[h][2]);
     }
   }
-  if (r.windows == 0) throw engine::InputError(src + ": replay found no window of finite samples");
+  if (r.windows == 0) throw common::InputError(src + ": replay found no window of finite samples");
   for (size_t h = 0; h < o.horizons.size(); ++h) {
     HorizonError& e = r.horizons[h];
     e.position_rms = std::sqrt(sum_p[h] / e.windows);

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "calibration/flight_data.h"
+#include "logs/flight_data.h"
 #include "vehicles/multicopter.h"
 
 namespace alight::calibration {
@@ -37,9 +37,9 @@ struct ReplayResult {
   std::vector<HorizonError> horizons;
 };
 
-/// Runs the windows; throws engine::InputError when the log lacks position, velocity, attitude, rates
+/// Runs the windows; throws common::InputError when the log lacks position, velocity, attitude, rates
 /// or motor commands, or is shorter than the longest horizon.
-ReplayResult Replay(const FlightData& log, std::shared_ptr<const vehicles::MulticopterModel> model,
+ReplayResult Replay(const logs::FlightData& log, std::shared_ptr<const vehicles::MulticopterModel> model,
                     const ReplayOptions& options = {});
 
 /// The result as one JSON object.

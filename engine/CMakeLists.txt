@@ -1,16 +1,13 @@
 # alight::engine: the Bullet world, sensors, command scripts, flight logs and the physics benchmark.
 add_library(alight_engine
-  atomic_file.cc
   bullet_util.cc
   camera.cc
   world.cc
   command_script.cc
-  csv.cc
   episode.cc
-  pilot.cc
+  observation.cc
   flight_log.cc
   physics_bench.cc
   wind.cc)
 add_library(alight::engine ALIAS alight_engine)
 target_link_libraries(alight_engine PUBLIC alight::vehicles PRIVATE alight::bullet Threads::Threads)
-add_subdirectory(render)

@@ -52,9 +52,9 @@ void OracleCamera::TakeFrame(double t, const Eigen::Vector3d& pad_W, const Eigen
   Eigen::Vector2d px;
   in_view_ = model_.Project(pad_W, cam_W, yaw, &px);
   // Noise and dropouts are drawn every frame so the stream does not depend on visibility.
-  std::normal_distribution<double> noise(0.0, 1.0);
-  const Eigen::Vector2d n(noise(rng_), noise(rng_));
-  const bool dropped = std::uniform_real_distribution<double>(0.0, 1.0)(rng_) < s.dropout;
+  const double n_x = rng_.Normal(), n_y = rng_.Normal();
+  const Eigen::Vector2d n(n_x, n_y);
+  const bool dropped = rng_.Uniform() < s.dropout;
   m.seen = in_view_ && !dropped;
   if (m.seen) m.px = px + s.pixel_noise * n;
   true_px_ = in_view_ ? px : Eigen::Vector2d(std::nan(""), std::nan(""));

@@ -4,11 +4,11 @@
 #pragma once
 
 #include <cstdint>
-#include <random>
 #include <vector>
 
 #include <Eigen/Core>
 
+#include "common/random.h"
 #include "engine/scenario.h"
 
 namespace alight::engine {
@@ -81,7 +81,7 @@ class OracleCamera {
 
  private:
   CameraModel model_;
-  std::mt19937_64 rng_;
+  common::Random rng_;
   std::vector<PadMeasurement> queue_;  // ring buffer of frames in flight
   size_t head_ = 0, size_ = 0;
   long long next_frame_ = 0;

@@ -8,8 +8,8 @@
 #include <map>
 #include <numbers>
 
-#include "engine/csv.h"
-#include "engine/input_error.h"
+#include "common/csv.h"
+#include "common/input_error.h"
 
 namespace alight::engine {
 namespace {
@@ -29,7 +29,7 @@ const UavCommand& CommandScript::At(double time) const {
 CommandScript ParseCommandScript(std::istream& in, const std::string& source, const vehicles::MulticopterModel& model) {
   const int n = model.RotorCount();
   const auto& p = model.params;
-  auto fail = [&](int line, const std::string& what) { throw InputError(source + ":" + std::to_string(line) + ": " + what); };
+  auto fail = [&](int line, const std::string& what) { throw common::InputError(source + ":" + std::to_string(line) + ": " + what); };
 
   std::string text;
   int line_no = 0;
@@ -37,12 +37,12 @@ CommandScript ParseCommandScript(std::istream& in, const std::string& source, co
   // Skip blank and '#' lines up to the header.
   while (std::getline(in, text)) {
     ++line_no;
-    const std::string t = Trim(text);
+    const std::string t = common::Trim(text);
     if (t.empty() || t[0] == '#') continue;
-    header = SplitCsvLine(t);
+    header = common::SplitCsvLine(t);
     break;
   }
-  if (header.empty()) throw InputError(source + ": no header row (expected t, then rpm_1..rpm_" + std::to_string(n) +
+  if (header.empty()) throw common::InputError(source + ": no header row (expected t, then rpm_1..rpm_" + std::to_string(n) +
                                        " or roll_deg, pitch_deg, yaw_deg, climb_rate)");
 
   // Map each column to its slot: -1 is t, 0..n-1 rpm, 100..103 the attitude columns.
@@ -62,7 +62,7 @@ CommandScript ParseCommandScript(std::istream& in, const std::string& source, co
     int k = 0;
     if (h.rfind("rpm_", 0) == 0) {
       double idx = 0;
-      if (!ParseDouble(h.substr(4), &idx) || idx != std::floor(idx) || idx < 1)
+      if (!common::ParseDouble(h.substr(4), &idx) || idx != std::floor(idx) || idx < 1)
         fail(line_no, "column '" + h + "' unknown (" + expected + ")");
       if (idx > n)
         fail(line_no, "column '" + h + "' is beyond the " + std::to_string(n) + " rotors of vehicle '" + p.name + "'");
@@ -92,9 +92,9 @@ CommandScript ParseCommandScript(std::istream& in, const std::string& source, co
   const double max_tilt = p.controller.max_tilt_deg;
   while (std::getline(in, text)) {
     ++line_no;
-    const std::string trimmed = Trim(text);
+    const std::string trimmed = common::Trim(text);
     if (trimmed.empty() || trimmed[0] == '#') continue;
-    const auto fields = SplitCsvLine(trimmed);
+    const auto fields = common::SplitCsvLine(trimmed);
     if (fields.size() != header.size())
       fail(line_no, "row has " + std::to_string(fields.size()) + " values, the header has " +
                         std::to_string(header.size()));
@@ -103,22 +103,22 @@ CommandScript ParseCommandScript(std::istream& in, const std::string& source, co
     vehicles::AttitudeCommand att;
     for (size_t c = 0; c < fields.size(); ++c) {
       double value = 0.0;
-      if (!ParseDouble(fields[c], &value) || !std::isfinite(value))
+      if (!common::ParseDouble(fields[c], &value) || !std::isfinite(value))
         fail(line_no, header[c] + " (" + fields[c] + ") must be a finite number");
       const std::string v = fields[c];
       const int s = slot[c];
       if (s == -1) {
         if (value < 0.0) fail(line_no, "t (" + v + ") must be >= 0");
         if (!script.t.empty() && value <= script.t.back())
-          fail(line_no, "t (" + v + ") must be greater than the previous row's (" + vehicles::FormatValue(script.t.back()) + ")");
+          fail(line_no, "t (" + v + ") must be greater than the previous row's (" + common::FormatValue(script.t.back()) + ")");
         t = value;
       } else if (s < 100) {
         if (value < 0.0 || value > p.rpm_max)
-          fail(line_no, header[c] + " (" + v + ") must be in [0, rpm_max " + vehicles::FormatValue(p.rpm_max) + "] of vehicle '" + p.name + "'");
+          fail(line_no, header[c] + " (" + v + ") must be in [0, rpm_max " + common::FormatValue(p.rpm_max) + "] of vehicle '" + p.name + "'");
         rpm[s] = value;
       } else if (s == 100 || s == 101) {
         if (std::abs(value) > max_tilt)
-          fail(line_no, header[c] + " (" + v + ") must be within +-" + vehicles::FormatValue(max_tilt) +
+          fail(line_no, header[c] + " (" + v + ") must be within +-" + common::FormatValue(max_tilt) +
                             " (controller.max_tilt_deg of vehicle '" + p.name + "')");
         (s == 100 ? att.roll : att.pitch) = value * kDegToRad;
       } else if (s == 102) {
@@ -131,13 +131,13 @@ CommandScript ParseCommandScript(std::istream& in, const std::string& source, co
     script.commands.push_back(script.kind == CommandScript::Kind::kMotorSpeeds ? UavCommand::MotorSpeeds(rpm)
                                                                                 : UavCommand::Attitude(att));
   }
-  if (script.t.empty()) throw InputError(source + ": no command rows after the header");
+  if (script.t.empty()) throw common::InputError(source + ": no command rows after the header");
   return script;
 }
 
 CommandScript LoadCommandScript(const std::string& path, const vehicles::MulticopterModel& model) {
   std::ifstream in(path);
-  if (!in) throw InputError(path + ": cannot open the command script");
+  if (!in) throw common::InputError(path + ": cannot open the command script");
   return ParseCommandScript(in, path, model);
 }
 

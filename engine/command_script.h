@@ -23,7 +23,7 @@ struct CommandScript {
   double EndTime() const { return t.back(); }
 };
 
-/// Reads a script for `model`; throws InputError "FILE:LINE: column (value) rule".
+/// Reads a script for `model`; throws common::InputError "FILE:LINE: column (value) rule".
 CommandScript LoadCommandScript(const std::string& path, const vehicles::MulticopterModel& model);
 /// The same from a stream; `source` names it in messages.
 CommandScript ParseCommandScript(std::istream& in, const std::string& source, const vehicles::MulticopterModel& model);

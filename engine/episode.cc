@@ -3,11 +3,10 @@
 
 #include <cmath>
 #include <numbers>
-#include <random>
 #include <stdexcept>
 
 #include "engine/camera.h"
-#include "engine/seeds.h"
+#include "common/seeds.h"
 #include "engine/wind.h"
 #include "vehicles/carrier_motion.h"
 
@@ -19,13 +18,33 @@ const double kNaN = std::nan("");
 constexpr long long kWindEvery = 5;  // physics steps per wind sample
 
 std::unique_ptr<vehicles::CarrierMotion> MakeCarrier(const Scenario& s) {
-  const std::uint64_t seed = StreamSeed(s.seed, s.episode, Stream::kCarrier);
+  const std::uint64_t seed = common::StreamSeed(s.seed, s.episode, common::Stream::kCarrier);
   switch (s.carrier.kind) {
     case CarrierSpec::Kind::kTruck: return vehicles::MakeTruckMotion(s.carrier.truck, seed);
     case CarrierSpec::Kind::kBoat: return vehicles::MakeBoatMotion(s.carrier.boat, seed);
     case CarrierSpec::Kind::kPad: break;
   }
   return vehicles::MakePadMotion(s.carrier.pad_motion);
+}
+
+// Where and how fast the UAV met the deck, relative to it, and whether that is within the task's
+// limits (the target-lost rule is the caller's). v_before_W: the UAV's velocity before the contact step.
+Touchdown JudgeTouchdown(const World::Motion& s, const Eigen::Vector3d& v_before_W, const vehicles::CarrierPose& deck,
+                         const Eigen::Vector3d& pad_W, double t, const EpisodeSpec& e) {
+  Touchdown td;
+  const Eigen::Matrix3d R_WC = deck.q_WC.toRotationMatrix();
+  const Eigen::Vector3d rel = R_WC.transpose() * (s.p_W - pad_W);
+  const Eigen::Vector3d v_deck = deck.v_W + deck.w_W.cross(s.p_W - deck.p_W);
+  const Eigen::Vector3d v_rel = R_WC.transpose() * (v_before_W - v_deck);
+  td.t = t;
+  td.offset = rel.head<2>();
+  td.distance = td.offset.norm();
+  td.vertical_speed = -v_rel.z();
+  td.horizontal_speed = v_rel.head<2>().norm();
+  td.tilt_deg = std::acos(std::clamp(s.R_WB.col(2).dot(R_WC.col(2)), -1.0, 1.0)) / kDegToRad;
+  td.success = td.distance <= e.success_radius && std::abs(td.vertical_speed) <= e.max_vertical_speed &&
+               td.horizontal_speed <= e.max_horizontal_speed && td.tilt_deg <= e.max_tilt_at_touchdown_deg;
+  return td;
 }
 
 }  // namespace
@@ -51,7 +70,7 @@ struct Episode::Impl {
   struct Uav {
     WindModel wind;
     OracleCamera camera;
-    std::mt19937_64 sensor_rng;
+    common::Random sensor_rng;
     Eigen::Vector3d hold_W;
     double start_yaw = 0.0;
     bool started = false;
@@ -73,11 +92,9 @@ struct Episode::Impl {
   mutable vehicles::CarrierPose deck_cache;
   mutable double deck_cache_t = -1.0;
   std::vector<Uav> uavs;
-  HoldPilot waiting_pilot;
   long long steps = 0;
   long long pilot_every = 1;
-
-  explicit Impl(const Scenario& s) : waiting_pilot(s.episode_spec.max_tilt_deg, /*follow_carrier=*/true) {}
+  bool near_deck = true;  // a running UAV is within kWakeHeight of the deck (this step)
 
   // A pad lies on the ground: its deck's top is its thickness above the pad position.
   double deck_lift = 0.0;
@@ -97,10 +114,9 @@ struct Episode::Impl {
   }
 };
 
-Episode::Episode(const Scenario& s) : scenario_(s), outcomes_(s.uavs.size()), impl_(std::make_unique<Impl>(s)) {
+Episode::Episode(const Scenario& s) : scenario_(s), outcomes_(s.uavs.size()), impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;
-  const double dt = m.world.config().dt;
-  m.pilot_every = std::max(1LL, std::llround(1.0 / (s.episode_spec.pilot_rate * dt)));
+  m.pilot_every = std::max(1LL, std::llround(1.0 / (s.episode_spec.pilot_rate * m.world.config().dt)));
   m.carrier = MakeCarrier(s);
   if (s.carrier.kind == CarrierSpec::Kind::kPad) m.deck_lift = s.carrier.deck_thickness;
   const vehicles::CarrierPose deck0 = m.DeckAt(0.0);
@@ -116,9 +132,9 @@ Episode::Episode(const Scenario& s) : scenario_(s), outcomes_(s.uavs.size()), im
     init.euler = Eigen::Vector3d(0, 0, u.yaw_deg * kDegToRad);
     m.world.AddUav(u.model, init);
     m.world.SetExternalForce(static_cast<int>(i), u.external_force);
-    m.uavs.push_back(Impl::Uav{WindModel(s.wind, StreamSeed(s.seed, s.episode, Stream::kWind, i), s.episode_spec.time_limit),
-                               OracleCamera(s.camera, StreamSeed(s.seed, s.episode, Stream::kCamera, i)),
-                               std::mt19937_64(StreamSeed(s.seed, s.episode, Stream::kSensors, i)), init.p_W,
+    m.uavs.push_back(Impl::Uav{WindModel(s.wind, common::StreamSeed(s.seed, s.episode, common::Stream::kWind, i), s.episode_spec.time_limit),
+                               OracleCamera(s.camera, common::StreamSeed(s.seed, s.episode, common::Stream::kCamera, i)),
+                               common::Random(common::StreamSeed(s.seed, s.episode, common::Stream::kSensors, i)), init.p_W,
                                init.euler[2]});
     m.uavs.back().started = u.start_time <= 0.0;
   }
@@ -147,16 +163,16 @@ UavSnapshot Episode::Snapshot(int uav) const { return impl_->world.Uav(uav); }
 Observation Episode::Observe(int i) {
   Impl& m = *impl_;
   Impl::Uav& u = m.uavs.at(i);
-  const EpisodeSpec& e = scenario_.episode_spec;
   const SensorSpec& sensors = scenario_.sensors;
   const UavSnapshot s = m.world.Uav(i);
   Observation o;
   o.t = time();
   const Eigen::Matrix3d R = s.q_WB.toRotationMatrix();
   const Eigen::Vector3d v_B = R.transpose() * s.v_W;
-  std::normal_distribution<double> noise(0.0, 1.0);
-  o.uv_B = v_B.head<2>() + sensors.velocity_noise * Eigen::Vector2d(noise(u.sensor_rng), noise(u.sensor_rng));
-  o.pq_B = s.w_B.head<2>() + sensors.rate_noise * Eigen::Vector2d(noise(u.sensor_rng), noise(u.sensor_rng));
+  common::Random& noise = u.sensor_rng;
+  const double n_u = noise.Normal(), n_v = noise.Normal(), n_p = noise.Normal(), n_q = noise.Normal();
+  o.uv_B = v_B.head<2>() + sensors.velocity_noise * Eigen::Vector2d(n_u, n_v);
+  o.pq_B = s.w_B.head<2>() + sensors.rate_noise * Eigen::Vector2d(n_p, n_q);
   o.euler = s.euler;
   if (m.deck_awake) {
     o.h = m.world.Range(i, sensors.rangefinder, &u.sensor_rng).range;
@@ -177,24 +193,15 @@ Observation Episode::Observe(int i) {
     o.d_px = Eigen::Vector2d(kNaN, kNaN);
     o.d_norm = Eigen::Vector2d::Zero();
   }
-  auto clip = [](double v) { return std::clamp(v, -1.0, 1.0); };
-  const double h = std::isnan(o.h) ? e.norm_height : o.h;
-  o.paper << clip(2.0 * h / e.norm_height - 1.0), clip(o.d_norm.x()), clip(o.d_norm.y()), clip(o.uv_B.x() / e.norm_velocity),
-      clip(o.uv_B.y() / e.norm_velocity), clip(o.pq_B.x() / e.norm_rate), clip(o.pq_B.y() / e.norm_rate),
-      clip(o.euler[0] / (e.norm_angle_deg * kDegToRad)), clip(o.euler[1] / (e.norm_angle_deg * kDegToRad));
   if (pm.seen && pm.t_frame != u.seen_t) {
     u.seen_t_before = u.seen_t;
     u.seen_d_before = u.seen_d;
     u.seen_t = pm.t_frame;
     u.seen_d = o.d_norm;
   }
-  Eigen::Vector2d d_rate = Eigen::Vector2d::Zero();
   if (u.seen_t_before >= 0.0 && u.seen_t > u.seen_t_before)
-    d_rate = (u.seen_d - u.seen_d_before) / (u.seen_t - u.seen_t_before);
-  o.extended.head<9>() = o.paper;
-  o.extended.segment<2>(9) = d_rate.cwiseMax(-1.0).cwiseMin(1.0);
-  o.extended[11] = std::isnan(u.act_roll) ? 0.0 : u.act_roll;
-  o.extended[12] = std::isnan(u.act_pitch) ? 0.0 : u.act_pitch;
+    o.d_rate = (u.seen_d - u.seen_d_before) / (u.seen_t - u.seen_t_before);
+  o.last_action = Eigen::Vector2d(std::isnan(u.act_roll) ? 0.0 : u.act_roll, std::isnan(u.act_pitch) ? 0.0 : u.act_pitch);
   o.p_W = s.p_W;
   o.v_W = s.v_W;
   const vehicles::CarrierPose& deck = m.DeckAt(o.t);
@@ -228,40 +235,75 @@ void Episode::SetAction(int i, const PilotAction& a, const Observation& answered
 }
 
 void Episode::StepPhysics() {
-  Impl& m = *impl_;
-  const EpisodeSpec& e = scenario_.episode_spec;
-  const double dt = m.world.config().dt;
   if (Done()) return;
-  // UAVs that wait for their start hold position.
+  StartWaitingUavs();
+  RecordArrivalVelocities();
+  SampleWind();
+  MoveDeck();
+  if (!StepWorld()) return;
+  const double t = time();
+  for (int i = 0; i < UavCount(); ++i) {
+    if (outcomes_[i].reason != EndReason::kRunning) continue;
+    TakeCameraFrame(i, t);
+    JudgeEnd(i, t);
+  }
+}
+
+long long Episode::pilot_every() const { return impl_->pilot_every; }
+
+void Episode::AdvancePilotPeriod(int watch, const StepHooks& hooks) {
+  for (long long k = 0; k < impl_->pilot_every && !Done() && (watch < 0 || Active(watch)); ++k) {
+    if (hooks.before_step) hooks.before_step();
+    StepPhysics();
+    if (hooks.after_step) hooks.after_step();
+  }
+}
+
+// UAVs that wait for their start hold position over the deck, asked at the pilot rate.
+void Episode::StartWaitingUavs() {
+  Impl& m = *impl_;
   for (int i = 0; i < UavCount(); ++i) {
     Impl::Uav& u = m.uavs[i];
-    if (!u.started && outcomes_[i].reason == EndReason::kRunning) {
-      if (time() + 1e-9 >= scenario_.uavs[i].start_time) {
-        u.started = true;
-      } else if (m.steps % m.pilot_every == 0) {
-        const Observation o = Observe(i);
-        SetAction(i, m.waiting_pilot.Act(o), o);
-      }
+    if (u.started || outcomes_[i].reason != EndReason::kRunning) continue;
+    if (time() + 1e-9 >= scenario_.uavs[i].start_time) {
+      u.started = true;
+    } else if (m.steps % m.pilot_every == 0) {
+      const Observation o = Observe(i);
+      SetAction(i, HoldAction(o, scenario_.episode_spec.max_tilt_deg * std::numbers::pi / 180.0, /*follow_carrier=*/true), o);
     }
   }
-  const double t_next = double(m.steps + 1) * dt;
-  // The deck moves in Bullet only while a UAV is within kWakeHeight of it; otherwise it sleeps and its
-  // pose is computed only when the camera, the pilot or a log needs it.
-  constexpr double kWakeHeight = 5.0;  // [m] above the deck (boat heave stays well inside)
-  bool near = false;
-  const double deck_z = m.deck_cache_t >= 0 ? m.deck_cache.p_W.z() : m.DeckAt(time()).p_W.z();
+}
+
+// The velocity before the step: touchdown speeds are taken from it (after the contact step, the
+// contact has already removed most of the closing speed).
+void Episode::RecordArrivalVelocities() {
+  for (int i = 0; i < UavCount(); ++i)
+    if (outcomes_[i].reason == EndReason::kRunning) impl_->uavs[i].v_before_W = impl_->world.UavMotion(i).v_W;
+}
+
+// The wind is sampled at 200 Hz and held: the turbulence filters are discretised exactly for any
+// step, and nothing a multicopter feels lies above that Nyquist frequency (docs/wind.md).
+void Episode::SampleWind() {
+  Impl& m = *impl_;
+  if (m.steps % kWindEvery != 0) return;
+  const double dt = m.world.config().dt;
   for (int i = 0; i < UavCount(); ++i) {
     if (outcomes_[i].reason != EndReason::kRunning) continue;
     const World::Motion s = m.world.UavMotion(i);
-    m.uavs[i].v_before_W = s.v_W;
-    near = near || s.p_W.z() - deck_z < kWakeHeight;
-    // The wind is sampled at 200 Hz and held: the turbulence filters are discretised exactly for any
-    // step, and nothing a multicopter feels lies above that Nyquist frequency (docs/wind.md).
-    if (m.steps % kWindEvery == 0) {
-      m.uavs[i].wind_W = m.uavs[i].wind.Step(time(), kWindEvery * dt, s.p_W, s.v_W);
-      m.world.SetAirVelocity(i, m.uavs[i].wind_W);
-    }
+    m.uavs[i].wind_W = m.uavs[i].wind.Step(time(), kWindEvery * dt, s.p_W, s.v_W);
+    m.world.SetAirVelocity(i, m.uavs[i].wind_W);
   }
+}
+
+// The deck moves in Bullet only while a UAV is within kWakeHeight of it; otherwise it sleeps and its
+// pose is computed only when the camera, the pilot or a log needs it.
+void Episode::MoveDeck() {
+  Impl& m = *impl_;
+  constexpr double kWakeHeight = 5.0;  // [m] above the deck (boat heave stays well inside)
+  const double deck_z = m.deck_cache_t >= 0 ? m.deck_cache.p_W.z() : m.DeckAt(time()).p_W.z();
+  bool near = false;
+  for (int i = 0; i < UavCount(); ++i)
+    if (outcomes_[i].reason == EndReason::kRunning) near = near || m.world.UavMotion(i).p_W.z() - deck_z < kWakeHeight;
   const double th = scenario_.carrier.deck_thickness;
   if (near) {
     if (!m.deck_awake) {
@@ -269,90 +311,88 @@ void Episode::StepPhysics() {
       m.world.SetKinematicAwake(m.deck, true);
       m.deck_awake = true;
     }
-    m.PlaceDeck(m.DeckAt(t_next), th);
+    m.PlaceDeck(m.DeckAt(double(m.steps + 1) * m.world.config().dt), th);
   } else if (m.deck_awake) {
     m.world.SetKinematicAwake(m.deck, false);
     m.deck_awake = false;
   }
+}
+
+// One Bullet step; a non-finite state ends every running UAV with the world's reason.
+bool Episode::StepWorld() {
+  Impl& m = *impl_;
   const bool ok = m.world.Step();
   ++m.steps;
-  const double t = time();
-  if (!ok) {
-    for (auto& o : outcomes_)
-      if (o.reason == EndReason::kRunning) {
-        o.reason = EndReason::kNonFinite;
-        o.t_end = t;
-        o.detail = m.world.status().reason;
-      }
-    return;
-  }
-  for (int i = 0; i < UavCount(); ++i) {
-    Impl::Uav& u = m.uavs[i];
-    UavOutcome& o = outcomes_[i];
-    if (o.reason != EndReason::kRunning) continue;
+  if (ok) return true;
+  for (auto& o : outcomes_)
+    if (o.reason == EndReason::kRunning) {
+      o.reason = EndReason::kNonFinite;
+      o.t_end = time();
+      o.detail = m.world.status().reason;
+    }
+  return false;
+}
+
+// A camera frame when one is due (the oracle's projection, or the frame source's result), and the
+// delivery of results whose latency has passed.
+void Episode::TakeCameraFrame(int i, double t) {
+  Impl& m = *impl_;
+  Impl::Uav& u = m.uavs[i];
+  if (u.camera.FrameDue(t)) {
     const World::Motion s = m.world.UavMotion(i);
     const Eigen::Matrix3d& R = s.R_WB;
-    if (u.camera.FrameDue(t)) {
-      const double yaw = std::atan2(-R(0, 1), R(1, 1));  // Z-X-Y heading (vehicles::EulerZXYFromRotation)
-      const Eigen::Vector3d cam = s.p_W + R * scenario_.camera.offset_B;
-      const Eigen::Vector3d pad = m.PadAt(m.DeckAt(t), scenario_);
-      if (u.frames == nullptr) {
-        u.camera.TakeFrame(t, pad, cam, yaw);
-      } else {
-        FrameRequest req;
-        req.t = t;
-        req.uav = i;
-        req.camera_W = cam;
-        req.yaw = yaw;
-        req.deck = m.DeckAt(t);
-        req.v_B = R.transpose() * s.v_W;
-        const FrameResult r = u.frames->Process(req);
-        u.camera.TakeProcessedFrame(t, pad, cam, yaw, r.found, r.px, r.processing_time);
-      }
+    const double yaw = std::atan2(-R(0, 1), R(1, 1));  // Z-X-Y heading (vehicles::EulerZXYFromRotation)
+    const Eigen::Vector3d cam = s.p_W + R * scenario_.camera.offset_B;
+    const Eigen::Vector3d pad = m.PadAt(m.DeckAt(t), scenario_);
+    if (u.frames == nullptr) {
+      u.camera.TakeFrame(t, pad, cam, yaw);
+    } else {
+      FrameRequest req;
+      req.t = t;
+      req.uav = i;
+      req.camera_W = cam;
+      req.yaw = yaw;
+      req.deck = m.DeckAt(t);
+      req.v_B = R.transpose() * s.v_W;
+      const FrameResult r = u.frames->Process(req);
+      u.camera.TakeProcessedFrame(t, pad, cam, yaw, r.found, r.px, r.processing_time);
     }
-    u.camera.Deliver(t);
-    auto end = [&](EndReason r) {
-      o.reason = r;
-      o.t_end = t;
-      m.world.Park(i);  // out of the world: recovered by the crew, or out of the episode
-    };
-    if (m.deck_awake && m.world.InContact(i, m.deck)) {
-      // Touchdown: where and how fast, relative to the deck.
-      const vehicles::CarrierPose& deck_next = m.DeckAt(t);
-      const Eigen::Vector3d pad = m.PadAt(deck_next, scenario_);
-      Touchdown& td = o.touchdown;
-      const Eigen::Matrix3d R_WC = deck_next.q_WC.toRotationMatrix();
-      const Eigen::Vector3d rel = R_WC.transpose() * (s.p_W - pad);
-      const Eigen::Vector3d v_deck = deck_next.v_W + deck_next.w_W.cross(s.p_W - deck_next.p_W);
-      // Speeds as the UAV arrived, before the contact step took them away.
-      const Eigen::Vector3d v_rel = R_WC.transpose() * (u.v_before_W - v_deck);
-      td.t = t;
-      td.offset = rel.head<2>();
-      td.distance = td.offset.norm();
-      td.vertical_speed = -v_rel.z();
-      td.horizontal_speed = v_rel.head<2>().norm();
-      td.tilt_deg = std::acos(std::clamp(R.col(2).dot(R_WC.col(2)), -1.0, 1.0)) / kDegToRad;
-      td.success = td.distance <= e.success_radius && std::abs(td.vertical_speed) <= e.max_vertical_speed &&
-                   td.horizontal_speed <= e.max_horizontal_speed && td.tilt_deg <= e.max_tilt_at_touchdown_deg &&
-                   !o.target_ever_lost;
-      o.touched_down = true;
-      end(EndReason::kTouchdown);
-      continue;
-    }
-    if (m.world.TouchesGround(i)) {
-      end(EndReason::kGroundContact);
-      continue;
-    }
-    if (u.started && u.camera.HasFrame() && !u.camera.InViewAtLastFrame() &&
-        s.p_W.z() - m.PadAt(m.DeckAt(t), scenario_).z() > e.blind_height) {
-      o.target_ever_lost = true;
-      if (e.end_on_target_lost) {
-        end(EndReason::kTargetLost);
-        continue;
-      }
-    }
-    if (t + 1e-9 >= e.time_limit) end(EndReason::kTimeLimit);
   }
+  u.camera.Deliver(t);
+}
+
+// Touchdown on the deck, ground contact, the pad lost from view above the blind height, the time limit.
+void Episode::JudgeEnd(int i, double t) {
+  Impl& m = *impl_;
+  Impl::Uav& u = m.uavs[i];
+  UavOutcome& o = outcomes_[i];
+  const EpisodeSpec& e = scenario_.episode_spec;
+  const World::Motion s = m.world.UavMotion(i);
+  auto end = [&](EndReason r) {
+    o.reason = r;
+    o.t_end = t;
+    m.world.Park(i);  // out of the world: recovered by the crew, or out of the episode
+  };
+  if (m.deck_awake && m.world.InContact(i, m.deck)) {
+    o.touchdown = JudgeTouchdown(s, u.v_before_W, m.DeckAt(t), m.PadAt(m.DeckAt(t), scenario_), t, e);
+    o.touchdown.success = o.touchdown.success && !o.target_ever_lost;
+    o.touched_down = true;
+    end(EndReason::kTouchdown);
+    return;
+  }
+  if (m.world.TouchesGround(i)) {
+    end(EndReason::kGroundContact);
+    return;
+  }
+  if (u.started && u.camera.HasFrame() && !u.camera.InViewAtLastFrame() &&
+      s.p_W.z() - m.PadAt(m.DeckAt(t), scenario_).z() > e.blind_height) {
+    o.target_ever_lost = true;
+    if (e.end_on_target_lost) {
+      end(EndReason::kTargetLost);
+      return;
+    }
+  }
+  if (t + 1e-9 >= e.time_limit) end(EndReason::kTimeLimit);
 }
 
 void Episode::SetFrameSource(int uav, FrameSource* source) { impl_->uavs.at(uav).frames = source; }
@@ -373,31 +413,6 @@ std::vector<double> Episode::ExtraValues(int i) const {
   const vehicles::CarrierPose& deck = impl_->DeckAt(time());
   return {u.wind_W.x(), u.wind_W.y(), u.wind_W.z(), deck.p_W.x(), deck.p_W.y(), deck.p_W.z(), u.h, u.d_px.x(),
           u.d_px.y(),   u.act_roll,   u.act_pitch,  u.reward,     double(i)};
-}
-
-void RunEpisode(Episode* ep, const std::vector<Pilot*>& pilots, FlightLogWriter* log, int log_every,
-                const PilotStepObserver& observer) {
-  if (static_cast<int>(pilots.size()) != ep->UavCount())
-    throw std::invalid_argument("RunEpisode: one pilot per UAV is needed");
-  const double dt = 0.001;
-  const long long pilot_every = std::max(1LL, std::llround(1.0 / (ep->scenario().episode_spec.pilot_rate * dt)));
-  auto write = [&] {
-    if (log)
-      for (int i = 0; i < ep->UavCount(); ++i) log->Append(ep->time(), ep->Snapshot(i), ep->ExtraValues(i));
-  };
-  for (long long k = 0; !ep->Done(); ++k) {
-    if (k % pilot_every == 0)
-      for (int i = 0; i < ep->UavCount(); ++i)
-        if (ep->Active(i)) {
-          const Observation o = ep->Observe(i);
-          const PilotAction a = pilots[i]->Act(o);
-          ep->SetAction(i, a, o);
-          if (observer) observer(i, o, a);
-        }
-    if (k % log_every == 0) write();
-    ep->StepPhysics();
-  }
-  write();
 }
 
 }  // namespace alight::engine

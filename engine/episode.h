@@ -1,6 +1,6 @@
 // One episode of a concrete scenario: the Bullet world with its UAVs and carrier, wind, the oracle
-// camera and the sensors, touchdown and the other ends. The pilot loop drives it (RunEpisode) or,
-// later, the learning environment does, one pilot period at a time.
+// camera and the sensors, touchdown and the other ends. Its driver (guidance::RunEpisode, the
+// learning environment, alight render) asks the pilots and then advances one pilot period at a time.
 #pragma once
 
 #include <functional>
@@ -10,7 +10,7 @@
 
 #include "engine/flight_log.h"
 #include "engine/frame_source.h"
-#include "engine/pilot.h"
+#include "engine/observation.h"
 #include "engine/scenario.h"
 #include "engine/world.h"
 
@@ -58,8 +58,19 @@ class Episode {
   /// Sets the command the inner loop follows until the next call; also records eq. (11)'s reward of
   /// the observation it answers.
   void SetAction(int uav, const PilotAction& action, const Observation& answered);
-  /// One 1 ms physics step: carrier, wind, camera, world, touchdown and ends.
+  /// One physics step (the world's dt): carrier, wind, camera, world, touchdown and ends.
   void StepPhysics();
+
+  /// [steps] physics steps per pilot period: the task's pilot rate over the world's dt (at least 1).
+  long long pilot_every() const;
+  /// What a driver runs around each physics step of a pilot period (logs, video, metrics).
+  struct StepHooks {
+    std::function<void()> before_step;
+    std::function<void()> after_step;
+  };
+  /// Steps the physics for one pilot period: pilot_every() steps, fewer when the episode is done or,
+  /// with `watch` >= 0, when that UAV is no longer active. The pilots are asked before it.
+  void AdvancePilotPeriod(int watch = -1, const StepHooks& hooks = {});
 
   /// Switches a UAV's camera from the `oracle` to a frame source (the `rendered` pipeline: renderer
   /// and tracker); nullptr switches back. The source must outlive the episode's use of it.
@@ -78,6 +89,15 @@ class Episode {
   vehicles::CarrierPose CarrierNow() const;
 
  private:
+  // The stages of StepPhysics, in order.
+  void StartWaitingUavs();
+  void RecordArrivalVelocities();
+  void SampleWind();
+  void MoveDeck();
+  bool StepWorld();
+  void TakeCameraFrame(int uav, double t);
+  void JudgeEnd(int uav, double t);
+
   struct Impl;
   Scenario scenario_;
   std::vector<UavOutcome> outcomes_;
@@ -86,13 +106,5 @@ class Episode {
 
 /// The reward of equation (11) for normalised pad deviation d: 1 - ((dX/0.6667)^2 + (dY/0.5)^2).
 double PaperReward(const Eigen::Vector2d& d_norm);
-
-/// Called at every pilot step with what the pilot saw and did (trajectories, video, metrics).
-using PilotStepObserver = std::function<void(int uav, const Observation& seen, const PilotAction& action)>;
-
-/// Runs an episode to its end with one pilot per UAV, each asked at the task's pilot rate; appends a
-/// row per UAV every `log_every` steps to `log` when given, and tells `observer` of each pilot step.
-void RunEpisode(Episode* episode, const std::vector<Pilot*>& pilots, FlightLogWriter* log, int log_every = 1,
-                const PilotStepObserver& observer = nullptr);
 
 }  // namespace alight::engine

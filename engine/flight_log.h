@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/atomic_file.h"
+#include "common/atomic_file.h"
 #include "engine/world.h"
 
 namespace alight::engine {
@@ -27,7 +27,7 @@ class FlightLogWriter {
   long long rows() const { return rows_; }
 
  private:
-  AtomicFile file_;
+  common::AtomicFile file_;
   int rotors_;
   size_t extra_;
   long long rows_ = 0;

@@ -1,5 +1,5 @@
 // The `rendered` observation source's interface: given what the camera sees, draw the frame and find
-// the pad in it. engine/render/ implements it (renderer + tracker); the engine itself never renders.
+// the pad in it. render/ implements it (renderer + tracker); the engine itself never renders.
 #pragma once
 
 #include <Eigen/Core>

@@ -4,11 +4,12 @@
 #include <algorithm>
 #include <barrier>
 #include <chrono>
+#include <numbers>
 #include <thread>
 
 #include "engine/bullet_util.h"
 #include "engine/episode.h"
-#include "engine/pilot.h"
+#include "engine/observation.h"
 #include "engine/world.h"
 
 namespace alight::engine {
@@ -115,13 +116,13 @@ double ScenarioStep(const std::shared_ptr<const vehicles::MulticopterModel>& mod
   s.episode_spec.time_limit = 1e6;
   s.episode_spec.end_on_target_lost = false;
   Episode ep(s);
-  HoldPilot pilot(s.episode_spec.max_tilt_deg, /*follow_carrier=*/true);
-  const long long pilot_every = 50;  // 20 Hz
+  const double max_tilt = s.episode_spec.max_tilt_deg * std::numbers::pi / 180.0;
+  const long long pilot_every = ep.pilot_every();  // 20 Hz
   long long steps = 0;
   auto step = [&] {
     if (steps % pilot_every == 0) {
       const Observation o = ep.Observe(0);
-      ep.SetAction(0, pilot.Act(o), o);
+      ep.SetAction(0, HoldAction(o, max_tilt, /*follow_carrier=*/true), o);
     }
     ep.StepPhysics();
     ++steps;

@@ -222,25 +222,6 @@ WindModel::WindModel(const WindParams& params, std::uint64_t seed, double horizo
   }
 }
 
-double WindModel::Uniform() { return static_cast<double>(rng_() >> 11) * 0x1.0p-53; }
-
-double WindModel::Normal() {
-  if (has_spare_normal_) {
-    has_spare_normal_ = false;
-    return spare_normal_;
-  }
-  double x, y, s;
-  do {
-    x = 2.0 * Uniform() - 1.0;
-    y = 2.0 * Uniform() - 1.0;
-    s = x * x + y * y;
-  } while (s >= 1.0 || s == 0.0);
-  const double m = std::sqrt(-2.0 * std::log(s) / s);
-  spare_normal_ = y * m;
-  has_spare_normal_ = true;
-  return x * m;
-}
-
 constexpr double kCoefficientTolerance = 0.002;
 
 void WindModel::UpdateCoefficients(double height, double airspeed, double dt) {

@@ -3,10 +3,11 @@
 #pragma once
 
 #include <cstdint>
-#include <random>
 #include <vector>
 
 #include <Eigen/Core>
+
+#include "common/random.h"
 
 namespace alight::engine {
 
@@ -108,13 +109,11 @@ class WindModel {
     double decay_w = 1.0, a_w = 0.0, l11_w = 0.0, l21_w = 0.0, l22_w = 0.0;  // w, likewise
   };
   void UpdateCoefficients(double height, double airspeed, double dt);
-  double Uniform();  // [0, 1), 53 bits from rng_
-  double Normal();   // N(0, 1), Marsaglia's polar method on Uniform()
+  double Uniform() { return rng_.Uniform(); }  // [0, 1)
+  double Normal() { return rng_.Normal(); }    // N(0, 1)
 
   WindParams params_;
-  std::mt19937_64 rng_;
-  double spare_normal_ = 0.0;
-  bool has_spare_normal_ = false;
+  common::Random rng_;
   std::vector<GustParams> gusts_;
   double w20_ = 0.0;                                        // [m/s] 0: no turbulence
   Eigen::Vector2d mean_direction_ = Eigen::Vector2d::UnitX();  // unit, horizontal
@@ -132,3 +131,4 @@ class WindModel {
 };
 
 }  // namespace alight::engine
+

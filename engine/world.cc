@@ -113,7 +113,7 @@ struct World::Impl {
 
 World::World(const WorldConfig& config) : impl_(std::make_unique<Impl>()) {
   if (!(config.dt > 0.0) || !std::isfinite(config.dt))
-    throw std::invalid_argument("WorldConfig dt (" + v::FormatValue(config.dt) + ") must be a finite value > 0");
+    throw std::invalid_argument("WorldConfig dt (" + common::FormatValue(config.dt) + ") must be a finite value > 0");
   impl_->config = config;
   if (config.ground_plane) {
     btTransform pose;
@@ -275,8 +275,8 @@ bool World::Step() {
       return false;
     }
     if (p.cwiseAbs().maxCoeff() > kRunawayPosition || vel.norm() > kRunawaySpeed || rate.norm() > kRunawayRate) {
-      w.End("uav " + std::to_string(i) + ": runaway state (|p| " + v::FormatValue(p.norm()) + " m, |v| " + v::FormatValue(vel.norm()) +
-            " m/s, |w| " + v::FormatValue(rate.norm()) + " rad/s)");
+      w.End("uav " + std::to_string(i) + ": runaway state (|p| " + common::FormatValue(p.norm()) + " m, |v| " + common::FormatValue(vel.norm()) +
+            " m/s, |w| " + common::FormatValue(rate.norm()) + " rad/s)");
       return false;
     }
   }
@@ -310,7 +310,7 @@ World::Motion World::UavMotion(int uav) const {
   return {ToEigen(pose.getOrigin()), ToEigen(s.body->getLinearVelocity()), ToEigen(pose.getBasis())};
 }
 
-RangeReading World::Range(int uav, const RangefinderParams& params, std::mt19937_64* rng) const {
+RangeReading World::Range(int uav, const RangefinderParams& params, common::Random* rng) const {
   const UavSlot& s = impl_->uavs.at(uav);
   const btVector3 from = s.body->getWorldTransform().getOrigin();
   const btVector3 to = from - btVector3(0, 0, btScalar(params.max_range));
@@ -320,7 +320,7 @@ RangeReading World::Range(int uav, const RangefinderParams& params, std::mt19937
   r.range = std::numeric_limits<double>::quiet_NaN();
   if (!ray.hasHit()) return r;
   double range = double(ray.m_closestHitFraction) * params.max_range;
-  if (params.noise_std > 0.0 && rng != nullptr) range += std::normal_distribution<double>(0.0, params.noise_std)(*rng);
+  if (params.noise_std > 0.0 && rng != nullptr) range += rng->Normal(0.0, params.noise_std);
   if (range < params.min_range || range > params.max_range) return r;
   r.valid = true;
   r.range = range;

@@ -3,12 +3,12 @@
 #pragma once
 
 #include <memory>
-#include <random>
 #include <string>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "common/random.h"
 #include "vehicles/flight_controller.h"
 #include "vehicles/multicopter.h"
 
@@ -123,7 +123,7 @@ class World {
     Eigen::Matrix3d R_WB;
   };
   Motion UavMotion(int uav) const;
-  RangeReading Range(int uav, const RangefinderParams& params, std::mt19937_64* rng) const;
+  RangeReading Range(int uav, const RangefinderParams& params, common::Random* rng) const;
   int UavCount() const;
   double time() const;  ///< [s]
   const RunStatus& status() const;

@@ -1,17 +1,19 @@
 // libFuzzer target for the scenario loader: the bytes are a scenario file. Every bad input must end as
-// engine::InputError; anything else escaping (or a sanitizer report, hang, NaN) is a finding. See scripts/fuzz.
+// common::InputError; anything else escaping (or a sanitizer report, hang, NaN) is a finding. See scripts/fuzz.
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "engine/episode.h"
-#include "engine/input_error.h"
-#include "engine/pilot.h"
+#include "guidance/pilot_loop.h"
+#include "common/input_error.h"
+#include "guidance/pilot_loop.h"
 #include "scenarios/scenario_file.h"
 #include "scenarios/scenario_spec.h"
 
@@ -34,18 +36,13 @@ constexpr int kMaxSteps = 200;  // [1 ms physics steps] per input, so each input
 void Fly(e::Scenario scenario, const std::string& text) {
   scenario.episode_spec.time_limit = std::min(scenario.episode_spec.time_limit, kMaxSteps * 0.001);
   e::Episode ep(scenario);
-  std::vector<e::HoldPilot> pilots;
-  for (int i = 0; i < ep.UavCount(); ++i) pilots.emplace_back(scenario.episode_spec.max_tilt_deg);
-  const long long pilot_every = std::max(1LL, std::llround(1.0 / (scenario.episode_spec.pilot_rate * 0.001)));
-  for (long long k = 0; k < kMaxSteps && !ep.Done(); ++k) {
-    if (k % pilot_every == 0)
-      for (int i = 0; i < ep.UavCount(); ++i)
-        if (ep.Active(i)) {
-          const e::Observation o = ep.Observe(i);
-          ep.SetAction(i, pilots[i].Act(o), o);
-        }
-    ep.StepPhysics();
+  std::vector<std::unique_ptr<alight::guidance::Pilot>> owned;
+  std::vector<alight::guidance::Pilot*> pilots;
+  for (int i = 0; i < ep.UavCount(); ++i) {
+    owned.push_back(std::make_unique<alight::guidance::HoldPilot>(scenario.episode_spec.max_tilt_deg));
+    pilots.push_back(owned.back().get());
   }
+  alight::guidance::RunEpisode(&ep, pilots, nullptr);  // the time limit above bounds it
   for (int i = 0; i < ep.UavCount(); ++i) {
     const e::UavOutcome& o = ep.outcome(i);
     const bool collision = ep.UavCount() > 1 && o.detail.find("runaway state") != std::string::npos;
@@ -65,7 +62,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     s::CheckScenario(spec, 2);
     concrete = s::Sample(spec, spec.seed, s::SpecEpisode(spec));
     scenario = s::ParseScenario(concrete);
-  } catch (const e::InputError& err) {
+  } catch (const alight::common::InputError& err) {
     // Rejected with a message: what should happen to bad input. The message is one line.
     if (std::string(err.what()).find_first_of("\n\r") != std::string::npos)
       Finding(std::string("an InputError message spans lines: ") + err.what(), text);
@@ -79,7 +76,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     s::ParseScenario(c2);
     if (s::EmitConcrete(c2) != emitted) Finding("the concrete scenario changed on a round trip:\n" + emitted +
                                                 "--- became ---\n" + s::EmitConcrete(c2), text);
-  } catch (const e::InputError& err) {
+  } catch (const alight::common::InputError& err) {
     Finding(std::string("the emitted concrete scenario does not load: ") + err.what() + "\n" + emitted, text);
   }
   Fly(scenario, text);

@@ -1,5 +1,5 @@
 // libFuzzer target for the PX4 ULog reader: the bytes are a ULog file, parsed and converted to
-// FlightData and summarised. Bad input must end as engine::InputError with a one-line message;
+// FlightData and summarised. Bad input must end as common::InputError with a one-line message;
 // anything else escaping (or a sanitizer report, hang) is a finding. See scripts/fuzz --target ulog.
 #include <cstddef>
 #include <cstdint>
@@ -7,14 +7,14 @@
 #include <cstdlib>
 #include <string>
 
-#include "calibration/log_info.h"
-#include "calibration/ulog.h"
-#include "calibration/ulog_flight_data.h"
-#include "engine/input_error.h"
+#include "logs/log_info.h"
+#include "logs/ulog.h"
+#include "logs/ulog_flight_data.h"
+#include "common/input_error.h"
 
 namespace {
 
-namespace c = alight::calibration;
+namespace c = alight::logs;
 
 [[noreturn]] void Finding(const std::string& what) {
   std::fprintf(stderr, "ulog_fuzzer: %s\n", what.c_str());
@@ -31,7 +31,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   c::Ulog log;
   try {
     log = c::ParseUlog(data, size, "fuzz.ulg");
-  } catch (const alight::engine::InputError& e) {
+  } catch (const alight::common::InputError& e) {
     CheckOneLine(e.what());
     return 0;
   }
@@ -51,7 +51,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   try {
     const c::FlightData d = c::FlightDataFromUlog(log);
     d.CheckConsistent();
-  } catch (const alight::engine::InputError& e) {
+  } catch (const alight::common::InputError& e) {
     CheckOneLine(e.what());
   }
   (void)c::FormatLogSummary(c::SummariseUlog(log));

@@ -1,5 +1,5 @@
-# alight::learning: the environment over scenarios, MLPs on Eigen, DDPG/TD3, the trainer, evaluation,
-# the classical baseline pilots, policy files and ONNX export.
+# alight::learning: the environment over scenarios, the observation vectors, MLPs on Eigen, DDPG/TD3,
+# the trainer, evaluation against the baselines, policy files and ONNX export.
 set(ALIGHT_LEARNING_SOURCES
   mlp.cc
   policy_input.cc
@@ -10,9 +10,6 @@ set(ALIGHT_LEARNING_SOURCES
   checkpoint.cc
   policy_file.cc
   trainer.cc
-  pad_estimator.cc
-  handoff.cc
-  baselines.cc
   evaluator.cc
   plots.cc
   train_bench.cc)
@@ -22,7 +19,7 @@ set(ALIGHT_LEARNING_ONNX_SOURCES
 
 add_library(alight_learning ${ALIGHT_LEARNING_SOURCES} ${ALIGHT_LEARNING_ONNX_SOURCES})
 add_library(alight::learning ALIAS alight_learning)
-target_link_libraries(alight_learning PUBLIC alight::scenarios alight::engine Threads::Threads)
+target_link_libraries(alight_learning PUBLIC alight::scenarios alight::guidance Threads::Threads)
 # ONNX export: Debian's libonnx (generated onnx-ml protobuf classes, onnx::checker) over libprotobuf.
 find_package(Protobuf REQUIRED)
 find_package(ONNX REQUIRED CONFIG)

@@ -4,8 +4,8 @@
 #include <fstream>
 #include <iterator>
 
-#include "engine/atomic_file.h"
-#include "engine/input_error.h"
+#include "common/atomic_file.h"
+#include "common/input_error.h"
 
 namespace alight::learning {
 namespace {
@@ -23,7 +23,7 @@ std::uint64_t Fnv1a64(const char* data, size_t n) {
 }
 
 void BinaryWriter::Commit(const std::string& path, std::uint32_t version) const {
-  engine::AtomicFile f(path);
+  common::AtomicFile f(path);
   std::ostream& o = f.stream();
   const std::uint64_t size = bytes_.size(), sum = Fnv1a64(bytes_.data(), bytes_.size());
   o.write(kMagic, sizeof(kMagic));
@@ -36,29 +36,29 @@ void BinaryWriter::Commit(const std::string& path, std::uint32_t version) const 
 
 BinaryReader::BinaryReader(const std::string& path, std::uint32_t version) : path_(path), base_(kHeader) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw engine::InputError(path + ": cannot read the checkpoint");
+  if (!in) throw common::InputError(path + ": cannot read the checkpoint");
   std::vector<char> all((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   if (all.size() < kHeader + 8 || std::memcmp(all.data(), kMagic, 8) != 0)
-    throw engine::InputError(path + ": byte 0: not an alight checkpoint (magic ALIGHTCK)");
+    throw common::InputError(path + ": byte 0: not an alight checkpoint (magic ALIGHTCK)");
   std::uint32_t v;
   std::uint64_t size, sum;
   std::memcpy(&v, all.data() + 8, 4);
   std::memcpy(&size, all.data() + 12, 8);
   if (v != version)
-    throw engine::InputError(path + ": byte 8: checkpoint version (" + std::to_string(v) + ") must be " +
+    throw common::InputError(path + ": byte 8: checkpoint version (" + std::to_string(v) + ") must be " +
                              std::to_string(version));
   if (size != all.size() - kHeader - 8)
-    throw engine::InputError(path + ": byte 12: payload size (" + std::to_string(size) + ") must be the file's " +
+    throw common::InputError(path + ": byte 12: payload size (" + std::to_string(size) + ") must be the file's " +
                              std::to_string(all.size() - kHeader - 8) + " (truncated?)");
   std::memcpy(&sum, all.data() + kHeader + size, 8);
   if (sum != Fnv1a64(all.data() + kHeader, size))
-    throw engine::InputError(path + ": byte " + std::to_string(kHeader + size) + ": checksum mismatch (corrupt)");
+    throw common::InputError(path + ": byte " + std::to_string(kHeader + size) + ": checksum mismatch (corrupt)");
   bytes_.assign(all.begin() + kHeader, all.begin() + static_cast<std::ptrdiff_t>(kHeader + size));
 }
 
 void BinaryReader::Take(void* out, size_t n, const char* what) {
   if (pos_ + n > bytes_.size())
-    throw engine::InputError(path_ + ": byte " + std::to_string(base_ + pos_) + ": " + what + " runs past the end");
+    throw common::InputError(path_ + ": byte " + std::to_string(base_ + pos_) + ": " + what + " runs past the end");
   std::memcpy(out, bytes_.data() + pos_, n);
   pos_ += n;
 }
@@ -66,14 +66,14 @@ void BinaryReader::Take(void* out, size_t n, const char* what) {
 void BinaryReader::Floats(float* data, size_t n, const char* what) {
   const auto count = Pod<std::uint64_t>();
   if (count != n)
-    throw engine::InputError(path_ + ": byte " + std::to_string(base_ + pos_ - 8) + ": " + what + " has " +
+    throw common::InputError(path_ + ": byte " + std::to_string(base_ + pos_ - 8) + ": " + what + " has " +
                              std::to_string(count) + " values, expected " + std::to_string(n));
   Take(data, n * sizeof(float), what);
 }
 
 std::string BinaryReader::String() {
   const auto n = Pod<std::uint64_t>();
-  if (n > bytes_.size()) throw engine::InputError(path_ + ": byte " + std::to_string(base_ + pos_) + ": string too long");
+  if (n > bytes_.size()) throw common::InputError(path_ + ": byte " + std::to_string(base_ + pos_) + ": string too long");
   std::string s(n, '\0');
   Take(s.data(), n, "a string");
   return s;

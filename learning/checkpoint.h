@@ -34,7 +34,7 @@ class BinaryWriter {
 
 class BinaryReader {
  public:
-  /// Reads and verifies the file (magic, version, size, checksum); throws engine::InputError naming
+  /// Reads and verifies the file (magic, version, size, checksum); throws common::InputError naming
   /// the file, the byte offset and what is wrong.
   BinaryReader(const std::string& path, std::uint32_t version);
   template <typename T>

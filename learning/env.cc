@@ -5,15 +5,16 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "engine/input_error.h"
-#include "learning/baselines.h"
+#include "common/input_error.h"
+#include "guidance/baselines.h"
+#include "guidance/pilot_loop.h"
 #include "scenarios/scenario_file.h"
 
 namespace alight::learning {
 
 LandingEnv::LandingEnv(const std::vector<std::string>& scenario_paths, ObservationKind observation, BaseSpec base)
     : kind_(observation), base_(base) {
-  if (scenario_paths.empty()) throw engine::InputError("the environment needs at least one scenario file");
+  if (scenario_paths.empty()) throw common::InputError("the environment needs at least one scenario file");
   for (const auto& p : scenario_paths) specs_.push_back(scenarios::LoadScenarioSpec(p));
   // Resolve the observation from the first episode of each file; they must agree.
   ObservationKind resolved = ObservationKind::kScenario;
@@ -21,7 +22,7 @@ LandingEnv::LandingEnv(const std::vector<std::string>& scenario_paths, Observati
     const engine::Scenario s = scenarios::ParseScenario(scenarios::Sample(specs_[i], specs_[i].seed, 0));
     const ObservationKind k = Resolve(kind_, s);
     if (i > 0 && k != resolved)
-      throw engine::InputError(scenario_paths[i] + ": task.observation (" + s.episode_spec.observation +
+      throw common::InputError(scenario_paths[i] + ": task.observation (" + s.episode_spec.observation +
                                ") differs from " + scenario_paths[0] + "'s; choose one with --observation");
     resolved = k;
   }
@@ -34,13 +35,16 @@ LandingEnv::~LandingEnv() = default;
 void LandingEnv::Reset(int scenario, std::uint64_t seed, std::uint64_t episode) {
   const auto& spec = specs_.at(scenario);
   engine::Scenario s = scenarios::ParseScenario(scenarios::Sample(spec, seed, episode));
-  const double dt = 0.001;
-  pilot_every_ = std::max(1LL, std::llround(1.0 / (s.episode_spec.pilot_rate * dt)));
+  // The other UAVs wait or follow the deck; UAV 0's command is the learner's (or the hand-off's).
   others_.clear();
-  for (size_t i = 0; i < s.uavs.size(); ++i) others_.emplace_back(s.episode_spec.max_tilt_deg, /*follow=*/true);
-  handoff_ = std::make_unique<BlindHandoff>(s);
+  others_.push_back(nullptr);
+  for (size_t i = 1; i < s.uavs.size(); ++i)
+    others_.push_back(std::make_unique<guidance::HoldPilot>(s.episode_spec.max_tilt_deg, /*follow=*/true));
+  other_pilots_.clear();
+  for (const auto& p : others_) other_pilots_.push_back(p.get());
+  handoff_ = std::make_unique<guidance::BlindHandoff>(s);
   input_ = std::make_unique<PolicyInput>(kind_, base_, s);
-  demo_ = std::make_unique<PidGuidancePilot>(s);
+  demo_ = std::make_unique<guidance::PidGuidancePilot>(s);
   episode_ = std::make_unique<engine::Episode>(s);
   done_ = false;
   // A learner that starts late waits (the episode holds it) until its start time.
@@ -65,12 +69,8 @@ void LandingEnv::FlyHandoff() {
     const engine::Observation o = ep.Observe(0);
     handoff_->Engaged(o);
     ep.SetAction(0, handoff_->Act(o), o);
-    for (int i = 1; i < ep.UavCount(); ++i)
-      if (ep.Active(i)) {
-        const engine::Observation oi = ep.Observe(i);
-        ep.SetAction(i, others_[i].Act(oi), oi);
-      }
-    for (long long k = 0; k < pilot_every_ && ep.Active(0); ++k) ep.StepPhysics();
+    guidance::AskPilots(&ep, other_pilots_);
+    ep.AdvancePilotPeriod(/*watch=*/0);
   }
 }
 
@@ -87,12 +87,8 @@ EnvStep LandingEnv::Step(const Eigen::Vector2f& action) {
   a.roll = command.x();
   a.pitch = command.y();
   ep.SetAction(0, a, raw_);
-  for (int i = 1; i < ep.UavCount(); ++i)
-    if (ep.Active(i)) {
-      const engine::Observation o = ep.Observe(i);
-      ep.SetAction(i, others_[i].Act(o), o);
-    }
-  for (long long k = 0; k < pilot_every_ && ep.Active(0); ++k) ep.StepPhysics();
+  guidance::AskPilots(&ep, other_pilots_);
+  ep.AdvancePilotPeriod(/*watch=*/0);
 
   EnvStep r;
   const engine::UavOutcome& o = ep.outcome(0);

@@ -1,7 +1,7 @@
-// The learning environment over scenario files (ARCHITECTURE.md's "pilot problem"): Reset samples a
+// The learning environment over scenario files (the paper's pilot problem): Reset samples a
 // concrete scenario for (seed, episode); Step holds the action for one pilot period of 1 ms physics
 // steps and returns eq. (11)'s reward of the observation it leads to. UAV 0 is the learner's; any
-// other UAV of the scenario waits or follows the deck (engine::HoldPilot in follow mode).
+// other UAV of the scenario waits or follows the deck (guidance::HoldPilot in follow mode).
 #pragma once
 
 #include <cstdint>
@@ -12,7 +12,7 @@
 #include <Eigen/Core>
 
 #include "engine/episode.h"
-#include "learning/handoff.h"
+#include "guidance/handoff.h"
 #include "learning/policy_input.h"
 #include "scenarios/scenario_spec.h"
 
@@ -64,12 +64,12 @@ class LandingEnv {
   ObservationKind kind_;
   int obs_size_ = 0;
   std::unique_ptr<engine::Episode> episode_;
-  std::vector<engine::HoldPilot> others_;
-  std::unique_ptr<BlindHandoff> handoff_;
+  std::vector<std::unique_ptr<guidance::Pilot>> others_;  // nullptr for UAV 0
+  std::vector<guidance::Pilot*> other_pilots_;
+  std::unique_ptr<guidance::BlindHandoff> handoff_;
   BaseSpec base_;
   std::unique_ptr<PolicyInput> input_;
-  std::unique_ptr<engine::Pilot> demo_;
-  long long pilot_every_ = 50;
+  std::unique_ptr<guidance::Pilot> demo_;
   engine::Observation raw_;
   Eigen::VectorXf obs_;
   bool done_ = true;

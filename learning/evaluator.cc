@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "engine/episode.h"
+#include "guidance/pilot_loop.h"
 #include "scenarios/scenario_file.h"
 #include "scenarios/scenario_spec.h"
 
@@ -32,15 +33,15 @@ std::vector<TrialResult> Evaluate(const std::string& path, const PilotFactory& f
         const engine::Scenario s = scenarios::ParseScenario(scenarios::Sample(spec, seed, episode));
         engine::Episode ep(s);
         const std::shared_ptr<void> attached = o.attach ? o.attach(ep, s) : nullptr;
-        std::vector<std::unique_ptr<engine::Pilot>> pilots;
-        std::vector<engine::Pilot*> raw;
+        std::vector<std::unique_ptr<guidance::Pilot>> pilots;
+        std::vector<guidance::Pilot*> raw;
         for (int u = 0; u < ep.UavCount(); ++u) {
           pilots.push_back(factory(s, u));
           raw.push_back(pilots.back().get());
         }
         std::vector<TrialResult> trials(ep.UavCount());
         const bool keep = k < o.trajectories;
-        engine::RunEpisode(&ep, raw, nullptr, 1, [&](int u, const engine::Observation& seen, const engine::PilotAction&) {
+        guidance::RunEpisode(&ep, raw, nullptr, 1, [&](int u, const engine::Observation& seen, const engine::PilotAction&) {
           if (keep) {
             const Eigen::Vector3d rel = seen.p_W - seen.pad_W;
             trials[u].trajectory.emplace_back(seen.t, rel.x(), rel.y(), rel.z());

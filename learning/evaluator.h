@@ -14,13 +14,13 @@
 #include <Eigen/Core>
 
 #include "engine/episode.h"
-#include "engine/pilot.h"
+#include "guidance/pilot.h"
 #include "engine/scenario.h"
 
 namespace alight::learning {
 
 /// Makes the pilot of one UAV for one episode (called on the evaluating thread).
-using PilotFactory = std::function<std::unique_ptr<engine::Pilot>(const engine::Scenario&, int uav)>;
+using PilotFactory = std::function<std::unique_ptr<guidance::Pilot>(const engine::Scenario&, int uav)>;
 
 struct EvalOptions {
   int episodes = 200;

@@ -18,7 +18,7 @@
 #include <onnx/onnx_pb.h>
 #include <onnx/shape_inference/implementation.h>
 
-#include "engine/atomic_file.h"
+#include "common/atomic_file.h"
 
 namespace alight::learning {
 namespace {
@@ -259,9 +259,7 @@ void ExportActorOnnx(const ActorExport& actor, const std::string& path) {
   } catch (const std::exception& e) {
     throw std::runtime_error(path + ": the exported model does not validate: " + e.what());
   }
-  engine::AtomicFile file(path);  // throws naming the path
-  file.stream().write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-  file.Commit();
+  common::WriteFileAtomic(path, bytes);  // throws naming the path
 }
 
 ActorOnnxInfo CheckActorOnnx(const std::string& path) {

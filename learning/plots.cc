@@ -5,15 +5,13 @@
 #include <filesystem>
 #include <sstream>
 
-#include "engine/atomic_file.h"
+#include "common/atomic_file.h"
 
 namespace alight::learning {
 namespace {
 
 void Write(const std::string& path, const std::string& text) {
-  engine::AtomicFile f(path);
-  f.stream() << text;
-  f.Commit();
+  common::WriteFileAtomic(path, text);
 }
 
 std::string Escape(const std::string& s) {

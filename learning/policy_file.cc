@@ -7,8 +7,8 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include "engine/atomic_file.h"
-#include "engine/input_error.h"
+#include "common/atomic_file.h"
+#include "common/input_error.h"
 
 namespace alight::learning {
 
@@ -74,16 +74,14 @@ void SavePolicy(const Policy& p, const std::string& path) {
     << "\n  wall_s: " << p.wall_s << "\n  config:\n";
   std::istringstream cfg(p.config_yaml);
   for (std::string line; std::getline(cfg, line);) o << "    " << line << "\n";
-  engine::AtomicFile f(path);
-  f.stream() << o.str();
-  f.Commit();
+  common::WriteFileAtomic(path, o.str());
 }
 
 namespace {
 
 [[noreturn]] void Bad(const std::string& path, const YAML::Node& n, const std::string& key, const std::string& rule) {
   const int line = n.IsDefined() ? n.Mark().line + 1 : 0;
-  throw engine::InputError(path + (line > 0 ? ":" + std::to_string(line) : "") + ": " + key + " " + rule);
+  throw common::InputError(path + (line > 0 ? ":" + std::to_string(line) : "") + ": " + key + " " + rule);
 }
 
 YAML::Node Need(const std::string& path, const YAML::Node& parent, const std::string& key) {
@@ -115,9 +113,9 @@ Policy LoadPolicy(const std::string& path) {
   try {
     root = YAML::LoadFile(path);
   } catch (const YAML::BadFile&) {
-    throw engine::InputError(path + ": cannot read the policy file");
+    throw common::InputError(path + ": cannot read the policy file");
   } catch (const YAML::Exception& e) {
-    throw engine::InputError(path + ":" + std::to_string(e.mark.line + 1) + ": not valid YAML: " + e.msg);
+    throw common::InputError(path + ":" + std::to_string(e.mark.line + 1) + ": not valid YAML: " + e.msg);
   }
   try {
     if (!root.IsMap() || !root["format"] || root["format"].as<std::string>() != "alight-policy")
@@ -193,7 +191,7 @@ Policy LoadPolicy(const std::string& path) {
     }
     return p;
   } catch (const YAML::Exception& e) {
-    throw engine::InputError(path + ":" + std::to_string(e.mark.line + 1) + ": " + e.msg);
+    throw common::InputError(path + ":" + std::to_string(e.mark.line + 1) + ": " + e.msg);
   }
 }
 

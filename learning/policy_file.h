@@ -8,9 +8,9 @@
 
 #include <Eigen/Core>
 
-#include "engine/pilot.h"
+#include "guidance/pilot.h"
 #include "learning/env.h"
-#include "learning/handoff.h"
+#include "guidance/handoff.h"
 #include "learning/mlp.h"
 
 namespace alight::learning {
@@ -35,12 +35,12 @@ struct Policy {
 
 /// Writes the policy atomically.
 void SavePolicy(const Policy& policy, const std::string& path);
-/// Reads a policy; throws engine::InputError "FILE:LINE: key (value) rule".
+/// Reads a policy; throws common::InputError "FILE:LINE: key (value) rule".
 Policy LoadPolicy(const std::string& path);
 
 /// Flies a policy: picks the observation vector it was trained on, normalises, runs the actor; below
 /// the task's blind height it hands over to the velocity hold (learning/handoff.h).
-class PolicyPilot : public engine::Pilot {
+class PolicyPilot : public guidance::Pilot {
  public:
   PolicyPilot(std::shared_ptr<const Policy> policy, const engine::Scenario& scenario, std::string name = "policy");
   engine::PilotAction Act(const engine::Observation& observation) override;
@@ -48,7 +48,7 @@ class PolicyPilot : public engine::Pilot {
 
  private:
   std::shared_ptr<const Policy> policy_;
-  BlindHandoff handoff_;
+  guidance::BlindHandoff handoff_;
   PolicyInput input_;
   std::string name_;
 };

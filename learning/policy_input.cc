@@ -1,8 +1,12 @@
 // PolicyInput, the observation kinds and the base pilots.
 #include "learning/policy_input.h"
 
-#include "engine/input_error.h"
-#include "learning/baselines.h"
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "common/input_error.h"
+#include "guidance/baselines.h"
 
 namespace alight::learning {
 
@@ -11,7 +15,7 @@ ObservationKind ObservationKindFromName(const std::string& name) {
   if (name == "paper") return ObservationKind::kPaper;
   if (name == "extended") return ObservationKind::kExtended;
   if (name == "estimated") return ObservationKind::kEstimated;
-  throw engine::InputError("observation (" + name + ") must be scenario, paper, extended or estimated");
+  throw common::InputError("observation (" + name + ") must be scenario, paper, extended or estimated");
 }
 
 std::string ObservationKindName(ObservationKind kind) {
@@ -34,24 +38,43 @@ ObservationKind Resolve(ObservationKind kind, const engine::Scenario& scenario) 
   return ObservationKind::kPaper;
 }
 
-Eigen::VectorXf ObservationVector(const engine::Observation& o, ObservationKind resolved) {
-  if (resolved == ObservationKind::kExtended) return o.extended.cast<float>();
-  return o.paper.cast<float>();
+Eigen::Matrix<double, 9, 1> PaperVector(const engine::Observation& o, const engine::EpisodeSpec& e) {
+  constexpr double kDegToRad = std::numbers::pi / 180.0;
+  auto clip = [](double v) { return std::clamp(v, -1.0, 1.0); };
+  const double h = std::isnan(o.h) ? e.norm_height : o.h;
+  Eigen::Matrix<double, 9, 1> x;
+  x << clip(2.0 * h / e.norm_height - 1.0), clip(o.d_norm.x()), clip(o.d_norm.y()), clip(o.uv_B.x() / e.norm_velocity),
+      clip(o.uv_B.y() / e.norm_velocity), clip(o.pq_B.x() / e.norm_rate), clip(o.pq_B.y() / e.norm_rate),
+      clip(o.euler[0] / (e.norm_angle_deg * kDegToRad)), clip(o.euler[1] / (e.norm_angle_deg * kDegToRad));
+  return x;
+}
+
+Eigen::Matrix<double, 13, 1> ExtendedVector(const engine::Observation& o, const engine::EpisodeSpec& task) {
+  Eigen::Matrix<double, 13, 1> x;
+  x.head<9>() = PaperVector(o, task);
+  x.segment<2>(9) = o.d_rate.cwiseMax(-1.0).cwiseMin(1.0);
+  x.tail<2>() = o.last_action;
+  return x;
+}
+
+Eigen::VectorXf ObservationVector(const engine::Observation& o, ObservationKind resolved, const engine::EpisodeSpec& task) {
+  if (resolved == ObservationKind::kExtended) return ExtendedVector(o, task).cast<float>();
+  return PaperVector(o, task).cast<float>();
 }
 
 BasePilot BasePilotFromName(const std::string& name) {
   if (name == "none") return BasePilot::kNone;
   if (name == "pid") return BasePilot::kPid;
-  throw engine::InputError("base_pilot (" + name + ") must be none or pid");
+  throw common::InputError("base_pilot (" + name + ") must be none or pid");
 }
 
 std::string BasePilotName(BasePilot base) { return base == BasePilot::kPid ? "pid" : "none"; }
 
 PolicyInput::PolicyInput(ObservationKind resolved, const BaseSpec& base, const engine::Scenario& scenario)
-    : kind_(resolved) {
-  if (kind_ == ObservationKind::kEstimated) pad_ = std::make_unique<PadEstimator>(scenario);
+    : kind_(resolved), task_(scenario.episode_spec) {
+  if (kind_ == ObservationKind::kEstimated) pad_ = std::make_unique<guidance::PadEstimator>(scenario);
   if (base.pilot == BasePilot::kPid) {
-    pid_ = std::make_unique<PidGuidancePilot>(scenario);
+    pid_ = std::make_unique<guidance::PidGuidancePilot>(scenario);
     scale_ = base.residual_scale;
   }
 }
@@ -71,11 +94,11 @@ const Eigen::VectorXf& PolicyInput::Observe(const engine::Observation& o) {
   x_.resize(n + (pid_ ? 2 : 0));
   if (kind_ == ObservationKind::kEstimated) {
     pad_->Update(o);
-    x_.head<13>() = o.extended.cast<float>();
+    x_.head<13>() = ExtendedVector(o, task_).cast<float>();
     const Eigen::Vector2d rel_v = (pad_->RelativeVelocity() / kRelativeVelocityScale).cwiseMax(-1.0).cwiseMin(1.0);
     x_.segment<2>(9) = rel_v.cast<float>();
   } else {
-    x_.head(n) = ObservationVector(o, kind_);
+    x_.head(n) = ObservationVector(o, kind_, task_);
   }
   if (pid_) x_.tail<2>() = base_.cast<float>();
   return x_;

@@ -8,9 +8,9 @@
 
 #include <Eigen/Core>
 
-#include "engine/pilot.h"
+#include "guidance/pilot.h"
 #include "engine/scenario.h"
-#include "learning/pad_estimator.h"
+#include "guidance/pad_estimator.h"
 
 namespace alight::learning {
 
@@ -23,8 +23,14 @@ std::string ObservationKindName(ObservationKind kind);
 int ObservationSize(ObservationKind resolved);
 /// Resolves kScenario against a scenario's task.observation.
 ObservationKind Resolve(ObservationKind kind, const engine::Scenario& scenario);
+/// The paper's state (eq. 9) from the raw observation, each normalised by the task's scales and clipped
+/// to [-1, 1]: h, dX_I, dY_I, u, v, p, q, phi, theta (a missing range reads as norm_height).
+Eigen::Matrix<double, 9, 1> PaperVector(const engine::Observation& o, const engine::EpisodeSpec& task);
+/// The `extended` state for moving carriers: PaperVector, then the image-plane rate of dX_I and dY_I
+/// [1/s, clipped to [-1, 1]], then the pilot's previous normalised action (roll, pitch).
+Eigen::Matrix<double, 13, 1> ExtendedVector(const engine::Observation& o, const engine::EpisodeSpec& task);
 /// The observation vector of a stateless `kind` (paper or extended) as floats.
-Eigen::VectorXf ObservationVector(const engine::Observation& o, ObservationKind resolved);
+Eigen::VectorXf ObservationVector(const engine::Observation& o, ObservationKind resolved, const engine::EpisodeSpec& task);
 
 /// What the actor's output is added to (residual policy learning: Silver et al. 2018, Johannink et
 /// al. 2019): nothing, or the PID baseline's command for the same observation.
@@ -59,9 +65,10 @@ class PolicyInput {
 
  private:
   ObservationKind kind_;
+  engine::EpisodeSpec task_;  // the normalisation scales of eq. 9
   static constexpr double kRelativeVelocityScale = 2.0;  // [m/s]: a matched deck moves within this
-  std::unique_ptr<PadEstimator> pad_;
-  std::unique_ptr<engine::Pilot> pid_;
+  std::unique_ptr<guidance::PadEstimator> pad_;
+  std::unique_ptr<guidance::Pilot> pid_;
   double scale_ = 1.0;
   Eigen::Vector2d base_ = Eigen::Vector2d::Zero();
   Eigen::VectorXf x_;

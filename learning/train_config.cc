@@ -5,7 +5,7 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include "engine/input_error.h"
+#include "common/input_error.h"
 #include "engine/flight_log.h"
 
 namespace alight::learning {
@@ -15,7 +15,7 @@ std::string AlgoName(Algo a) { return a == Algo::kDdpg ? "ddpg" : "td3"; }
 TrainConfig PresetConfig(const std::string& name) {
   TrainConfig c;
   if (name == "default") return c;
-  if (name != "paper") throw engine::InputError("--config (" + name + ") must be default or paper");
+  if (name != "paper") throw common::InputError("--config (" + name + ") must be default or paper");
   c.preset = "paper";
   c.algo = Algo::kDdpg;
   c.actor_hidden = {300, 300};
@@ -52,7 +52,7 @@ std::string List(const std::vector<int>& v) {
 }
 
 [[noreturn]] void Fail(const std::string& field, const std::string& value, const std::string& rule) {
-  throw engine::InputError("training config: " + field + " (" + value + ") " + rule);
+  throw common::InputError("training config: " + field + " (" + value + ") " + rule);
 }
 
 }  // namespace
@@ -105,9 +105,9 @@ TrainConfig ParseConfig(const std::string& text, const std::string& source, cons
   try {
     n = YAML::Load(text);
   } catch (const YAML::Exception& e) {
-    throw engine::InputError(source + ": training config is not valid YAML: " + e.what());
+    throw common::InputError(source + ": training config is not valid YAML: " + e.what());
   }
-  if (!n.IsMap()) throw engine::InputError(source + ": training config must be a map of key: value");
+  if (!n.IsMap()) throw common::InputError(source + ": training config must be a map of key: value");
   for (const auto& kv : n) {
     const std::string key = kv.first.as<std::string>();
     const YAML::Node& v = kv.second;
@@ -155,9 +155,9 @@ TrainConfig ParseConfig(const std::string& text, const std::string& source, cons
       else if (key == "seed") c.seed = v.as<std::uint64_t>();
       else if (key == "checkpoint_every") c.checkpoint_every = v.as<int>();
       else if (key == "validate_episodes") c.validate_episodes = v.as<int>();
-      else throw engine::InputError(source + ": training config: unknown key '" + key + "'");
+      else throw common::InputError(source + ": training config: unknown key '" + key + "'");
     } catch (const YAML::Exception&) {
-      throw engine::InputError(source + ":" + std::to_string(v.Mark().line + 1) + ": " + key + " (" +
+      throw common::InputError(source + ":" + std::to_string(v.Mark().line + 1) + ": " + key + " (" +
                                YAML::Dump(v) + ") has the wrong type");
     }
   }

@@ -74,10 +74,10 @@ TrainConfig PresetConfig(const std::string& name);
 std::string AlgoName(Algo a);
 /// Lines "key: value" (YAML), for checkpoints, policy files and metrics headers.
 std::string DescribeConfig(const TrainConfig& c);
-/// Reads what DescribeConfig wrote (or any subset of its keys, over `base`); throws engine::InputError
+/// Reads what DescribeConfig wrote (or any subset of its keys, over `base`); throws common::InputError
 /// naming `source`, the key and the rule.
 TrainConfig ParseConfig(const std::string& yaml_text, const std::string& source, const TrainConfig& base = {});
-/// Throws engine::InputError naming the field, the value and the rule.
+/// Throws common::InputError naming the field, the value and the rule.
 void Validate(const TrainConfig& c);
 
 }  // namespace alight::learning

@@ -10,11 +10,11 @@
 #include <fstream>
 #include <sstream>
 
-#include "engine/atomic_file.h"
-#include "engine/csv.h"
+#include "common/atomic_file.h"
+#include "common/csv.h"
 #include "engine/flight_log.h"
-#include "engine/input_error.h"
-#include "engine/seeds.h"
+#include "common/input_error.h"
+#include "common/seeds.h"
 #include "learning/agent.h"
 #include "learning/checkpoint.h"
 #include "learning/env_pool.h"
@@ -31,9 +31,9 @@ double Since(Clock::time_point t0) { return std::chrono::duration<double>(Clock:
 
 /// The scenario seed training episodes are drawn under (never a scenario file's own seed, which
 /// evaluation uses by default).
-std::uint64_t TrainingSampleSeed(std::uint64_t seed) { return engine::Mix64(seed ^ 0x747261696e696e67ull); }
+std::uint64_t TrainingSampleSeed(std::uint64_t seed) { return common::Mix64(seed ^ 0x747261696e696e67ull); }
 /// The seed of the validation episodes that pick the best policy (neither training's nor a file's).
-std::uint64_t ValidationSeed(std::uint64_t seed) { return engine::Mix64(seed ^ 0x76616c6964617465ull); }
+std::uint64_t ValidationSeed(std::uint64_t seed) { return common::Mix64(seed ^ 0x76616c6964617465ull); }
 
 /// Success rate and mean return of the deterministic policy on the validation episodes.
 std::pair<double, double> ValidatePolicy(const Policy& policy, const TrainConfig& c, const TrainOptions& o) {
@@ -87,9 +87,7 @@ void WriteMetrics(const std::string& path, const std::vector<EpisodeRecord>& row
     engine::AppendNumber(&line, r.critic_loss);
     s << line << "\n";
   }
-  engine::AtomicFile f(path);
-  f.stream() << s.str();
-  f.Commit();
+  common::WriteFileAtomic(path, s.str());
 }
 
 /// Everything a round boundary needs to continue.
@@ -152,13 +150,13 @@ void LoadCheckpoint(const std::string& path, const TrainConfig& c, const TrainOp
   BinaryReader r(path, kCheckpointVersion);
   const std::string described = r.String();
   if (WithoutEpisodes(described) != WithoutEpisodes(DescribeConfig(c)))
-    throw engine::InputError(path + ": --resume with a different training config: " +
+    throw common::InputError(path + ": --resume with a different training config: " +
                              FirstDifference(WithoutEpisodes(described), WithoutEpisodes(DescribeConfig(c))));
   const auto n_scen = r.Pod<std::uint64_t>();
   std::vector<std::string> scen;
   for (std::uint64_t i = 0; i < n_scen && i < 4096; ++i) scen.push_back(r.String());
   if (scen != o.scenarios)
-    throw engine::InputError(path + ": --resume with different scenario files than the checkpoint's");
+    throw common::InputError(path + ": --resume with different scenario files than the checkpoint's");
   st->round = r.Pod<long long>();
   st->env_steps = r.Pod<long long>();
   st->update_credit = r.Pod<double>();
@@ -171,7 +169,7 @@ void LoadCheckpoint(const std::string& path, const TrainConfig& c, const TrainOp
   norm->count() = r.Pod<long long>();
   const auto n = r.Pod<std::uint64_t>();
   if (n != static_cast<std::uint64_t>(norm->mean_d().size()))
-    throw engine::InputError(path + ": normaliser size (" + std::to_string(n) + ") differs from the observation's");
+    throw common::InputError(path + ": normaliser size (" + std::to_string(n) + ") differs from the observation's");
   for (std::uint64_t i = 0; i < n; ++i) {
     norm->mean_d()[i] = r.Pod<double>();
     norm->m2()[i] = r.Pod<double>();
@@ -180,7 +178,7 @@ void LoadCheckpoint(const std::string& path, const TrainConfig& c, const TrainOp
   buf->next_index() = r.Pod<int>();
   buf->size_ref() = r.Pod<int>();
   if (buf->size() < 0 || buf->size() > buf->capacity() || buf->next_index() < 0 || buf->next_index() >= buf->capacity())
-    throw engine::InputError(path + ": replay buffer indices out of range");
+    throw common::InputError(path + ": replay buffer indices out of range");
   const size_t cols = static_cast<size_t>(buf->size());
   r.Floats(buf->states().data(), cols * buf->obs_size(), "replay states");
   r.Floats(buf->actions().data(), cols * buf->act_size(), "replay actions");
@@ -204,7 +202,7 @@ void LoadCheckpoint(const std::string& path, const TrainConfig& c, const TrainOp
     e.critic_loss = r.Pod<float>();
     st->records.push_back(std::move(e));
   }
-  if (!r.AtEnd()) throw engine::InputError(path + ": trailing bytes after the checkpoint's records");
+  if (!r.AtEnd()) throw common::InputError(path + ": trailing bytes after the checkpoint's records");
 }
 
 Policy MakePolicy(const Agent& agent, const Normaliser& norm, ObservationKind kind, const TrainConfig& c,
@@ -230,43 +228,39 @@ Policy MakePolicy(const Agent& agent, const Normaliser& norm, ObservationKind ki
 TrainResult Train(const TrainConfig& config_in, const TrainOptions& o) {
   TrainConfig c = config_in;
   Validate(c);
-  if (o.out_dir.empty()) throw engine::InputError("--out must name a folder");
+  if (o.out_dir.empty()) throw common::InputError("--out must name a folder");
   std::filesystem::create_directories(o.out_dir);
   const std::string ckpt = (std::filesystem::path(o.out_dir) / "checkpoint.bin").string();
   const std::string metrics = (std::filesystem::path(o.out_dir) / "metrics.csv").string();
   const std::string policy_path = (std::filesystem::path(o.out_dir) / "policy.yaml").string();
   const std::string last_path = (std::filesystem::path(o.out_dir) / "last.yaml").string();
-  {
-    engine::AtomicFile f((std::filesystem::path(o.out_dir) / "config.yaml").string());
-    f.stream() << DescribeConfig(c);
-    f.Commit();
-  }
+  common::WriteFileAtomic((std::filesystem::path(o.out_dir) / "config.yaml").string(), DescribeConfig(c));
 
   const BaseSpec base = {BasePilotFromName(c.base_pilot), c.residual_scale};
   EnvPool pool(c.envs, o.scenarios, ObservationKindFromName(c.observation), o.threads, base);
   const ObservationKind kind = pool.env(0).observation_kind();
   const int obs_size = pool.env(0).observation_size(), act_size = 2;
   const int scen_count = pool.env(0).scenario_count();
-  Agent agent(obs_size, act_size, c, engine::Mix64(c.seed));
+  Agent agent(obs_size, act_size, c, common::Mix64(c.seed));
   ReplayBuffer buffer(c.buffer_capacity, obs_size, act_size);
   Normaliser norm(obs_size);
   RunState st;
   if (o.resume) {
-    if (!std::filesystem::exists(ckpt)) throw engine::InputError(ckpt + ": --resume but there is no checkpoint");
+    if (!std::filesystem::exists(ckpt)) throw common::InputError(ckpt + ": --resume but there is no checkpoint");
     LoadCheckpoint(ckpt, c, o, &st, &agent, &norm, &buffer);
   } else if (!o.init_policy.empty()) {
     const Policy init = LoadPolicy(o.init_policy);
     if (init.observation != kind)
-      throw engine::InputError(o.init_policy + ": observation (" + ObservationKindName(init.observation) +
+      throw common::InputError(o.init_policy + ": observation (" + ObservationKindName(init.observation) +
                                ") must be the run's (" + ObservationKindName(kind) + ")");
     if (init.base != base)
-      throw engine::InputError(o.init_policy + ": base_pilot (" + BasePilotName(init.base.pilot) + ", residual_scale " +
+      throw common::InputError(o.init_policy + ": base_pilot (" + BasePilotName(init.base.pilot) + ", residual_scale " +
                                std::to_string(init.base.residual_scale) + ") must be the run's (" + c.base_pilot +
                                ", " + std::to_string(c.residual_scale) + ")");
     try {
       agent.InitActor(init.actor);
     } catch (const std::invalid_argument&) {
-      throw engine::InputError(o.init_policy + ": actor layers must match the run's actor_hidden (" +
+      throw common::InputError(o.init_policy + ": actor layers must match the run's actor_hidden (" +
                                std::to_string(c.actor_hidden.size()) + " hidden layers)");
     }
     norm.Set(init.obs_mean, init.obs_scale, init.obs_clip);
@@ -304,7 +298,7 @@ TrainResult Train(const TrainConfig& config_in, const TrainOptions& o) {
     });
     result.env_seconds += Since(tr);
     for (int i = 0; i < n; ++i) {
-      noise_rng[i].Seed(engine::Mix64(c.seed) ^ engine::Mix64(static_cast<std::uint64_t>(first + i) + 1));
+      noise_rng[i].Seed(common::Mix64(c.seed) ^ common::Mix64(static_cast<std::uint64_t>(first + i) + 1));
       ou[i].setZero();
       active[i] = !pool.env(i).done();
       returns[i] = 0.0;
@@ -469,7 +463,7 @@ TrainResult Train(const TrainConfig& config_in, const TrainOptions& o) {
 
 std::vector<EpisodeRecord> ReadMetrics(const std::string& path) {
   std::ifstream in(path);
-  if (!in) throw engine::InputError(path + ": cannot read the metrics file");
+  if (!in) throw common::InputError(path + ": cannot read the metrics file");
   std::vector<EpisodeRecord> rows;
   std::string line;
   int lineno = 0;
@@ -481,13 +475,13 @@ std::vector<EpisodeRecord> ReadMetrics(const std::string& path) {
       header = true;
       continue;
     }
-    const auto f = engine::SplitCsvLine(line);
-    if (f.size() != 11) throw engine::InputError(path + ":" + std::to_string(lineno) + ": a row needs 11 fields");
+    const auto f = common::SplitCsvLine(line);
+    if (f.size() != 11) throw common::InputError(path + ":" + std::to_string(lineno) + ": a row needs 11 fields");
     EpisodeRecord r;
     double v[11];
     for (int k = 0; k < 11; ++k)
-      if (k != 4 && !engine::ParseDouble(f[k], &v[k]))
-        throw engine::InputError(path + ":" + std::to_string(lineno) + ": field " + std::to_string(k + 1) + " (" +
+      if (k != 4 && !common::ParseDouble(f[k], &v[k]))
+        throw common::InputError(path + ":" + std::to_string(lineno) + ": field " + std::to_string(k + 1) + " (" +
                                  f[k] + ") must be a number");
     r.episode = static_cast<long long>(v[0]);
     r.scenario = static_cast<int>(v[1]);

@@ -56,7 +56,7 @@ struct TrainResult {
 
 /// Trains; writes out_dir/{checkpoint.bin, metrics.csv, policy.yaml (the best validated), last.yaml,
 /// config.yaml}. Throws
-/// engine::InputError on bad scenarios or config, std::runtime_error on I/O failure.
+/// common::InputError on bad scenarios or config, std::runtime_error on I/O failure.
 TrainResult Train(const TrainConfig& config, const TrainOptions& options);
 
 /// Reads the metrics file's rows (for plots and resume checks).

@@ -11,8 +11,8 @@
 #include <optional>
 #include <system_error>
 
-#include "engine/csv.h"
-#include "engine/input_error.h"
+#include "common/csv.h"
+#include "common/input_error.h"
 #include "scenarios/vehicle_file.h"
 
 namespace alight::scenarios {
@@ -24,11 +24,11 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 std::string Join(const std::string& prefix, const std::string& key) { return prefix.empty() ? key : prefix + "." + key; }
 
-// Typed reads with range rules over a YamlReader.
+// Typed reads with range rules over a common::YamlReader.
 class Fields {
  public:
-  explicit Fields(YamlReader* r) : r_(r) {}
-  YamlReader& r() { return *r_; }
+  explicit Fields(common::YamlReader* r) : r_(r) {}
+  common::YamlReader& r() { return *r_; }
 
   /// Reads map[key] into *v if present; checks lo <= v <= hi (or strict when open).
   void Num(const YAML::Node& map, const std::string& prefix, const std::string& key, double* v, double lo = -kInf,
@@ -62,7 +62,7 @@ class Fields {
     if (!n) return;
     const std::string path = Join(prefix, key);
     if (!n.IsSequence() || n.size() != N)
-      r_->Fail(n, path, Describe(n), "must be a list of " + std::to_string(N) + " numbers");
+      r_->Fail(n, path, common::Describe(n), "must be a list of " + std::to_string(N) + " numbers");
     for (int i = 0; i < N; ++i) {
       const std::string p = path + "[" + std::to_string(i) + "]";
       (*v)[i] = r_->Number(n[i], p);
@@ -74,7 +74,7 @@ class Fields {
               double lo, double hi) {
     Eigen::Vector2d v(*a, *b);
     Vec<2>(map, prefix, key, &v, lo, hi);
-    if (v[0] > v[1]) r_->Fail(map[key], Join(prefix, key), Describe(map[key]), "needs low <= high");
+    if (v[0] > v[1]) r_->Fail(map[key], Join(prefix, key), common::Describe(map[key]), "needs low <= high");
     *a = v[0];
     *b = v[1];
   }
@@ -95,15 +95,15 @@ class Fields {
     const bool bad_lo = lo_open ? !(v > lo) : !(v >= lo);
     if (bad_lo || v > hi) {
       std::string rule;
-      if (hi == kInf) rule = std::string("must be ") + (lo_open ? "> " : ">= ") + vehicles::FormatValue(lo);
-      else if (lo == -kInf) rule = "must be <= " + vehicles::FormatValue(hi);
-      else rule = std::string("must be in ") + (lo_open ? "(" : "[") + vehicles::FormatValue(lo) + ", " + vehicles::FormatValue(hi) + "]";
-      r_->Fail(n, path, n.IsScalar() ? n.Scalar() : Describe(n), rule);
+      if (hi == kInf) rule = std::string("must be ") + (lo_open ? "> " : ">= ") + common::FormatValue(lo);
+      else if (lo == -kInf) rule = "must be <= " + common::FormatValue(hi);
+      else rule = std::string("must be in ") + (lo_open ? "(" : "[") + common::FormatValue(lo) + ", " + common::FormatValue(hi) + "]";
+      r_->Fail(n, path, n.IsScalar() ? n.Scalar() : common::Describe(n), rule);
     }
   }
 
  private:
-  YamlReader* r_;
+  common::YamlReader* r_;
 };
 
 // Vehicle models already compiled for this scenario, by file: 64 UAVs of one type load it once.
@@ -131,7 +131,7 @@ void ParseUav(Fields& f, const YAML::Node& n, const std::string& path, const fs:
   }
   f.Vec<3>(n, path, "position", &u->position, -1e4, 1e4);
   if (u->position.z() <= 0.0)
-    f.r().Fail(n["position"], Join(path, "position[2]"), vehicles::FormatValue(u->position.z()), "must be > 0 (height above the pad)");
+    f.r().Fail(n["position"], Join(path, "position[2]"), common::FormatValue(u->position.z()), "must be > 0 (height above the pad)");
   f.Vec<3>(n, path, "velocity", &u->velocity, -50, 50);
   f.Num(n, path, "yaw_deg", &u->yaw_deg, -360, 360);
   f.Vec<3>(n, path, "external_force", &u->external_force, -1e3, 1e3);
@@ -166,15 +166,15 @@ void ParsePath(Fields& f, const YAML::Node& n, const std::string& path, vehicles
   f.Num(n, path, "heading_deg", &p->heading_deg, -360, 360);
   f.Num(n, path, "radius", &p->radius, -1e5, 1e5);
   if (p->kind == vehicles::PathParams::Kind::kArc && std::abs(p->radius) < 5.0)
-    f.r().Fail(n["radius"] ? n["radius"] : n, Join(path, "radius"), vehicles::FormatValue(p->radius), "must be at least 5 m in magnitude");
+    f.r().Fail(n["radius"] ? n["radius"] : n, Join(path, "radius"), common::FormatValue(p->radius), "must be at least 5 m in magnitude");
   f.Bool(n, path, "spline", &p->spline);
   if (const YAML::Node w = n["waypoints"]) {
     const std::string wp = Join(path, "waypoints");
-    if (!w.IsSequence()) f.r().Fail(w, wp, Describe(w), "must be a list of [x, y] points");
+    if (!w.IsSequence()) f.r().Fail(w, wp, common::Describe(w), "must be a list of [x, y] points");
     p->waypoints.clear();
     for (size_t i = 0; i < w.size(); ++i) {
       const std::string ip = wp + "[" + std::to_string(i) + "]";
-      if (!w[i].IsSequence() || w[i].size() != 2) f.r().Fail(w[i], ip, Describe(w[i]), "must be [x, y]");
+      if (!w[i].IsSequence() || w[i].size() != 2) f.r().Fail(w[i], ip, common::Describe(w[i]), "must be [x, y]");
       Eigen::Vector2d q;
       for (int k = 0; k < 2; ++k) {
         const std::string kp = ip + "[" + std::to_string(k) + "]";
@@ -183,7 +183,7 @@ void ParsePath(Fields& f, const YAML::Node& n, const std::string& path, vehicles
       }
       p->waypoints.push_back(q);
       if (i > 0 && (p->waypoints[i] - p->waypoints[i - 1]).norm() < 0.1)
-        f.r().Fail(w[i], ip, Describe(w[i]), "must be at least 0.1 m from the previous waypoint");
+        f.r().Fail(w[i], ip, common::Describe(w[i]), "must be at least 0.1 m from the previous waypoint");
     }
   }
   if (p->kind == vehicles::PathParams::Kind::kPolyline && p->waypoints.size() < 2)
@@ -263,7 +263,7 @@ void ParseCarrier(Fields& f, const YAML::Node& n, engine::CarrierSpec* c) {
   c->kind = type == "truck" ? engine::CarrierSpec::Kind::kTruck : type == "boat" ? engine::CarrierSpec::Kind::kBoat
                                                                                : engine::CarrierSpec::Kind::kPad;
   auto only_for = [&](const char* key, bool allowed) {
-    if (n[key] && !allowed) f.r().Fail(n[key], Join(path, key), Describe(n[key]), "is not used by carrier type " + type);
+    if (n[key] && !allowed) f.r().Fail(n[key], Join(path, key), common::Describe(n[key]), "is not used by carrier type " + type);
   };
   only_for("velocity", type == "moving_pad");
   only_for("position", type == "pad" || type == "moving_pad");
@@ -283,16 +283,16 @@ void ParseCarrier(Fields& f, const YAML::Node& n, engine::CarrierSpec* c) {
   if (const YAML::Node p = n["pad"]) ParsePad(f, p, "carrier.pad", &c->pad);
   if (std::abs(c->pad.offset[0]) + c->pad.size / 2 > c->deck_size[0] / 2 + 1e-9 ||
       std::abs(c->pad.offset[1]) + c->pad.size / 2 > c->deck_size[1] / 2 + 1e-9)
-    f.r().FailAt("carrier.pad", "size " + vehicles::FormatValue(c->pad.size), "must fit on the deck (" +
-                 vehicles::FormatValue(c->deck_size[0]) + " x " + vehicles::FormatValue(c->deck_size[1]) + " m)");
+    f.r().FailAt("carrier.pad", "size " + common::FormatValue(c->pad.size), "must fit on the deck (" +
+                 common::FormatValue(c->deck_size[0]) + " x " + common::FormatValue(c->deck_size[1]) + " m)");
   f.Vec<3>(n, path, "position", &c->pad_motion.position, -1e5, 1e5);
   f.Num(n, path, "yaw_deg", &c->pad_motion.yaw_deg, -360, 360);
   f.Vec<2>(n, path, "velocity", &c->pad_motion.velocity, -30, 30);
   if (const YAML::Node t = n["truck"]) ParseTruck(f, t, "carrier.truck", &c->truck);
   if (const YAML::Node b = n["boat"]) ParseBoat(f, b, "carrier.boat", &c->boat);
   // The carrier models' own rules, for what the ranges above cannot see (accelerate needs
-  // target_speed >= speed, say): an InputError here rather than std::invalid_argument in Episode.
-  std::optional<vehicles::FieldError> e;
+  // target_speed >= speed, say): an common::InputError here rather than std::invalid_argument in Episode.
+  std::optional<common::FieldError> e;
   std::string at = path;
   switch (c->kind) {
     case engine::CarrierSpec::Kind::kTruck: e = vehicles::Validate(c->truck), at = "carrier.truck"; break;
@@ -315,7 +315,7 @@ void ParseWind(Fields& f, const YAML::Node& n, engine::WindParams* w) {
     f.Num(m, "wind.mean", "exponent", &w->mean.power_exponent, 0, 1);
     f.Num(m, "wind.mean", "roughness_length", &w->mean.roughness_length, 1e-4, 2, true);
     if (w->mean.profile == P::kLogarithmic && w->mean.roughness_length >= w->mean.reference_height)
-      f.r().FailAt("wind.mean.roughness_length", vehicles::FormatValue(w->mean.roughness_length), "must be below reference_height");
+      f.r().FailAt("wind.mean.roughness_length", common::FormatValue(w->mean.roughness_length), "must be below reference_height");
   }
   if (const YAML::Node t = n["turbulence"]) {
     f.r().RequireMap(t, "wind.turbulence", {"severity", "w20", "airspeed_floor"});
@@ -331,7 +331,7 @@ void ParseWind(Fields& f, const YAML::Node& n, engine::WindParams* w) {
     f.Num(t, "wind.turbulence", "airspeed_floor", &w->turbulence.airspeed_floor, 0.1, 20);
   }
   if (const YAML::Node g = n["gusts"]) {
-    if (!g.IsSequence()) f.r().Fail(g, "wind.gusts", Describe(g), "must be a list of {start, duration, amplitude}");
+    if (!g.IsSequence()) f.r().Fail(g, "wind.gusts", common::Describe(g), "must be a list of {start, duration, amplitude}");
     for (size_t i = 0; i < g.size(); ++i) {
       const std::string gp = "wind.gusts[" + std::to_string(i) + "]";
       f.r().RequireMap(g[i], gp, {"start", "duration", "amplitude"});
@@ -362,7 +362,7 @@ void ParseCamera(Fields& f, const YAML::Node& n, engine::CameraSpec* c) {
   f.Vec<2>(n, cp, "resolution", &res, 16, 8192);
   c->width = static_cast<int>(res[0]);
   c->height = static_cast<int>(res[1]);
-  if (res[0] != c->width || res[1] != c->height) f.r().FailAt("camera.resolution", Describe(n["resolution"]), "must be whole pixels");
+  if (res[0] != c->width || res[1] != c->height) f.r().FailAt("camera.resolution", common::Describe(n["resolution"]), "must be whole pixels");
   if (n["fov_deg"] && n["intrinsics"]) f.r().Fail(n["intrinsics"], "camera.intrinsics", "a map", "conflicts with fov_deg: give one");
   double fov = 78.0;  // the paper's Logitech C920: 78 deg diagonal; used here as the horizontal field
   f.Num(n, cp, "fov_deg", &fov, 10, 170);
@@ -378,7 +378,7 @@ void ParseCamera(Fields& f, const YAML::Node& n, engine::CameraSpec* c) {
     f.Num(k, "camera.intrinsics", "cy", &c->cy, 0, c->height);
   }
   if (const YAML::Node d = n["distortion"]) {
-    if (!d.IsSequence() || d.size() != 5) f.r().Fail(d, "camera.distortion", Describe(d), "must be [k1, k2, p1, p2, k3]");
+    if (!d.IsSequence() || d.size() != 5) f.r().Fail(d, "camera.distortion", common::Describe(d), "must be [k1, k2, p1, p2, k3]");
     for (int i = 0; i < 5; ++i) {
       const std::string p = "camera.distortion[" + std::to_string(i) + "]";
       c->distortion[i] = f.r().Number(d[i], p);
@@ -398,7 +398,7 @@ void ParseAppearance(Fields& f, const YAML::Node& n, engine::AppearanceSpec* a) 
   a->ground = f.Enum(n, ap, "ground", {"grass", "asphalt", "water"}, a->ground);
   f.Num(n, ap, "light", &a->light, 0.05, 3);
   f.Vec<3>(n, ap, "sun_direction", &a->sun_direction, -1, 1);
-  if (a->sun_direction.z() <= 0) f.r().FailAt("appearance.sun_direction[2]", vehicles::FormatValue(a->sun_direction.z()), "must be > 0 (the sun above the horizon)");
+  if (a->sun_direction.z() <= 0) f.r().FailAt("appearance.sun_direction[2]", common::FormatValue(a->sun_direction.z()), "must be > 0 (the sun above the horizon)");
   f.Num(n, ap, "haze", &a->haze, 0, 1);
   f.Num(n, ap, "glare", &a->glare, 0, 1);
   f.Num(n, ap, "image_noise", &a->image_noise, 0, 64);
@@ -413,7 +413,7 @@ void ParseSensors(Fields& f, const YAML::Node& n, engine::SensorSpec* s) {
     f.Num(r, "sensors.rangefinder", "max_range", &s->rangefinder.max_range, 0.5, 1000);
     f.Num(r, "sensors.rangefinder", "noise", &s->rangefinder.noise_std, 0, 5);
     if (s->rangefinder.min_range >= s->rangefinder.max_range)
-      f.r().FailAt("sensors.rangefinder.min_range", vehicles::FormatValue(s->rangefinder.min_range), "must be < max_range");
+      f.r().FailAt("sensors.rangefinder.min_range", common::FormatValue(s->rangefinder.min_range), "must be < max_range");
   }
   f.Num(n, "sensors", "velocity_noise", &s->velocity_noise, 0, 10);
   f.Num(n, "sensors", "rate_noise", &s->rate_noise, 0, 10);
@@ -451,7 +451,7 @@ void ParseTask(Fields& f, const YAML::Node& n, engine::EpisodeSpec* e) {
 }  // namespace
 
 engine::Scenario ParseScenario(const ConcreteScenario& c) {
-  YamlReader reader(c.source, &c.origins);
+  common::YamlReader reader(c.source, &c.origins);
   Fields f(&reader);
   const YAML::Node& doc = c.tree;
   reader.RequireMap(doc, "", {"name", "description", "seed", "episode", "uavs", "carrier", "wind", "camera", "appearance", "sensors", "task"});
@@ -463,7 +463,7 @@ engine::Scenario ParseScenario(const ConcreteScenario& c) {
   const fs::path base = fs::path(c.source).parent_path();
   const YAML::Node uavs = reader.Required(doc, "", "uavs");
   if (!uavs.IsSequence() || uavs.size() == 0 || uavs.size() > 64)
-    reader.Fail(uavs, "uavs", Describe(uavs), "must be a list of 1 to 64 UAVs");
+    reader.Fail(uavs, "uavs", common::Describe(uavs), "must be a list of 1 to 64 UAVs");
   ModelCache models;
   for (size_t i = 0; i < uavs.size(); ++i) {
     engine::UavSpec u;
@@ -476,9 +476,9 @@ engine::Scenario ParseScenario(const ConcreteScenario& c) {
   for (size_t j = 1; j < s.uavs.size(); ++j)
     for (size_t i = 0; i < j; ++i)
       if (const double gap = reach(s.uavs[i]) + reach(s.uavs[j]); (s.uavs[j].position - s.uavs[i].position).norm() < gap)
-        reader.FailAt("uavs[" + std::to_string(j) + "].position", vehicles::FormatValue(s.uavs[j].position.x()) + ", " +
-                          vehicles::FormatValue(s.uavs[j].position.y()) + ", " + vehicles::FormatValue(s.uavs[j].position.z()),
-                      "is within " + vehicles::FormatValue(gap) + " m of uavs[" + std::to_string(i) +
+        reader.FailAt("uavs[" + std::to_string(j) + "].position", common::FormatValue(s.uavs[j].position.x()) + ", " +
+                          common::FormatValue(s.uavs[j].position.y()) + ", " + common::FormatValue(s.uavs[j].position.z()),
+                      "is within " + common::FormatValue(gap) + " m of uavs[" + std::to_string(i) +
                           "].position (the two would start inside each other)");
   ParseCarrier(f, reader.Required(doc, "", "carrier"), &s.carrier);
   if (const YAML::Node w = doc["wind"]) ParseWind(f, w, &s.wind);
@@ -494,8 +494,8 @@ std::uint64_t SpecEpisode(const ScenarioSpec& spec) {
   const YAML::Node e = spec.tree["episode"];
   if (!e) return 0;
   double v = -1;
-  if (!e.IsScalar() || !engine::ParseDouble(e.Scalar(), &v) || v < 0 || v != std::floor(v) || v > 9.0e15)
-    throw engine::InputError(spec.origins.at("episode").where + ": episode (" + Describe(e) + ") must be an integer >= 0");
+  if (!e.IsScalar() || !common::ParseDouble(e.Scalar(), &v) || v < 0 || v != std::floor(v) || v > 9.0e15)
+    throw common::InputError(spec.origins.at("episode").where + ": episode (" + common::Describe(e) + ") must be an integer >= 0");
   return static_cast<std::uint64_t>(v);
 }
 

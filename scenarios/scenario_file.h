@@ -11,7 +11,7 @@
 
 namespace alight::scenarios {
 
-/// Parses and validates a concrete scenario; throws engine::InputError "FILE:LINE: key (value) rule"
+/// Parses and validates a concrete scenario; throws common::InputError "FILE:LINE: key (value) rule"
 /// (for a drawn value: "(value, drawn from uniform [a, b])"). Vehicle files are looked up beside the
 /// scenario file first, then as shipped names.
 engine::Scenario ParseScenario(const ConcreteScenario& concrete);
@@ -29,7 +29,7 @@ struct CheckReport {
 };
 
 /// Validates a spec: every distribution at its low and high corners, each choice option, and
-/// `random_draws` random episodes. Throws engine::InputError on the first problem.
+/// `random_draws` random episodes. Throws common::InputError on the first problem.
 CheckReport CheckScenario(const ScenarioSpec& spec, int random_draws = 16);
 
 /// The episode index a spec asks for (`episode:` in a concrete file), 0 if none.

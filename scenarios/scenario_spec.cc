@@ -6,10 +6,10 @@
 #include <random>
 #include <set>
 
-#include "engine/csv.h"
+#include "common/csv.h"
 #include "engine/flight_log.h"
-#include "engine/input_error.h"
-#include "engine/seeds.h"
+#include "common/input_error.h"
+#include "common/seeds.h"
 
 namespace alight::scenarios {
 namespace {
@@ -29,24 +29,24 @@ std::string Where(const std::string& file, const YAML::Node& n) {
 // Records FILE:LINE for every path of a tree. Aliases make shared (even cyclic) nodes, so depth and
 // the number of nodes visited are both capped: a tree that expands past them is rejected.
 void RecordOrigins(const YAML::Node& n, const std::string& path, const std::string& file,
-                   std::map<std::string, YamlReader::Origin>* out, int depth = 0, int* visited = nullptr) {
+                   std::map<std::string, common::YamlReader::Origin>* out, int depth = 0, int* visited = nullptr) {
   int count = 0;
   if (visited == nullptr) visited = &count;
   const std::string name = path.empty() ? "document" : path;
-  if (depth > kMaxNesting) throw engine::InputError(Where(file, n) + ": " + name + " (nested deeper than 64) is too deep");
-  if (++*visited > kMaxYamlNodes)
-    throw engine::InputError(Where(file, n) + ": " + name + " (more than " + std::to_string(kMaxYamlNodes) +
+  if (depth > kMaxNesting) throw common::InputError(Where(file, n) + ": " + name + " (nested deeper than 64) is too deep");
+  if (++*visited > common::kMaxYamlNodes)
+    throw common::InputError(Where(file, n) + ": " + name + " (more than " + std::to_string(common::kMaxYamlNodes) +
                              " nodes, aliases expanded) is too large");
   (*out)[path] = {Where(file, n), ""};
   if (n.IsMap()) {
     std::set<std::string> keys;
     for (const auto& kv : n) {
       if (!kv.first.IsScalar())
-        throw engine::InputError(Where(file, kv.first) + ": " + name + " (a non-scalar key) keys must be plain names");
+        throw common::InputError(Where(file, kv.first) + ": " + name + " (a non-scalar key) keys must be plain names");
       // yaml-cpp keeps both of a repeated key, and readers would see one or the other.
       const std::string child = Child(path, kv.first.Scalar());
       if (!keys.insert(kv.first.Scalar()).second)
-        throw engine::InputError(Where(file, kv.first) + ": " + child + " (" + Describe(kv.second) + ") is given twice");
+        throw common::InputError(Where(file, kv.first) + ": " + child + " (" + common::Describe(kv.second) + ") is given twice");
       RecordOrigins(kv.second, child, file, out, depth + 1, visited);
     }
   } else if (n.IsSequence()) {
@@ -68,15 +68,15 @@ YAML::Node Merge(const YAML::Node& base, const YAML::Node& over) {
 
 struct Loaded {
   YAML::Node tree;
-  std::map<std::string, YamlReader::Origin> origins;
+  std::map<std::string, common::YamlReader::Origin> origins;
 };
 
 Loaded LoadWithExtends(const std::string& text, const std::string& source, const std::string& base_dir,
                        std::set<std::string>* chain) {
-  YamlReader reader(source);
+  common::YamlReader reader(source);
   YAML::Node doc = reader.Parse(text);
-  if (!doc.IsDefined() || doc.IsNull()) throw engine::InputError(source + ": the scenario file is empty");
-  if (!doc.IsMap()) reader.Fail(doc, "document", Describe(doc), "must be a map of keys");
+  if (!doc.IsDefined() || doc.IsNull()) throw common::InputError(source + ": the scenario file is empty");
+  if (!doc.IsMap()) reader.Fail(doc, "document", common::Describe(doc), "must be a map of keys");
   Loaded mine;
   RecordOrigins(doc, "", source, &mine.origins);
   const YAML::Node ext = doc["extends"];
@@ -84,13 +84,13 @@ Loaded LoadWithExtends(const std::string& text, const std::string& source, const
     mine.tree = doc;
     return mine;
   }
-  if (!ext.IsScalar()) reader.Fail(ext, "extends", Describe(ext), "must be a file name");
+  if (!ext.IsScalar()) reader.Fail(ext, "extends", common::Describe(ext), "must be a file name");
   const fs::path parent_path = fs::path(base_dir) / ext.Scalar();
   const std::string parent = parent_path.lexically_normal().string();
   if (chain->count(parent) || chain->size() >= kMaxExtendsDepth)
     reader.Fail(ext, "extends", ext.Scalar(), "makes a cycle of extends (or more than 16 levels)");
   std::string text_of_parent, why;
-  if (!ReadYamlFile(parent, &text_of_parent, &why)) reader.Fail(ext, "extends", ext.Scalar(), "cannot be opened (" + parent + " " + why + ")");
+  if (!common::ReadYamlFile(parent, &text_of_parent, &why)) reader.Fail(ext, "extends", ext.Scalar(), "cannot be opened (" + parent + " " + why + ")");
   chain->insert(parent);
   Loaded base = LoadWithExtends(text_of_parent, parent, parent_path.parent_path().string(), chain);
   YAML::Node child = YAML::Clone(doc);
@@ -122,19 +122,19 @@ std::pair<double, double> Pair(const YAML::Node& n, const std::string& what, con
                                const std::string& path) {
   double a = 0, b = 0;
   if (!n.IsSequence() || n.size() != 2 || !n[0].IsScalar() || !n[1].IsScalar() ||
-      !engine::ParseDouble(n[0].Scalar(), &a) || !engine::ParseDouble(n[1].Scalar(), &b) || !std::isfinite(a) ||
+      !common::ParseDouble(n[0].Scalar(), &a) || !common::ParseDouble(n[1].Scalar(), &b) || !std::isfinite(a) ||
       !std::isfinite(b))
-    throw engine::InputError(where + ": " + path + " (" + Describe(n) + ") " + what + " needs [a, b] of two finite numbers");
+    throw common::InputError(where + ": " + path + " (" + common::Describe(n) + ") " + what + " needs [a, b] of two finite numbers");
   return {a, b};
 }
 
 class Sampler {
  public:
   Sampler(const ScenarioSpec& spec, std::uint64_t seed, std::uint64_t episode, SampleMode mode, int pick)
-      : spec_(spec), rng_(engine::StreamSeed(seed, episode, engine::Stream::kSample)), mode_(mode), pick_(pick) {}
+      : spec_(spec), rng_(common::StreamSeed(seed, episode, common::Stream::kSample)), mode_(mode), pick_(pick) {}
 
   YAML::Node Draw(const YAML::Node& n, const std::string& path, ConcreteScenario* out, int depth = 0) {
-    if (depth > kMaxNesting) throw engine::InputError(WhereOf(path) + ": " + path + " is nested too deeply");
+    if (depth > kMaxNesting) throw common::InputError(WhereOf(path) + ": " + path + " is nested too deeply");
     if (IsDistribution(n)) {
       std::string from;
       YAML::Node v = DrawDistribution(n, path, &from);
@@ -176,7 +176,7 @@ class Sampler {
   YAML::Node DrawDistribution(const YAML::Node& n, const std::string& path, std::string* from) {
     const std::string where = WhereOf(path);
     auto fail = [&](const std::string& value, const std::string& rule) {
-      throw engine::InputError(where + ": " + path + " (" + value + ") " + rule);
+      throw common::InputError(where + ": " + path + " (" + value + ") " + rule);
     };
     std::string kind;
     for (const auto& kv : n) {
@@ -222,22 +222,22 @@ class Sampler {
     // choice
     const YAML::Node options = n["choice"];
     // `check` parses the scenario once per option, so their number is bounded.
-    if (!options.IsSequence() || options.size() == 0) fail(Describe(options), "choice needs a non-empty list of options");
+    if (!options.IsSequence() || options.size() == 0) fail(common::Describe(options), "choice needs a non-empty list of options");
     if (options.size() > kMaxChoiceOptions)
-      fail(Describe(options), "choice has more than " + std::to_string(kMaxChoiceOptions) + " options");
+      fail(common::Describe(options), "choice has more than " + std::to_string(kMaxChoiceOptions) + " options");
     std::vector<double> weights(options.size(), 1.0);
     if (const YAML::Node w = n["weights"]) {
       if (!w.IsSequence() || w.size() != options.size())
-        fail(Describe(w), "weights needs one number per option (" + std::to_string(options.size()) + ")");
+        fail(common::Describe(w), "weights needs one number per option (" + std::to_string(options.size()) + ")");
       double total = 0;
       for (size_t i = 0; i < w.size(); ++i) {
-        if (!w[i].IsScalar() || !engine::ParseDouble(w[i].Scalar(), &weights[i]) || !(weights[i] >= 0) ||
+        if (!w[i].IsScalar() || !common::ParseDouble(w[i].Scalar(), &weights[i]) || !(weights[i] >= 0) ||
             !std::isfinite(weights[i]))
-          fail(Describe(w[i]), "weights must be finite numbers >= 0");
+          fail(common::Describe(w[i]), "weights must be finite numbers >= 0");
         total += weights[i];
       }
       if (!(total > 0)) fail("all 0", "weights need a positive sum");
-      if (!std::isfinite(total)) fail(Describe(w), "weights need a finite sum");
+      if (!std::isfinite(total)) fail(common::Describe(w), "weights need a finite sum");
     }
     *from = "choice of " + std::to_string(options.size());
     size_t i = 0;
@@ -271,8 +271,8 @@ ScenarioSpec ParseScenarioSpec(const std::string& text, const std::string& sourc
   spec.origins = std::move(loaded.origins);
   if (const YAML::Node s = spec.tree["seed"]) {
     double v = -1;
-    if (!s.IsScalar() || !engine::ParseDouble(s.Scalar(), &v) || v < 0 || v != std::floor(v) || v > 9.0e15)
-      throw engine::InputError(spec.origins["seed"].where + ": seed (" + Describe(s) +
+    if (!s.IsScalar() || !common::ParseDouble(s.Scalar(), &v) || v < 0 || v != std::floor(v) || v > 9.0e15)
+      throw common::InputError(spec.origins["seed"].where + ": seed (" + common::Describe(s) +
                                ") must be an integer in [0, 9e15]");
     spec.seed = static_cast<std::uint64_t>(v);
   }
@@ -281,7 +281,7 @@ ScenarioSpec ParseScenarioSpec(const std::string& text, const std::string& sourc
 
 ScenarioSpec LoadScenarioSpec(const std::string& path) {
   std::string text, why;
-  if (!ReadYamlFile(path, &text, &why)) throw engine::InputError(path + ": cannot open the scenario file (it " + why + ")");
+  if (!common::ReadYamlFile(path, &text, &why)) throw common::InputError(path + ": cannot open the scenario file (it " + why + ")");
   return ParseScenarioSpec(text, path, fs::path(path).parent_path().string());
 }
 

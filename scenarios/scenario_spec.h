@@ -8,7 +8,7 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include "scenarios/yaml_reader.h"
+#include "common/yaml_reader.h"
 
 namespace alight::scenarios {
 
@@ -16,12 +16,12 @@ namespace alight::scenarios {
 struct ScenarioSpec {
   std::string source;  ///< the top file
   YAML::Node tree;
-  std::map<std::string, YamlReader::Origin> origins;  ///< path -> "FILE:LINE" of the node that won
+  std::map<std::string, common::YamlReader::Origin> origins;  ///< path -> "FILE:LINE" of the node that won
   std::uint64_t seed = 0;                             ///< the file's `seed` (0 if absent)
 };
 
 /// Reads a spec; `extends: FILE` (relative to the including file) is merged under it, deeply for
-/// maps, replacing anything else. Throws engine::InputError "FILE:LINE: key (value) rule".
+/// maps, replacing anything else. Throws common::InputError "FILE:LINE: key (value) rule".
 ScenarioSpec LoadScenarioSpec(const std::string& path);
 /// The same from text; `extends` paths are relative to `base_dir`.
 ScenarioSpec ParseScenarioSpec(const std::string& text, const std::string& source, const std::string& base_dir);
@@ -38,7 +38,7 @@ enum class SampleMode {
 struct ConcreteScenario {
   std::string source;
   YAML::Node tree;
-  std::map<std::string, YamlReader::Origin> origins;  ///< drawn values say what they came from
+  std::map<std::string, common::YamlReader::Origin> origins;  ///< drawn values say what they came from
   std::uint64_t seed = 0;
   std::uint64_t episode = 0;
 };

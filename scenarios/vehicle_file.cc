@@ -6,15 +6,15 @@
 #include <system_error>
 
 #include "engine/flight_log.h"
-#include "engine/input_error.h"
-#include "scenarios/yaml_reader.h"
+#include "common/input_error.h"
+#include "common/yaml_reader.h"
 
 namespace alight::scenarios {
 namespace {
 
 namespace v = alight::vehicles;
 
-void ReadPid(YamlReader& r, const YAML::Node& map, const std::string& path, v::PidGains* g) {
+void ReadPid(common::YamlReader& r, const YAML::Node& map, const std::string& path, v::PidGains* g) {
   r.RequireMap(map, path, {"kp", "ki", "kd", "i_limit", "out_limit"});
   r.OptionalNumber(map, path, "kp", &g->kp);
   r.OptionalNumber(map, path, "ki", &g->ki);
@@ -23,7 +23,7 @@ void ReadPid(YamlReader& r, const YAML::Node& map, const std::string& path, v::P
   r.OptionalNumber(map, path, "out_limit", &g->out_limit);
 }
 
-void ReadController(YamlReader& r, const YAML::Node& map, v::ControllerParams* c) {
+void ReadController(common::YamlReader& r, const YAML::Node& map, v::ControllerParams* c) {
   r.RequireMap(map, "controller",
                {"roll", "pitch", "yaw", "climb_kp", "climb_ki", "climb_i_limit", "altitude_kp", "max_tilt_deg"});
   if (map["roll"]) ReadPid(r, map["roll"], "controller.roll", &c->roll);
@@ -39,7 +39,7 @@ void ReadController(YamlReader& r, const YAML::Node& map, v::ControllerParams* c
 }  // namespace
 
 v::MulticopterParams ParseVehicle(const std::string& text, const std::string& source) {
-  YamlReader r(source);
+  common::YamlReader r(source);
   const YAML::Node doc = r.Parse(text);
   r.RequireMap(doc, "",
                {"name", "frame", "mass", "arm_length", "inertia", "k_thrust", "k_moment", "motor_gain", "rpm_min",
@@ -63,7 +63,7 @@ v::MulticopterParams ParseVehicle(const std::string& text, const std::string& so
     if (drag["linear"]) p.drag_linear = r.Vector3(drag["linear"], "drag.linear");
   }
   if (const YAML::Node rotors = doc["rotors"]) {
-    if (!rotors.IsSequence()) r.Fail(rotors, "rotors", Describe(rotors), "must be a list of {position, spin}");
+    if (!rotors.IsSequence()) r.Fail(rotors, "rotors", common::Describe(rotors), "must be a list of {position, spin}");
     for (size_t i = 0; i < rotors.size(); ++i) {
       const std::string path = "rotors[" + std::to_string(i) + "]";
       r.RequireMap(rotors[i], path, {"position", "spin"});
@@ -174,8 +174,8 @@ v::MulticopterParams LoadVehicle(const std::string& path_or_name) {
   const std::string path = ResolveVehiclePath(path_or_name);
   std::error_code ec;
   std::string text, why;
-  if (!ReadYamlFile(path, &text, &why))
-    throw engine::InputError(path + ": cannot open the vehicle file (it " + why +
+  if (!common::ReadYamlFile(path, &text, &why))
+    throw common::InputError(path + ": cannot open the vehicle file (it " + why +
                              (fs::exists(path, ec) ? ")" : ", and no shipped vehicle has that name)"));
   return ParseVehicle(text, path);
 }

@@ -8,7 +8,7 @@
 
 namespace alight::scenarios {
 
-/// Parses and validates a vehicle file's text; throws engine::InputError naming `source`, the line,
+/// Parses and validates a vehicle file's text; throws common::InputError naming `source`, the line,
 /// the key, the value and the rule.
 vehicles::MulticopterParams ParseVehicle(const std::string& text, const std::string& source);
 

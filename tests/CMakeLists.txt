@@ -18,7 +18,7 @@ alight_test(test_engine
   SOURCES engine/test_world.cc engine/test_bullet_vs_rk4.cc engine/test_rangefinder.cc
           engine/test_command_script.cc engine/test_flight_log.cc engine/test_wind.cc
           engine/test_camera.cc engine/test_episode.cc
-  LIBS alight::engine)
+  LIBS alight::engine alight::guidance)  # the episode tests fly guidance's simple pilots
 find_package(OpenCV 4 REQUIRED COMPONENTS core calib3d)
 target_link_libraries(test_engine PRIVATE ${OpenCV_LIBS})
 target_include_directories(test_engine SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
@@ -26,7 +26,7 @@ target_include_directories(test_engine SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 alight_test(test_scenarios
   SOURCES scenarios/test_vehicle_file.cc scenarios/test_shipped_vehicles.cc scenarios/test_scenario_spec.cc
           scenarios/test_scenario_file.cc scenarios/test_shipped_scenarios.cc scenarios/test_fuzz_regressions.cc
-  LIBS alight::scenarios)
+  LIBS alight::scenarios alight::guidance)
 alight_test(test_apps
   SOURCES apps/test_cli.cc apps/test_learning_cli.cc
   LIBS alight::scenarios)
@@ -37,16 +37,16 @@ alight_test(test_render
   SOURCES render/test_renderer.cc render/test_tracker.cc render/test_rendered_pipeline.cc
   LIBS alight::render)
 
-# PX4 ULog reader against the shared golden files (skips when ../shared/data is absent).
-set(ALIGHT_TEST_ULOG_SOURCES calibration/test_ulog.cc)
-alight_test(test_ulog SOURCES ${ALIGHT_TEST_ULOG_SOURCES} LIBS alight::calibration)
-target_compile_definitions(test_ulog PRIVATE ALIGHT_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
-add_dependencies(test_ulog alight)
-target_compile_definitions(test_ulog PRIVATE ALIGHT_BINARY="$<TARGET_FILE:alight>")
+# Flight-log readers: PX4 ULog against the shared golden files (skips when ../shared/data is absent),
+# and CSV logs with a column map.
+alight_test(test_logs SOURCES logs/test_ulog.cc logs/test_csv_log.cc LIBS alight::logs)
+target_compile_definitions(test_logs PRIVATE ALIGHT_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
+add_dependencies(test_logs alight)
+target_compile_definitions(test_logs PRIVATE ALIGHT_BINARY="$<TARGET_FILE:alight>")
 
-# Calibration: CSV logs, cost functors, the fit, replay.
-set(ALIGHT_TEST_CALIBRATION_SOURCES calibration/test_fit.cc calibration/test_fit_commands.cc calibration/test_cost_functors.cc calibration/test_csv_log.cc
-    calibration/test_config_file.cc)
+# Calibration: cost functors, the fit, replay, the config file.
+set(ALIGHT_TEST_CALIBRATION_SOURCES calibration/test_fit.cc calibration/test_fit_commands.cc calibration/test_cost_functors.cc
+    calibration/test_config_file.cc calibration/test_log_roundtrip.cc)
 alight_test(test_calibration SOURCES ${ALIGHT_TEST_CALIBRATION_SOURCES} LIBS alight::calibration alight::scenarios)
 
 # Learning: networks, agents, environment, baselines, evaluation, policy files and ONNX export.

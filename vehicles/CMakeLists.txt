@@ -5,4 +5,4 @@ add_library(alight_vehicles
   reference_sim.cc
   carrier_motion.cc)
 add_library(alight::vehicles ALIAS alight_vehicles)
-target_link_libraries(alight_vehicles PUBLIC Eigen3::Eigen alight_options)
+target_link_libraries(alight_vehicles PUBLIC alight::common)

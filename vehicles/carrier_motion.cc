@@ -6,10 +6,10 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
-#include <random>
 #include <stdexcept>
 #include <string>
 
+#include "common/random.h"
 #include "vehicles/multicopter.h"  // kGravity
 
 namespace alight::vehicles {
@@ -30,39 +30,36 @@ constexpr double kBandLow = 0.5, kBandHigh = 3.0;  // [-] realised sea band, in 
 // ---------------------------------------------------------------------------------------------
 // Validation helpers (messages read "field (value) rule", like the vehicle file's).
 
-std::optional<FieldError> Finite(const std::string& field, double v) {
-  if (!std::isfinite(v)) return FieldError{field, FormatValue(v), "must be finite"};
+std::optional<common::FieldError> Finite(const std::string& field, double v) {
+  if (!std::isfinite(v)) return common::FieldError{field, common::FormatValue(v), "must be finite"};
   return std::nullopt;
 }
-std::optional<FieldError> Finite(const std::string& field, const Eigen::Vector2d& v) {
-  if (!v.allFinite()) return FieldError{field, FormatValue(v.x()) + ", " + FormatValue(v.y()), "must be finite"};
+std::optional<common::FieldError> Finite(const std::string& field, const Eigen::Vector2d& v) {
+  if (!v.allFinite()) return common::FieldError{field, common::FormatValue(v.x()) + ", " + common::FormatValue(v.y()), "must be finite"};
   return std::nullopt;
 }
-std::optional<FieldError> Finite(const std::string& field, const Eigen::Vector3d& v) {
+std::optional<common::FieldError> Finite(const std::string& field, const Eigen::Vector3d& v) {
   if (!v.allFinite()) {
-    return FieldError{field, FormatValue(v.x()) + ", " + FormatValue(v.y()) + ", " + FormatValue(v.z()),
+    return common::FieldError{field, common::FormatValue(v.x()) + ", " + common::FormatValue(v.y()) + ", " + common::FormatValue(v.z()),
                       "must be finite"};
   }
   return std::nullopt;
 }
-std::optional<FieldError> IntInRange(const std::string& field, int v, int lo, int hi) {
+std::optional<common::FieldError> IntInRange(const std::string& field, int v, int lo, int hi) {
   if (v < lo || v > hi) {
-    return FieldError{field, std::to_string(v),
+    return common::FieldError{field, std::to_string(v),
                       "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]"};
   }
   return std::nullopt;
 }
 
-void ThrowIf(const std::optional<FieldError>& e) {
+void ThrowIf(const std::optional<common::FieldError>& e) {
   if (e) throw std::invalid_argument(e->Message());
 }
 
 // ---------------------------------------------------------------------------------------------
 // Small numerics.
 
-// Uniform double in [0, 1) from the top 53 bits of the generator: the same numbers on every
-// standard library (std::mt19937_64's output is specified; std::uniform_real_distribution's is not).
-double Uniform01(std::mt19937_64& gen) { return static_cast<double>(gen() >> 11) * 0x1.0p-53; }
 
 // sin(x) / x.
 double Sinc(double x) {
@@ -405,17 +402,17 @@ class TruckMotion final : public CarrierMotion {
     const VibrationParams& v = p.vibration;
     const int n = v.components;
     if (n <= 0) return;
-    std::mt19937_64 gen(seed);
+    common::Random gen(seed);
     const double bin = (v.frequency_max - v.frequency_min) / n;
     const double scale = std::sqrt(2.0 / n);
     const Eigen::Vector3d amplitude =
         scale * Eigen::Vector3d(v.heave_amplitude, v.roll_amplitude_deg * kDegToRad, v.pitch_amplitude_deg * kDegToRad);
     for (int k = 0; k < n; ++k) {
-      const double f = v.frequency_min + (k + Uniform01(gen)) * bin;
+      const double f = v.frequency_min + (k + gen.Uniform()) * bin;
       VibrationComponent c;
       c.omega = 2.0 * kPi * f;
       for (int axis = 0; axis < 3; ++axis) {
-        const double phase = 2.0 * kPi * Uniform01(gen);
+        const double phase = 2.0 * kPi * gen.Uniform();
         // A sin(w t + phase) = (A cos phase) sin(w t) + (A sin phase) cos(w t).
         c.sin_coef[axis] = amplitude[axis] * std::cos(phase);
         c.cos_coef[axis] = amplitude[axis] * std::sin(phase);
@@ -518,10 +515,10 @@ class BoatMotion final : public CarrierMotion {
     const Eigen::Vector2d d(std::cos(direction), std::sin(direction));
     const double beta = direction - yaw_;
     const double cb = std::cos(beta), sb = std::sin(beta);
-    std::mt19937_64 gen(seed);
+    common::Random gen(seed);
     for (int i = 0; i < n; ++i) {
-      const double w = lo + (i + Uniform01(gen)) * bin;  // uniform inside its bin: no repeat period
-      const double eps = 2.0 * kPi * Uniform01(gen);
+      const double w = lo + (i + gen.Uniform()) * bin;  // uniform inside its bin: no repeat period
+      const double eps = 2.0 * kPi * gen.Uniform();
       const double a = std::sqrt(2.0 * energy[i] * norm);
       const double k = w * w / kGravity;
       WaveComponent c;
@@ -582,7 +579,7 @@ class BoatMotion final : public CarrierMotion {
 // ---------------------------------------------------------------------------------------------
 // Validation.
 
-std::optional<FieldError> Validate(const PadMotionParams& p) {
+std::optional<common::FieldError> Validate(const PadMotionParams& p) {
   if (auto e = Finite("position", p.position)) return e;
   if (auto e = Finite("yaw_deg", p.yaw_deg)) return e;
   if (auto e = Finite("velocity", p.velocity)) return e;
@@ -591,11 +588,11 @@ std::optional<FieldError> Validate(const PadMotionParams& p) {
 
 namespace {
 
-std::optional<FieldError> ValidatePath(const PathParams& p) {
+std::optional<common::FieldError> ValidatePath(const PathParams& p) {
   switch (p.kind) {
     case PathParams::Kind::kArc:
       if (!std::isfinite(p.radius) || p.radius == 0.0) {
-        return FieldError{"path.radius", FormatValue(p.radius), "must be finite and nonzero (> 0 turns left)"};
+        return common::FieldError{"path.radius", common::FormatValue(p.radius), "must be finite and nonzero (> 0 turns left)"};
       }
       [[fallthrough]];
     case PathParams::Kind::kStraight:
@@ -604,13 +601,13 @@ std::optional<FieldError> ValidatePath(const PathParams& p) {
       return std::nullopt;
     case PathParams::Kind::kPolyline: {
       const auto& w = p.waypoints;
-      if (w.size() < 2) return FieldError{"path.waypoints", std::to_string(w.size()) + " points", "needs at least 2"};
+      if (w.size() < 2) return common::FieldError{"path.waypoints", std::to_string(w.size()) + " points", "needs at least 2"};
       for (std::size_t i = 0; i < w.size(); ++i) {
         const std::string field = "path.waypoints[" + std::to_string(i) + "]";
         if (auto e = Finite(field, w[i])) return e;
         if (i > 0 && (w[i] - w[i - 1]).norm() < kMinWaypointSpacing) {
-          return FieldError{field, FormatValue(w[i].x()) + ", " + FormatValue(w[i].y()),
-                            "must be at least " + FormatValue(kMinWaypointSpacing) + " m from path.waypoints[" +
+          return common::FieldError{field, common::FormatValue(w[i].x()) + ", " + common::FormatValue(w[i].y()),
+                            "must be at least " + common::FormatValue(kMinWaypointSpacing) + " m from path.waypoints[" +
                                 std::to_string(i - 1) + "]"};
         }
       }
@@ -623,69 +620,69 @@ std::optional<FieldError> ValidatePath(const PathParams& p) {
         if (i + 1 < w.size()) {
           const Eigen::Vector2d a = (w[i] - w[i - 1]).normalized(), b = (w[i + 1] - w[i]).normalized();
           if (a.dot(b) < std::cos(kMaxSplineTurnDeg * kDegToRad)) {
-            return FieldError{"path.waypoints[" + std::to_string(i) + "]", FormatValue(w[i].x()) + ", " + FormatValue(w[i].y()),
-                              "turns the road back by more than " + FormatValue(kMaxSplineTurnDeg) +
+            return common::FieldError{"path.waypoints[" + std::to_string(i) + "]", common::FormatValue(w[i].x()) + ", " + common::FormatValue(w[i].y()),
+                              "turns the road back by more than " + common::FormatValue(kMaxSplineTurnDeg) +
                                   " deg (a spline cannot turn on the spot)"};
           }
         }
       }
       // The arc-length table costs about 64 bytes per 0.25 m.
       if (!(chords <= kMaxSplineLength)) {
-        return FieldError{"path.waypoints", FormatValue(chords) + " m",
-                          "is longer than " + FormatValue(kMaxSplineLength / 1000.0) + " km (splines)"};
+        return common::FieldError{"path.waypoints", common::FormatValue(chords) + " m",
+                          "is longer than " + common::FormatValue(kMaxSplineLength / 1000.0) + " km (splines)"};
       }
       return std::nullopt;
     }
   }
-  return FieldError{"path.kind", std::to_string(static_cast<int>(p.kind)), "is not a known path kind"};
+  return common::FieldError{"path.kind", std::to_string(static_cast<int>(p.kind)), "is not a known path kind"};
 }
 
-std::optional<FieldError> ValidateProfile(const SpeedProfileParams& p) {
+std::optional<common::FieldError> ValidateProfile(const SpeedProfileParams& p) {
   using Kind = SpeedProfileParams::Kind;
-  if (auto e = NonNegative("speed.speed", p.speed)) return e;
+  if (auto e = common::NonNegative("speed.speed", p.speed)) return e;
   switch (p.kind) {
     case Kind::kConstant:
       return std::nullopt;
     case Kind::kAccelerate:
     case Kind::kBrake:
-      if (auto e = Positive("speed.accel", p.accel)) return e;
-      if (auto e = NonNegative("speed.start_time", p.start_time)) return e;
+      if (auto e = common::Positive("speed.accel", p.accel)) return e;
+      if (auto e = common::NonNegative("speed.start_time", p.start_time)) return e;
       if (auto e = Finite("speed.target_speed", p.target_speed)) return e;
       if (p.kind == Kind::kAccelerate && p.target_speed < p.speed) {
-        return FieldError{"speed.target_speed", FormatValue(p.target_speed),
-                          "must be >= speed.speed (" + FormatValue(p.speed) + ") to accelerate"};
+        return common::FieldError{"speed.target_speed", common::FormatValue(p.target_speed),
+                          "must be >= speed.speed (" + common::FormatValue(p.speed) + ") to accelerate"};
       }
       if (p.kind == Kind::kBrake && p.target_speed > p.speed) {
-        return FieldError{"speed.target_speed", FormatValue(p.target_speed),
-                          "must be <= speed.speed (" + FormatValue(p.speed) + ") to brake"};
+        return common::FieldError{"speed.target_speed", common::FormatValue(p.target_speed),
+                          "must be <= speed.speed (" + common::FormatValue(p.speed) + ") to brake"};
       }
       return std::nullopt;
     case Kind::kStopAndGo:
-      if (auto e = Positive("speed.accel", p.accel)) return e;
-      if (auto e = NonNegative("speed.drive_time", p.drive_time)) return e;
-      if (auto e = NonNegative("speed.stop_time", p.stop_time)) return e;
+      if (auto e = common::Positive("speed.accel", p.accel)) return e;
+      if (auto e = common::NonNegative("speed.drive_time", p.drive_time)) return e;
+      if (auto e = common::NonNegative("speed.stop_time", p.stop_time)) return e;
       return std::nullopt;
   }
-  return FieldError{"speed.kind", std::to_string(static_cast<int>(p.kind)), "is not a known profile kind"};
+  return common::FieldError{"speed.kind", std::to_string(static_cast<int>(p.kind)), "is not a known profile kind"};
 }
 
-std::optional<FieldError> ValidateVibration(const VibrationParams& v) {
-  if (auto e = NonNegative("vibration.heave_amplitude", v.heave_amplitude)) return e;
-  if (auto e = NonNegative("vibration.roll_amplitude_deg", v.roll_amplitude_deg)) return e;
-  if (auto e = NonNegative("vibration.pitch_amplitude_deg", v.pitch_amplitude_deg)) return e;
-  if (auto e = Positive("vibration.frequency_min", v.frequency_min)) return e;
+std::optional<common::FieldError> ValidateVibration(const VibrationParams& v) {
+  if (auto e = common::NonNegative("vibration.heave_amplitude", v.heave_amplitude)) return e;
+  if (auto e = common::NonNegative("vibration.roll_amplitude_deg", v.roll_amplitude_deg)) return e;
+  if (auto e = common::NonNegative("vibration.pitch_amplitude_deg", v.pitch_amplitude_deg)) return e;
+  if (auto e = common::Positive("vibration.frequency_min", v.frequency_min)) return e;
   if (!std::isfinite(v.frequency_max) || v.frequency_max < v.frequency_min) {
-    return FieldError{"vibration.frequency_max", FormatValue(v.frequency_max),
-                      "must be finite and >= vibration.frequency_min (" + FormatValue(v.frequency_min) + ")"};
+    return common::FieldError{"vibration.frequency_max", common::FormatValue(v.frequency_max),
+                      "must be finite and >= vibration.frequency_min (" + common::FormatValue(v.frequency_min) + ")"};
   }
   if (auto e = IntInRange("vibration.components", v.components, 0, kMaxVibrationComponents)) return e;
-  if (auto e = Positive("vibration.reference_speed", v.reference_speed)) return e;
+  if (auto e = common::Positive("vibration.reference_speed", v.reference_speed)) return e;
   return std::nullopt;
 }
 
 }  // namespace
 
-std::optional<FieldError> Validate(const TruckParams& p) {
+std::optional<common::FieldError> Validate(const TruckParams& p) {
   if (auto e = ValidatePath(p.path)) return e;
   if (auto e = ValidateProfile(p.speed)) return e;
   if (auto e = ValidateVibration(p.vibration)) return e;
@@ -693,23 +690,23 @@ std::optional<FieldError> Validate(const TruckParams& p) {
   return std::nullopt;
 }
 
-std::optional<FieldError> Validate(const BoatParams& p) {
+std::optional<common::FieldError> Validate(const BoatParams& p) {
   if (auto e = Finite("start", p.start)) return e;
   if (auto e = Finite("heading_deg", p.heading_deg)) return e;
-  if (auto e = NonNegative("speed", p.speed)) return e;
+  if (auto e = common::NonNegative("speed", p.speed)) return e;
   const SeaStateParams& s = p.sea;
-  if (auto e = NonNegative("sea.significant_wave_height", s.significant_wave_height)) return e;
-  if (auto e = Positive("sea.peak_period", s.peak_period)) return e;
+  if (auto e = common::NonNegative("sea.significant_wave_height", s.significant_wave_height)) return e;
+  if (auto e = common::Positive("sea.peak_period", s.peak_period)) return e;
   if (!std::isfinite(s.gamma) || s.gamma < 1.0 || s.gamma > 10.0) {
-    return FieldError{"sea.gamma", FormatValue(s.gamma), "must be in [1, 10] (1: Pierson-Moskowitz)"};
+    return common::FieldError{"sea.gamma", common::FormatValue(s.gamma), "must be in [1, 10] (1: Pierson-Moskowitz)"};
   }
   if (auto e = Finite("sea.direction_deg", s.direction_deg)) return e;
   if (auto e = IntInRange("sea.components", s.components, 1, kMaxWaveComponents)) return e;
   if (auto e = Finite("deck_height", p.deck_height)) return e;
-  if (auto e = Positive("length", p.length)) return e;
-  if (auto e = Positive("beam", p.beam)) return e;
-  if (auto e = NonNegative("roll_gain", p.roll_gain)) return e;
-  if (auto e = NonNegative("pitch_gain", p.pitch_gain)) return e;
+  if (auto e = common::Positive("length", p.length)) return e;
+  if (auto e = common::Positive("beam", p.beam)) return e;
+  if (auto e = common::NonNegative("roll_gain", p.roll_gain)) return e;
+  if (auto e = common::NonNegative("pitch_gain", p.pitch_gain)) return e;
   return std::nullopt;
 }
 

@@ -11,7 +11,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
-#include "vehicles/field_error.h"
+#include "common/field_error.h"
 
 namespace alight::vehicles {
 
@@ -110,12 +110,12 @@ class CarrierMotion {
 };
 
 /// The first rule the parameters break ("field (value) rule"), or nullopt. The Make* functions
-/// below throw std::invalid_argument with the same FieldError::Message().
-std::optional<FieldError> Validate(const PadMotionParams& params);
+/// below throw std::invalid_argument with the same common::FieldError::Message().
+std::optional<common::FieldError> Validate(const PadMotionParams& params);
 /// As above, for a truck (path, speed profile, vibration, deck height).
-std::optional<FieldError> Validate(const TruckParams& params);
+std::optional<common::FieldError> Validate(const TruckParams& params);
 /// As above, for a boat and its sea state.
-std::optional<FieldError> Validate(const BoatParams& params);
+std::optional<common::FieldError> Validate(const BoatParams& params);
 
 /// A fixed or constant-velocity pad; throws std::invalid_argument for non-finite values.
 /// All carriers hold their t = 0 pose for t < 0.

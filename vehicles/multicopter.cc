@@ -20,25 +20,25 @@ std::vector<Rotor> Ring(int n, double first_deg, double radius) {
   return rotors;
 }
 
-std::optional<FieldError> ValidatePid(const std::string& field, const PidGains& g) {
-  if (auto e = NonNegative(field + ".kp", g.kp)) return e;
-  if (auto e = NonNegative(field + ".ki", g.ki)) return e;
-  if (auto e = NonNegative(field + ".kd", g.kd)) return e;
-  if (auto e = NonNegative(field + ".i_limit", g.i_limit)) return e;
-  if (auto e = NonNegative(field + ".out_limit", g.out_limit)) return e;
+std::optional<common::FieldError> ValidatePid(const std::string& field, const PidGains& g) {
+  if (auto e = common::NonNegative(field + ".kp", g.kp)) return e;
+  if (auto e = common::NonNegative(field + ".ki", g.ki)) return e;
+  if (auto e = common::NonNegative(field + ".kd", g.kd)) return e;
+  if (auto e = common::NonNegative(field + ".i_limit", g.i_limit)) return e;
+  if (auto e = common::NonNegative(field + ".out_limit", g.out_limit)) return e;
   return std::nullopt;
 }
 
-std::optional<FieldError> ValidateController(const ControllerParams& c) {
+std::optional<common::FieldError> ValidateController(const ControllerParams& c) {
   if (auto e = ValidatePid("controller.roll", c.roll)) return e;
   if (auto e = ValidatePid("controller.pitch", c.pitch)) return e;
   if (auto e = ValidatePid("controller.yaw", c.yaw)) return e;
-  if (auto e = NonNegative("controller.climb_kp", c.climb_kp)) return e;
-  if (auto e = NonNegative("controller.climb_ki", c.climb_ki)) return e;
-  if (auto e = NonNegative("controller.climb_i_limit", c.climb_i_limit)) return e;
-  if (auto e = NonNegative("controller.altitude_kp", c.altitude_kp)) return e;
+  if (auto e = common::NonNegative("controller.climb_kp", c.climb_kp)) return e;
+  if (auto e = common::NonNegative("controller.climb_ki", c.climb_ki)) return e;
+  if (auto e = common::NonNegative("controller.climb_i_limit", c.climb_i_limit)) return e;
+  if (auto e = common::NonNegative("controller.altitude_kp", c.altitude_kp)) return e;
   if (!std::isfinite(c.max_tilt_deg) || c.max_tilt_deg <= 0.0 || c.max_tilt_deg >= 80.0)
-    return FieldError{"controller.max_tilt_deg", FormatValue(c.max_tilt_deg), "must be in (0, 80)"};
+    return common::FieldError{"controller.max_tilt_deg", common::FormatValue(c.max_tilt_deg), "must be in (0, 80)"};
   return std::nullopt;
 }
 
@@ -72,53 +72,53 @@ std::vector<Rotor> RotorLayout(const MulticopterParams& params) {
   return {};
 }
 
-std::optional<FieldError> Validate(const MulticopterParams& p) {
-  if (auto e = Positive("mass", p.mass)) return e;
-  if (auto e = Positive("arm_length", p.arm_length)) return e;
+std::optional<common::FieldError> Validate(const MulticopterParams& p) {
+  if (auto e = common::Positive("mass", p.mass)) return e;
+  if (auto e = common::Positive("arm_length", p.arm_length)) return e;
   for (int i = 0; i < 3; ++i)
-    if (auto e = Positive("inertia[" + std::to_string(i) + "]", p.inertia[i])) return e;
+    if (auto e = common::Positive("inertia[" + std::to_string(i) + "]", p.inertia[i])) return e;
   // A real body's principal moments obey the triangle inequality.
   for (int i = 0; i < 3; ++i) {
     const double others = p.inertia[(i + 1) % 3] + p.inertia[(i + 2) % 3];
     if (p.inertia[i] > others * (1.0 + 1e-9))
-      return FieldError{"inertia[" + std::to_string(i) + "]", FormatValue(p.inertia[i]),
-                        "must be <= the sum of the other two moments (" + FormatValue(others) +
+      return common::FieldError{"inertia[" + std::to_string(i) + "]", common::FormatValue(p.inertia[i]),
+                        "must be <= the sum of the other two moments (" + common::FormatValue(others) +
                             ") for a physical body"};
   }
-  if (auto e = Positive("k_thrust", p.k_thrust)) return e;
-  if (auto e = NonNegative("k_moment", p.k_moment)) return e;
-  if (auto e = Positive("motor_gain", p.motor_gain)) return e;
-  if (auto e = NonNegative("rpm_min", p.rpm_min)) return e;
-  if (auto e = Positive("rpm_max", p.rpm_max)) return e;
+  if (auto e = common::Positive("k_thrust", p.k_thrust)) return e;
+  if (auto e = common::NonNegative("k_moment", p.k_moment)) return e;
+  if (auto e = common::Positive("motor_gain", p.motor_gain)) return e;
+  if (auto e = common::NonNegative("rpm_min", p.rpm_min)) return e;
+  if (auto e = common::Positive("rpm_max", p.rpm_max)) return e;
   if (p.rpm_min >= p.rpm_max)
-    return FieldError{"rpm_min", FormatValue(p.rpm_min), "must be < rpm_max (" + FormatValue(p.rpm_max) + ")"};
+    return common::FieldError{"rpm_min", common::FormatValue(p.rpm_min), "must be < rpm_max (" + common::FormatValue(p.rpm_max) + ")"};
   for (int i = 0; i < 3; ++i)
-    if (auto e = NonNegative("drag.linear[" + std::to_string(i) + "]", p.drag_linear[i])) return e;
+    if (auto e = common::NonNegative("drag.linear[" + std::to_string(i) + "]", p.drag_linear[i])) return e;
   if (p.frame == FrameType::kCustom) {
     if (p.rotors.size() < 3)
-      return FieldError{"rotors", std::to_string(p.rotors.size()) + " rotors", "a custom frame needs at least 3"};
+      return common::FieldError{"rotors", std::to_string(p.rotors.size()) + " rotors", "a custom frame needs at least 3"};
     for (size_t i = 0; i < p.rotors.size(); ++i) {
       const std::string f = "rotors[" + std::to_string(i) + "]";
       if (!p.rotors[i].p_B.allFinite())
-        return FieldError{f + ".position", "non-finite", "must be finite"};
+        return common::FieldError{f + ".position", "non-finite", "must be finite"};
       if (p.rotors[i].spin != 1 && p.rotors[i].spin != -1)
-        return FieldError{f + ".spin", std::to_string(p.rotors[i].spin), "must be +1 or -1"};
+        return common::FieldError{f + ".spin", std::to_string(p.rotors[i].spin), "must be +1 or -1"};
     }
   } else if (!p.rotors.empty()) {
-    return FieldError{"rotors", std::to_string(p.rotors.size()) + " rotors",
+    return common::FieldError{"rotors", std::to_string(p.rotors.size()) + " rotors",
                       "is only allowed with frame: custom (frame is " + FrameTypeName(p.frame) + ")"};
   }
   // The vehicle must be able to hover inside its motor range.
   const double n = static_cast<double>(RotorLayout(p).size());
   const double hover = std::sqrt(p.mass * kGravity / (n * p.k_thrust));
   if (hover >= p.rpm_max)
-    return FieldError{"mass", FormatValue(p.mass),
-                      "needs a hover speed of " + FormatValue(std::round(hover)) + " rpm, not below rpm_max (" +
-                          FormatValue(p.rpm_max) + ")"};
+    return common::FieldError{"mass", common::FormatValue(p.mass),
+                      "needs a hover speed of " + common::FormatValue(std::round(hover)) + " rpm, not below rpm_max (" +
+                          common::FormatValue(p.rpm_max) + ")"};
   if (hover <= p.rpm_min)
-    return FieldError{"mass", FormatValue(p.mass),
-                      "needs a hover speed of " + FormatValue(std::round(hover)) + " rpm, not above rpm_min (" +
-                          FormatValue(p.rpm_min) + ")"};
+    return common::FieldError{"mass", common::FormatValue(p.mass),
+                      "needs a hover speed of " + common::FormatValue(std::round(hover)) + " rpm, not above rpm_min (" +
+                          common::FormatValue(p.rpm_min) + ")"};
   return ValidateController(p.controller);
 }
 

@@ -7,7 +7,7 @@
 
 #include <Eigen/Core>
 
-#include "vehicles/field_error.h"
+#include "common/field_error.h"
 
 namespace alight::vehicles {
 
@@ -73,7 +73,7 @@ struct MulticopterParams {
 std::vector<Rotor> RotorLayout(const MulticopterParams& params);
 
 /// The first rule the parameters break, or nullopt.
-std::optional<FieldError> Validate(const MulticopterParams& params);
+std::optional<common::FieldError> Validate(const MulticopterParams& params);
 
 /// The compiled, read-only vehicle: parameters plus what is derived from them once.
 /// Shared by any number of worlds and threads.
@@ -88,7 +88,7 @@ struct MulticopterModel {
   int RotorCount() const { return static_cast<int>(rotors.size()); }
 };
 
-/// Validates and compiles; throws std::invalid_argument with FieldError::Message() on bad input.
+/// Validates and compiles; throws std::invalid_argument with common::FieldError::Message() on bad input.
 MulticopterModel Compile(const MulticopterParams& params);
 
 }  // namespace alight::vehicles

@@ -1,8 +1,8 @@
 // The calibration config file (keys, messages) and the fitted vehicle writer's round trip.
 #include <catch2/catch.hpp>
 
-#include "engine/input_error.h"
-#include "scenarios/calibration_config_file.h"
+#include "common/input_error.h"
+#include "calibration/config_file.h"
 #include "scenarios/vehicle_file.h"
 
 using namespace alight;
@@ -11,7 +11,7 @@ using calibration::kKThrust;
 using calibration::kMass;
 
 TEST_CASE("a calibration config reads every section", "[calibration]") {
-  const auto c = scenarios::ParseCalibrationConfig(R"(
+  const auto c = calibration::ParseCalibrationConfig(R"(
 log:
   format: columns
   columns:
@@ -41,8 +41,8 @@ report: {plots: false}
   CHECK_FALSE(c.log.columns.defaults);
   CHECK(c.log.columns.position[0].empty());
   CHECK(c.log.units.time_scale == 1e-6);
-  CHECK(c.log.units.frame == calibration::LogFrame::kNedFrd);
-  CHECK(c.log.command.kind == calibration::CommandKind::kNormalised);
+  CHECK(c.log.units.frame == logs::LogFrame::kNedFrd);
+  CHECK(c.log.command.kind == logs::CommandKind::kNormalised);
   CHECK(c.log.command.coefficients[1] == 6000);
   CHECK_FALSE(c.log.command.issued_previous_row);
   CHECK(c.log.rotor_order == std::vector<int>{1, 3, 4, 2});
@@ -57,17 +57,17 @@ report: {plots: false}
 }
 
 TEST_CASE("calibration config errors name file, line, key, value and rule", "[calibration]") {
-  CHECK_THROWS_WITH(scenarios::ParseCalibrationConfig("parameters:\n  k_thrust: {fit: maybe}\n", "c.yaml"),
+  CHECK_THROWS_WITH(calibration::ParseCalibrationConfig("parameters:\n  k_thrust: {fit: maybe}\n", "c.yaml"),
                     Catch::Contains("c.yaml:2: parameters.k_thrust.fit (maybe) must be true or false"));
-  CHECK_THROWS_WITH(scenarios::ParseCalibrationConfig("parameters:\n  k_thrst: true\n", "c.yaml"),
+  CHECK_THROWS_WITH(calibration::ParseCalibrationConfig("parameters:\n  k_thrst: true\n", "c.yaml"),
                     Catch::Contains("c.yaml:2: parameters.k_thrst (true) is not a known parameter"));
-  CHECK_THROWS_WITH(scenarios::ParseCalibrationConfig("weights:\n  rpm: -1\n", "c.yaml"),
+  CHECK_THROWS_WITH(calibration::ParseCalibrationConfig("weights:\n  rpm: -1\n", "c.yaml"),
                     Catch::Contains("c.yaml:2: weights.rpm (-1) must be a finite value > 0"));
-  CHECK_THROWS_WITH(scenarios::ParseCalibrationConfig("log:\n  format: columns\n", "c.yaml"),
+  CHECK_THROWS_WITH(calibration::ParseCalibrationConfig("log:\n  format: columns\n", "c.yaml"),
                     Catch::Contains("log.columns (missing) is required with format: columns"));
-  CHECK_THROWS_WITH(scenarios::ParseCalibrationConfig("parameters:\n  command_a1: true\n", "c.yaml"),
+  CHECK_THROWS_WITH(calibration::ParseCalibrationConfig("parameters:\n  command_a1: true\n", "c.yaml"),
                     Catch::Contains("needs log.command.kind normalised"));
-  CHECK_THROWS_WITH(scenarios::ParseCalibrationConfig("colour: red\n", "c.yaml"), Catch::Contains("c.yaml:1: colour (red) is not a known key"));
+  CHECK_THROWS_WITH(calibration::ParseCalibrationConfig("colour: red\n", "c.yaml"), Catch::Contains("c.yaml:1: colour (red) is not a known key"));
 }
 
 TEST_CASE("an emitted vehicle parses back to the same parameters", "[calibration]") {

@@ -6,7 +6,7 @@
 #include "calibration/excitation.h"
 #include "calibration/fit.h"
 #include "calibration/replay.h"
-#include "engine/input_error.h"
+#include "common/input_error.h"
 #include "engine/world.h"
 #include "scenarios/vehicle_file.h"
 #include "tests/calibration/fixtures.h"
@@ -36,7 +36,7 @@ double RelError(double fitted, double truth) { return std::abs(fitted - truth) /
 
 TEST_CASE("the fit recovers a perturbed vehicle from a noisy excitation flight", "[calibration]") {
   const auto truth = Truth();
-  const calibration::FlightData log = calibration::SimulateExcitationFlight(truth, Noisy(20.0));
+  const logs::FlightData log = calibration::SimulateExcitationFlight(truth, Noisy(20.0));
   const vehicles::MulticopterParams start = Perturbed(truth->params);
   const calibration::FitResult r = calibration::Fit(log, start, calibration::DefaultCalibrationConfig());
   INFO(r.why << " / " << r.termination);
@@ -78,7 +78,7 @@ TEST_CASE("the fit recovers a perturbed vehicle from a noisy excitation flight",
 
 TEST_CASE("a fitted vehicle file loads and flies", "[calibration]") {
   const auto truth = Truth();
-  const calibration::FlightData log = calibration::SimulateExcitationFlight(truth, Noisy(6.0));
+  const logs::FlightData log = calibration::SimulateExcitationFlight(truth, Noisy(6.0));
   const calibration::FitResult r = calibration::Fit(log, Perturbed(truth->params), calibration::DefaultCalibrationConfig());
   REQUIRE(r.usable);
   const auto model = std::make_shared<const vehicles::MulticopterModel>(
@@ -92,24 +92,24 @@ TEST_CASE("a fitted vehicle file loads and flies", "[calibration]") {
 TEST_CASE("bad logs get a clear error", "[calibration]") {
   const auto truth = Truth();
   const auto cfg = calibration::DefaultCalibrationConfig();
-  calibration::FlightData log = calibration::SimulateExcitationFlight(truth, Noisy(3.0));
+  logs::FlightData log = calibration::SimulateExcitationFlight(truth, Noisy(3.0));
   log.source = "flight.csv";
   SECTION("too short") {
     calibration::ExcitationOptions o = Noisy(0.5);
-    calibration::FlightData s = calibration::SimulateExcitationFlight(truth, o);
+    logs::FlightData s = calibration::SimulateExcitationFlight(truth, o);
     s.source = "short.csv";
     CHECK_THROWS_WITH(calibration::Fit(s, truth->params, cfg), Catch::Contains("short.csv: usable flight") && Catch::Contains("must be at least 1 s"));
   }
   SECTION("missing channels") {
-    calibration::FlightData a = log;
+    logs::FlightData a = log;
     a.rpm.clear();  // commands alone are fitted (test_fit_commands.cc); neither is an error
     a.command.clear();
     CHECK_THROWS_WITH(calibration::Fit(a, truth->params, cfg),
                       Catch::Contains("flight.csv: measured rotor speeds (rpm) and motor commands are missing"));
-    calibration::FlightData b = log;
+    logs::FlightData b = log;
     b.q_WB.clear();
     CHECK_THROWS_WITH(calibration::Fit(b, truth->params, cfg), Catch::Contains("attitude"));
-    calibration::FlightData c = log;
+    logs::FlightData c = log;
     c.acc_B.clear();
     c.v_W.clear();
     CHECK_THROWS_WITH(calibration::Fit(c, truth->params, cfg), Catch::Contains("specific force is missing"));

@@ -106,7 +106,7 @@ using alight_test::Perturbed;
 using alight_test::Truth;
 
 // The noisy excitation flight of test_fit.cc without its rpm channel.
-calibration::FlightData CommandsOnly(const std::shared_ptr<const vehicles::MulticopterModel>& truth, double duration) {
+logs::FlightData CommandsOnly(const std::shared_ptr<const vehicles::MulticopterModel>& truth, double duration) {
   calibration::ExcitationOptions o;
   o.duration = duration;
   o.noise_gyro = 0.003;
@@ -114,7 +114,7 @@ calibration::FlightData CommandsOnly(const std::shared_ptr<const vehicles::Multi
   o.noise_rpm = 5.0;
   o.noise_position = 0.01;
   o.noise_velocity = 0.02;
-  calibration::FlightData d = calibration::SimulateExcitationFlight(truth, o);
+  logs::FlightData d = calibration::SimulateExcitationFlight(truth, o);
   d.rpm.clear();
   return d;
 }
@@ -152,21 +152,21 @@ void CheckRecovery(const calibration::FitResult& r, const vehicles::MulticopterP
 
 TEST_CASE("the fit recovers a perturbed vehicle from rpm commands alone", "[calibration]") {
   const auto truth = Truth();
-  const calibration::FlightData log = CommandsOnly(truth, 20.0);
+  const logs::FlightData log = CommandsOnly(truth, 20.0);
   const calibration::FitResult r = calibration::Fit(log, Perturbed(truth->params), calibration::DefaultCalibrationConfig());
   CheckRecovery(r, truth->params, "rpm commands");
 }
 
 TEST_CASE("the fit recovers a perturbed vehicle from normalised commands through a known map", "[calibration]") {
   const auto truth = Truth();
-  calibration::FlightData log = CommandsOnly(truth, 20.0);
+  logs::FlightData log = CommandsOnly(truth, 20.0);
   // rpm = a0 + a1 u + a2 u^2 with u = 1 at rpm_max 7800: invert it for u.
   const double a0 = 800.0, a1 = 6000.0, a2 = 1000.0;
   for (auto& c : log.command)
     for (int i = 0; i < c.size(); ++i) c[i] = (-a1 + std::sqrt(a1 * a1 + 4.0 * a2 * (c[i] - a0))) / (2.0 * a2);
-  log.command_kind = calibration::CommandKind::kNormalised;
+  log.command_kind = logs::CommandKind::kNormalised;
   calibration::CalibrationConfig cfg = calibration::DefaultCalibrationConfig();
-  cfg.log.command.kind = calibration::CommandKind::kNormalised;
+  cfg.log.command.kind = logs::CommandKind::kNormalised;
   cfg.log.command.coefficients = {a0, a1, a2};
   const calibration::FitResult r = calibration::Fit(log, Perturbed(truth->params), cfg);
   CheckRecovery(r, truth->params, "normalised commands");
@@ -186,7 +186,7 @@ TEST_CASE("commands alone also give drag and a command delay", "[calibration]") 
   tp.inertia[2] = 5.4e-4;
   tp.drag_linear = {0.05, 0.05, 0.1};
   const auto truth = std::make_shared<const vehicles::MulticopterModel>(vehicles::Compile(tp));
-  calibration::FlightData log = CommandsOnly(truth, 20.0);
+  logs::FlightData log = CommandsOnly(truth, 20.0);
   // The logged command at t_k is the one the motors see 15 ms later.
   const size_t lag = 15;
   for (size_t k = 0; k < log.command.size(); ++k)

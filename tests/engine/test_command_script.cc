@@ -5,7 +5,7 @@
 #include <sstream>
 
 #include "engine/command_script.h"
-#include "engine/input_error.h"
+#include "common/input_error.h"
 
 using namespace alight;
 
@@ -21,7 +21,7 @@ engine::CommandScript Parse(const std::string& text) {
 std::string Error(const std::string& text) {
   try {
     Parse(text);
-  } catch (const engine::InputError& e) {
+  } catch (const common::InputError& e) {
     return e.what();
   }
   return "(no error)";

@@ -5,6 +5,7 @@
 #include <cstring>
 
 #include "engine/episode.h"
+#include "guidance/pilot_loop.h"
 
 using namespace alight;
 using engine::EndReason;
@@ -36,7 +37,7 @@ engine::Scenario Base() {
 }
 
 // Flies to the pad from the truth with carrier feed-forward and descends: a stand-in for a good pilot.
-class TrackPilot : public engine::Pilot {
+class TrackPilot : public guidance::Pilot {
  public:
   engine::PilotAction Act(const engine::Observation& o) override {
     const Eigen::Vector2d a = 1.5 * (o.pad_W - o.p_W).head<2>() + 2.0 * (o.pad_v_W - o.v_W).head<2>();
@@ -56,7 +57,7 @@ TEST_CASE("a tracking pilot touches down on a fixed pad - touchdown is recorded"
   engine::Scenario s = Base();
   engine::Episode ep(s);
   TrackPilot pilot;
-  engine::RunEpisode(&ep, {&pilot}, nullptr);
+  guidance::RunEpisode(&ep, {&pilot}, nullptr);
   const auto& o = ep.outcome(0);
   INFO("ended " << engine::EndReasonName(o.reason) << " at " << o.t_end);
   REQUIRE(o.reason == EndReason::kTouchdown);
@@ -80,7 +81,7 @@ TEST_CASE("touchdown on a moving truck is measured relative to its deck", "[engi
   s.carrier.truck.path.heading_deg = 30.0;
   engine::Episode ep(s);
   TrackPilot pilot;
-  engine::RunEpisode(&ep, {&pilot}, nullptr);
+  guidance::RunEpisode(&ep, {&pilot}, nullptr);
   const auto& o = ep.outcome(0);
   REQUIRE(o.reason == EndReason::kTouchdown);
   // Ground speed 5 m/s, but relative to the deck the UAV comes down slowly and near the pad. The
@@ -97,8 +98,8 @@ TEST_CASE("an episode ends when the pad leaves the field of view", "[engine][epi
   s.carrier.kind = engine::CarrierSpec::Kind::kPad;
   s.carrier.pad_motion.velocity = {3.0, 0.0};  // the paper's moving target, run away from
   engine::Episode ep(s);
-  engine::HoldPilot hold(s.episode_spec.max_tilt_deg);  // holds its point: the pad leaves the view
-  engine::RunEpisode(&ep, {&hold}, nullptr);
+  guidance::HoldPilot hold(s.episode_spec.max_tilt_deg);  // holds its point: the pad leaves the view
+  guidance::RunEpisode(&ep, {&hold}, nullptr);
   const auto& o = ep.outcome(0);
   CHECK(o.reason == EndReason::kTargetLost);
   CHECK(o.target_ever_lost);
@@ -112,8 +113,8 @@ TEST_CASE("time limit and ground contact end episodes", "[engine][episode]") {
   s.episode_spec.time_limit = 2.0;
   {
     engine::Episode ep(s);
-    engine::HoldPilot hold(20.0);
-    engine::RunEpisode(&ep, {&hold}, nullptr);
+    guidance::HoldPilot hold(20.0);
+    guidance::RunEpisode(&ep, {&hold}, nullptr);
     CHECK(ep.outcome(0).reason == EndReason::kTimeLimit);
     CHECK(ep.outcome(0).t_end == Approx(2.0));
   }
@@ -121,11 +122,11 @@ TEST_CASE("time limit and ground contact end episodes", "[engine][episode]") {
   s.episode_spec.time_limit = 30.0;
   s.episode_spec.end_on_target_lost = false;
   engine::Episode ep(s);
-  struct Down : engine::Pilot {
+  struct Down : guidance::Pilot {
     engine::PilotAction Act(const engine::Observation&) override { return {}; }
     std::string Name() const override { return "down"; }
   } down;
-  engine::RunEpisode(&ep, {&down}, nullptr);
+  guidance::RunEpisode(&ep, {&down}, nullptr);
   CHECK(ep.outcome(0).reason == EndReason::kGroundContact);
   CHECK_FALSE(ep.outcome(0).touched_down);
 }
@@ -146,13 +147,11 @@ TEST_CASE("observations follow equation (9) and the reward equation (11)", "[eng
   CHECK(o.d_px.x() == Approx(395.0 * 2.0 / 8.0).margin(2.0));  // fx * 2 m / 8 m, less noise
   CHECK(std::abs(o.d_px.y()) < 2.0);
   CHECK(o.h == Approx(8.02).margin(0.01));  // beside the 2 m pad: the ray meets the ground, 2 cm below its top
-  CHECK(o.paper[0] == Approx(2.0 * 8.02 / 10.0 - 1.0).margin(0.01));
-  CHECK(o.paper[1] == Approx(o.d_px.x() / 320.0));
-  for (int i = 0; i < 9; ++i) CHECK(std::abs(o.paper[i]) <= 1.0);
-  CHECK(o.extended.head<9>() == o.paper);
+  CHECK(o.d_norm.x() == Approx(o.d_px.x() / 320.0));  // over half the image width
+  CHECK(o.d_norm.y() == Approx(o.d_px.y() / 240.0));
 }
 
-TEST_CASE("the extended observation carries the pad's image-plane rate and the last action", "[engine][episode]") {
+TEST_CASE("the observation carries the pad's image-plane rate and the last action", "[engine][episode]") {
   engine::Scenario s = Base();
   s.carrier.pad_motion.velocity = {1.0, 0.0};  // heading east: the pad moves toward the image top
   s.camera.latency = 0.0;
@@ -173,9 +172,8 @@ TEST_CASE("the extended observation carries the pad's image-plane rate and the l
   const auto o = ep.Observe(0);
   // dY_I moves up the image at about -(fy / 8 m) * 1 m/s / 240 px = -0.21 per second (the UAV drifts
   // a little under its roll command, so loosely).
-  CHECK(o.extended[10] == Approx(-395.0 / 8.0 / 240.0).margin(0.08));
-  CHECK(o.extended[11] == 0.25);
-  CHECK(o.extended[12] == 0.0);
+  CHECK(o.d_rate.y() == Approx(-395.0 / 8.0 / 240.0).margin(0.08));
+  CHECK(o.last_action == Eigen::Vector2d(0.25, 0.0));
 }
 
 TEST_CASE("the same scenario and seed give bit-identical episodes - another seed does not", "[engine][episode]") {
@@ -227,7 +225,7 @@ TEST_CASE("two UAVs land one after the other - the waiting one follows the deck"
   s.episode_spec.time_limit = 40.0;
   engine::Episode ep(s);
   TrackPilot a, b;
-  engine::RunEpisode(&ep, {&a, &b}, nullptr);
+  guidance::RunEpisode(&ep, {&a, &b}, nullptr);
   REQUIRE(ep.outcome(0).reason == EndReason::kTouchdown);
   REQUIRE(ep.outcome(1).reason == EndReason::kTouchdown);
   CHECK(ep.outcome(0).t_end < 10.0);
@@ -239,8 +237,8 @@ TEST_CASE("a non-finite state ends the episode with its reason", "[engine][episo
   engine::Scenario s = Base();
   s.uavs[0].external_force = {std::nan(""), 0, 0};
   engine::Episode ep(s);
-  engine::HoldPilot hold(20.0);
-  engine::RunEpisode(&ep, {&hold}, nullptr);
+  guidance::HoldPilot hold(20.0);
+  guidance::RunEpisode(&ep, {&hold}, nullptr);
   CHECK(ep.outcome(0).reason == EndReason::kNonFinite);
   CHECK_THAT(ep.outcome(0).detail, Catch::Contains("non-finite"));
 }

@@ -4,7 +4,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "engine/csv.h"
+#include "common/csv.h"
 #include "engine/flight_log.h"
 
 using namespace alight;
@@ -24,7 +24,7 @@ TEST_CASE("numbers are written so that they read back exactly", "[engine]") {
     std::string s;
     engine::AppendNumber(&s, v);
     double back = 0;
-    REQUIRE(engine::ParseDouble(s, &back));
+    REQUIRE(common::ParseDouble(s, &back));
     CHECK(back == v);
   }
 }

@@ -54,7 +54,7 @@ TEST_CASE("rangefinder noise has the configured spread and is reproducible", "[e
   world.AddUav(PaperQuad(), {});
   engine::RangefinderParams p;
   p.noise_std = 0.05;
-  std::mt19937_64 rng(42), again(42);
+  common::Random rng(42), again(42);
   double sum = 0, sum2 = 0;
   const int n = 4000;
   for (int i = 0; i < n; ++i) {

@@ -7,16 +7,17 @@
 #include <filesystem>
 
 #include "learning/agent.h"
-#include "learning/baselines.h"
+#include "guidance/baselines.h"
 #include "learning/env.h"
 #include "learning/evaluator.h"
-#include "learning/pad_estimator.h"
+#include "guidance/pad_estimator.h"
 #include "learning/policy_file.h"
 #include "learning/train_config.h"
 #include "scenarios/scenario_file.h"
 
 using namespace alight;
 using namespace alight::learning;
+using namespace alight::guidance;
 namespace fs = std::filesystem;
 
 namespace {
@@ -76,8 +77,8 @@ TEST_CASE("The estimated observation carries the pad estimate's relative velocit
   FlyCheater(&env, file, 3, 1, [&](const engine::Observation& o) {
     const Eigen::VectorXf x = input.Observe(o);
     pad.Update(o);
-    CHECK(x.head<9>() == o.paper.cast<float>());
-    CHECK(x.tail<2>() == o.extended.tail<2>().cast<float>());  // the previous action
+    CHECK(x.head<9>() == PaperVector(o, s.episode_spec).cast<float>());
+    CHECK(x.tail<2>() == o.last_action.cast<float>());  // the previous action
     const Eigen::Vector2d v = (pad.RelativeVelocity() / 2.0).cwiseMax(-1.0).cwiseMin(1.0);
     CHECK(x.segment<2>(9) == v.cast<float>());
     ++checked;
@@ -113,7 +114,7 @@ TEST_CASE("A residual policy adds its output to the PID's command", "[learning][
   CHECK(with_base.size() == 11);
   CHECK(with_base[10] == static_cast<float>(p.pitch));
   CHECK(plain.size() == 9);
-  CHECK(plain == o.paper.cast<float>());
+  CHECK(plain == PaperVector(o, s.episode_spec).cast<float>());
   CHECK(sum.x() == Approx(std::clamp(p.roll + 0.05, -1.0, 1.0)));
   CHECK(sum.y() == Approx(std::clamp(p.pitch - 0.1, -1.0, 1.0)));
   CHECK(none.Command(Eigen::Vector2d(3.0, -0.2)) == Eigen::Vector2d(1.0, -0.2));  // clipped
@@ -205,7 +206,7 @@ TEST_CASE("The evaluator counts which touchdown limit each failed landing broke"
   CHECK(s.missed == std::array<int, 4>{2, 0, 1, 1});
   // From real episodes: a success breaks no limit, a touchdown that is not a success (with the pad in
   // view throughout) breaks at least one.
-  const PilotFactory hold = [](const engine::Scenario& sc, int) { return std::make_unique<engine::HoldPilot>(sc.episode_spec.max_tilt_deg); };
+  const PilotFactory hold = [](const engine::Scenario& sc, int) { return std::make_unique<guidance::HoldPilot>(sc.episode_spec.max_tilt_deg); };
   EvalOptions eo;
   eo.episodes = 4;
   for (const auto& r : Evaluate(Library("paper_moving_target.yaml"), hold, eo)) {

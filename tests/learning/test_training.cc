@@ -2,20 +2,24 @@
 // checkpoint/resume, policy files, evaluation statistics and the baselines.
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 #include <sstream>
 
-#include "engine/input_error.h"
-#include "learning/baselines.h"
+#include "common/input_error.h"
+#include "guidance/baselines.h"
 #include "learning/env.h"
 #include "learning/evaluator.h"
 #include "learning/policy_file.h"
+#include "learning/policy_input.h"
 #include "learning/trainer.h"
 #include "scenarios/scenario_file.h"
 
 using namespace alight;
 using namespace alight::learning;
+using namespace alight::guidance;
 namespace fs = std::filesystem;
 
 namespace {
@@ -74,6 +78,7 @@ TEST_CASE("The environment's reward is eq. (11) of what the camera shows", "[lea
   LandingEnv env({Library("paper_fixed_target.yaml")}, ObservationKind::kScenario);
   REQUIRE(env.observation_size() == 9);
   env.Reset(0, 5, 0);
+  const engine::EpisodeSpec task = env.episode().scenario().episode_spec;
   int seen = 0;
   for (int k = 0; k < 40 && !env.done(); ++k) {
     const EnvStep s = env.Step(Eigen::Vector2f(0.0f, 0.0f));
@@ -84,7 +89,7 @@ TEST_CASE("The environment's reward is eq. (11) of what the camera shows", "[lea
     } else {
       CHECK(s.reward == 0.0f);
     }
-    CHECK(env.observation().cast<double>().isApprox(o.paper, 1e-6));
+    CHECK(env.observation().cast<double>().isApprox(PaperVector(o, task), 1e-6));
   }
   CHECK(seen > 30);
 }
@@ -240,4 +245,30 @@ TEST_CASE("Evaluation flies the same episodes for any thread count - the PID bas
   CHECK(!a[0].trajectory.empty());
   CHECK(a[3].trajectory.empty());
   CHECK(Summarise(a).successes == 6);
+}
+
+TEST_CASE("The paper's observation normalises the raw measurement as eq. 9 says", "[learning][env]") {
+  engine::EpisodeSpec task;
+  task.norm_height = 10.0;
+  task.norm_velocity = 5.0;
+  task.norm_rate = 1.0;
+  task.norm_angle_deg = 30.0;
+  engine::Observation o;
+  o.h = 8.0;
+  o.d_norm = {0.25, -2.0};
+  o.uv_B = {2.5, -10.0};
+  o.pq_B = {0.5, 3.0};
+  o.euler = {15.0 * std::numbers::pi / 180.0, -45.0 * std::numbers::pi / 180.0, 1.0};
+  o.d_rate = {0.5, -3.0};
+  o.last_action = {0.25, -1.0};
+  const Eigen::Matrix<double, 9, 1> x = PaperVector(o, task);
+  Eigen::Matrix<double, 9, 1> expected;
+  expected << 0.6, 0.25, -1.0, 0.5, -1.0, 0.5, 1.0, 0.5, -1.0;  // each clipped to [-1, 1]
+  CHECK(x.isApprox(expected, 1e-12));
+  o.h = std::nan("");  // no range: read as norm_height
+  CHECK(PaperVector(o, task)[0] == Approx(1.0));
+  const Eigen::Matrix<double, 13, 1> e = ExtendedVector(o, task);
+  CHECK(e.head<9>() == PaperVector(o, task));
+  CHECK(e.segment<2>(9) == Eigen::Vector2d(0.5, -1.0));
+  CHECK(e.tail<2>() == o.last_action);
 }

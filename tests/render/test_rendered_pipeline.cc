@@ -4,12 +4,13 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <numbers>
 #include <algorithm>
 #include <random>
 
 #include "engine/camera.h"
 #include "engine/episode.h"
-#include "engine/render/rendered_source.h"
+#include "render/rendered_source.h"
 
 using namespace alight;
 
@@ -115,12 +116,12 @@ TEST_CASE("an episode sees through the renderer, deterministically with a fixed 
     engine::Episode ep(s);
     render::RenderedSource source(&Context(), s, render::Appearance{}, 0.03);
     ep.SetFrameSource(0, &source);
-    engine::HoldPilot hold(20.0);
+    const double max_tilt = 20.0 * std::numbers::pi / 180.0;
     std::vector<double> seen;
     for (int k = 0; !ep.Done(); ++k) {
       if (k % 50 == 0) {
         const auto o = ep.Observe(0);
-        ep.SetAction(0, hold.Act(o), o);
+        ep.SetAction(0, engine::HoldAction(o, max_tilt, /*follow_carrier=*/false), o);
         seen.push_back(o.d_px.x());
         seen.push_back(o.d_px.y());
       }

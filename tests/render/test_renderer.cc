@@ -1,4 +1,4 @@
-// Renderer tests (with engine/render/renderer.cc): a headless context, deterministic frames, and the
+// Renderer tests (with render/renderer.cc): a headless context, deterministic frames, and the
 // drawn pad where engine::CameraModel projects it (distortion included), without any tracker.
 #include <chrono>
 #include <cmath>
@@ -15,8 +15,8 @@
 #include <opencv2/imgproc.hpp>
 
 #include "engine/camera.h"
-#include "engine/render/egl_context.h"
-#include "engine/render/renderer.h"
+#include "render/egl_context.h"
+#include "render/renderer.h"
 
 using alight::engine::CameraModel;
 using alight::engine::CameraSpec;

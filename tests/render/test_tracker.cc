@@ -1,4 +1,4 @@
-// Tracker tests (with engine/render/tracker.cc): synthetic pads warped into textured backgrounds with a
+// Tracker tests (with render/tracker.cc): synthetic pads warped into textured backgrounds with a
 // known homography, so the true pad centre in the image is known exactly. "[.][tracker_bench]" measures.
 #include <algorithm>
 #include <chrono>
@@ -18,7 +18,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "engine/render/tracker.h"
+#include "render/tracker.h"
 
 namespace alight::render {
 namespace {

@@ -1,5 +1,5 @@
 // Inputs found by fuzz/scenario_fuzzer.cc (scripts/fuzz), and the hostile shapes it is meant to cover:
-// each must end as one engine::InputError "FILE:LINE: key (value) rule", quickly, and nothing else.
+// each must end as one common::InputError "FILE:LINE: key (value) rule", quickly, and nothing else.
 #include <catch2/catch.hpp>
 
 #include <chrono>
@@ -9,7 +9,7 @@
 #include <string>
 
 #include "engine/episode.h"
-#include "engine/input_error.h"
+#include "common/input_error.h"
 #include "scenarios/scenario_file.h"
 #include "scenarios/scenario_spec.h"
 #include "scenarios/vehicle_file.h"
@@ -29,14 +29,14 @@ carrier:
   type: pad
 )";
 
-// What the fuzzer does with an input: load, check every corner, parse one draw. Only InputError is
+// What the fuzzer does with an input: load, check every corner, parse one draw. Only common::InputError is
 // caught; any other exception fails the test.
 std::string Error(const std::string& text, const std::string& base_dir = kLibrary) {
   try {
     const auto spec = scenarios::ParseScenarioSpec(text, "fz.yaml", base_dir);
     scenarios::CheckScenario(spec, 2);
     scenarios::ParseScenario(scenarios::Sample(spec, spec.seed, scenarios::SpecEpisode(spec)));
-  } catch (const engine::InputError& e) {
+  } catch (const common::InputError& e) {
     return e.what();
   }
   return "(no error)";
@@ -70,7 +70,7 @@ struct TempDir {
 // ---------------------------------------------------------------------------------------------
 // Found by the fuzzer.
 
-TEST_CASE("fuzz: a truck profile its carrier model rejects is an InputError, not std::invalid_argument",
+TEST_CASE("fuzz: a truck profile its carrier model rejects is an common::InputError, not std::invalid_argument",
           "[scenarios][fuzz]") {
   // Was: ParseScenario accepted it and Episode threw std::invalid_argument from MakeTruckMotion.
   CHECK(Error(R"(extends: truck_straight.yaml
@@ -85,13 +85,13 @@ carrier:
 )") == "fz.yaml:4: carrier.truck.speed.target_speed (3) must be <= speed.speed (2) to brake");
 }
 
-TEST_CASE("fuzz: a vehicle name the OS rejects is an InputError, not std::filesystem::filesystem_error",
+TEST_CASE("fuzz: a vehicle name the OS rejects is an common::InputError, not std::filesystem::filesystem_error",
           "[scenarios][fuzz]") {
   const std::string name(5000, 'a');  // longer than NAME_MAX: stat() fails with ENAMETOOLONG
   CHECK_THAT(Error("name: x\nuavs: [{vehicle: " + name + "}]\ncarrier: {type: pad}\n"),
              Catch::StartsWith("fz.yaml:2: uavs[0].vehicle (aaaa") &&
                  Catch::EndsWith(") is neither a vehicle file nor a shipped vehicle (paper-quad, t810-hexa)"));
-  CHECK_THROWS_AS(scenarios::LoadVehicle(name), engine::InputError);
+  CHECK_THROWS_AS(scenarios::LoadVehicle(name), common::InputError);
 }
 
 TEST_CASE("fuzz: a spline road that turns straight back is rejected, and its table is bounded anyway",
@@ -193,7 +193,7 @@ TEST_CASE("fuzz: a key given twice in one map is rejected", "[scenarios][fuzz]")
 // ---------------------------------------------------------------------------------------------
 // Hostile shapes.
 
-TEST_CASE("fuzz: deeply nested YAML is an InputError, not a stack overflow", "[scenarios][fuzz]") {
+TEST_CASE("fuzz: deeply nested YAML is an common::InputError, not a stack overflow", "[scenarios][fuzz]") {
   // Past yaml-cpp's own depth limit: its DeepRecursion becomes a syntax error.
   CHECK_THAT(Error("name: x\nuavs: " + std::string(20000, '[') + std::string(20000, ']') + "\n"),
              Catch::StartsWith("fz.yaml:2: YAML syntax error"));

@@ -3,7 +3,7 @@
 
 #include <numbers>
 
-#include "engine/input_error.h"
+#include "common/input_error.h"
 #include "scenarios/scenario_file.h"
 
 using namespace alight;
@@ -26,7 +26,7 @@ std::string Error(const std::string& text) {
   try {
     const auto spec = scenarios::ParseScenarioSpec(text, "s.yaml", ".");
     scenarios::CheckScenario(spec, 4);
-  } catch (const engine::InputError& e) {
+  } catch (const common::InputError& e) {
     return e.what();
   }
   return "(no error)";

@@ -5,7 +5,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "engine/input_error.h"
+#include "common/input_error.h"
 #include "scenarios/scenario_spec.h"
 
 using namespace alight;
@@ -22,7 +22,7 @@ double Number(const YAML::Node& n) { return std::stod(n.Scalar()); }
 std::string SampleError(const std::string& text) {
   try {
     scenarios::Sample(Spec(text), 1, 0);
-  } catch (const engine::InputError& e) {
+  } catch (const common::InputError& e) {
     return e.what();
   }
   return "(no error)";

@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "engine/episode.h"
+#include "guidance/pilot_loop.h"
 #include "scenarios/scenario_file.h"
 
 using namespace alight;
@@ -33,20 +34,15 @@ TEST_CASE("every shipped scenario flies 3 s of an episode with finite states", "
     engine::Scenario s = scenarios::LoadScenario(Path(name));
     s.episode_spec.end_on_target_lost = false;
     engine::Episode ep(s);
-    std::vector<std::unique_ptr<engine::HoldPilot>> pilots;
-    std::vector<engine::Pilot*> raw;
+    std::vector<std::unique_ptr<guidance::HoldPilot>> pilots;
+    std::vector<guidance::Pilot*> raw;
     for (size_t i = 0; i < s.uavs.size(); ++i) {
-      pilots.push_back(std::make_unique<engine::HoldPilot>(s.episode_spec.max_tilt_deg, true));
+      pilots.push_back(std::make_unique<guidance::HoldPilot>(s.episode_spec.max_tilt_deg, true));
       raw.push_back(pilots.back().get());
     }
-    for (int k = 0; k < 3000 && !ep.Done(); ++k) {
-      if (k % 50 == 0)
-        for (int i = 0; i < ep.UavCount(); ++i)
-          if (ep.Active(i)) {
-            const auto o = ep.Observe(i);
-            ep.SetAction(i, raw[i]->Act(o), o);
-          }
-      ep.StepPhysics();
+    while (ep.time() < 3.0 - 1e-9 && !ep.Done()) {
+      guidance::AskPilots(&ep, raw);
+      ep.AdvancePilotPeriod();
     }
     for (int i = 0; i < ep.UavCount(); ++i) {
       CHECK(ep.outcome(i).reason != engine::EndReason::kNonFinite);

@@ -1,7 +1,7 @@
 // Vehicle files: the shipped ones load; bad ones get "file:line: key (value) rule".
 #include <catch2/catch.hpp>
 
-#include "engine/input_error.h"
+#include "common/input_error.h"
 #include "scenarios/vehicle_file.h"
 
 using namespace alight;
@@ -22,7 +22,7 @@ rpm_max: 7800
 std::string Error(const std::string& text) {
   try {
     scenarios::ParseVehicle(text, "v.yaml");
-  } catch (const engine::InputError& e) {
+  } catch (const common::InputError& e) {
     return e.what();
   }
   return "(no error)";

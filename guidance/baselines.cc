@@ -1,0 +1,62 @@
+// PidGuidancePilot and StateFeedbackPilot.
+#include "guidance/baselines.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "vehicles/multicopter.h"
+
+namespace alight::guidance {
+namespace {
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+Eigen::Vector2d ToHeading(const Eigen::Vector2d& w, double yaw) {
+  const double c = std::cos(yaw), s = std::sin(yaw);
+  return {c * w.x() + s * w.y(), -s * w.x() + c * w.y()};
+}
+}  // namespace
+
+engine::PilotAction TiltFor(const Eigen::Vector2d& a, double max_tilt) {
+  engine::PilotAction act;
+  act.pitch = std::clamp(std::atan(a.x() / vehicles::kGravity) / max_tilt, -1.0, 1.0);
+  act.roll = std::clamp(-std::atan(a.y() / vehicles::kGravity) / max_tilt, -1.0, 1.0);
+  return act;
+}
+
+PidGuidancePilot::PidGuidancePilot(const engine::Scenario& s, PidGuidanceGains gains)
+    : g_(gains),
+      max_tilt_(s.episode_spec.max_tilt_deg * kDeg),
+      handoff_(s) {}
+
+engine::PilotAction PidGuidancePilot::Act(const engine::Observation& o) {
+  const double dt = last_t_ < 0 ? 0.0 : o.t - last_t_;
+  last_t_ = o.t;
+  if (handoff_.Engaged(o)) return handoff_.Act(o);
+  const PadEstimator& pad_ = handoff_.pad();
+  Eigen::Vector2d a = g_.kd * pad_.RelativeVelocity();
+  if (pad_.HasFix()) {
+    // The pad now: the last fix carried forward by the relative velocity over its age.
+    const Eigen::Vector2d rel_now = pad_.RelativePosition();
+    integral_ += g_.ki * rel_now * dt;
+    const double lim = g_.i_limit;
+    integral_ = integral_.cwiseMax(-lim).cwiseMin(lim);
+    a += g_.kp * rel_now + integral_;
+  }
+  return TiltFor(a, max_tilt_);
+}
+
+StateFeedbackPilot::StateFeedbackPilot(const engine::Scenario& s, double kp, double kd, double ki)
+    : kp_(kp), kd_(kd), ki_(ki), max_tilt_(s.episode_spec.max_tilt_deg * kDeg) {}
+
+engine::PilotAction StateFeedbackPilot::Act(const engine::Observation& o) {
+  const double dt = last_t_ < 0 ? 0.0 : o.t - last_t_;
+  last_t_ = o.t;
+  const double yaw = o.euler[2];
+  const Eigen::Vector2d e = ToHeading((o.pad_W - o.p_W).head<2>(), yaw);
+  const Eigen::Vector2d ev = ToHeading((o.pad_v_W - o.v_W).head<2>(), yaw);
+  integral_ = (integral_ + ki_ * e * dt).cwiseMax(-2.0).cwiseMin(2.0);
+  return TiltFor(kp_ * e + kd_ * ev + integral_, max_tilt_);
+}
+
+}  // namespace alight::guidance

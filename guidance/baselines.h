@@ -1,0 +1,58 @@
+// The classical guidance the learned pilot is compared with (docs/baselines.md): a gain-scheduled
+// PID visual-servoing law on the pad's pixel deviation, and a state-feedback "cheater" that sees
+// the true relative position and velocity (an upper bound no camera-based pilot should beat).
+#pragma once
+
+#include <string>
+
+#include <Eigen/Core>
+
+#include "guidance/pilot.h"
+#include "engine/scenario.h"
+#include "guidance/handoff.h"
+
+namespace alight::guidance {
+
+struct PidGuidanceGains {
+  double kp = 1.5;    ///< [1/s^2] relative position -> desired acceleration
+  double ki = 0.2;    ///< [1/s^3] its integral (drag, wind and the carrier's speed)
+  double kd = 2.0;    ///< [1/s] relative velocity -> desired acceleration
+  double i_limit = 2.0;         ///< [m/s^2] bound of the integral term
+};
+
+/// Visual servoing on (dX_I, dY_I): pixels become metres through the rangefinder height and the
+/// camera's focal lengths (the gain schedule by altitude: K_px(h) = K * h / f), the frame's age is
+/// compensated by prediction, the carrier's velocity is estimated from the image motion plus the
+/// UAV's own velocity, and a PID law gives the desired acceleration, hence roll and pitch.
+class PidGuidancePilot : public guidance::Pilot {
+ public:
+  PidGuidancePilot(const engine::Scenario& scenario, PidGuidanceGains gains = {});
+  engine::PilotAction Act(const engine::Observation& observation) override;
+  std::string Name() const override { return "pid"; }
+
+ private:
+  PidGuidanceGains g_;
+  double max_tilt_;
+  BlindHandoff handoff_;  // below the blind height, as for every camera pilot; its pad estimate above
+  double last_t_ = -1.0;
+  Eigen::Vector2d integral_ = Eigen::Vector2d::Zero();
+};
+
+/// The state-feedback upper bound: PD plus integral on the true relative position and velocity.
+class StateFeedbackPilot : public guidance::Pilot {
+ public:
+  explicit StateFeedbackPilot(const engine::Scenario& scenario, double kp = 3.0, double kd = 3.5, double ki = 0.5);
+  engine::PilotAction Act(const engine::Observation& observation) override;
+  std::string Name() const override { return "cheater"; }
+
+ private:
+  double kp_, kd_, ki_, max_tilt_;
+  double last_t_ = -1.0;
+  Eigen::Vector2d integral_ = Eigen::Vector2d::Zero();
+};
+
+/// Roll and pitch (normalised by max_tilt [rad]) that give the horizontal acceleration a_W at heading
+/// yaw: pitch accelerates along the nose (a = g tan theta), roll toward the right wing.
+engine::PilotAction TiltFor(const Eigen::Vector2d& a_heading, double max_tilt);
+
+}  // namespace alight::guidance

@@ -1,0 +1,38 @@
+// BlindHandoff: terminal guidance below the blind height.
+#include "guidance/handoff.h"
+
+#include <numbers>
+
+#include "guidance/baselines.h"
+#include "vehicles/multicopter.h"
+
+namespace alight::guidance {
+
+BlindHandoff::BlindHandoff(const engine::Scenario& s, HandoffGains gains)
+    : blind_height_(s.episode_spec.blind_height),
+      max_tilt_(s.episode_spec.max_tilt_deg * std::numbers::pi / 180.0),
+      g_(gains),
+      // Dead reckoning carries the last fix over the whole blind descent.
+      pad_(s, gains.carrier_tau, gains.min_height, /*horizon=*/s.episode_spec.time_limit) {}
+
+bool BlindHandoff::Engaged(const engine::Observation& o) {
+  pad_.Update(o);
+  if (engaged_) return true;
+  const bool first = last_t_ < 0.0;
+  const double dt = first ? 0.0 : o.t - last_t_;
+  last_t_ = o.t;
+  const double k = first ? 1.0 : std::min(1.0, dt / kAverage);
+  // The trim as an acceleration in heading axes: pitch forward, roll toward the right wing.
+  const Eigen::Vector2d trim(vehicles::kGravity * std::tan(o.euler[1]), -vehicles::kGravity * std::tan(o.euler[0]));
+  trim_ += k * (trim - trim_);
+  if (std::isfinite(o.h) && o.h < blind_height_) engaged_ = true;
+  return engaged_;
+}
+
+engine::PilotAction BlindHandoff::Act(const engine::Observation&) const {
+  Eigen::Vector2d a = trim_ + g_.kd * pad_.RelativeVelocity();
+  if (pad_.HasFix()) a += g_.kp * pad_.RelativePosition();
+  return TiltFor(a, max_tilt_);
+}
+
+}  // namespace alight::guidance

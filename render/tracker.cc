@@ -1,0 +1,441 @@
+// The pad tracker (tracker.h, docs/tracker.md): the pad's ArUco marker with edge-fitted sub-pixel
+// corners, an orange-ring colour fallback, and a search region around the previous detection.
+#include "render/tracker.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <optional>
+#include <stdexcept>
+#include <vector>
+
+#include <opencv2/aruco.hpp>
+#include <opencv2/imgproc.hpp>
+
+namespace alight::render {
+namespace {
+
+struct DictionaryName {
+  const char* name;
+  cv::aruco::PREDEFINED_DICTIONARY_NAME id;
+};
+
+constexpr DictionaryName kDictionaries[] = {
+    {"DICT_4X4_50", cv::aruco::DICT_4X4_50},
+    {"DICT_4X4_100", cv::aruco::DICT_4X4_100},
+    {"DICT_4X4_250", cv::aruco::DICT_4X4_250},
+    {"DICT_4X4_1000", cv::aruco::DICT_4X4_1000},
+    {"DICT_5X5_50", cv::aruco::DICT_5X5_50},
+    {"DICT_5X5_100", cv::aruco::DICT_5X5_100},
+    {"DICT_5X5_250", cv::aruco::DICT_5X5_250},
+    {"DICT_5X5_1000", cv::aruco::DICT_5X5_1000},
+    {"DICT_6X6_50", cv::aruco::DICT_6X6_50},
+    {"DICT_6X6_100", cv::aruco::DICT_6X6_100},
+    {"DICT_6X6_250", cv::aruco::DICT_6X6_250},
+    {"DICT_6X6_1000", cv::aruco::DICT_6X6_1000},
+    {"DICT_7X7_50", cv::aruco::DICT_7X7_50},
+    {"DICT_7X7_100", cv::aruco::DICT_7X7_100},
+    {"DICT_7X7_250", cv::aruco::DICT_7X7_250},
+    {"DICT_7X7_1000", cv::aruco::DICT_7X7_1000},
+    {"DICT_ARUCO_ORIGINAL", cv::aruco::DICT_ARUCO_ORIGINAL},
+    {"DICT_APRILTAG_16h5", cv::aruco::DICT_APRILTAG_16h5},
+    {"DICT_APRILTAG_25h9", cv::aruco::DICT_APRILTAG_25h9},
+    {"DICT_APRILTAG_36h10", cv::aruco::DICT_APRILTAG_36h10},
+    {"DICT_APRILTAG_36h11", cv::aruco::DICT_APRILTAG_36h11},
+};
+
+// Marker search.
+constexpr double kMinMarkerSidePx = 12.0;   // [px] smallest marker side searched for
+// Corner refinement: a line fitted to each outer edge of the marker.
+constexpr double kEdgeSpanStart = 0.15;     // edge samples from 15 % to 85 % of each side (not the corners)
+constexpr double kEdgeSearchCells = 0.6;    // [cells] searched across the edge, each way
+constexpr double kEdgeSearchMinPx = 1.5;    // [px] its bounds
+constexpr double kEdgeSearchMaxPx = 16.0;
+constexpr double kEdgeStepPx = 0.25;        // [px] sampling step across the edge
+constexpr double kEdgeMinContrast = 12.0;   // [grey levels per px] weaker edge samples are dropped
+constexpr int kEdgeMinSamples = 5;          // per side, else cv::cornerSubPix ...
+constexpr double kCornerWindowCells = 0.25;  // ... with a half-window of this many cells (2-5 px)
+
+// Continuity: the search region around the previous box.
+constexpr double kRoiScale = 2.5;           // region side over the previous box side
+constexpr int kRoiMinMarginPx = 24;         // [px] at least this much around the previous box
+constexpr double kRoiMinSideFraction = 0.25;  // markers smaller than this x the previous box are not sought
+constexpr int kRoiHalfResolutionBoxPx = 96;   // [px] previous box at least this big: search at half resolution
+
+// Colour fallback: the orange ring (OpenCV HSV: hue 0-180, saturation and value 0-255).
+constexpr int kHueMin = 5, kHueMax = 25;    // orange: BGR (0, 128, 255) is 15, the renderer's (0, 110, 255) 13
+constexpr int kSatMin = 90;                 // haze and glare lower it; grass, asphalt, water are below
+constexpr int kValMin = 40;                 // dusk (0.3x light) keeps the ring at V ~75
+constexpr double kMinColourAreaPx = 80.0;   // [px^2] hull area of the smallest pad accepted
+constexpr double kMaxRingFill = 0.9;        // ring pixels over hull area: a solid orange blob is no ring
+constexpr double kMaxAspect = 3.0;          // minAreaRect's long side over short side (pad in full view)
+constexpr double kMaxAspectAtBorder = 8.0;  // ... and cut by the image border
+constexpr double kMinSolidity = 0.8;        // outer contour area over hull area (pad in full view)
+constexpr double kWhiteOverRing = 1.08;     // the white square is this much brighter (grey) than the ring
+constexpr double kMinWhiteShare = 0.05;     // ... in at least this share of the hull's non-orange pixels
+constexpr int kBorderTouchPx = 2;           // [px] hull this close to the image border: partly outside
+
+// Confidence: a marker detection is in [0.7, 1], a colour detection in (0, 0.5].
+constexpr double kMarkerConfidenceMin = 0.7;
+constexpr double kMarkerFullConfidenceSidePx = 48.0;  // [px] size term saturates here
+constexpr double kColourConfidenceMax = 0.5;
+constexpr double kColourFullConfidenceSidePx = 40.0;  // [px] sqrt(hull area) where the size term saturates
+constexpr double kPartialFactor = 0.5;      // colour confidence factor when cut by the image border
+
+cv::Ptr<cv::aruco::Dictionary> LookUpDictionary(const std::string& name) {
+  for (const auto& d : kDictionaries)
+    if (name == d.name) return cv::aruco::getPredefinedDictionary(d.id);
+  std::string known;
+  for (const auto& d : kDictionaries) known += std::string(known.empty() ? "" : ", ") + d.name;
+  throw std::invalid_argument("PadTracker: unknown ArUco dictionary \"" + name + "\" (known: " + known + ")");
+}
+
+double Distance(const cv::Point2f& a, const cv::Point2f& b) { return std::hypot(a.x - b.x, a.y - b.y); }
+
+// The intersection of the quadrilateral's diagonals (p0-p2, p1-p3): the projection of the square's
+// centre under any perspective. Falls back to the mean for a degenerate quadrilateral.
+cv::Point2d DiagonalIntersection(const std::array<cv::Point2f, 4>& p) {
+  const cv::Point2d a = p[0], b = p[2], c = p[1], d = p[3];
+  const cv::Point2d r = b - a, s = d - c;
+  const double denom = r.x * s.y - r.y * s.x;
+  const cv::Point2d mean = (a + b + c + d) * 0.25;
+  if (std::abs(denom) < 1e-9) return mean;
+  const double t = ((c - a).x * s.y - (c - a).y * s.x) / denom;
+  if (t < 0.0 || t > 1.0) return mean;  // not convex: no proper diagonal intersection
+  return a + r * t;
+}
+
+// Bilinear grey level at (x, y), clamped to the image.
+double SampleGrey(const cv::Mat& g, double x, double y) {
+  x = std::clamp(x, 0.0, g.cols - 1.0);
+  y = std::clamp(y, 0.0, g.rows - 1.0);
+  const int x0 = static_cast<int>(x), y0 = static_cast<int>(y);
+  const int x1 = std::min(x0 + 1, g.cols - 1), y1 = std::min(y0 + 1, g.rows - 1);
+  const double fx = x - x0, fy = y - y0;
+  const uchar* r0 = g.ptr<uchar>(y0);
+  const uchar* r1 = g.ptr<uchar>(y1);
+  return (1 - fy) * ((1 - fx) * r0[x0] + fx * r0[x1]) + fy * ((1 - fx) * r1[x0] + fx * r1[x1]);
+}
+
+// Sub-pixel corners of a marker: along each side (away from the corners) the black-to-white step of
+// the marker's outer edge is found across the side (the largest rising grey difference, refined by a
+// parabola), a line is fitted to those points, and the corners are the intersections of adjacent lines.
+// An edge is straight over its whole length, so this uses many pixels and none of the marker's inner
+// cells or of the pad's ring beyond the thin white margin (which pull a corner detector's window).
+// Returns false (corners unchanged) where a side has too few clear edge samples.
+bool RefineCornersByEdges(const cv::Mat& grey, double cell, std::array<cv::Point2f, 4>* corners) {
+  const std::array<cv::Point2f, 4>& c = *corners;
+  const cv::Point2d centre = cv::Point2d(c[0] + c[1] + c[2] + c[3]) * 0.25;
+  const double range = std::clamp(kEdgeSearchCells * cell, kEdgeSearchMinPx, kEdgeSearchMaxPx);
+  const int steps = static_cast<int>(std::ceil(range / kEdgeStepPx));
+  std::array<cv::Point2d, 4> line_point, line_dir;
+  std::vector<cv::Point2f> edge;
+  std::vector<double> diff(2 * steps + 1);
+  for (int k = 0; k < 4; ++k) {
+    const cv::Point2d a = c[k], b = c[(k + 1) % 4];
+    const double length = std::hypot(b.x - a.x, b.y - a.y);
+    if (length < 1.0) return false;
+    const cv::Point2d u = (b - a) / length;
+    cv::Point2d n(-u.y, u.x);
+    if (n.dot(0.5 * (a + b) - centre) < 0) n = -n;  // outward: black inside, white outside
+    const int samples = std::clamp(static_cast<int>(length / 1.5), 8, 48);
+    edge.clear();
+    for (int i = 0; i < samples; ++i) {
+      const double t = kEdgeSpanStart + (1.0 - 2.0 * kEdgeSpanStart) * i / (samples - 1);
+      const cv::Point2d base = a + (b - a) * t;
+      int best = -1;
+      for (int j = -steps; j <= steps; ++j) {
+        const cv::Point2d q = base + n * (j * kEdgeStepPx);
+        diff[j + steps] = SampleGrey(grey, q.x + 0.5 * n.x, q.y + 0.5 * n.y) - SampleGrey(grey, q.x - 0.5 * n.x, q.y - 0.5 * n.y);
+        if (best < 0 || diff[j + steps] > diff[best]) best = j + steps;
+      }
+      if (best <= 0 || best >= 2 * steps || diff[best] < kEdgeMinContrast) continue;  // no clear step inside
+      const double dm = diff[best - 1], d0 = diff[best], dp = diff[best + 1];
+      const double curvature = dm - 2 * d0 + dp;
+      const double offset = curvature < 0 ? 0.5 * (dm - dp) / curvature : 0.0;
+      const cv::Point2d q = base + n * ((best - steps + offset) * kEdgeStepPx);
+      edge.emplace_back(static_cast<float>(q.x), static_cast<float>(q.y));
+    }
+    if (static_cast<int>(edge.size()) < kEdgeMinSamples) return false;
+    cv::Vec4f line;
+    cv::fitLine(edge, line, cv::DIST_HUBER, 0, 0.01, 0.01);
+    line_dir[k] = {line[0], line[1]};
+    line_point[k] = {line[2], line[3]};
+  }
+  std::array<cv::Point2f, 4> refined;
+  for (int k = 0; k < 4; ++k) {
+    // Corner k joins side k - 1 (corner k-1 to k) and side k (corner k to k+1).
+    const int m = (k + 3) % 4;
+    const cv::Point2d d1 = line_dir[m], d2 = line_dir[k], w = line_point[k] - line_point[m];
+    const double denom = d1.x * d2.y - d1.y * d2.x;
+    if (std::abs(denom) < 1e-6) return false;
+    const double t = (w.x * d2.y - w.y * d2.x) / denom;
+    const cv::Point2d q = line_point[m] + d1 * t;
+    if (std::hypot(q.x - c[k].x, q.y - c[k].y) > 0.5 * cell + 1.0) return false;  // wandered off
+    refined[k] = cv::Point2f(static_cast<float>(q.x), static_cast<float>(q.y));
+  }
+  *corners = refined;
+  return true;
+}
+
+// The search region: the previous box scaled about its centre, with a minimum margin, clamped.
+cv::Rect SearchRegion(const cv::Rect& box, const cv::Rect& image) {
+  const double cx = box.x + 0.5 * box.width, cy = box.y + 0.5 * box.height;
+  const double hw = std::max(0.5 * kRoiScale * box.width, 0.5 * box.width + kRoiMinMarginPx);
+  const double hh = std::max(0.5 * kRoiScale * box.height, 0.5 * box.height + kRoiMinMarginPx);
+  const cv::Rect roi(cv::Point(static_cast<int>(std::floor(cx - hw)), static_cast<int>(std::floor(cy - hh))),
+                     cv::Point(static_cast<int>(std::ceil(cx + hw)), static_cast<int>(std::ceil(cy + hh))));
+  return roi & image;
+}
+
+}  // namespace
+
+struct PadTracker::Impl {
+  cv::Ptr<cv::aruco::Dictionary> dictionary;
+  cv::Ptr<cv::aruco::DetectorParameters> params;
+  int marker_id = 0;
+  int marker_cells = 6;               // marker bits per side plus the black border, one cell each side
+  std::optional<Detection> previous;  // the previous frame's detection, when it found the pad
+  // Scratch images, kept between frames to avoid reallocating.
+  cv::Mat gray, half, smooth, hsv, mask, hull_mask, ring_in_hull, bright;
+
+  std::optional<Detection> FindMarker(const cv::Rect& roi, double min_side_px, bool half_resolution,
+                                      std::vector<cv::Point2f>* foreign);
+  std::optional<Detection> FindColour(const cv::Mat& bgr, const std::vector<cv::Point2f>& foreign);
+};
+
+// ArUco detection in gray(roi) (at half resolution if asked: a big marker is found as well there, in a
+// quarter of the time), markers of at least min_side_px; the pad's marker is refined to sub-pixel corners
+// in the full-resolution image. Centres of other markers found go to *foreign (full-image pixels).
+std::optional<Detection> PadTracker::Impl::FindMarker(const cv::Rect& roi, double min_side_px, bool half_resolution,
+                                                      std::vector<cv::Point2f>* foreign) {
+  cv::Mat view = gray(roi);
+  float scale = 1.0f;
+  if (half_resolution) {
+    cv::resize(view, half, cv::Size(), 0.5, 0.5, cv::INTER_AREA);
+    view = half;
+    scale = 2.0f;
+  }
+  // The smallest marker in absolute pixels, whatever the region's size.
+  params->minMarkerPerimeterRate = 4.0 * min_side_px / scale / std::max(view.cols, view.rows);
+  std::vector<std::vector<cv::Point2f>> corners;
+  std::vector<int> ids;
+  cv::aruco::detectMarkers(view, dictionary, corners, ids, params);
+
+  // Back to full-image pixels (half-resolution pixel x averages full-resolution pixels 2x and 2x + 1).
+  // Ours are sorted smallest first: the white square around the marker (inside the darker ring) can
+  // decode as the marker too (its grid, 10 % larger, still samples the right cells), concentric with
+  // it; the marker's own black border is the innermost. Several thresholds also find the same border.
+  const cv::Point2f offset(static_cast<float>(roi.x) + 0.5f * (scale - 1.0f), static_cast<float>(roi.y) + 0.5f * (scale - 1.0f));
+  std::vector<std::pair<double, int>> ours;  // (perimeter, index)
+  for (size_t i = 0; i < ids.size(); ++i) {
+    auto& c = corners[i];
+    for (auto& q : c) q = q * scale + offset;
+    const double perimeter = Distance(c[0], c[1]) + Distance(c[1], c[2]) + Distance(c[2], c[3]) + Distance(c[3], c[0]);
+    if (ids[i] == marker_id) {
+      ours.emplace_back(perimeter, static_cast<int>(i));
+    } else {
+      foreign->push_back((c[0] + c[1] + c[2] + c[3]) * 0.25f);
+    }
+  }
+  if (ours.empty()) return std::nullopt;
+  std::sort(ours.begin(), ours.end());
+
+  // Sub-pixel corners from the four edges (the detector's own are pixel contour points), from the
+  // first detection whose edges refine (the edge search reaches the marker's edge from any of them).
+  std::array<cv::Point2f, 4> p;
+  double side = 0.0;
+  bool refined = false;
+  for (const auto& [perimeter, i] : ours) {
+    for (int k = 0; k < 4; ++k) p[k] = corners[i][k];
+    side = perimeter / 4.0;
+    refined = RefineCornersByEdges(gray, side / marker_cells, &p);
+    if (refined) break;
+  }
+  if (!refined) {
+    // Edges too soft (a strong blur): cv::cornerSubPix, its window well under the 0.3 cell between the
+    // marker's corner and the ring's. On the median detection: besides the marker's border, the
+    // detector finds a square a few pixels inside it (a small threshold window marks only a band
+    // along the black border) and the white square outside it, and all three decode.
+    const int j = ours[ours.size() / 2].second;
+    side = ours[ours.size() / 2].first / 4.0;
+    const double cell = side / marker_cells;
+    std::vector<cv::Point2f> q = corners[j];
+    const int half = std::clamp(static_cast<int>(std::lround(kCornerWindowCells * cell)), 2, 5);
+    cv::cornerSubPix(gray, q, cv::Size(half, half), cv::Size(-1, -1),
+                     cv::TermCriteria(cv::TermCriteria::EPS | cv::TermCriteria::COUNT, 30, 0.01));
+    for (int k = 0; k < 4; ++k) p[k] = Distance(q[k], corners[j][k]) <= 0.5 * cell + 1.0 ? q[k] : corners[j][k];
+  }
+
+  Detection d;
+  d.found = true;
+  d.method = Detection::Method::kMarker;
+  const cv::Point2d c = DiagonalIntersection(p);
+  d.center_px = {c.x, c.y};
+  d.box = cv::boundingRect(std::vector<cv::Point2f>(p.begin(), p.end()));
+  double min_side = 1e30, max_side = 0.0;
+  for (int k = 0; k < 4; ++k) {
+    const double s = Distance(p[k], p[(k + 1) % 4]);
+    min_side = std::min(min_side, s);
+    max_side = std::max(max_side, s);
+  }
+  const double size_term = std::clamp((side - kMinMarkerSidePx) / (kMarkerFullConfidenceSidePx - kMinMarkerSidePx), 0.0, 1.0);
+  const double shape_term = max_side > 0.0 ? min_side / max_side : 0.0;
+  d.confidence = kMarkerConfidenceMin + (1.0 - kMarkerConfidenceMin) * size_term * shape_term;
+  return d;
+}
+
+// The orange ring: a 3x3 box filter (against pixel noise), a hue/saturation threshold, a closing, then
+// the convex hulls of the outer contours; the pad is the plausible hull nearest the previous detection
+// (or the largest). Its centre: the diagonal intersection of the hull's quadrilateral in full view, the
+// hull's centroid when cut by the image border (the visible part's centre).
+std::optional<Detection> PadTracker::Impl::FindColour(const cv::Mat& bgr, const std::vector<cv::Point2f>& foreign) {
+  cv::blur(bgr, smooth, cv::Size(3, 3));
+  cv::cvtColor(smooth, hsv, cv::COLOR_BGR2HSV);
+  cv::inRange(hsv, cv::Scalar(kHueMin, kSatMin, kValMin), cv::Scalar(kHueMax, 255, 255), mask);
+  // Closing only: an opening would erase a ring 1-2 px wide (a small pad); specks fail the area test.
+  static const cv::Mat kKernel = cv::getStructuringElement(cv::MORPH_RECT, cv::Size(3, 3));
+  cv::morphologyEx(mask, mask, cv::MORPH_CLOSE, kKernel);
+  std::vector<std::vector<cv::Point>> contours;
+  cv::findContours(mask, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
+
+  const cv::Rect image(0, 0, bgr.cols, bgr.rows);
+  std::optional<Detection> best;
+  double best_score = 0.0;
+  std::vector<cv::Point> hull, hull_local, quad;
+  for (const auto& contour : contours) {
+    const cv::Rect bound = cv::boundingRect(contour);
+    if (bound.area() < kMinColourAreaPx) continue;
+    cv::convexHull(contour, hull);
+    const cv::Moments mo = cv::moments(hull);
+    const double hull_area = mo.m00;
+    if (hull_area < kMinColourAreaPx) continue;
+    // A ring: its pixels are a part of its hull (the white square and marker inside are not orange).
+    const double fill = cv::countNonZero(mask(bound)) / hull_area;
+    if (fill > kMaxRingFill) continue;
+    const bool at_border = bound.x <= kBorderTouchPx || bound.y <= kBorderTouchPx ||
+                           bound.x + bound.width >= image.width - kBorderTouchPx ||
+                           bound.y + bound.height >= image.height - kBorderTouchPx;
+    const cv::RotatedRect rr = cv::minAreaRect(hull);
+    const double aspect = std::max(rr.size.width, rr.size.height) / std::max(1.0f, std::min(rr.size.width, rr.size.height));
+    if (aspect > (at_border ? kMaxAspectAtBorder : kMaxAspect)) continue;
+    // In full view the ring is closed: its outer contour encloses nearly all of its hull. Cut by the
+    // border it is a U, open on the border side.
+    if (!at_border && cv::contourArea(contour) < kMinSolidity * hull_area) continue;
+    // Inside the ring: the white square, brighter than the ring.
+    hull_mask.create(bound.size(), CV_8UC1);
+    hull_mask.setTo(0);
+    hull_local = hull;
+    for (auto& q : hull_local) q -= bound.tl();
+    cv::fillConvexPoly(hull_mask, hull_local, cv::Scalar(255));
+    const cv::Mat ring = mask(bound), grey = gray(bound);
+    cv::bitwise_and(ring, hull_mask, ring_in_hull);
+    const double ring_grey = cv::mean(grey, ring_in_hull)[0];
+    cv::subtract(hull_mask, ring, hull_mask);  // the non-orange inside
+    const int inside = cv::countNonZero(hull_mask);
+    cv::compare(grey, kWhiteOverRing * ring_grey, bright, cv::CMP_GT);
+    cv::bitwise_and(bright, hull_mask, bright);
+    if (inside == 0 || cv::countNonZero(bright) < kMinWhiteShare * inside) continue;
+    // A readable marker of another id inside: another pad, not ours.
+    bool other_pad = false;
+    for (const auto& f : foreign) other_pad = other_pad || cv::pointPolygonTest(hull, f, false) >= 0;
+    if (other_pad) continue;
+
+    cv::Point2d centre(mo.m10 / mo.m00, mo.m01 / mo.m00);
+    if (!at_border) {
+      // The pad's outline is a quadrilateral (a perspective square): its diagonals meet at the centre.
+      const double perimeter = cv::arcLength(hull, true);
+      for (double eps : {0.02, 0.04, 0.08}) {
+        cv::approxPolyDP(hull, quad, eps * perimeter, true);
+        if (quad.size() <= 4) break;
+      }
+      if (quad.size() == 4) {
+        std::array<cv::Point2f, 4> q;
+        for (int k = 0; k < 4; ++k) q[k] = quad[k];
+        centre = DiagonalIntersection(q);
+      }
+    }
+    // Score: nearest to the previous detection, else the largest.
+    double score = hull_area;
+    if (previous) {
+      const double dist = std::hypot(centre.x - previous->center_px.x(), centre.y - previous->center_px.y());
+      score = 1.0 / (1.0 + dist);
+    }
+    if (best && score <= best_score) continue;
+    best_score = score;
+    Detection d;
+    d.found = true;
+    d.method = Detection::Method::kColour;
+    d.center_px = {centre.x, centre.y};
+    d.box = cv::boundingRect(hull);
+    const double size_term = std::clamp(std::sqrt(hull_area) / kColourFullConfidenceSidePx, 0.2, 1.0);
+    d.confidence = kColourConfidenceMax * size_term * (at_border ? kPartialFactor : 1.0);
+    best = d;
+  }
+  return best;
+}
+
+PadTracker::PadTracker(const std::string& dictionary, int marker_id) : impl_(std::make_unique<Impl>()) {
+  impl_->dictionary = LookUpDictionary(dictionary);
+  const int count = impl_->dictionary->bytesList.rows;
+  if (marker_id < 0 || marker_id >= count)
+    throw std::invalid_argument("PadTracker: marker id (" + std::to_string(marker_id) + ") must be in [0, " +
+                                std::to_string(count) + ") for " + dictionary);
+  impl_->marker_id = marker_id;
+  auto params = cv::aruco::DetectorParameters::create();
+  params->markerBorderBits = 1;
+  impl_->marker_cells = impl_->dictionary->markerSize + 2 * params->markerBorderBits;
+  // Adaptive threshold windows 7, 17, 27 px: from the small markers' 5 px cells to the large markers'
+  // edges at 640x480 (the default 3 px window mostly finds noise).
+  params->adaptiveThreshWinSizeMin = 7;
+  params->adaptiveThreshWinSizeMax = 27;
+  params->adaptiveThreshWinSizeStep = 10;
+  // The white square around the marker (darker orange outside it) is a square candidate too, its corners
+  // only 0.07 marker sides from the marker's (the renderer's white margin is 0.05 of the marker side):
+  // the default 0.05 (x the contour's ~4 sides) groups the two and keeps only the bigger, the white
+  // square, so the marker itself is never read. 0.01 keeps them apart (FindMarker takes the innermost).
+  params->minMarkerDistanceRate = 0.01;
+  // Read each cell from its central 2x2 of 4x4 samples (the default 0.13 margin rounds to none): a
+  // blurred marker whose candidate corners sit a pixel inside is still read (a 32 px marker up to a blur
+  // sigma of ~2 px instead of ~1.5).
+  params->perspectiveRemovePixelPerCell = 4;
+  params->perspectiveRemoveIgnoredMarginPerCell = 0.25;
+  // Corners are refined here, with a window sized to the marker (FindMarker), not by detectMarkers.
+  params->cornerRefinementMethod = cv::aruco::CORNER_REFINE_NONE;
+  impl_->params = params;
+}
+
+PadTracker::~PadTracker() = default;
+
+Detection PadTracker::Track(const cv::Mat& bgr) {
+  if (bgr.empty() || bgr.type() != CV_8UC3)
+    throw std::invalid_argument("PadTracker::Track: the image must be a non-empty 8-bit BGR image (CV_8UC3)");
+  Impl& m = *impl_;
+  cv::cvtColor(bgr, m.gray, cv::COLOR_BGR2GRAY);
+  const cv::Rect image(0, 0, bgr.cols, bgr.rows);
+  std::vector<cv::Point2f> foreign;
+
+  // The marker near the previous detection, then anywhere, then the ring.
+  std::optional<Detection> d;
+  bool searched_whole = false;
+  if (m.previous) {
+    const cv::Rect& box = m.previous->box;
+    const cv::Rect roi = SearchRegion(box, image);
+    const bool half_resolution = std::min(box.width, box.height) >= kRoiHalfResolutionBoxPx;
+    const double min_side = std::max(kMinMarkerSidePx, kRoiMinSideFraction * std::max(box.width, box.height));
+    if (roi.area() > 0) d = m.FindMarker(roi, min_side, half_resolution, &foreign);
+    searched_whole = roi == image && !half_resolution && min_side <= kMinMarkerSidePx;
+  }
+  if (!d && !searched_whole) {
+    foreign.clear();
+    d = m.FindMarker(image, kMinMarkerSidePx, false, &foreign);
+  }
+  if (!d) d = m.FindColour(bgr, foreign);
+
+  m.previous = d;
+  return d.value_or(Detection{});
+}
+
+void PadTracker::Reset() { impl_->previous.reset(); }
+
+}  // namespace alight::render
