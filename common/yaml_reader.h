@@ -1,5 +1,5 @@
 // YamlReader: strict reads of YAML nodes that fail with "FILE:LINE: key.path (value) rule".
-// Shared by the vehicle file and, later, the scenario file.
+// Shared by every YAML format: vehicle, scenario and calibration config files.
 #pragma once
 
 #include <cstddef>

@@ -1,4 +1,4 @@
-// The classical guidance the learned pilot is compared with (docs/baselines.md): a gain-scheduled
+// The classical guidance the learned pilot is compared with (docs/pilots.md): a gain-scheduled
 // PID visual-servoing law on the pad's pixel deviation, and a state-feedback "cheater" that sees
 // the true relative position and velocity (an upper bound no camera-based pilot should beat).
 #pragma once

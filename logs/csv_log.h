@@ -5,7 +5,7 @@
 #include <string>
 #include <string_view>
 
-#include "calibration/calibration_config.h"
+#include "logs/log_config.h"
 #include "logs/flight_data.h"
 
 namespace alight::logs {

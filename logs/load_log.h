@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "calibration/calibration_config.h"
+#include "logs/log_config.h"
 #include "logs/flight_data.h"
 
 namespace alight::logs {

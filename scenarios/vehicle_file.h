@@ -1,4 +1,4 @@
-// The vehicle file (YAML, docs/vehicle-format.md): read, validate with file:line messages, compile.
+// The vehicle file (YAML, docs/vehicles.md): read, validate with file:line messages, compile.
 #pragma once
 
 #include <memory>

@@ -67,3 +67,8 @@ target_include_directories(test_learning SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 # keep ';' out of TEST_CASE names.
 add_test(NAME test_case_names_have_no_semicolons
          COMMAND sh -c "! grep -rn 'TEST_CASE(\"[^\"]*;' '${CMAKE_CURRENT_SOURCE_DIR}'")
+
+# The layers (docs/design.md): a library folder includes only folders below it.
+add_test(NAME check_layers COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-layers)
+# The house format (.clang-format, 120 columns).
+add_test(NAME check_format COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-format)

@@ -43,7 +43,9 @@ inline Eigen::Vector3d EulerZXYFromRotation(const Eigen::Matrix3d& R) {
   return {phi, theta, psi};
 }
 
-/// Equation (4) as ARCHITECTURE.md corrects it: body rates (p, q, r) [rad/s] from Euler rates.
+/// Equation (4), whose printed form is garbled, as it must read for the Z-X-Y order of equation (2)
+/// (docs/physics.md): body rates (p, q, r) [rad/s] from Euler rates,
+/// [p q r]^T = [[c theta, 0, -c phi s theta], [0, 1, s phi], [s theta, 0, c phi c theta]] [phi' theta' psi']^T.
 template <typename T>
 Vec3<T> BodyRatesFromEulerRates(const Vec3<T>& euler, const Vec3<T>& euler_dot) {
   using std::cos;

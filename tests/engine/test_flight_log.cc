@@ -10,7 +10,7 @@
 using namespace alight;
 namespace fs = std::filesystem;
 
-TEST_CASE("the log has ARCHITECTURE.md's columns", "[engine]") {
+TEST_CASE("the log has the columns docs/flight-log.md lists", "[engine]") {
   const auto c = engine::FlightLogColumns(4);
   const std::vector<std::string> head = {"t", "x", "y", "z", "vx", "vy", "vz", "qw", "qx", "qy", "qz",
                                          "roll", "pitch", "yaw", "p", "q", "r", "rpm_1"};
