@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <cstring>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 namespace alight::learning {
@@ -24,6 +25,15 @@ class BinaryWriter {
   void String(const std::string& s) {
     Pod(static_cast<std::uint64_t>(s.size()));
     bytes_.insert(bytes_.end(), s.begin(), s.end());
+  }
+  /// The archive interface of a Serialize(Archive*) field list (EpisodeRecord): a string as String,
+  /// anything else as Pod; the name is not written.
+  template <typename T>
+  void Visit(const char* /*name*/, const T* v) {
+    if constexpr (std::is_same_v<T, std::string>)
+      String(*v);
+    else
+      Pod(*v);
   }
   /// Writes magic, version, payload size, payload and checksum to `path` atomically.
   void Commit(const std::string& path, std::uint32_t version) const;
@@ -46,6 +56,14 @@ class BinaryReader {
   /// Reads a float array that must have `n` elements.
   void Floats(float* data, size_t n, const char* what);
   std::string String();
+  /// The archive interface of a Serialize(Archive*) field list: reads what BinaryWriter::Visit wrote.
+  template <typename T>
+  void Visit(const char* /*name*/, T* v) {
+    if constexpr (std::is_same_v<T, std::string>)
+      *v = String();
+    else
+      *v = Pod<T>();
+  }
   bool AtEnd() const { return pos_ == bytes_.size(); }
 
  private:

@@ -5,10 +5,14 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstddef>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <type_traits>
+#include <utility>
 
 #include "common/atomic_file.h"
 #include "common/csv.h"
@@ -69,25 +73,120 @@ std::string FirstDifference(const std::string& a, const std::string& b) {
   return "the scenario list";
 }
 
+/// Visits a record's fields with an archive that only reads them. Serialize is non-const so that the
+/// one field list serves the readers too (Drake's YamlWriteArchive casts the same way).
+template <class Archive>
+void VisitForWriting(const EpisodeRecord& r, Archive* a) {
+  const_cast<EpisodeRecord&>(r).Serialize(a);
+}
+
+/// Counts a record's fields (the columns of a metrics row).
+class FieldCounter {
+ public:
+  template <typename T>
+  void Visit(const char* /*name*/, T* /*value*/) { ++count_; }
+  size_t count() const { return count_; }
+
+ private:
+  size_t count_ = 0;
+};
+
+/// Writes metrics.csv's header line: the field names, comma-separated.
+class CsvHeaderWriter {
+ public:
+  template <typename T>
+  void Visit(const char* name, T* /*value*/) {
+    if (!first_) line_ += ',';
+    first_ = false;
+    line_ += name;
+  }
+  const std::string& line() const { return line_; }
+
+ private:
+  std::string line_;
+  bool first_ = true;
+};
+
+/// Writes one metrics.csv row: integers in full, bools as 1/0, strings as they are, floating-point
+/// values by engine::AppendNumber (a float as the double it widens to, as the file always had).
+class CsvRowWriter {
+ public:
+  template <typename T>
+  void Visit(const char* /*name*/, const T* v) {
+    if (!first_) line_ += ',';
+    first_ = false;
+    if constexpr (std::is_same_v<T, std::string>)
+      line_ += *v;
+    else if constexpr (std::is_same_v<T, bool>)
+      line_ += *v ? "1" : "0";
+    else if constexpr (std::is_floating_point_v<T>)
+      engine::AppendNumber(&line_, *v);
+    else
+      line_ += std::to_string(*v);
+  }
+  const std::string& line() const { return line_; }
+
+ private:
+  std::string line_;
+  bool first_ = true;
+};
+
+/// Reads one metrics.csv row (split into fields, as many as the record has): strings as they are,
+/// anything else parsed as a double and converted (a bool: nonzero). Throws common::InputError.
+class CsvRowReader {
+ public:
+  /// `fields`: at least as many as the record has (ReadMetrics checks); `where`: "path:line" for messages.
+  CsvRowReader(const std::vector<std::string>& fields, std::string where)
+      : fields_(fields), where_(std::move(where)) {}
+
+  template <typename T>
+  void Visit(const char* /*name*/, T* v) {
+    const std::string& f = fields_[k_++];
+    if constexpr (std::is_same_v<T, std::string>) {
+      *v = f;
+    } else {
+      double x;
+      if (!common::ParseDouble(f, &x))
+        throw common::InputError(where_ + ": field " + std::to_string(k_) + " (" + f + ") must be a number");
+      if constexpr (std::is_same_v<T, bool>)
+        *v = x != 0.0;
+      else
+        *v = static_cast<T>(x);
+    }
+  }
+
+ private:
+  const std::vector<std::string>& fields_;
+  std::string where_;
+  size_t k_ = 0;
+};
+
 void WriteMetrics(const std::string& path, const std::vector<EpisodeRecord>& rows, const TrainConfig& c,
                   const TrainOptions& o) {
   std::ostringstream s;
   s << "# alight train metrics: seed " << c.seed << ", revision " << o.revision << ", preset " << c.preset << ", algo "
     << AlgoName(c.algo) << ", envs " << c.envs << ", scenarios";
   for (const auto& p : o.scenarios) s << " " << p;
-  s << "\nepisode,scenario,return,steps,end,success,touchdown_distance,env_steps,updates,wall_s,critic_loss\n";
+  CsvHeaderWriter header;
+  EpisodeRecord().Serialize(&header);
+  s << "\n" << header.line() << "\n";
   for (const auto& r : rows) {
-    std::string line = std::to_string(r.episode) + "," + std::to_string(r.scenario) + ",";
-    engine::AppendNumber(&line, r.episode_return);
-    line += "," + std::to_string(r.steps) + "," + r.end + "," + (r.success ? "1" : "0") + ",";
-    engine::AppendNumber(&line, r.touchdown_distance);
-    line += "," + std::to_string(r.env_steps) + "," + std::to_string(r.updates) + ",";
-    engine::AppendNumber(&line, r.wall_s);
-    line += ",";
-    engine::AppendNumber(&line, r.critic_loss);
-    s << line << "\n";
+    CsvRowWriter row;
+    VisitForWriting(r, &row);
+    s << row.line() << "\n";
   }
   common::WriteFileAtomic(path, s.str());
+}
+
+/// Writes Rng::State as the checkpoint has it: the struct's bytes, with its 7 padding bytes (after
+/// has_spare) zero. Written straight from the struct they were whatever the stack held (a stack
+/// address, in one run), so equal runs could write different bytes; readers ignore them.
+void WriteRngState(BinaryWriter* w, const Rng::State& state) {
+  unsigned char bytes[sizeof(Rng::State)] = {};
+  std::memcpy(bytes + offsetof(Rng::State, s), state.s, sizeof(state.s));
+  std::memcpy(bytes + offsetof(Rng::State, has_spare), &state.has_spare, sizeof(state.has_spare));
+  std::memcpy(bytes + offsetof(Rng::State, spare), &state.spare, sizeof(state.spare));
+  w->Pod(bytes);
 }
 
 /// Everything a round boundary needs to continue.
@@ -100,370 +199,523 @@ struct RunState {
   std::vector<EpisodeRecord> records;
 };
 
-void SaveCheckpoint(const std::string& path, const TrainConfig& c, const TrainOptions& o, RunState& st, Agent& agent,
-                    Normaliser& norm, ReplayBuffer& buf) {
-  BinaryWriter w;
-  w.String(DescribeConfig(c));
-  w.Pod(static_cast<std::uint64_t>(o.scenarios.size()));
-  for (const auto& s : o.scenarios) w.String(s);
-  w.Pod(st.round);
-  w.Pod(st.env_steps);
-  w.Pod(st.update_credit);
-  w.Pod(st.wall_s);
-  w.Pod(st.best_success);
-  w.Pod(st.best_return);
-  agent.ForEachState([&](float* d, size_t n) { w.Floats(d, n); }, [&](long long& v) { w.Pod(v); });
-  w.Pod(agent.rng().state());
-  w.Pod(norm.count());
-  w.Pod(static_cast<std::uint64_t>(norm.mean_d().size()));
-  for (Eigen::Index i = 0; i < norm.mean_d().size(); ++i) {
-    w.Pod(norm.mean_d()[i]);
-    w.Pod(norm.m2()[i]);
-  }
-  w.Pod(buf.next_index());
-  w.Pod(buf.size_ref());
-  const size_t cols = static_cast<size_t>(buf.size());
-  w.Floats(buf.states().data(), cols * buf.obs_size());
-  w.Floats(buf.actions().data(), cols * buf.act_size());
-  w.Floats(buf.rewards().data(), cols);
-  w.Floats(buf.next_states().data(), cols * buf.obs_size());
-  w.Floats(buf.terminals().data(), cols);
-  w.Pod(static_cast<std::uint64_t>(st.records.size()));
-  for (const auto& r : st.records) {
-    w.Pod(r.episode);
-    w.Pod(r.scenario);
-    w.Pod(r.episode_return);
-    w.Pod(r.steps);
-    w.String(r.end);
-    w.Pod(r.success);
-    w.Pod(r.touchdown_distance);
-    w.Pod(r.env_steps);
-    w.Pod(r.updates);
-    w.Pod(r.wall_s);
-    w.Pod(r.critic_loss);
-  }
-  w.Commit(path, kCheckpointVersion);
+/// Checks --out and writes config.yaml there (before the environments load the scenarios).
+void PrepareOutFolder(const TrainConfig& c, const TrainOptions& o) {
+  if (o.out_dir.empty()) throw common::InputError("--out must name a folder");
+  std::filesystem::create_directories(o.out_dir);
+  common::WriteFileAtomic((std::filesystem::path(o.out_dir) / "config.yaml").string(), DescribeConfig(c));
 }
 
-void LoadCheckpoint(const std::string& path, const TrainConfig& c, const TrainOptions& o, RunState* st, Agent* agent,
-                    Normaliser* norm, ReplayBuffer* buf) {
+std::string OutFile(const TrainOptions& o, const char* name) {
+  return (std::filesystem::path(o.out_dir) / name).string();
+}
+
+/// One training run, in rounds of one episode per environment: reset the round, then, until every
+/// episode of it has ended, act (in a batch), step the environments (on their threads), store the
+/// transitions (in environment order) and take gradient steps; record the round's episodes, checkpoint
+/// when due, report progress.
+class Trainer {
+ public:
+  /// `config` validated and the out folder prepared (Train does both).
+  Trainer(const TrainConfig& config, const TrainOptions& options);
+
+  /// Continues from the checkpoint (--resume) or starts the actor from --init's policy, if any.
+  void SetUp();
+  /// Trains until all the episodes are done or max_wall_seconds is up.
+  TrainResult Run();
+
+ private:
+  static constexpr int kActSize = 2;  ///< roll and pitch
+
+  // Setting up.
+  void LoadCheckpoint();
+  void InitFromPolicy();
+  // A round.
+  bool OutOfTime() const;
+  void ResetRound();
+  void PlayRound();
+  int AssignColumns();
+  void Act(int count);
+  void ChooseActions(int count, bool random, bool demo);
+  void Explore(bool random, bool demo);
+  void StepEnvironments();
+  void StoreTransitions(int count);
+  void Update(int count);
+  void RecordRound();
+  // Between rounds.
+  long long EpisodesDone() const { return state_.round * envs_; }
+  bool Finished() const { return state_.round >= total_rounds_; }
+  bool CheckpointDue() const;
+  std::string Checkpoint();
+  bool ValidateLatest(const Policy& latest, std::string* line);
+  void SaveCheckpoint();
+  Policy LatestPolicy() const;
+  void Report(bool checkpoint, const std::string& validation);
+  TrainResult Result() const;
+
+  const TrainConfig config_;
+  const TrainOptions& options_;
+  const std::string checkpoint_path_, metrics_path_, policy_path_, last_path_;
+  const BaseSpec base_;
+  EnvPool pool_;
+  const ObservationKind kind_;
+  const int obs_size_, scenario_count_;
+  Agent agent_;
+  ReplayBuffer buffer_;
+  Normaliser norm_;
+  const std::uint64_t sample_seed_;
+  const int envs_;
+  const long long total_rounds_;
+  RunState state_;
+  TrainResult result_;
+
+  // Clocks and this process's starting point (for rates and the wall time across resumes).
+  Clock::time_point t_start_, last_progress_;
+  double wall_before_ = 0.0;
+  long long env_steps0_ = 0, updates0_ = 0;
+
+  // Round workspace, one entry per environment.
+  std::vector<Rng> noise_rng_;
+  std::vector<Eigen::Vector2f> ou_;
+  std::vector<char> active_;
+  std::vector<EnvStep> steps_;
+  std::vector<Eigen::VectorXf> prev_;  ///< the observation the pending action answers
+  std::vector<NStepWindow> windows_;
+  std::vector<double> returns_;
+  std::vector<int> pilot_steps_;
+  std::vector<int> column_;  ///< the active environment's column in obs_batch_ and actions_
+  Eigen::MatrixXf obs_batch_, actions_;
+  long long first_ = 0;  ///< the round's first episode
+  double loss_sum_ = 0.0;
+  long long loss_count_ = 0;
+};
+
+Trainer::Trainer(const TrainConfig& config, const TrainOptions& options)
+    : config_(config),
+      options_(options),
+      checkpoint_path_(OutFile(options, "checkpoint.bin")),
+      metrics_path_(OutFile(options, "metrics.csv")),
+      policy_path_(OutFile(options, "policy.yaml")),
+      last_path_(OutFile(options, "last.yaml")),
+      base_{BasePilotFromName(config.base_pilot), config.residual_scale},
+      pool_(config.envs, options.scenarios, ObservationKindFromName(config.observation), options.threads, base_),
+      kind_(pool_.env(0).observation_kind()),
+      obs_size_(pool_.env(0).observation_size()),
+      scenario_count_(pool_.env(0).scenario_count()),
+      agent_(obs_size_, kActSize, config, common::Mix64(config.seed)),
+      buffer_(config.buffer_capacity, obs_size_, kActSize),
+      norm_(obs_size_),
+      sample_seed_(TrainingSampleSeed(config.seed)),
+      envs_(config.envs),
+      total_rounds_((config.episodes + envs_ - 1) / envs_),
+      noise_rng_(envs_),
+      ou_(envs_),
+      active_(envs_),
+      steps_(envs_),
+      prev_(envs_),
+      windows_(envs_, NStepWindow(config.n_step, config.gamma, obs_size_, kActSize)),
+      returns_(envs_),
+      pilot_steps_(envs_),
+      column_(envs_) {}
+
+void Trainer::SetUp() {
+  if (options_.resume) {
+    if (!std::filesystem::exists(checkpoint_path_))
+      throw common::InputError(checkpoint_path_ + ": --resume but there is no checkpoint");
+    LoadCheckpoint();
+  } else if (!options_.init_policy.empty()) {
+    InitFromPolicy();
+  }
+}
+
+void Trainer::LoadCheckpoint() {
+  const std::string& path = checkpoint_path_;
   BinaryReader r(path, kCheckpointVersion);
   const std::string described = r.String();
-  if (WithoutEpisodes(described) != WithoutEpisodes(DescribeConfig(c)))
+  if (WithoutEpisodes(described) != WithoutEpisodes(DescribeConfig(config_)))
     throw common::InputError(path + ": --resume with a different training config: " +
-                             FirstDifference(WithoutEpisodes(described), WithoutEpisodes(DescribeConfig(c))));
+                             FirstDifference(WithoutEpisodes(described), WithoutEpisodes(DescribeConfig(config_))));
   const auto n_scen = r.Pod<std::uint64_t>();
   std::vector<std::string> scen;
   for (std::uint64_t i = 0; i < n_scen && i < 4096; ++i) scen.push_back(r.String());
-  if (scen != o.scenarios)
+  if (scen != options_.scenarios)
     throw common::InputError(path + ": --resume with different scenario files than the checkpoint's");
-  st->round = r.Pod<long long>();
-  st->env_steps = r.Pod<long long>();
-  st->update_credit = r.Pod<double>();
-  st->wall_s = r.Pod<double>();
-  st->best_success = r.Pod<double>();
-  st->best_return = r.Pod<double>();
-  agent->ForEachState([&](float* d, size_t n) { r.Floats(d, n, "network state"); },
+  state_.round = r.Pod<long long>();
+  state_.env_steps = r.Pod<long long>();
+  state_.update_credit = r.Pod<double>();
+  state_.wall_s = r.Pod<double>();
+  state_.best_success = r.Pod<double>();
+  state_.best_return = r.Pod<double>();
+  agent_.ForEachState([&](float* d, size_t n) { r.Floats(d, n, "network state"); },
                       [&](long long& v) { v = r.Pod<long long>(); });
-  agent->rng().set_state(r.Pod<Rng::State>());
-  norm->count() = r.Pod<long long>();
+  agent_.rng().set_state(r.Pod<Rng::State>());
+  norm_.count() = r.Pod<long long>();
   const auto n = r.Pod<std::uint64_t>();
-  if (n != static_cast<std::uint64_t>(norm->mean_d().size()))
+  if (n != static_cast<std::uint64_t>(norm_.mean_d().size()))
     throw common::InputError(path + ": normaliser size (" + std::to_string(n) + ") differs from the observation's");
   for (std::uint64_t i = 0; i < n; ++i) {
-    norm->mean_d()[i] = r.Pod<double>();
-    norm->m2()[i] = r.Pod<double>();
+    norm_.mean_d()[i] = r.Pod<double>();
+    norm_.m2()[i] = r.Pod<double>();
   }
-  norm->SyncFloat();
-  buf->next_index() = r.Pod<int>();
-  buf->size_ref() = r.Pod<int>();
-  if (buf->size() < 0 || buf->size() > buf->capacity() || buf->next_index() < 0 || buf->next_index() >= buf->capacity())
+  norm_.SyncFloat();
+  buffer_.next_index() = r.Pod<int>();
+  buffer_.size_ref() = r.Pod<int>();
+  if (buffer_.size() < 0 || buffer_.size() > buffer_.capacity() || buffer_.next_index() < 0 ||
+      buffer_.next_index() >= buffer_.capacity())
     throw common::InputError(path + ": replay buffer indices out of range");
-  const size_t cols = static_cast<size_t>(buf->size());
-  r.Floats(buf->states().data(), cols * buf->obs_size(), "replay states");
-  r.Floats(buf->actions().data(), cols * buf->act_size(), "replay actions");
-  r.Floats(buf->rewards().data(), cols, "replay rewards");
-  r.Floats(buf->next_states().data(), cols * buf->obs_size(), "replay next states");
-  r.Floats(buf->terminals().data(), cols, "replay terminals");
+  const size_t cols = static_cast<size_t>(buffer_.size());
+  r.Floats(buffer_.states().data(), cols * buffer_.obs_size(), "replay states");
+  r.Floats(buffer_.actions().data(), cols * buffer_.act_size(), "replay actions");
+  r.Floats(buffer_.rewards().data(), cols, "replay rewards");
+  r.Floats(buffer_.next_states().data(), cols * buffer_.obs_size(), "replay next states");
+  r.Floats(buffer_.terminals().data(), cols, "replay terminals");
   const auto rows = r.Pod<std::uint64_t>();
-  st->records.clear();
+  state_.records.clear();
   for (std::uint64_t i = 0; i < rows; ++i) {
     EpisodeRecord e;
-    e.episode = r.Pod<long long>();
-    e.scenario = r.Pod<int>();
-    e.episode_return = r.Pod<double>();
-    e.steps = r.Pod<int>();
-    e.end = r.String();
-    e.success = r.Pod<bool>();
-    e.touchdown_distance = r.Pod<double>();
-    e.env_steps = r.Pod<long long>();
-    e.updates = r.Pod<long long>();
-    e.wall_s = r.Pod<double>();
-    e.critic_loss = r.Pod<float>();
-    st->records.push_back(std::move(e));
+    e.Serialize(&r);
+    state_.records.push_back(std::move(e));
   }
   if (!r.AtEnd()) throw common::InputError(path + ": trailing bytes after the checkpoint's records");
 }
 
-Policy MakePolicy(const Agent& agent, const Normaliser& norm, ObservationKind kind, const TrainConfig& c,
-                  const TrainOptions& o, const RunState& st) {
+void Trainer::InitFromPolicy() {
+  const std::string& path = options_.init_policy;
+  const Policy init = LoadPolicy(path);
+  if (init.observation != kind_)
+    throw common::InputError(path + ": observation (" + ObservationKindName(init.observation) +
+                             ") must be the run's (" + ObservationKindName(kind_) + ")");
+  if (init.base != base_)
+    throw common::InputError(path + ": base_pilot (" + BasePilotName(init.base.pilot) + ", residual_scale " +
+                             std::to_string(init.base.residual_scale) + ") must be the run's (" + config_.base_pilot +
+                             ", " + std::to_string(config_.residual_scale) + ")");
+  try {
+    agent_.InitActor(init.actor);
+  } catch (const std::invalid_argument&) {
+    throw common::InputError(path + ": actor layers must match the run's actor_hidden (" +
+                             std::to_string(config_.actor_hidden.size()) + " hidden layers)");
+  }
+  norm_.Set(init.obs_mean, init.obs_scale, init.obs_clip);
+}
+
+TrainResult Trainer::Run() {
+  t_start_ = Clock::now();
+  wall_before_ = state_.wall_s;
+  env_steps0_ = state_.env_steps;
+  updates0_ = agent_.updates();
+  last_progress_ = Clock::now();
+  while (!Finished() && !OutOfTime()) {
+    ResetRound();
+    PlayRound();
+    RecordRound();
+    const bool checkpoint = CheckpointDue();
+    const std::string validation = checkpoint ? Checkpoint() : std::string();
+    Report(checkpoint, validation);
+  }
+  return Result();
+}
+
+bool Trainer::OutOfTime() const {
+  return options_.max_wall_seconds > 0 && Since(t_start_) >= options_.max_wall_seconds;
+}
+
+void Trainer::ResetRound() {
+  // Reset: episode e of the run is episode e of scenario file e mod count.
+  first_ = state_.round * envs_;
+  const auto t0 = Clock::now();
+  pool_.ForEach({}, [&](int i, LandingEnv& env) {
+    const long long e = first_ + i;
+    env.Reset(static_cast<int>(e % scenario_count_), sample_seed_, static_cast<std::uint64_t>(e));
+  });
+  result_.env_seconds += Since(t0);
+  for (int i = 0; i < envs_; ++i) {
+    noise_rng_[i].Seed(common::Mix64(config_.seed) ^ common::Mix64(static_cast<std::uint64_t>(first_ + i) + 1));
+    ou_[i].setZero();
+    active_[i] = !pool_.env(i).done();
+    returns_[i] = 0.0;
+    windows_[i].Clear();
+    pilot_steps_[i] = 0;
+  }
+  loss_sum_ = 0.0;
+  loss_count_ = 0;
+}
+
+void Trainer::PlayRound() {
+  for (;;) {
+    const int count = AssignColumns();
+    if (count == 0) break;
+    Act(count);
+    StepEnvironments();
+    StoreTransitions(count);
+    Update(count);
+  }
+}
+
+/// Gives each active environment its column in the batch; returns how many are active.
+int Trainer::AssignColumns() {
+  int count = 0;
+  for (int i = 0; i < envs_; ++i)
+    if (active_[i]) column_[i] = count++;
+  return count;
+}
+
+/// Actions for the active environments, in one batch.
+void Trainer::Act(int count) {
+  const auto t0 = Clock::now();
+  obs_batch_.resize(obs_size_, count);
+  for (int i = 0; i < envs_; ++i)
+    if (active_[i]) obs_batch_.col(column_[i]) = pool_.env(i).observation();
+  const bool random = state_.env_steps < config_.start_steps;
+  // Demonstration rounds: the PID baseline flies (with the exploration noise), the learner learns
+  // from its transitions off-policy.
+  const bool demo = first_ < config_.demo_episodes;
+  ChooseActions(count, random, demo);
+  Explore(random, demo);
+  for (int i = 0; i < envs_; ++i)
+    if (active_[i]) prev_[i] = pool_.env(i).observation();
+  result_.act_seconds += Since(t0);
+}
+
+/// The actions before exploration: the demonstrator's, the actor's or (random) none yet.
+void Trainer::ChooseActions(int count, bool random, bool demo) {
+  if (demo) {
+    actions_.resize(kActSize, count);
+    for (int i = 0; i < envs_; ++i)
+      if (active_[i]) {
+        // Element by element: GCC 12 reports a false array-bounds warning on the vector copy.
+        const Eigen::Vector2f d = pool_.env(i).DemoAction();
+        actions_(0, column_[i]) = d.x();
+        actions_(1, column_[i]) = d.y();
+      }
+  } else if (!random) {
+    Eigen::MatrixXf normed = obs_batch_;
+    norm_.Apply(&normed);
+    agent_.Act(normed, &actions_);
+  } else {
+    actions_.resize(kActSize, count);
+  }
+}
+
+/// Uniform random actions (before start_steps) or the exploration noise added, then clipped to [-1, 1].
+void Trainer::Explore(bool random, bool demo) {
+  for (int i = 0; i < envs_; ++i) {
+    if (!active_[i]) continue;
+    auto a = actions_.col(column_[i]);
+    if (random && !demo) {
+      for (int k = 0; k < kActSize; ++k) a[k] = static_cast<float>(noise_rng_[i].Uniform(-1.0, 1.0));
+    } else if (config_.exploration == Exploration::kGaussian) {
+      for (int k = 0; k < kActSize; ++k)
+        a[k] += config_.exploration_sigma * static_cast<float>(noise_rng_[i].Normal());
+    } else {
+      for (int k = 0; k < kActSize; ++k) {
+        ou_[i][k] +=
+            -config_.ou_theta * ou_[i][k] + config_.exploration_sigma * static_cast<float>(noise_rng_[i].Normal());
+        a[k] += ou_[i][k];
+      }
+    }
+    a = a.cwiseMax(-1.0f).cwiseMin(1.0f);
+  }
+}
+
+/// Steps the active environments, each on its thread.
+void Trainer::StepEnvironments() {
+  const auto t0 = Clock::now();
+  pool_.ForEach(active_, [&](int i, LandingEnv& env) { steps_[i] = env.Step(actions_.col(column_[i])); });
+  result_.env_seconds += Since(t0);
+}
+
+/// Stores the transitions in environment order; finished episodes leave the round.
+void Trainer::StoreTransitions(int count) {
+  for (int i = 0; i < envs_; ++i) {
+    if (!active_[i]) continue;
+    const LandingEnv& env = pool_.env(i);
+    // The learner's reward: eq. (11), plus lost_penalty when the pad left the view (the metrics keep
+    // eq. (11)'s return).
+    const bool lost = steps_[i].terminal && env.outcome().reason == engine::EndReason::kTargetLost;
+    const float learner_reward = steps_[i].reward + (lost ? config_.lost_penalty : 0.0f);
+    windows_[i].Push(prev_[i], actions_.col(column_[i]), learner_reward, env.observation(), steps_[i].terminal,
+                     steps_[i].truncated, &buffer_);
+    if (config_.running_normalisation) norm_.Update(prev_[i]);
+    returns_[i] += steps_[i].reward;
+    ++pilot_steps_[i];
+    if (steps_[i].done()) active_[i] = 0;
+  }
+  state_.env_steps += count;
+}
+
+/// Gradient steps: updates_per_step per environment step, once the buffer holds update_after.
+void Trainer::Update(int count) {
+  const auto t0 = Clock::now();
+  state_.update_credit += config_.updates_per_step * count;
+  while (state_.update_credit >= 1.0 && buffer_.size() >= config_.update_after) {
+    loss_sum_ += agent_.Update(buffer_, norm_).critic_loss;
+    ++loss_count_;
+    state_.update_credit -= 1.0;
+  }
+  if (buffer_.size() < config_.update_after) state_.update_credit = std::min(state_.update_credit, 1.0);
+  result_.update_seconds += Since(t0);
+}
+
+/// Records the round's episodes.
+void Trainer::RecordRound() {
+  state_.wall_s = wall_before_ + Since(t_start_);
+  for (int i = 0; i < envs_; ++i) {
+    const engine::UavOutcome& out = pool_.env(i).outcome();
+    EpisodeRecord r;
+    r.episode = first_ + i;
+    r.scenario = static_cast<int>((first_ + i) % scenario_count_);
+    r.episode_return = returns_[i];
+    r.steps = pilot_steps_[i];
+    r.end = engine::EndReasonName(out.reason);
+    r.success = out.touched_down && out.touchdown.success;
+    r.touchdown_distance = out.touched_down ? out.touchdown.distance : -1.0;
+    r.env_steps = state_.env_steps;
+    r.updates = agent_.updates();
+    r.wall_s = state_.wall_s;
+    r.critic_loss = loss_count_ ? static_cast<float>(loss_sum_ / loss_count_) : 0.0f;
+    state_.records.push_back(r);
+  }
+  ++state_.round;
+}
+
+/// At the end, every checkpoint_every episodes and when the wall time is up.
+bool Trainer::CheckpointDue() const {
+  const long long done = EpisodesDone();
+  return Finished() || (done / config_.checkpoint_every) != ((done - envs_) / config_.checkpoint_every) ||
+         OutOfTime();
+}
+
+/// Saves last.yaml, policy.yaml (when the best so far), checkpoint.bin and metrics.csv; returns the
+/// validation's progress text ("" without validation).
+std::string Trainer::Checkpoint() {
+  // The latest policy; validated, it replaces policy.yaml when it is the best so far.
+  const Policy latest = LatestPolicy();
+  SavePolicy(latest, last_path_);
+  std::string validation;
+  bool best = config_.validate_episodes == 0;
+  if (config_.validate_episodes > 0) best = ValidateLatest(latest, &validation);
+  if (best) SavePolicy(latest, policy_path_);
+  SaveCheckpoint();
+  WriteMetrics(metrics_path_, state_.records, config_, options_);
+  return validation;
+}
+
+/// Validates `latest`; true (and it becomes the best) when it beats the best so far on success rate,
+/// then on return. `line`: the progress text.
+bool Trainer::ValidateLatest(const Policy& latest, std::string* line) {
+  const auto t0 = Clock::now();
+  const auto [success, ret] = ValidatePolicy(latest, config_, options_);
+  result_.validate_seconds += Since(t0);
+  const bool best = success > state_.best_success || (success == state_.best_success && ret > state_.best_return);
+  char b[96];
+  std::snprintf(b, sizeof(b), "  validation %.0f%% return %.1f%s", 100 * success, ret, best ? " (best)" : "");
+  *line = b;
+  if (best) {
+    state_.best_success = success;
+    state_.best_return = ret;
+  }
+  return best;
+}
+
+void Trainer::SaveCheckpoint() {
+  BinaryWriter w;
+  w.String(DescribeConfig(config_));
+  w.Pod(static_cast<std::uint64_t>(options_.scenarios.size()));
+  for (const auto& s : options_.scenarios) w.String(s);
+  w.Pod(state_.round);
+  w.Pod(state_.env_steps);
+  w.Pod(state_.update_credit);
+  w.Pod(state_.wall_s);
+  w.Pod(state_.best_success);
+  w.Pod(state_.best_return);
+  agent_.ForEachState([&](float* d, size_t n) { w.Floats(d, n); }, [&](long long& v) { w.Pod(v); });
+  WriteRngState(&w, agent_.rng().state());
+  w.Pod(norm_.count());
+  w.Pod(static_cast<std::uint64_t>(norm_.mean_d().size()));
+  for (Eigen::Index i = 0; i < norm_.mean_d().size(); ++i) {
+    w.Pod(norm_.mean_d()[i]);
+    w.Pod(norm_.m2()[i]);
+  }
+  w.Pod(buffer_.next_index());
+  w.Pod(buffer_.size_ref());
+  const size_t cols = static_cast<size_t>(buffer_.size());
+  w.Floats(buffer_.states().data(), cols * buffer_.obs_size());
+  w.Floats(buffer_.actions().data(), cols * buffer_.act_size());
+  w.Floats(buffer_.rewards().data(), cols);
+  w.Floats(buffer_.next_states().data(), cols * buffer_.obs_size());
+  w.Floats(buffer_.terminals().data(), cols);
+  w.Pod(static_cast<std::uint64_t>(state_.records.size()));
+  for (const auto& r : state_.records) VisitForWriting(r, &w);
+  w.Commit(checkpoint_path_, kCheckpointVersion);
+}
+
+Policy Trainer::LatestPolicy() const {
   Policy p;
-  p.observation = kind;
-  p.base = {BasePilotFromName(c.base_pilot), c.residual_scale};
-  p.actor = agent.actor();
-  p.obs_mean = norm.mean();
-  p.obs_scale = norm.scale();
-  p.obs_clip = norm.clip();
-  p.config_yaml = DescribeConfig(c);
-  p.scenarios = o.scenarios;
-  p.episodes = static_cast<long long>(st.records.size());
-  p.seed = c.seed;
-  p.revision = o.revision;
-  p.wall_s = st.wall_s;
+  p.observation = kind_;
+  p.base = base_;
+  p.actor = agent_.actor();
+  p.obs_mean = norm_.mean();
+  p.obs_scale = norm_.scale();
+  p.obs_clip = norm_.clip();
+  p.config_yaml = DescribeConfig(config_);
+  p.scenarios = options_.scenarios;
+  p.episodes = static_cast<long long>(state_.records.size());
+  p.seed = config_.seed;
+  p.revision = options_.revision;
+  p.wall_s = state_.wall_s;
   return p;
+}
+
+/// A progress line every few seconds, at the end and after each validation: rates and the last 50 episodes.
+void Trainer::Report(bool checkpoint, const std::string& validation) {
+  if (!options_.progress || !(Since(last_progress_) >= 5.0 || Finished() || !validation.empty())) return;
+  last_progress_ = Clock::now();
+  const auto& records = state_.records;
+  const size_t window = std::min<size_t>(records.size(), 50);
+  double ret = 0.0;
+  int succ = 0;
+  for (size_t k = records.size() - window; k < records.size(); ++k) {
+    ret += records[k].episode_return;
+    succ += records[k].success;
+  }
+  const double elapsed = Since(t_start_);
+  char line[256];
+  std::snprintf(line, sizeof(line),
+                "episode %6lld/%lld  env steps %8lld (%5.0f/s)  updates %8lld (%5.0f/s)  return %7.1f  "
+                "success %3.0f%% (last %zu)  loss %.4f%s%s",
+                EpisodesDone(), total_rounds_ * envs_, state_.env_steps, (state_.env_steps - env_steps0_) / elapsed,
+                agent_.updates(), (agent_.updates() - updates0_) / elapsed, window ? ret / window : 0.0,
+                window ? 100.0 * succ / window : 0.0, window, loss_count_ ? loss_sum_ / loss_count_ : 0.0,
+                checkpoint ? "  [checkpoint]" : "", validation.c_str());
+  options_.progress(line);
+}
+
+TrainResult Trainer::Result() const {
+  TrainResult result = result_;
+  result.wall_s = Since(t_start_);
+  result.episodes = state_.records;
+  result.env_steps = state_.env_steps;
+  result.updates = agent_.updates();
+  result.finished = Finished();
+  result.policy_path = policy_path_;
+  return result;
 }
 
 }  // namespace
 
-TrainResult Train(const TrainConfig& config_in, const TrainOptions& o) {
-  TrainConfig c = config_in;
-  Validate(c);
-  if (o.out_dir.empty()) throw common::InputError("--out must name a folder");
-  std::filesystem::create_directories(o.out_dir);
-  const std::string ckpt = (std::filesystem::path(o.out_dir) / "checkpoint.bin").string();
-  const std::string metrics = (std::filesystem::path(o.out_dir) / "metrics.csv").string();
-  const std::string policy_path = (std::filesystem::path(o.out_dir) / "policy.yaml").string();
-  const std::string last_path = (std::filesystem::path(o.out_dir) / "last.yaml").string();
-  common::WriteFileAtomic((std::filesystem::path(o.out_dir) / "config.yaml").string(), DescribeConfig(c));
-
-  const BaseSpec base = {BasePilotFromName(c.base_pilot), c.residual_scale};
-  EnvPool pool(c.envs, o.scenarios, ObservationKindFromName(c.observation), o.threads, base);
-  const ObservationKind kind = pool.env(0).observation_kind();
-  const int obs_size = pool.env(0).observation_size(), act_size = 2;
-  const int scen_count = pool.env(0).scenario_count();
-  Agent agent(obs_size, act_size, c, common::Mix64(c.seed));
-  ReplayBuffer buffer(c.buffer_capacity, obs_size, act_size);
-  Normaliser norm(obs_size);
-  RunState st;
-  if (o.resume) {
-    if (!std::filesystem::exists(ckpt)) throw common::InputError(ckpt + ": --resume but there is no checkpoint");
-    LoadCheckpoint(ckpt, c, o, &st, &agent, &norm, &buffer);
-  } else if (!o.init_policy.empty()) {
-    const Policy init = LoadPolicy(o.init_policy);
-    if (init.observation != kind)
-      throw common::InputError(o.init_policy + ": observation (" + ObservationKindName(init.observation) +
-                               ") must be the run's (" + ObservationKindName(kind) + ")");
-    if (init.base != base)
-      throw common::InputError(o.init_policy + ": base_pilot (" + BasePilotName(init.base.pilot) + ", residual_scale " +
-                               std::to_string(init.base.residual_scale) + ") must be the run's (" + c.base_pilot +
-                               ", " + std::to_string(c.residual_scale) + ")");
-    try {
-      agent.InitActor(init.actor);
-    } catch (const std::invalid_argument&) {
-      throw common::InputError(o.init_policy + ": actor layers must match the run's actor_hidden (" +
-                               std::to_string(c.actor_hidden.size()) + " hidden layers)");
-    }
-    norm.Set(init.obs_mean, init.obs_scale, init.obs_clip);
-  }
-
-  TrainResult result;
-  const auto t_start = Clock::now();
-  const double wall_before = st.wall_s;
-  const long long env_steps0 = st.env_steps, updates0 = agent.updates();
-  const std::uint64_t sample_seed = TrainingSampleSeed(c.seed);
-  const int n = c.envs;
-  const long long total_rounds = (c.episodes + n - 1) / n;
-
-  // Round workspace.
-  std::vector<Rng> noise_rng(n);
-  std::vector<Eigen::Vector2f> ou(n);
-  std::vector<char> active(n);
-  std::vector<EnvStep> steps(n);
-  std::vector<Eigen::VectorXf> prev(n);
-  std::vector<NStepWindow> windows(n, NStepWindow(c.n_step, c.gamma, obs_size, act_size));
-  std::vector<double> returns(n);
-  std::vector<int> pilot_steps(n);
-  std::vector<int> column(n);
-  Eigen::MatrixXf obs_batch, actions;
-  auto last_progress = Clock::now();
-
-  while (st.round < total_rounds) {
-    if (o.max_wall_seconds > 0 && Since(t_start) >= o.max_wall_seconds) break;
-    // Reset: episode e of the run is episode e of scenario file e mod count.
-    const long long first = st.round * n;
-    auto tr = Clock::now();
-    pool.ForEach({}, [&](int i, LandingEnv& env) {
-      const long long e = first + i;
-      env.Reset(static_cast<int>(e % scen_count), sample_seed, static_cast<std::uint64_t>(e));
-    });
-    result.env_seconds += Since(tr);
-    for (int i = 0; i < n; ++i) {
-      noise_rng[i].Seed(common::Mix64(c.seed) ^ common::Mix64(static_cast<std::uint64_t>(first + i) + 1));
-      ou[i].setZero();
-      active[i] = !pool.env(i).done();
-      returns[i] = 0.0;
-      windows[i].Clear();
-      pilot_steps[i] = 0;
-    }
-    double loss_sum = 0.0;
-    long long loss_count = 0;
-    for (;;) {
-      int count = 0;
-      for (int i = 0; i < n; ++i)
-        if (active[i]) column[i] = count++;
-      if (count == 0) break;
-      // Actions for the active environments, in one batch.
-      auto ta = Clock::now();
-      obs_batch.resize(obs_size, count);
-      for (int i = 0; i < n; ++i)
-        if (active[i]) obs_batch.col(column[i]) = pool.env(i).observation();
-      const bool random = st.env_steps < c.start_steps;
-      // Demonstration rounds: the PID baseline flies (with the exploration noise), the learner learns
-      // from its transitions off-policy.
-      const bool demo = first < c.demo_episodes;
-      if (demo) {
-        actions.resize(act_size, count);
-        for (int i = 0; i < n; ++i)
-          if (active[i]) {
-            // Element by element: GCC 12 reports a false array-bounds warning on the vector copy.
-            const Eigen::Vector2f d = pool.env(i).DemoAction();
-            actions(0, column[i]) = d.x();
-            actions(1, column[i]) = d.y();
-          }
-      } else if (!random) {
-        Eigen::MatrixXf normed = obs_batch;
-        norm.Apply(&normed);
-        agent.Act(normed, &actions);
-      } else {
-        actions.resize(act_size, count);
-      }
-      for (int i = 0; i < n; ++i) {
-        if (!active[i]) continue;
-        auto a = actions.col(column[i]);
-        if (random && !demo) {
-          for (int k = 0; k < act_size; ++k) a[k] = static_cast<float>(noise_rng[i].Uniform(-1.0, 1.0));
-        } else if (c.exploration == Exploration::kGaussian) {
-          for (int k = 0; k < act_size; ++k) a[k] += c.exploration_sigma * static_cast<float>(noise_rng[i].Normal());
-        } else {
-          for (int k = 0; k < act_size; ++k) {
-            ou[i][k] += -c.ou_theta * ou[i][k] + c.exploration_sigma * static_cast<float>(noise_rng[i].Normal());
-            a[k] += ou[i][k];
-          }
-        }
-        a = a.cwiseMax(-1.0f).cwiseMin(1.0f);
-        prev[i] = pool.env(i).observation();
-      }
-      result.act_seconds += Since(ta);
-      // Step them, each on its thread.
-      auto te = Clock::now();
-      pool.ForEach(active, [&](int i, LandingEnv& env) { steps[i] = env.Step(actions.col(column[i])); });
-      result.env_seconds += Since(te);
-      // Store in environment order; finished episodes leave the round.
-      for (int i = 0; i < n; ++i) {
-        if (!active[i]) continue;
-        const LandingEnv& env = pool.env(i);
-        // The learner's reward: eq. (11), plus lost_penalty when the pad left the view (the metrics keep
-        // eq. (11)'s return).
-        const bool lost = steps[i].terminal && env.outcome().reason == engine::EndReason::kTargetLost;
-        const float learner_reward = steps[i].reward + (lost ? c.lost_penalty : 0.0f);
-        windows[i].Push(prev[i], actions.col(column[i]), learner_reward, env.observation(), steps[i].terminal,
-                        steps[i].truncated, &buffer);
-        if (c.running_normalisation) norm.Update(prev[i]);
-        returns[i] += steps[i].reward;
-        ++pilot_steps[i];
-        if (steps[i].done()) active[i] = 0;
-      }
-      st.env_steps += count;
-      // Gradient steps.
-      auto tu = Clock::now();
-      st.update_credit += c.updates_per_step * count;
-      while (st.update_credit >= 1.0 && buffer.size() >= c.update_after) {
-        loss_sum += agent.Update(buffer, norm).critic_loss;
-        ++loss_count;
-        st.update_credit -= 1.0;
-      }
-      if (buffer.size() < c.update_after) st.update_credit = std::min(st.update_credit, 1.0);
-      result.update_seconds += Since(tu);
-    }
-    // Record the round's episodes.
-    st.wall_s = wall_before + Since(t_start);
-    for (int i = 0; i < n; ++i) {
-      const engine::UavOutcome& out = pool.env(i).outcome();
-      EpisodeRecord r;
-      r.episode = first + i;
-      r.scenario = static_cast<int>((first + i) % scen_count);
-      r.episode_return = returns[i];
-      r.steps = pilot_steps[i];
-      r.end = engine::EndReasonName(out.reason);
-      r.success = out.touched_down && out.touchdown.success;
-      r.touchdown_distance = out.touched_down ? out.touchdown.distance : -1.0;
-      r.env_steps = st.env_steps;
-      r.updates = agent.updates();
-      r.wall_s = st.wall_s;
-      r.critic_loss = loss_count ? static_cast<float>(loss_sum / loss_count) : 0.0f;
-      st.records.push_back(r);
-    }
-    ++st.round;
-    const long long done = st.round * n;
-    const bool finished = st.round >= total_rounds;
-    const bool checkpoint = finished || (done / c.checkpoint_every) != ((done - n) / c.checkpoint_every) ||
-                            (o.max_wall_seconds > 0 && Since(t_start) >= o.max_wall_seconds);
-    std::string validation;
-    if (checkpoint) {
-      // The latest policy; validated, it replaces policy.yaml when it is the best so far.
-      const Policy latest = MakePolicy(agent, norm, kind, c, o, st);
-      SavePolicy(latest, last_path);
-      bool best = c.validate_episodes == 0;
-      if (c.validate_episodes > 0) {
-        const auto tv = Clock::now();
-        const auto [success, ret] = ValidatePolicy(latest, c, o);
-        result.validate_seconds += Since(tv);
-        best = success > st.best_success || (success == st.best_success && ret > st.best_return);
-        char b[96];
-        std::snprintf(b, sizeof(b), "  validation %.0f%% return %.1f%s", 100 * success, ret, best ? " (best)" : "");
-        validation = b;
-        if (best) {
-          st.best_success = success;
-          st.best_return = ret;
-        }
-      }
-      if (best) SavePolicy(latest, policy_path);
-      SaveCheckpoint(ckpt, c, o, st, agent, norm, buffer);
-      WriteMetrics(metrics, st.records, c, o);
-    }
-    if (o.progress && (Since(last_progress) >= 5.0 || finished || !validation.empty())) {
-      last_progress = Clock::now();
-      const size_t window = std::min<size_t>(st.records.size(), 50);
-      double ret = 0.0;
-      int succ = 0;
-      for (size_t k = st.records.size() - window; k < st.records.size(); ++k) {
-        ret += st.records[k].episode_return;
-        succ += st.records[k].success;
-      }
-      const double elapsed = Since(t_start);
-      char line[256];
-      std::snprintf(line, sizeof(line),
-                    "episode %6lld/%lld  env steps %8lld (%5.0f/s)  updates %8lld (%5.0f/s)  return %7.1f  "
-                    "success %3.0f%% (last %zu)  loss %.4f%s%s",
-                    done, total_rounds * n, st.env_steps, (st.env_steps - env_steps0) / elapsed, agent.updates(),
-                    (agent.updates() - updates0) / elapsed,
-                    window ? ret / window : 0.0, window ? 100.0 * succ / window : 0.0, window,
-                    loss_count ? loss_sum / loss_count : 0.0, checkpoint ? "  [checkpoint]" : "", validation.c_str());
-      o.progress(line);
-    }
-  }
-  result.wall_s = Since(t_start);
-  result.episodes = st.records;
-  result.env_steps = st.env_steps;
-  result.updates = agent.updates();
-  result.finished = st.round >= total_rounds;
-  result.policy_path = policy_path;
-  return result;
+TrainResult Train(const TrainConfig& config, const TrainOptions& options) {
+  Validate(config);
+  PrepareOutFolder(config, options);
+  Trainer trainer(config, options);
+  trainer.SetUp();
+  return trainer.Run();
 }
 
 std::vector<EpisodeRecord> ReadMetrics(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw common::InputError(path + ": cannot read the metrics file");
+  FieldCounter fields;
+  EpisodeRecord().Serialize(&fields);
   std::vector<EpisodeRecord> rows;
   std::string line;
   int lineno = 0;
@@ -475,25 +727,13 @@ std::vector<EpisodeRecord> ReadMetrics(const std::string& path) {
       header = true;
       continue;
     }
+    const std::string where = path + ":" + std::to_string(lineno);
     const auto f = common::SplitCsvLine(line);
-    if (f.size() != 11) throw common::InputError(path + ":" + std::to_string(lineno) + ": a row needs 11 fields");
+    if (f.size() != fields.count())
+      throw common::InputError(where + ": a row needs " + std::to_string(fields.count()) + " fields");
     EpisodeRecord r;
-    double v[11];
-    for (int k = 0; k < 11; ++k)
-      if (k != 4 && !common::ParseDouble(f[k], &v[k]))
-        throw common::InputError(path + ":" + std::to_string(lineno) + ": field " + std::to_string(k + 1) + " (" +
-                                 f[k] + ") must be a number");
-    r.episode = static_cast<long long>(v[0]);
-    r.scenario = static_cast<int>(v[1]);
-    r.episode_return = v[2];
-    r.steps = static_cast<int>(v[3]);
-    r.end = f[4];
-    r.success = v[5] != 0.0;
-    r.touchdown_distance = v[6];
-    r.env_steps = static_cast<long long>(v[7]);
-    r.updates = static_cast<long long>(v[8]);
-    r.wall_s = v[9];
-    r.critic_loss = static_cast<float>(v[10]);
+    CsvRowReader reader(f, where);
+    r.Serialize(&reader);
     rows.push_back(r);
   }
   return rows;

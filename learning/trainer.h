@@ -27,8 +27,26 @@ struct TrainOptions {
   std::function<void(const std::string&)> progress;
 };
 
-/// One finished training episode (a row of metrics.csv).
+/// One finished training episode (a row of metrics.csv, a record of checkpoint.bin).
 struct EpisodeRecord {
+  /// The one list of the fields, in file order, with metrics.csv's column names: the CSV header, row
+  /// writer and reader and the checkpoint's record writer and reader all visit it, so a new field is
+  /// one line here (appended to the binary records it changes the checkpoint layout: bump its version).
+  template <class Archive>
+  void Serialize(Archive* a) {
+    a->Visit("episode", &episode);
+    a->Visit("scenario", &scenario);
+    a->Visit("return", &episode_return);
+    a->Visit("steps", &steps);
+    a->Visit("end", &end);
+    a->Visit("success", &success);
+    a->Visit("touchdown_distance", &touchdown_distance);
+    a->Visit("env_steps", &env_steps);
+    a->Visit("updates", &updates);
+    a->Visit("wall_s", &wall_s);
+    a->Visit("critic_loss", &critic_loss);
+  }
+
   long long episode = 0;
   int scenario = 0;
   double episode_return = 0.0;  ///< sum of eq. (11) rewards

@@ -134,6 +134,15 @@ TEST_CASE("Training is bit-identical for a seed, whatever the thread count", "[l
   REQUIRE(ra.episodes.size() == 8);
   CHECK(ra.updates > 0);
   CHECK(PolicyText(a / "policy.yaml") == PolicyText(b / "policy.yaml"));
+  // The columns (EpisodeRecord::Serialize's names, in its order) are the file format old runs have.
+  {
+    std::istringstream lines(Slurp(a / "metrics.csv"));
+    std::string comment, header;
+    std::getline(lines, comment);
+    std::getline(lines, header);
+    CHECK(header ==
+          "episode,scenario,return,steps,end,success,touchdown_distance,env_steps,updates,wall_s,critic_loss");
+  }
   // metrics.csv differs only in wall times: compare every other column.
   const auto ma = ReadMetrics((a / "metrics.csv").string()), mb = ReadMetrics((b / "metrics.csv").string());
   REQUIRE(ma.size() == mb.size());
