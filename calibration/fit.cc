@@ -17,6 +17,32 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+// The solver's stopping rules (ceres::Solver::Options).
+/// [1] stop when an iteration lowers the cost by less than this fraction of it
+constexpr double kFunctionTolerance = 1e-10;
+/// [1] stop when a step moves the scaled parameters by less than this fraction of their norm
+constexpr double kParameterTolerance = 1e-10;
+/// [1] stop when the largest component of the (projected) gradient falls below this, relative to its start
+constexpr double kGradientTolerance = 1e-12;
+
+// The judgement of the solution.
+/// [1] the covariance takes J^T J as rank-deficient where its reciprocal condition number is below this
+constexpr double kMinReciprocalConditionNumber = 1e-12;
+/// [1] a free parameter is named as part of the weakest direction where |its component| of the (unit)
+/// eigenvector exceeds this
+constexpr double kWeakDirectionComponent = 0.3;
+/// [1] the size a parameter's std is compared with is at least this fraction of its scale (for values near 0)
+constexpr double kMinSizeOfScale = 0.1;
+/// [1] a fitted value within this fraction of its scale of a bound has ended on it
+constexpr double kOnBoundOfScale = 1e-9;
+/// [1] |correlation| above which two free parameters are reported as strongly correlated
+constexpr double kStrongCorrelation = 0.95;
+/// [std] a fitted inertia that exceeds the sum of the other two by at most this many of its stds is put
+/// back on the flat-body limit rather than rejected
+constexpr double kFlatBodyTolerance = 3.0;
+/// [s] the plots' traces cover this much of the log from the first used sample
+constexpr double kTraceSeconds = 5.0;
+
 enum class Kind { kSpecificForce, kAngular, kMotor, kCommand };
 
 // Residual families of the report: the kinds, with a command window's residuals split into its
@@ -25,6 +51,14 @@ constexpr int kFamilies = 5;
 int Family(Kind kind, size_t residual) {
   if (kind != Kind::kCommand) return int(kind);
   return residual % 6 < 3 ? 3 : 4;
+}
+
+/// [unit of the family] the stated standard deviation of each family's residuals.
+using FamilySigmas = std::array<double, kFamilies>;
+
+FamilySigmas Sigmas(const CalibrationConfig& c) {
+  return {c.sigma_specific_force, c.sigma_angular_acceleration, c.sigma_rpm, c.sigma_specific_force,
+          c.sigma_angular_acceleration};
 }
 
 struct Block {
@@ -52,8 +86,17 @@ std::array<double, kParameterCount> InitialValues(const vehicles::MulticopterPar
   return p;
 }
 
+// The starting values, with a held motor_gain_down tied to motor_gain.
+std::array<double, kParameterCount> TiedInitialValues(const vehicles::MulticopterParams& v, const CalibrationConfig& c,
+                                                      bool tied) {
+  std::array<double, kParameterCount> p = InitialValues(v, c);
+  if (tied) p[kMotorGainDown] = p[kMotorGain];
+  return p;
+}
+
 // The unit each block is measured in: its starting magnitude, or a natural size where that is 0.
-std::array<double, kParameterCount> Scales(const std::array<double, kParameterCount>& p, const vehicles::MulticopterParams& v) {
+std::array<double, kParameterCount> Scales(const std::array<double, kParameterCount>& p,
+                                           const vehicles::MulticopterParams& v) {
   std::array<double, kParameterCount> s{};
   for (int id = 0; id < kParameterCount; ++id) s[id] = std::abs(p[id]);
   auto fallback = [&](int id, double value) {
@@ -69,6 +112,14 @@ std::array<double, kParameterCount> Scales(const std::array<double, kParameterCo
   return s;
 }
 
+// The values in units of their scales: what the solver moves.
+std::array<double, kParameterCount> Scaled(const std::array<double, kParameterCount>& p,
+                                           const std::array<double, kParameterCount>& scale) {
+  std::array<double, kParameterCount> x{};
+  for (int id = 0; id < kParameterCount; ++id) x[id] = p[id] / scale[id];
+  return x;
+}
+
 std::unique_ptr<ceres::LossFunction> MakeLoss(const RobustLoss& l) {
   switch (l.kind) {
     case RobustLoss::Kind::kHuber: return std::make_unique<ceres::HuberLoss>(l.scale);
@@ -76,6 +127,199 @@ std::unique_ptr<ceres::LossFunction> MakeLoss(const RobustLoss& l) {
     case RobustLoss::Kind::kNone: break;
   }
   return nullptr;
+}
+
+// A command window holds 2 (3-residual) groups a span where a one-step block holds one: its loss
+// acts on the whole block's norm, so its scale grows by sqrt(groups) to leave clean windows alone.
+RobustLoss WindowLoss(const RobustLoss& loss, const FitSamples& s) {
+  RobustLoss window_loss_spec = loss;
+  window_loss_spec.scale *= std::sqrt(2.0 * std::max(1, s.command_window_spans));
+  return window_loss_spec;
+}
+
+// One loss object shared by all blocks (not owned by the problem).
+ceres::Problem::Options ProblemOptions() {
+  ceres::Problem::Options po;
+  po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  return po;
+}
+
+// What the steps of Fit share: the inputs, the starting values and scales, the samples, and the Ceres
+// problem over the scaled values `x` (which it points into, so a FitProblem stays where it is built).
+struct FitProblem {
+  FitProblem(const logs::FlightData& d, const vehicles::MulticopterParams& v, const CalibrationConfig& c)
+      : data(d),
+        vehicle(v),
+        config(c),
+        specs(c.parameters),
+        tied(!c.parameters[kMotorGainDown].fit),
+        model(vehicles::Compile(v)),
+        n(model.RotorCount()),
+        initial(TiedInitialValues(v, c, tied)),
+        scale(Scales(initial, v)),
+        x(Scaled(initial, scale)),
+        s(PrepareSamples(d, model, c, initial)),
+        problem(ProblemOptions()),
+        loss(MakeLoss(c.loss)),
+        window_loss(MakeLoss(WindowLoss(c.loss, s))) {
+    blocks.reserve(2 * s.index.size() + s.window_start.size());
+  }
+  FitProblem(const FitProblem&) = delete;
+  FitProblem& operator=(const FitProblem&) = delete;
+
+  void Add(Kind kind, int sample, int slot, ceres::CostFunction* cost, std::vector<double*> params) {
+    problem.AddResidualBlock(cost, kind == Kind::kCommand ? window_loss.get() : loss.get(), params);
+    blocks.push_back({kind, sample, slot, cost, std::move(params)});
+  }
+
+  const logs::FlightData& data;
+  const vehicles::MulticopterParams& vehicle;
+  const CalibrationConfig& config;
+  const std::array<ParameterSpec, kParameterCount>& specs;
+  const bool tied;  ///< motor_gain_down held: one motor gain for both directions
+  const vehicles::MulticopterModel model;
+  const int n;  ///< rotors
+  const std::array<double, kParameterCount> initial;  ///< SI units
+  const std::array<double, kParameterCount> scale;    ///< SI units
+  std::array<double, kParameterCount> x;              ///< initial / scale, then what the solver made of it
+  const FitSamples s;
+  ceres::Problem problem;
+  const std::unique_ptr<ceres::LossFunction> loss;
+  const std::unique_ptr<ceres::LossFunction> window_loss;
+  std::vector<Block> blocks;
+  std::vector<double*> free_blocks;  ///< &x[id] of the fitted parameters, in FitResult::free order
+};
+
+// One specific-force and one angular-acceleration block per used sample (with measured rotor speeds).
+void AddOneStepBlocks(FitProblem* p) {
+  const FitSamples& s = p->s;
+  const CalibrationConfig& c = p->config;
+  const auto& scale = p->scale;
+  auto& x = p->x;
+  for (size_t j = 0; j < s.index.size(); ++j) {
+    const int k = s.index[j];
+    p->Add(Kind::kSpecificForce, k, static_cast<int>(j),
+           SpecificForceResidual::Create(s.sum_rpm2[j], s.v_B[j], s.f_meas[j], c.sigma_specific_force,
+                                         {scale[kKThrust], scale[kMass], scale[kDragX], scale[kDragY], scale[kDragZ]}),
+           {&x[kKThrust], &x[kMass], &x[kDragX], &x[kDragY], &x[kDragZ]});
+    p->Add(Kind::kAngular, k, static_cast<int>(j),
+           AngularAccelerationResidual::Create(
+               s.m_F[j], s.m_M[j], s.products[j], s.w_dot_meas[j], c.sigma_angular_acceleration,
+               {scale[kKThrust], scale[kKMoment], scale[kInertiaX], scale[kInertiaY], scale[kInertiaZ]}),
+           {&x[kKThrust], &x[kKMoment], &x[kInertiaX], &x[kInertiaY], &x[kInertiaZ]});
+  }
+}
+
+// Each rotor's moment per unit k_F and per unit k_M per rpm^2, through the vehicle's equations.
+void UnitRotorMoments(const vehicles::MulticopterModel& model, Eigen::Matrix<double, 3, Eigen::Dynamic>* a_F,
+                      Eigen::Matrix<double, 3, Eigen::Dynamic>* a_M) {
+  const int n = model.RotorCount();
+  vehicles::RigidBodyModel<double> unit_f = vehicles::RigidBodyModel<double>::FromModel(model), unit_m = unit_f;
+  unit_f.k_thrust = unit_m.k_moment = 1.0;
+  unit_f.k_moment = unit_m.k_thrust = 0.0;
+  a_F->resize(3, n);
+  a_M->resize(3, n);
+  for (int i = 0; i < n; ++i) {
+    const Eigen::VectorXd e = Eigen::VectorXd::Unit(n, i);
+    a_F->col(i) = vehicles::RotorWrench<double>(unit_f, e).moment_B;
+    a_M->col(i) = vehicles::RotorWrench<double>(unit_m, e).moment_B;
+  }
+}
+
+// One block per command window (without measured rotor speeds): the rotor speeds predicted from the
+// commands through the motor model drive the specific force and angular acceleration of its spans.
+void AddCommandWindowBlocks(FitProblem* p) {
+  const FitSamples& s = p->s;
+  const CalibrationConfig& c = p->config;
+  Eigen::Matrix<double, 3, Eigen::Dynamic> a_F, a_M;
+  UnitRotorMoments(p->model, &a_F, &a_M);
+  const int spans = s.command_window_spans, before = s.window_lead + s.command_warmup;
+  for (size_t w = 0; w < s.command_window_start.size(); ++w) {
+    const int start = s.command_window_start[w], first = s.command_window_first[w];
+    std::vector<Eigen::VectorXd> u(p->data.command.begin() + (start - before),
+                                   p->data.command.begin() + (start + 2 * s.half_span * spans));
+    std::vector<CommandSpan> sp;
+    for (int q = first; q < first + spans; ++q) sp.push_back({s.f_meas[q], s.w_dot_meas[q], s.v_B[q], s.products[q]});
+    std::vector<double*> params;
+    for (int id = 0; id < kParameterCount; ++id)
+      if (!(p->tied && id == kMotorGainDown)) params.push_back(&p->x[id]);
+    if (p->tied)
+      p->Add(Kind::kCommand, start, first,
+             TiedCommandWindowResidual::Create(std::move(u), std::move(sp), a_F, a_M, s.window_lead, s.command_warmup,
+                                               s.half_span, s.stats.dt, c.sigma_specific_force,
+                                               c.sigma_angular_acceleration, p->scale),
+             std::move(params));
+    else
+      p->Add(Kind::kCommand, start, first,
+             CommandWindowResidual::Create(std::move(u), std::move(sp), a_F, a_M, s.window_lead, s.command_warmup,
+                                           s.half_span, s.stats.dt, c.sigma_specific_force,
+                                           c.sigma_angular_acceleration, p->scale),
+             std::move(params));
+  }
+}
+
+// One block per motor window: the motor model run on the logged commands against the measured speeds.
+void AddMotorWindowBlocks(FitProblem* p) {
+  const FitSamples& s = p->s;
+  const auto& scale = p->scale;
+  auto& x = p->x;
+  const double dt = s.stats.dt, sigma = p->config.sigma_rpm;
+  const std::array<double, 6> motor_scales = {scale[kMotorGain], scale[kMotorGainDown], scale[kDelay],
+                                              scale[kCommandA0], scale[kCommandA1], scale[kCommandA2]};
+  for (int start : s.window_start) {
+    std::vector<Eigen::VectorXd> u(p->data.command.begin() + (start - s.window_lead),
+                                   p->data.command.begin() + (start + s.window_steps + 1));
+    std::vector<Eigen::VectorXd> w(p->data.rpm.begin() + start, p->data.rpm.begin() + (start + s.window_steps + 1));
+    if (p->tied)
+      p->Add(Kind::kMotor, start, -1,
+             TiedMotorWindowResidual::Create(std::move(u), std::move(w), s.window_lead, dt, sigma, motor_scales),
+             {&x[kMotorGain], &x[kDelay], &x[kCommandA0], &x[kCommandA1], &x[kCommandA2]});
+    else
+      p->Add(Kind::kMotor, start, -1,
+             MotorWindowResidual::Create(std::move(u), std::move(w), s.window_lead, dt, sigma, motor_scales),
+             {&x[kMotorGain], &x[kMotorGainDown], &x[kDelay], &x[kCommandA0], &x[kCommandA1], &x[kCommandA2]});
+  }
+}
+
+// The problem: the residual blocks of the log, and which families they make.
+void AddResidualBlocks(FitProblem* p, FitResult* res) {
+  if (p->s.commands_only) {
+    AddCommandWindowBlocks(p);
+    res->residual_families = {"command_windows"};
+  } else {
+    AddOneStepBlocks(p);
+    res->residual_families = {"specific_force", "angular_acceleration"};
+    if (!p->s.window_start.empty()) res->residual_families.push_back("rpm");
+  }
+  AddMotorWindowBlocks(p);
+  res->residual_blocks = static_cast<long long>(p->blocks.size());
+}
+
+// Free, held and bounded blocks.
+void ConfigureParameters(FitProblem* p, FitResult* res) {
+  const auto& specs = p->specs;
+  for (int id = 0; id < kParameterCount; ++id) {
+    double* x = &p->x[id];
+    res->parameters[id].initial = p->initial[id];
+    if (!p->problem.HasParameterBlock(x)) {
+      if (specs[id].fit)
+        res->warnings.push_back(std::string(ParameterNames()[id]) +
+                                " is held: no residual of this log depends on it (" +
+                                (p->data.command.empty() ? "the log has no motor commands" : "no usable motor window") +
+                                ")");
+      continue;
+    }
+    if (!specs[id].fit) {
+      p->problem.SetParameterBlockConstant(x);
+      continue;
+    }
+    if (specs[id].lower) p->problem.SetParameterLowerBound(x, 0, *specs[id].lower / p->scale[id]);
+    if (specs[id].upper) p->problem.SetParameterUpperBound(x, 0, *specs[id].upper / p->scale[id]);
+    res->free.push_back(id);
+    p->free_blocks.push_back(x);
+    res->parameters[id].fitted = true;
+  }
+  if (res->free.empty()) throw common::InputError("calibration config: parameters (none fitted) must fit at least one");
 }
 
 std::vector<double> Residuals(const Block& b) {
@@ -93,6 +337,150 @@ struct Accumulator {
   }
   double Rms() const { return n > 0 ? std::sqrt(sum2 / double(n)) : 0.0; }
 };
+
+/// The residuals' RMS per family, in its physical unit.
+using FamilyRms = std::array<Accumulator, kFamilies>;
+
+// Adds a block's residuals (in units of sigma) to the RMS of their families.
+void Accumulate(const Block& b, const std::vector<double>& r, const FamilySigmas& sigma, FamilyRms* acc) {
+  for (size_t i = 0; i < r.size(); ++i) {
+    const int fam = Family(b.kind, i);
+    (*acc)[fam].Add({r[i]}, sigma[fam]);
+  }
+}
+
+// Residuals before: each block's at the starting values, and their RMS.
+std::vector<std::vector<double>> ResidualsBefore(const FitProblem& p, const FamilySigmas& sigma, FamilyRms* before) {
+  std::vector<std::vector<double>> r_before(p.blocks.size());
+  for (size_t b = 0; b < p.blocks.size(); ++b) {
+    r_before[b] = Residuals(p.blocks[b]);
+    Accumulate(p.blocks[b], r_before[b], sigma, before);
+  }
+  return r_before;
+}
+
+// Solve: Levenberg-Marquardt, dense normal Cholesky; the solver's counts and times into res.
+ceres::Solver::Summary Solve(FitProblem* p, FitResult* res) {
+  ceres::Solver::Options so;
+  so.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
+  so.max_num_iterations = p->config.max_iterations;
+  so.num_threads = p->config.threads;
+  so.function_tolerance = kFunctionTolerance;
+  so.parameter_tolerance = kParameterTolerance;
+  so.gradient_tolerance = kGradientTolerance;
+  so.logging_type = ceres::SILENT;
+  std::string why;
+  if (!so.IsValid(&why)) throw std::logic_error("ceres options: " + why);
+  ceres::Solver::Summary summary;
+  const auto t_solve = Clock::now();
+  ceres::Solve(so, &p->problem, &summary);
+  res->solve_seconds = std::chrono::duration<double>(Clock::now() - t_solve).count();
+  res->iterations = static_cast<int>(summary.iterations.size()) - 1;
+  res->residual_evaluations = summary.num_residual_evaluations;
+  res->jacobian_evaluations = summary.num_jacobian_evaluations;
+  res->termination = summary.BriefReport();
+  return summary;
+}
+
+// The values the solve ended at, in SI units (a tied motor_gain_down follows motor_gain), into res.
+std::array<double, kParameterCount> FittedValues(const FitProblem& p, FitResult* res) {
+  std::array<double, kParameterCount> value{};
+  for (int id = 0; id < kParameterCount; ++id) value[id] = p.x[id] * p.scale[id];
+  if (p.tied) value[kMotorGainDown] = value[kMotorGain];
+  for (int id = 0; id < kParameterCount; ++id) res->parameters[id].value = value[id];
+  return value;
+}
+
+FitTrace Trace(const char* name, const char* unit) {
+  FitTrace t;
+  t.name = name;
+  t.unit = unit;
+  return t;
+}
+
+void Push(FitTrace* tr, double t, double logged, double predicted_before, double predicted_after) {
+  tr->t.push_back(t);
+  tr->logged.push_back(logged);
+  tr->before.push_back(predicted_before);
+  tr->after.push_back(predicted_after);
+}
+
+// The plots' signals: logged, and predicted with the starting (before) and the fitted (after) values, which
+// are the logged value less the residual in its unit (plus for the motor windows, whose residual is
+// predicted - measured).
+struct Traces {
+  FitTrace fz = Trace("specific_force_z", "m/s^2"), wx = Trace("angular_acceleration_x", "rad/s^2"),
+           wy = Trace("angular_acceleration_y", "rad/s^2"), wz = Trace("angular_acceleration_z", "rad/s^2"),
+           rpm = Trace("rpm_1", "rpm");
+
+  void AddCommandWindow(const FitProblem& p, const Block& bl, const std::vector<double>& r_before,
+                        const std::vector<double>& r, const FamilySigmas& sigma) {
+    const FitSamples& s = p.s;
+    for (int q = 0; q < s.command_window_spans; ++q) {
+      const int slot = bl.slot + q;
+      const double ts = p.data.t[s.index[slot]];
+      auto push = [&](FitTrace& tr, double logged, int i) {
+        Push(&tr, ts, logged, logged - r_before[6 * q + i] * sigma[Family(bl.kind, i)],
+             logged - r[6 * q + i] * sigma[Family(bl.kind, i)]);
+      };
+      push(fz, s.f_meas[slot][2], 2);
+      push(wx, s.w_dot_meas[slot][0], 3);
+      push(wy, s.w_dot_meas[slot][1], 4);
+      push(wz, s.w_dot_meas[slot][2], 5);
+    }
+  }
+  void AddMotorWindow(const FitProblem& p, const Block& bl, const std::vector<double>& r_before,
+                      const std::vector<double>& r) {
+    const double sigma = p.config.sigma_rpm;
+    for (int j = 0; j < p.s.window_steps; ++j) {
+      const int k = bl.sample + j + 1;
+      const double logged = p.data.rpm[k][0];
+      Push(&rpm, p.data.t[k], logged, logged + r_before[j * p.n] * sigma, logged + r[j * p.n] * sigma);
+    }
+  }
+  void AddOneStep(const FitProblem& p, const Block& bl, const std::vector<double>& r_before,
+                  const std::vector<double>& r, const FamilySigmas& sigma) {
+    const double t = p.data.t[bl.sample];
+    const double sg = sigma[int(bl.kind)];
+    auto push = [&](FitTrace& tr, double logged, double rb, double ra) {
+      Push(&tr, t, logged, logged - rb * sg, logged - ra * sg);
+    };
+    if (bl.kind == Kind::kSpecificForce) {
+      push(fz, p.s.f_meas[bl.slot][2], r_before[2], r[2]);
+    } else {
+      push(wx, p.s.w_dot_meas[bl.slot][0], r_before[0], r[0]);
+      push(wy, p.s.w_dot_meas[bl.slot][1], r_before[1], r[1]);
+      push(wz, p.s.w_dot_meas[bl.slot][2], r_before[2], r[2]);
+    }
+  }
+};
+
+// Residuals after, and the traces of the plots (the first 5 s of used samples, decimated).
+void ReportResiduals(const FitProblem& p, const FamilySigmas& sigma, const std::vector<std::vector<double>>& r_before,
+                     const FamilyRms& before, FitResult* res) {
+  FamilyRms after;
+  const double t_trace0 = p.data.t[p.s.index.front()];
+  const double t_trace1 = t_trace0 + kTraceSeconds;
+  Traces traces;
+  for (size_t b = 0; b < p.blocks.size(); ++b) {
+    const Block& bl = p.blocks[b];
+    const std::vector<double> r = Residuals(bl);
+    Accumulate(bl, r, sigma, &after);
+    if (p.data.t[bl.sample] > t_trace1) continue;
+    if (bl.kind == Kind::kCommand)
+      traces.AddCommandWindow(p, bl, r_before[b], r, sigma);
+    else if (bl.kind == Kind::kMotor)
+      traces.AddMotorWindow(p, bl, r_before[b], r);
+    else
+      traces.AddOneStep(p, bl, r_before[b], r, sigma);
+  }
+  res->traces = {traces.fz, traces.wx, traces.wy, traces.wz, traces.rpm};
+  const char* names[kFamilies] = {"specific_force", "angular_acceleration", "rpm", "command_specific_force",
+                                  "command_angular_acceleration"};
+  const char* units[kFamilies] = {"m/s^2", "rad/s^2", "rpm", "m/s^2", "rad/s^2"};
+  for (int k = 0; k < kFamilies; ++k)
+    if (before[k].n > 0) res->residuals.push_back({names[k], units[k], before[k].n, before[k].Rms(), after[k].Rms()});
+}
 
 // Names of the free parameters that the weakest direction of the normalised information matrix
 // J^T J is made of: what the log cannot tell apart (or does not see at all).
@@ -115,8 +503,162 @@ std::string WeakDirection(ceres::Problem& problem, const std::vector<double*>& b
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(C);
   const Eigen::VectorXd v = eig.eigenvectors().col(0);
   for (int i = 0; i < p; ++i)
-    if (std::abs(v[i]) > 0.3) names += std::string(names.empty() ? "" : ", ") + ParameterNames()[ids[i]];
+    if (std::abs(v[i]) > kWeakDirectionComponent)
+      names += std::string(names.empty() ? "" : ", ") + ParameterNames()[ids[i]];
   return names;
+}
+
+// Without measured speeds thrust is k_F c(u)^2: scaling every non-zero coefficient of the command
+// map by s and k_F (and k_M) by 1/s^2 changes nothing, so fitting all of them with k_thrust is
+// rank-deficient by construction. Say so before the covariance finds it numerically (the reason, or "").
+std::string CommandMapConfounded(const FitProblem& p) {
+  if (!p.s.commands_only) return "";
+  bool any_map = false, whole_map = true;
+  for (int id = kCommandA0; id <= kCommandA2; ++id) {
+    any_map = any_map || p.specs[id].fit;
+    if (p.initial[id] != 0.0 && !p.specs[id].fit) whole_map = false;
+  }
+  if (!(p.specs[kKThrust].fit && any_map && whole_map)) return "";
+  return "k_thrust and the command map are confounded without measured rotor speeds (thrust is k_F (a0 + a1 u + "
+         "a2 u^2)^2: scaling the map by s and k_thrust, k_moment by 1/s^2 changes nothing the log shows): hold "
+         "one of them (parameters.k_thrust.fit: false, or parameters.command_a*.fit: false)";
+}
+
+// Covariance of the free parameters (in SI units, FitResult::free order), scaled by the reduced
+// chi-square of the residuals; false where the Jacobian is rank-deficient.
+bool ParameterCovariance(FitProblem* p, const ceres::Solver::Summary& summary, const std::vector<int>& free,
+                         Eigen::MatrixXd* cov) {
+  ceres::Covariance::Options co;
+  co.algorithm_type = ceres::DENSE_SVD;
+  co.min_reciprocal_condition_number = kMinReciprocalConditionNumber;
+  co.num_threads = p->config.threads;
+  ceres::Covariance covariance(co);
+  const std::vector<double*>& blocks = p->free_blocks;
+  std::vector<std::pair<const double*, const double*>> pairs;
+  for (size_t a = 0; a < blocks.size(); ++a)
+    for (size_t b = a; b < blocks.size(); ++b) pairs.emplace_back(blocks[a], blocks[b]);
+  if (!covariance.Compute(pairs, &p->problem)) return false;
+  // Ceres's cost is half the sum of squares.
+  const long long m = summary.num_residuals;
+  const long long n_free = static_cast<long long>(blocks.size());
+  const double chi2 = m > n_free ? 2.0 * summary.final_cost / double(m - n_free) : 1.0;
+  const int f = static_cast<int>(n_free);
+  cov->resize(f, f);
+  for (int a = 0; a < f; ++a)
+    for (int b = a; b < f; ++b) {
+      double c = 0.0;
+      covariance.GetCovarianceBlock(blocks[a], blocks[b], &c);
+      (*cov)(a, b) = (*cov)(b, a) = c * chi2 * p->scale[free[a]] * p->scale[free[b]];
+    }
+  return true;
+}
+
+// Each free parameter's std and correlations, whether the log excites it (std within max_relative_std
+// of its size), and a warning where it ended on a bound; returns those not excited, for the message.
+std::string JudgeParameters(const FitProblem& p, const Eigen::MatrixXd& cov, FitResult* res) {
+  const int f = static_cast<int>(cov.rows());
+  res->correlation = cov;
+  std::string not_excited;
+  for (int a = 0; a < f; ++a) {
+    const int id = res->free[a];
+    const double scale = p.scale[id];
+    ParameterResult& pr = res->parameters[id];
+    pr.std = std::sqrt(std::max(0.0, cov(a, a)));
+    for (int b = 0; b < f; ++b) res->correlation(a, b) = cov(a, b) / std::sqrt(cov(a, a) * cov(b, b));
+    const double size = std::max(std::abs(pr.value), kMinSizeOfScale * scale);
+    pr.excited = pr.std <= p.config.max_relative_std * size;
+    if (!pr.excited) {
+      not_excited += std::string(not_excited.empty() ? "" : ", ") + ParameterNames()[id] + " (std " +
+                     common::FormatValue(100.0 * pr.std / size) + " % of its value)";
+    }
+    const ParameterSpec& sp = p.specs[id];
+    if ((sp.lower && std::abs(pr.value - *sp.lower) <= kOnBoundOfScale * scale) ||
+        (sp.upper && std::abs(pr.value - *sp.upper) <= kOnBoundOfScale * scale))
+      res->warnings.push_back(std::string(ParameterNames()[id]) + " ended on a bound (" +
+                              common::FormatValue(pr.value) + "): the model or the bound may be wrong");
+  }
+  return not_excited;
+}
+
+void WarnCorrelations(FitResult* res) {
+  const int f = static_cast<int>(res->free.size());
+  for (int a = 0; a < f; ++a)
+    for (int b = a + 1; b < f; ++b)
+      if (std::abs(res->correlation(a, b)) > kStrongCorrelation)
+        res->warnings.push_back(std::string(ParameterNames()[res->free[a]]) + " and " +
+                                ParameterNames()[res->free[b]] + " are strongly correlated (" +
+                                common::FormatValue(res->correlation(a, b)) + "): the log barely tells them apart");
+}
+
+// What the values rest on: the command map (without measured speeds) and a held mass.
+void WarnAssumptions(const FitProblem& p, const std::array<double, kParameterCount>& value, FitResult* res) {
+  if (p.s.commands_only) {
+    std::string map = common::FormatValue(value[kCommandA0]) + ", " + common::FormatValue(value[kCommandA1]) + ", " +
+                      common::FormatValue(value[kCommandA2]);
+    res->warnings.push_back(
+        "no measured rotor speeds: the speeds are predicted from the commands through the motor model and the command "
+        "map [" + map + "] rpm, so k_thrust and k_moment are only as right as the map's scale (a map off by a factor s "
+        "gives them off by 1/s^2)" +
+        std::string(p.specs[kKThrust].fit ? "" : "; k_thrust is held, so the map's scale comes from it"));
+  }
+  if (!p.specs[kMass].fit)
+    res->warnings.push_back("mass is held at " + common::FormatValue(value[kMass]) +
+                            " kg: specific force alone fixes only k_thrust / mass, so k_thrust and inertia scale "
+                            "with it");
+}
+
+// A flat body sits on the triangle inequality Izz = Ixx + Iyy: a fit that crosses it by less than
+// its uncertainty is put back on it rather than rejected.
+void KeepFlatBodyLimit(FitResult* res) {
+  for (int a = 0; a < 3; ++a) {
+    Eigen::Vector3d& I = res->vehicle.inertia;
+    const double others = I.sum() - I[a];
+    const double excess = I[a] - others;
+    const double std_a = res->parameters[kInertiaX + a].std;
+    if (excess > 0.0 && excess <= kFlatBodyTolerance * std_a) {
+      res->warnings.push_back(std::string(ParameterNames()[kInertiaX + a]) + " (" + common::FormatValue(I[a]) +
+                              ") exceeded the sum of the other two by " + common::FormatValue(excess) + ", within " +
+                              common::FormatValue(kFlatBodyTolerance) + " std: set to the flat-body limit " +
+                              common::FormatValue(others));
+      I[a] = others;
+      res->parameters[kInertiaX + a].value = others;
+    }
+  }
+}
+
+// Judges the solution: usable when the solve is, the free parameters are told apart and excited, and
+// the fitted vehicle is valid; else res->why says what is not.
+void Judge(FitProblem* p, const ceres::Solver::Summary& summary, const std::array<double, kParameterCount>& value,
+           FitResult* res) {
+  if (!summary.IsSolutionUsable()) {
+    res->why = "the solve is not usable: " + summary.message;
+    return;
+  }
+  if (std::string why = CommandMapConfounded(*p); !why.empty()) {
+    res->why = why;
+    return;
+  }
+  Eigen::MatrixXd cov;
+  if (!ParameterCovariance(p, summary, res->free, &cov)) {
+    res->why = "the log does not excite " + WeakDirection(p->problem, p->free_blocks, res->free) +
+               " (rank-deficient Jacobian): fly manoeuvres that move them, or hold them (parameters.NAME.fit: false)";
+    return;
+  }
+  const std::string not_excited = JudgeParameters(*p, cov, res);
+  WarnCorrelations(res);
+  WarnAssumptions(*p, value, res);
+  if (!not_excited.empty()) {
+    res->why = "the log does not excite " + not_excited + " (limit " +
+               common::FormatValue(100.0 * p->config.max_relative_std) +
+               " %): fly manoeuvres that move them, or hold them (parameters.NAME.fit: false)";
+    return;
+  }
+  KeepFlatBodyLimit(res);
+  if (auto e = vehicles::Validate(res->vehicle)) {
+    res->why = "the fitted vehicle is not valid: " + e->Message();
+    return;
+  }
+  res->usable = true;
 }
 
 }  // namespace
@@ -133,356 +675,30 @@ vehicles::MulticopterParams ApplyParameters(const vehicles::MulticopterParams& v
   return v;
 }
 
-FitResult Fit(const logs::FlightData& data, const vehicles::MulticopterParams& vehicle, const CalibrationConfig& config) {
+FitResult Fit(const logs::FlightData& data, const vehicles::MulticopterParams& vehicle,
+              const CalibrationConfig& config) {
   const auto t_start = Clock::now();
   if (auto e = Validate(config)) throw common::InputError("calibration config: " + e->Message());
   data.CheckConsistent();
-  const vehicles::MulticopterModel model = vehicles::Compile(vehicle);
-  const auto& specs = config.parameters;
-  const bool tied = !specs[kMotorGainDown].fit;
-
+  FitProblem p(data, vehicle, config);
   FitResult res;
-  std::array<double, kParameterCount> initial = InitialValues(vehicle, config);
-  if (tied) initial[kMotorGainDown] = initial[kMotorGain];
-  const std::array<double, kParameterCount> scale = Scales(initial, vehicle);
-  std::array<double, kParameterCount> x{};
-  for (int id = 0; id < kParameterCount; ++id) x[id] = initial[id] / scale[id];
+  res.samples = p.s.stats;
+  AddResidualBlocks(&p, &res);
+  ConfigureParameters(&p, &res);
 
-  const FitSamples s = PrepareSamples(data, model, config, initial);
-  res.samples = s.stats;
-
-  const int n = model.RotorCount();
-
-  // The problem. One loss object shared by all blocks (not owned by the problem).
-  ceres::Problem::Options po;
-  po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-  ceres::Problem problem(po);
-  const std::unique_ptr<ceres::LossFunction> loss = MakeLoss(config.loss);
-  // A command window holds 2 (3-residual) groups a span where a one-step block holds one: its loss
-  // acts on the whole block's norm, so its scale grows by sqrt(groups) to leave clean windows alone.
-  RobustLoss window_loss_spec = config.loss;
-  window_loss_spec.scale *= std::sqrt(2.0 * std::max(1, s.command_window_spans));
-  const std::unique_ptr<ceres::LossFunction> window_loss = MakeLoss(window_loss_spec);
-  std::vector<Block> blocks;
-  blocks.reserve(2 * s.index.size() + s.window_start.size());
-  auto add = [&](Kind kind, int sample, int slot, ceres::CostFunction* cost, std::vector<double*> params) {
-    problem.AddResidualBlock(cost, kind == Kind::kCommand ? window_loss.get() : loss.get(), params);
-    blocks.push_back({kind, sample, slot, cost, std::move(params)});
-  };
-  for (size_t j = 0; j < (s.commands_only ? 0 : s.index.size()); ++j) {
-    const int k = s.index[j];
-    add(Kind::kSpecificForce, k, static_cast<int>(j),
-        SpecificForceResidual::Create(s.sum_rpm2[j], s.v_B[j], s.f_meas[j], config.sigma_specific_force,
-                                      {scale[kKThrust], scale[kMass], scale[kDragX], scale[kDragY], scale[kDragZ]}),
-        {&x[kKThrust], &x[kMass], &x[kDragX], &x[kDragY], &x[kDragZ]});
-    add(Kind::kAngular, k, static_cast<int>(j),
-        AngularAccelerationResidual::Create(s.m_F[j], s.m_M[j], s.products[j], s.w_dot_meas[j],
-                                            config.sigma_angular_acceleration, {scale[kKThrust], scale[kKMoment], scale[kInertiaX], scale[kInertiaY], scale[kInertiaZ]}),
-        {&x[kKThrust], &x[kKMoment], &x[kInertiaX], &x[kInertiaY], &x[kInertiaZ]});
-  }
-  if (s.commands_only) {
-    // Each rotor's moment per unit k_F and per unit k_M per rpm^2, through the vehicle's equations.
-    vehicles::RigidBodyModel<double> unit_f = vehicles::RigidBodyModel<double>::FromModel(model), unit_m = unit_f;
-    unit_f.k_thrust = unit_m.k_moment = 1.0;
-    unit_f.k_moment = unit_m.k_thrust = 0.0;
-    Eigen::Matrix<double, 3, Eigen::Dynamic> a_F(3, n), a_M(3, n);
-    for (int i = 0; i < n; ++i) {
-      const Eigen::VectorXd e = Eigen::VectorXd::Unit(n, i);
-      a_F.col(i) = vehicles::RotorWrench<double>(unit_f, e).moment_B;
-      a_M.col(i) = vehicles::RotorWrench<double>(unit_m, e).moment_B;
-    }
-    const int spans = s.command_window_spans, before = s.window_lead + s.command_warmup;
-    for (size_t w = 0; w < s.command_window_start.size(); ++w) {
-      const int start = s.command_window_start[w], first = s.command_window_first[w];
-      std::vector<Eigen::VectorXd> u(data.command.begin() + (start - before),
-                                     data.command.begin() + (start + 2 * s.half_span * spans));
-      std::vector<CommandSpan> sp;
-      for (int q = first; q < first + spans; ++q) sp.push_back({s.f_meas[q], s.w_dot_meas[q], s.v_B[q], s.products[q]});
-      std::vector<double*> params;
-      for (int id = 0; id < kParameterCount; ++id)
-        if (!(tied && id == kMotorGainDown)) params.push_back(&x[id]);
-      if (tied)
-        add(Kind::kCommand, start, first,
-            TiedCommandWindowResidual::Create(std::move(u), std::move(sp), a_F, a_M, s.window_lead, s.command_warmup, s.half_span,
-                                              res.samples.dt, config.sigma_specific_force, config.sigma_angular_acceleration, scale),
-            std::move(params));
-      else
-        add(Kind::kCommand, start, first,
-            CommandWindowResidual::Create(std::move(u), std::move(sp), a_F, a_M, s.window_lead, s.command_warmup, s.half_span,
-                                          res.samples.dt, config.sigma_specific_force, config.sigma_angular_acceleration, scale),
-            std::move(params));
-    }
-    res.residual_families = {"command_windows"};
-  } else {
-    res.residual_families = {"specific_force", "angular_acceleration"};
-    if (!s.window_start.empty()) res.residual_families.push_back("rpm");
-  }
-  const std::array<double, 6> motor_scales = {scale[kMotorGain], scale[kMotorGainDown], scale[kDelay],
-                                              scale[kCommandA0], scale[kCommandA1], scale[kCommandA2]};
-  for (int start : s.window_start) {
-    std::vector<Eigen::VectorXd> u(data.command.begin() + (start - s.window_lead),
-                                   data.command.begin() + (start + s.window_steps + 1));
-    std::vector<Eigen::VectorXd> w(data.rpm.begin() + start, data.rpm.begin() + (start + s.window_steps + 1));
-    if (tied)
-      add(Kind::kMotor, start, -1,
-          TiedMotorWindowResidual::Create(std::move(u), std::move(w), s.window_lead, res.samples.dt, config.sigma_rpm, motor_scales),
-          {&x[kMotorGain], &x[kDelay], &x[kCommandA0], &x[kCommandA1], &x[kCommandA2]});
-    else
-      add(Kind::kMotor, start, -1,
-          MotorWindowResidual::Create(std::move(u), std::move(w), s.window_lead, res.samples.dt, config.sigma_rpm, motor_scales),
-          {&x[kMotorGain], &x[kMotorGainDown], &x[kDelay], &x[kCommandA0], &x[kCommandA1], &x[kCommandA2]});
-  }
-  res.residual_blocks = static_cast<long long>(blocks.size());
-
-  // Free, held and bounded blocks.
-  std::vector<double*> free_blocks;
-  for (int id = 0; id < kParameterCount; ++id) {
-    res.parameters[id].initial = initial[id];
-    if (!problem.HasParameterBlock(&x[id])) {
-      if (specs[id].fit)
-        res.warnings.push_back(std::string(ParameterNames()[id]) + " is held: no residual of this log depends on it (" +
-                               (data.command.empty() ? "the log has no motor commands" : "no usable motor window") + ")");
-      continue;
-    }
-    if (!specs[id].fit) {
-      problem.SetParameterBlockConstant(&x[id]);
-      continue;
-    }
-    if (specs[id].lower) problem.SetParameterLowerBound(&x[id], 0, *specs[id].lower / scale[id]);
-    if (specs[id].upper) problem.SetParameterUpperBound(&x[id], 0, *specs[id].upper / scale[id]);
-    res.free.push_back(id);
-    free_blocks.push_back(&x[id]);
-    res.parameters[id].fitted = true;
-  }
-  if (res.free.empty()) throw common::InputError("calibration config: parameters (none fitted) must fit at least one");
-
-  // Residuals before.
-  const double sigma[kFamilies] = {config.sigma_specific_force, config.sigma_angular_acceleration, config.sigma_rpm,
-                                   config.sigma_specific_force, config.sigma_angular_acceleration};
-  auto accumulate = [&](Accumulator* acc, const Block& b, const std::vector<double>& r) {
-    for (size_t i = 0; i < r.size(); ++i) {
-      const int fam = Family(b.kind, i);
-      acc[fam].Add({r[i]}, sigma[fam]);
-    }
-  };
-  Accumulator before[kFamilies];
-  std::vector<std::vector<double>> r_before(blocks.size());
-  for (size_t b = 0; b < blocks.size(); ++b) {
-    r_before[b] = Residuals(blocks[b]);
-    accumulate(before, blocks[b], r_before[b]);
-  }
-
-  // Solve.
-  ceres::Solver::Options so;
-  so.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
-  so.max_num_iterations = config.max_iterations;
-  so.num_threads = config.threads;
-  so.function_tolerance = 1e-10;
-  so.parameter_tolerance = 1e-10;
-  so.gradient_tolerance = 1e-12;
-  so.logging_type = ceres::SILENT;
-  std::string why;
-  if (!so.IsValid(&why)) throw std::logic_error("ceres options: " + why);
-  ceres::Solver::Summary summary;
-  const auto t_solve = Clock::now();
-  ceres::Solve(so, &problem, &summary);
-  res.solve_seconds = std::chrono::duration<double>(Clock::now() - t_solve).count();
-  res.iterations = static_cast<int>(summary.iterations.size()) - 1;
-  res.residual_evaluations = summary.num_residual_evaluations;
-  res.jacobian_evaluations = summary.num_jacobian_evaluations;
-  res.termination = summary.BriefReport();
-
-  std::array<double, kParameterCount> value{};
-  for (int id = 0; id < kParameterCount; ++id) value[id] = x[id] * scale[id];
-  if (tied) value[kMotorGainDown] = value[kMotorGain];
-  for (int id = 0; id < kParameterCount; ++id) res.parameters[id].value = value[id];
-
-  // Residuals after, and the traces of the plots (the first 5 s of used samples, decimated).
-  Accumulator after[kFamilies];
-  const double t_trace0 = data.t[s.index.front()];
-  const double t_trace1 = t_trace0 + 5.0;
-  auto trace = [](const char* name, const char* unit) {
-    FitTrace t;
-    t.name = name;
-    t.unit = unit;
-    return t;
-  };
-  FitTrace tr_fz = trace("specific_force_z", "m/s^2"), tr_wx = trace("angular_acceleration_x", "rad/s^2"),
-           tr_wy = trace("angular_acceleration_y", "rad/s^2"), tr_wz = trace("angular_acceleration_z", "rad/s^2"),
-           tr_rpm = trace("rpm_1", "rpm");
-  for (size_t b = 0; b < blocks.size(); ++b) {
-    const Block& bl = blocks[b];
-    const std::vector<double> r = Residuals(bl);
-    const int kind = int(bl.kind);
-    accumulate(after, bl, r);
-    const double t = data.t[bl.sample];
-    if (t > t_trace1) continue;
-    if (bl.kind == Kind::kCommand) {
-      for (int q = 0; q < s.command_window_spans; ++q) {
-        const int slot = bl.slot + q;
-        const double ts = data.t[s.index[slot]];
-        auto push = [&](FitTrace& tr, double logged, int i) {
-          tr.t.push_back(ts);
-          tr.logged.push_back(logged);
-          tr.before.push_back(logged - r_before[b][6 * q + i] * sigma[Family(bl.kind, i)]);
-          tr.after.push_back(logged - r[6 * q + i] * sigma[Family(bl.kind, i)]);
-        };
-        push(tr_fz, s.f_meas[slot][2], 2);
-        push(tr_wx, s.w_dot_meas[slot][0], 3);
-        push(tr_wy, s.w_dot_meas[slot][1], 4);
-        push(tr_wz, s.w_dot_meas[slot][2], 5);
-      }
-      continue;
-    }
-    if (bl.kind == Kind::kMotor) {
-      for (int j = 0; j < s.window_steps; ++j) {
-        const int k = bl.sample + j + 1;
-        const double logged = data.rpm[k][0];
-        tr_rpm.t.push_back(data.t[k]);
-        tr_rpm.logged.push_back(logged);
-        tr_rpm.before.push_back(logged + r_before[b][j * n] * config.sigma_rpm);
-        tr_rpm.after.push_back(logged + r[j * n] * config.sigma_rpm);
-      }
-      continue;
-    }
-      auto push = [&](FitTrace& tr, double logged, double rb, double ra, double sg) {
-      tr.t.push_back(t);
-      tr.logged.push_back(logged);
-      tr.before.push_back(logged - rb * sg);
-      tr.after.push_back(logged - ra * sg);
-    };
-    const double sg = sigma[kind];
-    if (bl.kind == Kind::kSpecificForce) {
-      push(tr_fz, s.f_meas[bl.slot][2], r_before[b][2], r[2], sg);
-    } else {
-      push(tr_wx, s.w_dot_meas[bl.slot][0], r_before[b][0], r[0], sg);
-      push(tr_wy, s.w_dot_meas[bl.slot][1], r_before[b][1], r[1], sg);
-      push(tr_wz, s.w_dot_meas[bl.slot][2], r_before[b][2], r[2], sg);
-    }
-  }
-  res.traces = {tr_fz, tr_wx, tr_wy, tr_wz, tr_rpm};
-  const char* names[kFamilies] = {"specific_force", "angular_acceleration", "rpm", "command_specific_force",
-                                  "command_angular_acceleration"};
-  const char* units[kFamilies] = {"m/s^2", "rad/s^2", "rpm", "m/s^2", "rad/s^2"};
-  for (int k = 0; k < kFamilies; ++k)
-    if (before[k].n > 0) res.residuals.push_back({names[k], units[k], before[k].n, before[k].Rms(), after[k].Rms()});
+  const FamilySigmas sigma = Sigmas(config);
+  FamilyRms before;
+  const std::vector<std::vector<double>> r_before = ResidualsBefore(p, sigma, &before);
+  const ceres::Solver::Summary summary = Solve(&p, &res);
+  const std::array<double, kParameterCount> value = FittedValues(p, &res);
+  ReportResiduals(p, sigma, r_before, before, &res);
 
   res.vehicle = ApplyParameters(vehicle, value);
-  res.thrust_to_weight = double(n) * value[kKThrust] * vehicle.rpm_max * vehicle.rpm_max / (value[kMass] * vehicles::kGravity);
-  auto finish = [&]() {
-    res.total_seconds = std::chrono::duration<double>(Clock::now() - t_start).count();
-    return res;
-  };
-  if (!summary.IsSolutionUsable()) {
-    res.why = "the solve is not usable: " + summary.message;
-    return finish();
-  }
-
-  // Without measured speeds thrust is k_F c(u)^2: scaling every non-zero coefficient of the command
-  // map by s and k_F (and k_M) by 1/s^2 changes nothing, so fitting all of them with k_thrust is
-  // rank-deficient by construction. Say so before the covariance finds it numerically.
-  if (s.commands_only) {
-    bool any_map = false, whole_map = true;
-    for (int id = kCommandA0; id <= kCommandA2; ++id) {
-      any_map = any_map || specs[id].fit;
-      if (initial[id] != 0.0 && !specs[id].fit) whole_map = false;
-    }
-    if (specs[kKThrust].fit && any_map && whole_map) {
-      res.why = "k_thrust and the command map are confounded without measured rotor speeds (thrust is k_F (a0 + a1 u + "
-                "a2 u^2)^2: scaling the map by s and k_thrust, k_moment by 1/s^2 changes nothing the log shows): hold "
-                "one of them (parameters.k_thrust.fit: false, or parameters.command_a*.fit: false)";
-      return finish();
-    }
-  }
-
-  // Covariance of the free parameters, scaled by the reduced chi-square of the residuals.
-  ceres::Covariance::Options co;
-  co.algorithm_type = ceres::DENSE_SVD;
-  co.min_reciprocal_condition_number = 1e-12;
-  co.num_threads = config.threads;
-  ceres::Covariance covariance(co);
-  std::vector<std::pair<const double*, const double*>> pairs;
-  for (size_t a = 0; a < free_blocks.size(); ++a)
-    for (size_t b = a; b < free_blocks.size(); ++b) pairs.emplace_back(free_blocks[a], free_blocks[b]);
-  if (!covariance.Compute(pairs, &problem)) {
-    res.why = "the log does not excite " + WeakDirection(problem, free_blocks, res.free) +
-              " (rank-deficient Jacobian): fly manoeuvres that move them, or hold them (parameters.NAME.fit: false)";
-    return finish();
-  }
-  const long long m = summary.num_residuals;
-  const long long p = static_cast<long long>(free_blocks.size());
-  const double chi2 = m > p ? 2.0 * summary.final_cost / double(m - p) : 1.0;
-  const int f = static_cast<int>(p);
-  Eigen::MatrixXd cov(f, f);
-  for (int a = 0; a < f; ++a)
-    for (int b = a; b < f; ++b) {
-      double c = 0.0;
-      covariance.GetCovarianceBlock(free_blocks[a], free_blocks[b], &c);
-      cov(a, b) = cov(b, a) = c * chi2 * scale[res.free[a]] * scale[res.free[b]];
-    }
-  res.correlation = cov;
-  std::string not_excited;
-  for (int a = 0; a < f; ++a) {
-    const int id = res.free[a];
-    ParameterResult& pr = res.parameters[id];
-    pr.std = std::sqrt(std::max(0.0, cov(a, a)));
-    for (int b = 0; b < f; ++b) res.correlation(a, b) = cov(a, b) / std::sqrt(cov(a, a) * cov(b, b));
-    const double size = std::max(std::abs(pr.value), 0.1 * scale[id]);
-    pr.excited = pr.std <= config.max_relative_std * size;
-    if (!pr.excited) {
-      not_excited += std::string(not_excited.empty() ? "" : ", ") + ParameterNames()[id] + " (std " +
-                     common::FormatValue(100.0 * pr.std / size) + " % of its value)";
-    }
-    const ParameterSpec& sp = specs[id];
-    if ((sp.lower && std::abs(pr.value - *sp.lower) <= 1e-9 * scale[id]) ||
-        (sp.upper && std::abs(pr.value - *sp.upper) <= 1e-9 * scale[id]))
-      res.warnings.push_back(std::string(ParameterNames()[id]) + " ended on a bound (" + common::FormatValue(pr.value) +
-                             "): the model or the bound may be wrong");
-  }
-  for (int a = 0; a < f; ++a)
-    for (int b = a + 1; b < f; ++b)
-      if (std::abs(res.correlation(a, b)) > 0.95)
-        res.warnings.push_back(std::string(ParameterNames()[res.free[a]]) + " and " + ParameterNames()[res.free[b]] +
-                               " are strongly correlated (" + common::FormatValue(res.correlation(a, b)) +
-                               "): the log barely tells them apart");
-  if (s.commands_only) {
-    std::string map = common::FormatValue(value[kCommandA0]) + ", " + common::FormatValue(value[kCommandA1]) + ", " +
-                      common::FormatValue(value[kCommandA2]);
-    res.warnings.push_back(
-        "no measured rotor speeds: the speeds are predicted from the commands through the motor model and the command "
-        "map [" + map + "] rpm, so k_thrust and k_moment are only as right as the map's scale (a map off by a factor s "
-        "gives them off by 1/s^2)" +
-        std::string(specs[kKThrust].fit ? "" : "; k_thrust is held, so the map's scale comes from it"));
-  }
-  if (!specs[kMass].fit)
-    res.warnings.push_back("mass is held at " + common::FormatValue(value[kMass]) +
-                           " kg: specific force alone fixes only k_thrust / mass, so k_thrust and inertia scale with it");
-  if (!not_excited.empty()) {
-    res.why = "the log does not excite " + not_excited + " (limit " + common::FormatValue(100.0 * config.max_relative_std) +
-              " %): fly manoeuvres that move them, or hold them (parameters.NAME.fit: false)";
-    return finish();
-  }
-  // A flat body sits on the triangle inequality Izz = Ixx + Iyy: a fit that crosses it by less than
-  // its uncertainty is put back on it rather than rejected.
-  for (int a = 0; a < 3; ++a) {
-    Eigen::Vector3d& I = res.vehicle.inertia;
-    const double others = I.sum() - I[a];
-    const double excess = I[a] - others;
-    const double std_a = res.parameters[kInertiaX + a].std;
-    if (excess > 0.0 && excess <= 3.0 * std_a) {
-      res.warnings.push_back(std::string(ParameterNames()[kInertiaX + a]) + " (" + common::FormatValue(I[a]) +
-                             ") exceeded the sum of the other two by " + common::FormatValue(excess) +
-                             ", within 3 std: set to the flat-body limit " + common::FormatValue(others));
-      I[a] = others;
-      res.parameters[kInertiaX + a].value = others;
-    }
-  }
-  if (auto e = vehicles::Validate(res.vehicle)) {
-    res.why = "the fitted vehicle is not valid: " + e->Message();
-    return finish();
-  }
-  res.usable = true;
-  return finish();
+  res.thrust_to_weight =
+      double(p.n) * value[kKThrust] * vehicle.rpm_max * vehicle.rpm_max / (value[kMass] * vehicles::kGravity);
+  Judge(&p, summary, value, &res);
+  res.total_seconds = std::chrono::duration<double>(Clock::now() - t_start).count();
+  return res;
 }
 
 }  // namespace alight::calibration

@@ -26,108 +26,145 @@ std::string Num(double v) {
   return s;
 }
 
-}  // namespace
+/// [s] slack of the comparisons between log times and simulated times
+constexpr double kTimeSlack = 1e-9;
 
-ReplayResult Replay(const logs::FlightData& d, std::shared_ptr<const vehicles::MulticopterModel> model, const ReplayOptions& o) {
+// [rpm] a logged command through the options' map.
+double CommandedRpm(const ReplayOptions& o, double u) {
+  return o.command_map[0] + o.command_map[1] * u + o.command_map[2] * u * u;
+}
+
+// Throws unless the log has what a replay needs and is long enough; returns the longest horizon [s].
+double CheckReplayInputs(const logs::FlightData& d, const vehicles::MulticopterModel& model, const ReplayOptions& o) {
   const std::string& src = d.source;
   if (d.p_W.empty() || d.v_W.empty() || d.q_WB.empty() || d.w_B.empty())
     throw common::InputError(src + ": replay needs position, velocity, attitude and body rates");
-  if (d.command.empty()) throw common::InputError(src + ": replay needs the motor commands (rpm_cmd or a command column map)");
-  if (d.rotors != model->RotorCount())
+  if (d.command.empty())
+    throw common::InputError(src + ": replay needs the motor commands (rpm_cmd or a command column map)");
+  if (d.rotors != model.RotorCount())
     throw common::InputError(src + ": motors (" + std::to_string(d.rotors) + ") must match the vehicle's rotors (" +
-                             std::to_string(model->RotorCount()) + ")");
+                             std::to_string(model.RotorCount()) + ")");
   if (o.horizons.empty()) throw common::InputError("replay: horizons (none) must list at least one");
   const double h_max = *std::max_element(o.horizons.begin(), o.horizons.end());
   if (d.duration() < h_max)
-    throw common::InputError(src + ": log (" + common::FormatValue(d.duration()) + " s) is shorter than the longest horizon (" +
-                             common::FormatValue(h_max) + " s)");
-  const auto map = [&](double u) { return o.command_map[0] + o.command_map[1] * u + o.command_map[2] * u * u; };
+    throw common::InputError(src + ": log (" + common::FormatValue(d.duration()) +
+                             " s) is shorter than the longest horizon (" + common::FormatValue(h_max) + " s)");
+  return h_max;
+}
 
+// The vehicle in the logged state of sample k, its rotors at the measured speeds (else the commanded).
+engine::UavInitialState LoggedState(const logs::FlightData& d, const ReplayOptions& o, size_t k) {
+  engine::UavInitialState init;
+  init.p_W = d.p_W[k];
+  init.v_W = d.v_W[k];
+  init.euler = vehicles::EulerZXYFromRotation(d.q_WB[k].toRotationMatrix());
+  init.w_B = d.w_B[k];
+  init.rpm = Eigen::VectorXd(d.rotors);
+  for (int i = 0; i < d.rotors; ++i)
+    init.rpm[i] = !d.rpm.empty() && std::isfinite(d.rpm[k][i]) ? d.rpm[k][i] : CommandedRpm(o, d.command[k][i]);
+  return init;
+}
+
+// [m, m/s, deg] the simulated position, velocity and attitude against the log sample at t_now (*kl: the
+// log sample reached so far, moved on to the last one within tol of t_now); false when that sample is
+// not near t_now or not finite.
+bool ErrorAgainstLog(const logs::FlightData& d, const engine::World& world, double t_now, double tol, size_t* kl,
+                     Eigen::Vector3d* err) {
+  while (*kl + 1 < d.size() && d.t[*kl + 1] <= t_now + tol) ++*kl;
+  const size_t k = *kl;
+  if (std::abs(d.t[k] - t_now) > std::max(tol, 0.5 * (d.t[std::min(k + 1, d.size() - 1)] - d.t[k]) + kTimeSlack) ||
+      !d.p_W[k].allFinite() || !d.v_W[k].allFinite() || !d.q_WB[k].coeffs().allFinite())
+    return false;
+  const engine::World::Motion m = world.UavMotion(0);
+  const Eigen::Matrix3d R_rel = d.q_WB[k].toRotationMatrix().transpose() * m.R_WB;
+  const double angle = std::acos(std::clamp((R_rel.trace() - 1.0) / 2.0, -1.0, 1.0));
+  *err = {(m.p_W - d.p_W[k]).norm(), (m.v_W - d.v_W[k]).norm(), angle * 180.0 / std::numbers::pi};
+  return true;
+}
+
+// One window: a fresh world from the logged state of sample k0, flown by the logged commands (each
+// `o.delay` late) up to the longest horizon; errs gets the error at each horizon. False when the window
+// meets a non-finite command, a failed step or no log sample to compare with.
+bool ReplayWindow(const logs::FlightData& d, const std::shared_ptr<const vehicles::MulticopterModel>& model,
+                  const ReplayOptions& o, const engine::WorldConfig& wc, double h_max, size_t k0,
+                  std::vector<Eigen::Vector3d>* errs) {
+  const double dt = wc.dt;
+  const int steps = static_cast<int>(std::lround(h_max / dt));
+  const double tol = 0.5 * dt + kTimeSlack;
+  engine::World world(wc);
+  const double ts = d.t[k0];
+  world.AddUav(model, LoggedState(d, o, k0));
+  Eigen::VectorXd rpm_des(d.rotors);
+  size_t kc = k0, kl = k0;
+  errs->assign(o.horizons.size(), Eigen::Vector3d::Constant(std::nan("")));
+  for (int s = 0; s < steps; ++s) {
+    const double t = ts + double(s) * dt - o.delay;
+    while (kc + 1 < d.size() && d.t[kc + 1] <= t + kTimeSlack) ++kc;
+    while (kc > 0 && d.t[kc] > t + kTimeSlack) --kc;  // a delay reaches back before the window
+    if (!d.command[kc].allFinite()) return false;
+    for (int i = 0; i < d.rotors; ++i) rpm_des[i] = CommandedRpm(o, d.command[kc][i]);
+    world.SetCommand(0, engine::UavCommand::MotorSpeeds(rpm_des));
+    if (!world.Step()) return false;
+    const double t_now = ts + double(s + 1) * dt;
+    for (size_t h = 0; h < o.horizons.size(); ++h) {
+      if (std::lround(o.horizons[h] / dt) != s + 1) continue;
+      if (!ErrorAgainstLog(d, world, t_now, tol, &kl, &(*errs)[h])) return false;
+    }
+  }
+  return true;
+}
+
+// Sums of the squared errors over the windows, per horizon: position, velocity, attitude.
+struct SquareSums {
+  std::vector<double> p, v, a;
+};
+
+// Adds a window's errors to the sums and the maxima.
+void AddWindow(const std::vector<Eigen::Vector3d>& errs, SquareSums* sums, ReplayResult* r) {
+  ++r->windows;
+  for (size_t h = 0; h < errs.size(); ++h) {
+    HorizonError& e = r->horizons[h];
+    ++e.windows;
+    sums->p[h] += errs[h][0] * errs[h][0];
+    sums->v[h] += errs[h][1] * errs[h][1];
+    sums->a[h] += errs[h][2] * errs[h][2];
+    e.position_max = std::max(e.position_max, errs[h][0]);
+    e.velocity_max = std::max(e.velocity_max, errs[h][1]);
+    e.attitude_max_deg = std::max(e.attitude_max_deg, errs[h][2]);
+  }
+}
+
+}  // namespace
+
+ReplayResult Replay(const logs::FlightData& d, std::shared_ptr<const vehicles::MulticopterModel> model,
+                    const ReplayOptions& o) {
+  const double h_max = CheckReplayInputs(d, *model, o);
   ReplayResult r;
   r.vehicle = model->params.name;
-  r.log = src;
+  r.log = d.source;
   r.log_duration = d.duration();
-  std::vector<double> sum_p(o.horizons.size()), sum_v(o.horizons.size()), sum_a(o.horizons.size());
-  r.horizons.resize(o.horizons.size());
-  for (size_t i = 0; i < o.horizons.size(); ++i) r.horizons[i].horizon = o.horizons[i];
+  const size_t horizons = o.horizons.size();
+  SquareSums sums{std::vector<double>(horizons), std::vector<double>(horizons), std::vector<double>(horizons)};
+  r.horizons.resize(horizons);
+  for (size_t i = 0; i < horizons; ++i) r.horizons[i].horizon = o.horizons[i];
 
   engine::WorldConfig wc;
   wc.ground_plane = false;  // the log's z need not be height above a flat ground
-  const double dt = wc.dt;
-  const int steps = static_cast<int>(std::lround(h_max / dt));
-  const double tol = 0.5 * dt + 1e-9;
-  for (double t0 = d.t.front(); t0 + h_max <= d.t.back() + 1e-9; t0 += o.stride) {
-    const size_t k0 = static_cast<size_t>(std::lower_bound(d.t.begin(), d.t.end(), t0 - 1e-9) - d.t.begin());
-    if (k0 >= d.size() || !Finite(d, k0)) {
+  std::vector<Eigen::Vector3d> errs;
+  for (double t0 = d.t.front(); t0 + h_max <= d.t.back() + kTimeSlack; t0 += o.stride) {
+    const size_t k0 = static_cast<size_t>(std::lower_bound(d.t.begin(), d.t.end(), t0 - kTimeSlack) - d.t.begin());
+    if (k0 >= d.size() || !Finite(d, k0) || !ReplayWindow(d, model, o, wc, h_max, k0, &errs)) {
       ++r.skipped;
       continue;
     }
-    engine::World world(wc);
-    engine::UavInitialState init;
-    const double ts = d.t[k0];
-    init.p_W = d.p_W[k0];
-    init.v_W = d.v_W[k0];
-    init.euler = vehicles::EulerZXYFromRotation(d.q_WB[k0].toRotationMatrix());
-    init.w_B = d.w_B[k0];
-    init.rpm = Eigen::VectorXd(d.rotors);
-    for (int i = 0; i < d.rotors; ++i)
-      init.rpm[i] = !d.rpm.empty() && std::isfinite(d.rpm[k0][i]) ? d.rpm[k0][i] : map(d.command[k0][i]);
-    world.AddUav(model, init);
-    Eigen::VectorXd rpm_des(d.rotors);
-    size_t kc = k0, kl = k0;
-    bool ok = true;
-    std::vector<Eigen::Vector3d> errs(o.horizons.size(), Eigen::Vector3d::Constant(std::nan("")));
-    for (int s = 0; s < steps && ok; ++s) {
-      const double t = ts + double(s) * dt - o.delay;
-      while (kc + 1 < d.size() && d.t[kc + 1] <= t + 1e-9) ++kc;
-      while (kc > 0 && d.t[kc] > t + 1e-9) --kc;  // a delay reaches back before the window
-      if (!d.command[kc].allFinite()) {
-        ok = false;
-        break;
-      }
-      for (int i = 0; i < d.rotors; ++i) rpm_des[i] = map(d.command[kc][i]);
-      world.SetCommand(0, engine::UavCommand::MotorSpeeds(rpm_des));
-      if (!world.Step()) {
-        ok = false;
-        break;
-      }
-      const double t_now = ts + double(s + 1) * dt;
-      for (size_t h = 0; h < o.horizons.size(); ++h) {
-        if (std::lround(o.horizons[h] / dt) != s + 1) continue;
-        while (kl + 1 < d.size() && d.t[kl + 1] <= t_now + tol) ++kl;
-        if (std::abs(d.t[kl] - t_now) > std::max(tol, 0.5 * (d.t[std::min(kl + 1, d.size() - 1)] - d.t[kl]) + 1e-9) ||
-            !d.p_W[kl].allFinite() || !d.v_W[kl].allFinite() || !d.q_WB[kl].coeffs().allFinite()) {
-          ok = false;
-          break;
-        }
-        const engine::World::Motion m = world.UavMotion(0);
-        const Eigen::Matrix3d R_rel = d.q_WB[kl].toRotationMatrix().transpose() * m.R_WB;
-        const double angle = std::acos(std::clamp((R_rel.trace() - 1.0) / 2.0, -1.0, 1.0));
-        errs[h] = {(m.p_W - d.p_W[kl]).norm(), (m.v_W - d.v_W[kl]).norm(), angle * 180.0 / std::numbers::pi};
-      }
-    }
-    if (!ok) {
-      ++r.skipped;
-      continue;
-    }
-    ++r.windows;
-    for (size_t h = 0; h < o.horizons.size(); ++h) {
-      HorizonError& e = r.horizons[h];
-      ++e.windows;
-      sum_p[h] += errs[h][0] * errs[h][0];
-      sum_v[h] += errs[h][1] * errs[h][1];
-      sum_a[h] += errs[h][2] * errs[h][2];
-      e.position_max = std::max(e.position_max, errs[h][0]);
-      e.velocity_max = std::max(e.velocity_max, errs[h][1]);
-      e.attitude_max_deg = std::max(e.attitude_max_deg, errs[h][2]);
-    }
+    AddWindow(errs, &sums, &r);
   }
-  if (r.windows == 0) throw common::InputError(src + ": replay found no window of finite samples");
-  for (size_t h = 0; h < o.horizons.size(); ++h) {
+  if (r.windows == 0) throw common::InputError(d.source + ": replay found no window of finite samples");
+  for (size_t h = 0; h < horizons; ++h) {
     HorizonError& e = r.horizons[h];
-    e.position_rms = std::sqrt(sum_p[h] / e.windows);
-    e.velocity_rms = std::sqrt(sum_v[h] / e.windows);
-    e.attitude_rms_deg = std::sqrt(sum_a[h] / e.windows);
+    e.position_rms = std::sqrt(sums.p[h] / e.windows);
+    e.velocity_rms = std::sqrt(sums.v[h] / e.windows);
+    e.attitude_rms_deg = std::sqrt(sums.a[h] / e.windows);
   }
   return r;
 }
@@ -141,8 +178,8 @@ std::string ReplayJson(const ReplayResult& r) {
     j += "    {\"horizon_s\": " + Num(e.horizon) + ", \"windows\": " + std::to_string(e.windows) +
          ", \"position_rms_m\": " + Num(e.position_rms) + ", \"position_max_m\": " + Num(e.position_max) +
          ", \"velocity_rms_m_s\": " + Num(e.velocity_rms) + ", \"velocity_max_m_s\": " + Num(e.velocity_max) +
-         ", \"attitude_rms_deg\": " + Num(e.attitude_rms_deg) + ", \"attitude_max_deg\": " + Num(e.attitude_max_deg) + "}" +
-         (i + 1 < r.horizons.size() ? ",\n" : "\n");
+         ", \"attitude_rms_deg\": " + Num(e.attitude_rms_deg) + ", \"attitude_max_deg\": " + Num(e.attitude_max_deg) +
+         "}" + (i + 1 < r.horizons.size() ? ",\n" : "\n");
   }
   return j + "  ]\n}\n";
 }
