@@ -22,10 +22,10 @@
 
 namespace alight::apps {
 
-int RunEval(int argc, char** argv) {
-  CLI::App app("Flies pilots on the same held-out episodes of scenario files and reports success, touchdown "
-               "error, relative speeds, time to land and target loss with 95 % intervals (docs/eval.md).",
-               "eval");
+namespace {
+
+// The command line of alight eval.
+struct EvalArgs {
   std::string pilot;
   std::vector<std::string> scenario_paths, more_pilots;
   std::string report, plots_dir;
@@ -36,91 +36,141 @@ int RunEval(int argc, char** argv) {
   bool baselines = false, quiet = false;
   std::string camera = "oracle";
   double processing = 0.01;
-  app.add_option("pilot", pilot, std::string("the pilot to evaluate: a policy file, or ") + kPilotHelp)->required();
-  app.add_option("scenarios", scenario_paths, "scenario files")->required();
-  app.add_option("--pilot", more_pilots, "another pilot to fly on the same episodes (repeatable)");
-  app.add_flag("--baselines", baselines, "also fly the pid and cheater baselines");
-  app.add_option("--episodes", episodes, "episodes per scenario")->capture_default_str();
-  app.add_option("--seed", seed, "scenario seed (default: each file's own; training never draws from it)");
-  app.add_option("--first-episode", first_episode, "first episode index")->capture_default_str();
-  app.add_option("--threads", threads, "threads (the results do not depend on it)")->capture_default_str();
-  app.add_option("--report", report, "report to write (JSON; a Markdown table beside it, .md)")->required();
-  app.add_option("--plots", plots_dir, "folder for trajectory plots (PNG, gnuplot), top and side views");
-  app.add_option("--trajectories", trajectories, "episodes per scenario and pilot drawn in the plots")->capture_default_str();
-  app.add_option("--camera", camera, "oracle (the camera model: fast) or rendered (EGL renderer + tracker for every "
-                 "UAV; about 1 s per simulated 10 s)")->capture_default_str()->check(CLI::IsMember({"oracle", "rendered"}));
-  app.add_option("--processing-latency", processing, "rendered: [s] render+track time added to the camera latency "
-                 "(fixed, so that runs are reproducible)")->capture_default_str()->check(CLI::Range(0.0, 2.0));
-  app.add_flag("--quiet", quiet, "print only errors and the table");
-  if (int rc = ParseArgs(app, argc, argv); rc >= 0) return rc;
-  if (episodes < 1 || episodes > 1000000) throw common::InputError("--episodes (" + std::to_string(episodes) + ") must be in [1, 1000000]");
-  if (threads < 1 || threads > 256) throw common::InputError("--threads (" + std::to_string(threads) + ") must be in [1, 256]");
+};
 
-  std::vector<std::string> pilots = {pilot};
-  for (const auto& p : more_pilots) pilots.push_back(p);
-  if (baselines) {
+/// Parses argv into *a and checks it. Returns -1 to go on, or the exit code to return now (0 after --help).
+int ParseEvalArgs(int argc, char** argv, EvalArgs* a) {
+  CLI::App app("Flies pilots on the same held-out episodes of scenario files and reports success, touchdown "
+               "error, relative speeds, time to land and target loss with 95 % intervals (docs/eval.md).",
+               "eval");
+  app.add_option("pilot", a->pilot, std::string("the pilot to evaluate: a policy file, or ") + kPilotHelp)->required();
+  app.add_option("scenarios", a->scenario_paths, "scenario files")->required();
+  app.add_option("--pilot", a->more_pilots, "another pilot to fly on the same episodes (repeatable)");
+  app.add_flag("--baselines", a->baselines, "also fly the pid and cheater baselines");
+  app.add_option("--episodes", a->episodes, "episodes per scenario")->capture_default_str();
+  app.add_option("--seed", a->seed, "scenario seed (default: each file's own; training never draws from it)");
+  app.add_option("--first-episode", a->first_episode, "first episode index")->capture_default_str();
+  app.add_option("--threads", a->threads, "threads (the results do not depend on it)")->capture_default_str();
+  app.add_option("--report", a->report, "report to write (JSON; a Markdown table beside it, .md)")->required();
+  app.add_option("--plots", a->plots_dir, "folder for trajectory plots (PNG, gnuplot), top and side views");
+  app.add_option("--trajectories", a->trajectories, "episodes per scenario and pilot drawn in the plots")
+      ->capture_default_str();
+  app.add_option("--camera", a->camera,
+                 "oracle (the camera model: fast) or rendered (EGL renderer + tracker for every UAV; about 1 s per "
+                 "simulated 10 s)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"oracle", "rendered"}));
+  app.add_option("--processing-latency", a->processing,
+                 "rendered: [s] render+track time added to the camera latency (fixed, so that runs are reproducible)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 2.0));
+  app.add_flag("--quiet", a->quiet, "print only errors and the table");
+  if (int rc = ParseArgs(app, argc, argv); rc >= 0) return rc;
+  if (a->episodes < 1 || a->episodes > 1000000)
+    throw common::InputError("--episodes (" + std::to_string(a->episodes) + ") must be in [1, 1000000]");
+  if (a->threads < 1 || a->threads > 256)
+    throw common::InputError("--threads (" + std::to_string(a->threads) + ") must be in [1, 256]");
+  return -1;
+}
+
+/// The pilots to fly, in report order: the one evaluated, the --pilot ones, then the baselines if asked.
+std::vector<std::string> EvalPilots(const EvalArgs& a) {
+  std::vector<std::string> pilots = {a.pilot};
+  for (const auto& p : a.more_pilots) pilots.push_back(p);
+  if (a.baselines) {
     pilots.push_back("pid");
     pilots.push_back("cheater");
   }
-  std::vector<learning::PilotFactory> factories;
-  for (const auto& p : pilots) factories.push_back(MakePilotFactory(p));
-  // Validate every scenario before flying anything.
-  for (const auto& path : scenario_paths) scenarios::ParseScenario(scenarios::Sample(scenarios::LoadScenarioSpec(path), 0, 0));
+  return pilots;
+}
 
+learning::EvalOptions MakeEvalOptions(const EvalArgs& a) {
   learning::EvalOptions options;
-  options.episodes = episodes;
-  options.seed = seed;
-  options.first_episode = first_episode;
-  options.threads = threads;
-  options.trajectories = plots_dir.empty() ? 0 : trajectories;
-  if (camera == "rendered") {
+  options.episodes = a.episodes;
+  options.seed = a.seed;
+  options.first_episode = a.first_episode;
+  options.threads = a.threads;
+  options.trajectories = a.plots_dir.empty() ? 0 : a.trajectories;
+  if (a.camera == "rendered") {
     // One EGL context per evaluating thread (a context is current on one thread), a renderer per
     // episode (its appearance is the episode's); every UAV sees through it.
-    options.attach = [processing](engine::Episode& ep, const engine::Scenario& s) -> std::shared_ptr<void> {
+    options.attach = [processing = a.processing](engine::Episode& ep,
+                                                 const engine::Scenario& s) -> std::shared_ptr<void> {
       thread_local std::unique_ptr<render::EglContext> context;
       if (!context) context = std::make_unique<render::EglContext>();
       auto sources = std::make_shared<std::vector<std::unique_ptr<render::RenderedSource>>>();
       for (int u = 0; u < ep.UavCount(); ++u) {
-        sources->push_back(std::make_unique<render::RenderedSource>(context.get(), s, render::AppearanceFor(s), processing));
+        sources->push_back(
+            std::make_unique<render::RenderedSource>(context.get(), s, render::AppearanceFor(s), processing));
         ep.SetFrameSource(u, sources->back().get());
       }
       return sources;
     };
   }
-  std::vector<learning::ScenarioEval> results;
-  for (const auto& path : scenario_paths) {
-    const scenarios::ScenarioSpec spec = scenarios::LoadScenarioSpec(path);
-    learning::ScenarioEval se;
-    se.scenario_path = path;
-    se.scenario_name = std::filesystem::path(path).stem().string();
-    se.seed = seed.value_or(spec.seed);
-    for (size_t i = 0; i < pilots.size(); ++i) {
-      const auto trials = learning::Evaluate(path, factories[i], options);
-      const learning::EvalSummary s = learning::Summarise(trials);
-      const std::string name = PilotDisplayName(pilots[i]);
-      if (!quiet)
-        std::printf("%-26s %-22s success %5.1f %% [%5.1f, %5.1f]  error %.2f m (p95 %.2f)  lost %4.1f %%\n",
-                    se.scenario_name.c_str(), name.c_str(), 100 * s.success_rate.value, 100 * s.success_rate.lo,
-                    100 * s.success_rate.hi, s.touchdown_error.value, s.touchdown_error_p95,
-                    100 * s.target_lost_share.value);
-      if (!plots_dir.empty()) {
-        std::filesystem::create_directories(plots_dir);
-        std::string file = se.scenario_name + "_" + name;
-        for (char& c : file)
-          if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_' && c != '-') c = '_';
-        const std::string png = (std::filesystem::path(plots_dir) / (file + ".png")).string();
-        const std::string note = learning::PlotTrajectories(trials, se.scenario_name + ", " + name, png);
-        if (!quiet) std::printf("  %s\n", note.c_str());
-      }
-      se.pilots.emplace_back(name, s);
-    }
-    results.push_back(std::move(se));
+  return options;
+}
+
+/// The trajectory plot of one pilot on one scenario, in plots_dir; prints the plotter's note.
+void PlotPilot(const EvalArgs& a, const std::string& scenario_name, const std::string& name,
+               const std::vector<learning::TrialResult>& trials) {
+  std::filesystem::create_directories(a.plots_dir);
+  std::string file = scenario_name + "_" + name;
+  for (char& c : file)
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_' && c != '-') c = '_';
+  const std::string png = (std::filesystem::path(a.plots_dir) / (file + ".png")).string();
+  const std::string note = learning::PlotTrajectories(trials, scenario_name + ", " + name, png);
+  if (!a.quiet) std::printf("  %s\n", note.c_str());
+}
+
+/// Every pilot on one scenario's episodes: a line each (unless quiet) and the plots if asked.
+learning::ScenarioEval EvalScenario(const EvalArgs& a, const std::string& path, const std::vector<std::string>& pilots,
+                                    const std::vector<learning::PilotFactory>& factories,
+                                    const learning::EvalOptions& options) {
+  const scenarios::ScenarioSpec spec = scenarios::LoadScenarioSpec(path);
+  learning::ScenarioEval se;
+  se.scenario_path = path;
+  se.scenario_name = std::filesystem::path(path).stem().string();
+  se.seed = a.seed.value_or(spec.seed);
+  for (size_t i = 0; i < pilots.size(); ++i) {
+    const auto trials = learning::Evaluate(path, factories[i], options);
+    const learning::EvalSummary s = learning::Summarise(trials);
+    const std::string name = PilotDisplayName(pilots[i]);
+    if (!a.quiet)
+      std::printf("%-26s %-22s success %5.1f %% [%5.1f, %5.1f]  error %.2f m (p95 %.2f)  lost %4.1f %%\n",
+                  se.scenario_name.c_str(), name.c_str(), 100 * s.success_rate.value, 100 * s.success_rate.lo,
+                  100 * s.success_rate.hi, s.touchdown_error.value, s.touchdown_error_p95,
+                  100 * s.target_lost_share.value);
+    if (!a.plots_dir.empty()) PlotPilot(a, se.scenario_name, name, trials);
+    se.pilots.emplace_back(name, s);
   }
-  common::WriteFileAtomic(report, learning::EvalReportJson(results, episodes, SourceRevision()));
-  const std::string md = (std::filesystem::path(report).replace_extension(".md")).string();
-  common::WriteFileAtomic(md, learning::EvalReportMarkdown(results, episodes));
-  std::printf("\n%s\nreport %s, table %s\n", learning::EvalReportMarkdown(results, episodes).c_str(), report.c_str(),
-              md.c_str());
+  return se;
+}
+
+/// The JSON report and the Markdown table beside it; prints the table.
+void WriteReports(const EvalArgs& a, const std::vector<learning::ScenarioEval>& results) {
+  common::WriteFileAtomic(a.report, learning::EvalReportJson(results, a.episodes, SourceRevision()));
+  const std::string md = (std::filesystem::path(a.report).replace_extension(".md")).string();
+  common::WriteFileAtomic(md, learning::EvalReportMarkdown(results, a.episodes));
+  std::printf("\n%s\nreport %s, table %s\n", learning::EvalReportMarkdown(results, a.episodes).c_str(),
+              a.report.c_str(), md.c_str());
+}
+
+}  // namespace
+
+int RunEval(int argc, char** argv) {
+  EvalArgs a;
+  if (int rc = ParseEvalArgs(argc, argv, &a); rc >= 0) return rc;
+  const std::vector<std::string> pilots = EvalPilots(a);
+  std::vector<learning::PilotFactory> factories;
+  for (const auto& p : pilots) factories.push_back(MakePilotFactory(p));
+  // Validate every scenario before flying anything.
+  for (const auto& path : a.scenario_paths)
+    scenarios::ParseScenario(scenarios::Sample(scenarios::LoadScenarioSpec(path), 0, 0));
+
+  const learning::EvalOptions options = MakeEvalOptions(a);
+  std::vector<learning::ScenarioEval> results;
+  for (const auto& path : a.scenario_paths) results.push_back(EvalScenario(a, path, pilots, factories, options));
+  WriteReports(a, results);
   return kExitOk;
 }
 

@@ -92,89 +92,73 @@ class FrameRecorder {
   double track_conf_ = 0.0;
 };
 
-}  // namespace
-
-int RunRender(int argc, char** argv) {
-  CLI::App app("One scenario episode through the rendered pipeline (docs/render.md): DIR/camera.avi with "
-               "the paper's overlay, DIR/frame_*.png, DIR/log.csv (oracle and tracked pixels) and "
-               "DIR/log.scenario.yaml.",
-               "render");
+// The command line of alight render.
+struct RenderArgs {
   std::string scenario_path, out_dir, pilot = "hold", latency = "measured";
   std::optional<std::uint64_t> seed, episode;
   std::optional<double> duration;
   int png_every = 30;
   bool info = false;
-  app.add_option("scenario", scenario_path, "scenario file (YAML)");
-  app.add_option("--seed", seed, "seed (default: the scenario's)");
-  app.add_option("--episode", episode, "episode index (default: the file's, else 0)");
-  app.add_option("--out", out_dir, "folder for the video, frames and log");
-  app.add_option("--pilot", pilot, kPilotHelp)->capture_default_str();
-  app.add_option("--duration", duration, "[s] time limit (default: the scenario's)");
-  app.add_option("--png-every", png_every, "write every Nth frame as PNG (0: none)")->capture_default_str()
+};
+
+/// Parses argv into *a. Returns -1 to go on, or the exit code to return now (0 after --help).
+int ParseRenderArgs(int argc, char** argv, RenderArgs* a) {
+  CLI::App app("One scenario episode through the rendered pipeline (docs/render.md): DIR/camera.avi with "
+               "the paper's overlay, DIR/frame_*.png, DIR/log.csv (oracle and tracked pixels) and "
+               "DIR/log.scenario.yaml.",
+               "render");
+  app.add_option("scenario", a->scenario_path, "scenario file (YAML)");
+  app.add_option("--seed", a->seed, "seed (default: the scenario's)");
+  app.add_option("--episode", a->episode, "episode index (default: the file's, else 0)");
+  app.add_option("--out", a->out_dir, "folder for the video, frames and log");
+  app.add_option("--pilot", a->pilot, kPilotHelp)->capture_default_str();
+  app.add_option("--duration", a->duration, "[s] time limit (default: the scenario's)");
+  app.add_option("--png-every", a->png_every, "write every Nth frame as PNG (0: none)")->capture_default_str()
       ->check(CLI::NonNegativeNumber);
-  app.add_option("--processing-latency", latency,
+  app.add_option("--processing-latency", a->latency,
                  "measured (the wall time of rendering and tracking each frame) or a fixed time in seconds "
                  "(bit-reproducible)")->capture_default_str();
-  app.add_flag("--info", info, "print the EGL platform and GL driver, then exit");
-  if (int rc = ParseArgs(app, argc, argv); rc >= 0) return rc;
+  app.add_flag("--info", a->info, "print the EGL platform and GL driver, then exit");
+  return ParseArgs(app, argc, argv);
+}
 
-  cv::setNumThreads(1);  // OpenCV's own threads are slower for these small images
-  render::EglContext context;
-  if (info) {
-    std::printf("platform     %s\n%s", context.platform().c_str(), context.Info().c_str());
-    return kExitOk;
-  }
-  if (scenario_path.empty() || out_dir.empty())
-    throw common::InputError("a scenario file and --out DIR are required (or --info)");
-  std::optional<double> fixed_latency;
-  if (latency != "measured") {
-    double v = -1;
-    if (!common::ParseDouble(latency, &v) || !(v >= 0) || v > 2)
-      throw common::InputError("--processing-latency (" + latency + ") must be measured or seconds in [0, 2]");
-    fixed_latency = v;
-  }
-  const scenarios::ScenarioSpec spec = scenarios::LoadScenarioSpec(scenario_path);
-  const scenarios::ConcreteScenario concrete =
-      scenarios::Sample(spec, seed.value_or(spec.seed), episode.value_or(scenarios::SpecEpisode(spec)));
-  engine::Scenario scenario = scenarios::ParseScenario(concrete);
-  if (duration) scenario.episode_spec.time_limit = *duration;
-  fs::create_directories(out_dir);
+/// --processing-latency: none for "measured", else the fixed time [s] in [0, 2].
+std::optional<double> FixedLatency(const std::string& latency) {
+  if (latency == "measured") return std::nullopt;
+  double v = -1;
+  if (!common::ParseDouble(latency, &v) || !(v >= 0) || v > 2)
+    throw common::InputError("--processing-latency (" + latency + ") must be measured or seconds in [0, 2]");
+  return v;
+}
 
-  const EpisodePilots pilots = MakeEpisodePilots(pilot, scenario, /*others_follow=*/true);
-  engine::Episode ep(scenario);
-  render::RenderedSource source(&context, scenario, render::AppearanceFor(scenario), fixed_latency);
-  ep.SetFrameSource(0, &source);  // UAV 0 sees through the renderer; any others keep the oracle
-
-  auto columns = engine::Episode::ExtraColumns();
-  for (const char* c : {"oracle_dx_px", "oracle_dy_px", "track_dx_px", "track_dy_px", "track_confidence"}) columns.push_back(c);
-  const std::string log_path = (fs::path(out_dir) / "log.csv").string();
-  engine::FlightLogWriter log(log_path, ep.MaxRotors(), columns);
-  FrameRecorder frames(out_dir, scenario.camera, png_every);
-
+/// Flies the episode to its end with UAV 0 seeing through `source`; returns the wall time [s].
+double RunRenderedEpisode(engine::Episode* ep, const EpisodePilots& pilots, const render::RenderedSource& source,
+                          FrameRecorder* frames, engine::FlightLogWriter* log) {
   // Every physics step: the log rows before it, the newest frame (if one was rendered) after it.
   engine::Episode::StepHooks hooks;
   hooks.before_step = [&] {
-    for (int i = 0; i < ep.UavCount(); ++i) {
-      auto extra = ep.ExtraValues(i);
-      const Eigen::Vector2d oracle = ep.TruePadPixel(i);
-      const Eigen::Vector2d track = i == 0 ? frames.track_d() : Eigen::Vector2d(NAN, NAN);
-      extra.insert(extra.end(), {oracle.x(), oracle.y(), track.x(), track.y(), i == 0 ? frames.track_confidence() : NAN});
-      log.Append(ep.time(), ep.Snapshot(i), extra);
+    for (int i = 0; i < ep->UavCount(); ++i) {
+      auto extra = ep->ExtraValues(i);
+      const Eigen::Vector2d oracle = ep->TruePadPixel(i);
+      const Eigen::Vector2d track = i == 0 ? frames->track_d() : Eigen::Vector2d(NAN, NAN);
+      extra.insert(extra.end(),
+                   {oracle.x(), oracle.y(), track.x(), track.y(), i == 0 ? frames->track_confidence() : NAN});
+      log->Append(ep->time(), ep->Snapshot(i), extra);
     }
   };
-  hooks.after_step = [&] { frames.OnStep(source, ep.TruePadPixel(0)); };
+  hooks.after_step = [&] { frames->OnStep(source, ep->TruePadPixel(0)); };
   const auto wall0 = std::chrono::steady_clock::now();
-  while (!ep.Done()) {
-    guidance::AskPilots(&ep, pilots.pilots);
-    ep.AdvancePilotPeriod(-1, hooks);
+  while (!ep->Done()) {
+    guidance::AskPilots(ep, pilots.pilots);
+    ep->AdvancePilotPeriod(-1, hooks);
   }
   hooks.before_step();
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-  frames.Finish();
-  common::WriteFileAtomic((fs::path(out_dir) / "log.scenario.yaml").string(), scenarios::EmitConcrete(concrete));
-  log.Commit();
-  frames.CommitVideo();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+}
 
+void PrintRenderSummary(const engine::Scenario& scenario, const render::EglContext& context,
+                        const engine::Episode& ep, double wall, const FrameRecorder& frames,
+                        const std::string& log_path, const std::string& out_dir) {
   const auto& o = ep.outcome(0);
   std::printf("scenario     %s (seed %llu, episode %llu), rendered on %s\n", scenario.name.c_str(),
               (unsigned long long)scenario.seed, (unsigned long long)scenario.episode, context.platform().c_str());
@@ -183,6 +167,48 @@ int RunRender(int argc, char** argv) {
   frames.PrintSummary();
   std::printf("wrote        %s, %s, %s\n", frames.video_path().c_str(), log_path.c_str(),
               (fs::path(out_dir) / "frame_*.png").string().c_str());
+}
+
+}  // namespace
+
+int RunRender(int argc, char** argv) {
+  RenderArgs a;
+  if (int rc = ParseRenderArgs(argc, argv, &a); rc >= 0) return rc;
+
+  cv::setNumThreads(1);  // OpenCV's own threads are slower for these small images
+  render::EglContext context;
+  if (a.info) {
+    std::printf("platform     %s\n%s", context.platform().c_str(), context.Info().c_str());
+    return kExitOk;
+  }
+  if (a.scenario_path.empty() || a.out_dir.empty())
+    throw common::InputError("a scenario file and --out DIR are required (or --info)");
+  const std::optional<double> fixed_latency = FixedLatency(a.latency);
+  const scenarios::ScenarioSpec spec = scenarios::LoadScenarioSpec(a.scenario_path);
+  const scenarios::ConcreteScenario concrete =
+      scenarios::Sample(spec, a.seed.value_or(spec.seed), a.episode.value_or(scenarios::SpecEpisode(spec)));
+  engine::Scenario scenario = scenarios::ParseScenario(concrete);
+  if (a.duration) scenario.episode_spec.time_limit = *a.duration;
+  fs::create_directories(a.out_dir);
+
+  const EpisodePilots pilots = MakeEpisodePilots(a.pilot, scenario, /*others_follow=*/true);
+  engine::Episode ep(scenario);
+  render::RenderedSource source(&context, scenario, render::AppearanceFor(scenario), fixed_latency);
+  ep.SetFrameSource(0, &source);  // UAV 0 sees through the renderer; any others keep the oracle
+
+  auto columns = engine::Episode::ExtraColumns();
+  for (const char* c : {"oracle_dx_px", "oracle_dy_px", "track_dx_px", "track_dy_px", "track_confidence"})
+    columns.push_back(c);
+  const std::string log_path = (fs::path(a.out_dir) / "log.csv").string();
+  engine::FlightLogWriter log(log_path, ep.MaxRotors(), columns);
+  FrameRecorder frames(a.out_dir, scenario.camera, a.png_every);
+  const double wall = RunRenderedEpisode(&ep, pilots, source, &frames, &log);
+  frames.Finish();
+  common::WriteFileAtomic((fs::path(a.out_dir) / "log.scenario.yaml").string(), scenarios::EmitConcrete(concrete));
+  log.Commit();
+  frames.CommitVideo();
+
+  PrintRenderSummary(scenario, context, ep, wall, frames, log_path, a.out_dir);
   return kExitOk;
 }
 

@@ -4,6 +4,7 @@
 #include <charconv>
 #include <fstream>
 #include <sstream>
+#include <utility>
 
 #include <yaml-cpp/yaml.h>
 
@@ -106,89 +107,142 @@ Eigen::VectorXf Floats(const std::string& path, const YAML::Node& n, const std::
   return v;
 }
 
-}  // namespace
-
-Policy LoadPolicy(const std::string& path) {
-  YAML::Node root;
+/// The file's YAML; throws common::InputError where it cannot be read or parsed.
+YAML::Node ReadPolicyYaml(const std::string& path) {
   try {
-    root = YAML::LoadFile(path);
+    return YAML::LoadFile(path);
   } catch (const YAML::BadFile&) {
     throw common::InputError(path + ": cannot read the policy file");
   } catch (const YAML::Exception& e) {
     throw common::InputError(path + ":" + std::to_string(e.mark.line + 1) + ": not valid YAML: " + e.msg);
   }
+}
+
+/// format: alight-policy and version: 1.
+void CheckFormat(const std::string& path, const YAML::Node& root) {
+  if (!root.IsMap() || !root["format"] || root["format"].as<std::string>() != "alight-policy")
+    Bad(path, root, "format", "must be alight-policy (is this a policy file?)");
+  if (Need(path, root, "version").as<int>() != 1) Bad(path, root["version"], "version", "must be 1");
+}
+
+/// The observation kind into *p; returns its name.
+std::string ReadObservation(const std::string& path, const YAML::Node& root, Policy* p) {
+  const std::string obs = Need(path, root, "observation").as<std::string>();
+  if (obs != "paper" && obs != "extended" && obs != "estimated")
+    Bad(path, root["observation"], "observation (" + obs + ")", "must be paper, extended or estimated");
+  p->observation = ObservationKindFromName(obs);
+  return obs;
+}
+
+/// base_pilot and residual_scale into *p, where base_pilot is given.
+void ReadBasePilot(const std::string& path, const YAML::Node& root, Policy* p) {
+  if (!root["base_pilot"]) return;
+  const std::string base = root["base_pilot"].as<std::string>();
+  if (base != "none" && base != "pid")
+    Bad(path, root["base_pilot"], "base_pilot (" + base + ")", "must be none or pid");
+  p->base.pilot = BasePilotFromName(base);
+  p->base.residual_scale = Need(path, root, "residual_scale").as<float>();
+  if (!(p->base.residual_scale > 0.0f && p->base.residual_scale <= 1.0f))
+    Bad(path, root["residual_scale"], "residual_scale (" + root["residual_scale"].as<std::string>() + ")",
+        "must be in (0, 1]");
+}
+
+/// inputs (what the observation `obs` and the base pilot make) and outputs (2).
+std::pair<int, int> ReadSizes(const std::string& path, const YAML::Node& root, const Policy& p,
+                              const std::string& obs) {
+  const int inputs = Need(path, root, "inputs").as<int>();
+  const int outputs = Need(path, root, "outputs").as<int>();
+  if (inputs != PolicyInputs(p.observation, p.base.pilot))
+    Bad(path, root["inputs"], "inputs (" + std::to_string(inputs) + ")",
+        "must be " + std::to_string(PolicyInputs(p.observation, p.base.pilot)) + " for the " + obs + " observation" +
+            (p.base.pilot == BasePilot::kNone ? "" : " and the base pilot's command"));
+  if (outputs != 2) Bad(path, root["outputs"], "outputs (" + std::to_string(outputs) + ")", "must be 2 (roll, pitch)");
+  return {inputs, outputs};
+}
+
+/// normalisation: mean, scale (> 0) and clip (> 0) for `inputs` values, into *p.
+void ReadNormalisation(const std::string& path, const YAML::Node& root, int inputs, Policy* p) {
+  const YAML::Node norm = Need(path, root, "normalisation");
+  p->obs_mean = Floats(path, Need(path, norm, "mean"), "normalisation.mean", inputs);
+  p->obs_scale = Floats(path, Need(path, norm, "scale"), "normalisation.scale", inputs);
+  for (int i = 0; i < inputs; ++i)
+    if (!(p->obs_scale[i] > 0))
+      Bad(path, norm["scale"], "normalisation.scale[" + std::to_string(i) + "]", "must be > 0");
+  p->obs_clip = Need(path, norm, "clip").as<float>();
+  if (!(p->obs_clip > 0)) Bad(path, norm["clip"], "normalisation.clip", "must be > 0");
+}
+
+/// Layer `where` (actor[k]), fed by `in` values.
+DenseLayer ReadLayer(const std::string& path, const YAML::Node& l, const std::string& where, int in) {
+  DenseLayer d;
+  const std::string act = Need(path, l, "activation").as<std::string>();
   try {
-    if (!root.IsMap() || !root["format"] || root["format"].as<std::string>() != "alight-policy")
-      Bad(path, root, "format", "must be alight-policy (is this a policy file?)");
-    if (Need(path, root, "version").as<int>() != 1) Bad(path, root["version"], "version", "must be 1");
+    d.act = ActivationFromName(act);
+  } catch (const std::invalid_argument&) {
+    Bad(path, l["activation"], where + ".activation (" + act + ")", "must be linear, relu or tanh");
+  }
+  const int rows = Need(path, l, "rows").as<int>(), cols = Need(path, l, "cols").as<int>();
+  if (cols != in)
+    Bad(path, l["cols"], where + ".cols (" + std::to_string(cols) + ")",
+        "must be " + std::to_string(in) + " (the previous layer's rows)");
+  if (rows < 1 || rows > 4096)
+    Bad(path, l["rows"], where + ".rows (" + std::to_string(rows) + ")", "must be in [1, 4096]");
+  const Eigen::VectorXf w =
+      Floats(path, Need(path, l, "weights"), where + ".weights", static_cast<Eigen::Index>(rows) * cols);
+  d.w = Eigen::Map<const Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(w.data(), rows, cols);
+  d.b = Floats(path, Need(path, l, "bias"), where + ".bias", rows);
+  return d;
+}
+
+/// The actor's layers, from `inputs` to `outputs` values.
+Mlp ReadActor(const std::string& path, const YAML::Node& root, int inputs, int outputs) {
+  const YAML::Node layers = Need(path, root, "actor");
+  if (!layers.IsSequence() || layers.size() == 0) Bad(path, layers, "actor", "must be a list of layers");
+  std::vector<LayerShape> shape;
+  std::vector<DenseLayer> dense;
+  int in = inputs;
+  for (size_t k = 0; k < layers.size(); ++k) {
+    DenseLayer d = ReadLayer(path, layers[k], "actor[" + std::to_string(k) + "]", in);
+    const int rows = static_cast<int>(d.w.rows());
+    shape.push_back({rows, d.act});
+    dense.push_back(std::move(d));
+    in = rows;
+  }
+  if (in != outputs) Bad(path, layers, "actor", "must end in " + std::to_string(outputs) + " outputs");
+  Mlp actor(inputs, shape);
+  actor.SetLayers(dense);
+  return actor;
+}
+
+/// The provenance (training:), each key optional.
+void ReadTraining(const YAML::Node& root, Policy* p) {
+  if (const YAML::Node t = root["training"]; t && t.IsMap()) {
+    if (t["scenarios"]) p->scenarios = t["scenarios"].as<std::vector<std::string>>();
+    if (t["episodes"]) p->episodes = t["episodes"].as<long long>();
+    if (t["seed"]) p->seed = t["seed"].as<std::uint64_t>();
+    if (t["revision"]) p->revision = t["revision"].as<std::string>();
+    if (t["wall_s"]) p->wall_s = t["wall_s"].as<double>();
+    if (t["config"]) {
+      YAML::Emitter e;
+      e << t["config"];
+      p->config_yaml = std::string(e.c_str()) + "\n";
+    }
+  }
+}
+
+}  // namespace
+
+Policy LoadPolicy(const std::string& path) {
+  const YAML::Node root = ReadPolicyYaml(path);
+  try {
     Policy p;
-    const std::string obs = Need(path, root, "observation").as<std::string>();
-    if (obs != "paper" && obs != "extended" && obs != "estimated")
-      Bad(path, root["observation"], "observation (" + obs + ")", "must be paper, extended or estimated");
-    p.observation = ObservationKindFromName(obs);
-    if (root["base_pilot"]) {
-      const std::string base = root["base_pilot"].as<std::string>();
-      if (base != "none" && base != "pid") Bad(path, root["base_pilot"], "base_pilot (" + base + ")", "must be none or pid");
-      p.base.pilot = BasePilotFromName(base);
-      p.base.residual_scale = Need(path, root, "residual_scale").as<float>();
-      if (!(p.base.residual_scale > 0.0f && p.base.residual_scale <= 1.0f))
-        Bad(path, root["residual_scale"], "residual_scale (" + root["residual_scale"].as<std::string>() + ")",
-            "must be in (0, 1]");
-    }
-    const int inputs = Need(path, root, "inputs").as<int>();
-    const int outputs = Need(path, root, "outputs").as<int>();
-    if (inputs != PolicyInputs(p.observation, p.base.pilot))
-      Bad(path, root["inputs"], "inputs (" + std::to_string(inputs) + ")",
-          "must be " + std::to_string(PolicyInputs(p.observation, p.base.pilot)) + " for the " + obs + " observation" +
-              (p.base.pilot == BasePilot::kNone ? "" : " and the base pilot's command"));
-    if (outputs != 2) Bad(path, root["outputs"], "outputs (" + std::to_string(outputs) + ")", "must be 2 (roll, pitch)");
-    const YAML::Node norm = Need(path, root, "normalisation");
-    p.obs_mean = Floats(path, Need(path, norm, "mean"), "normalisation.mean", inputs);
-    p.obs_scale = Floats(path, Need(path, norm, "scale"), "normalisation.scale", inputs);
-    for (int i = 0; i < inputs; ++i)
-      if (!(p.obs_scale[i] > 0)) Bad(path, norm["scale"], "normalisation.scale[" + std::to_string(i) + "]", "must be > 0");
-    p.obs_clip = Need(path, norm, "clip").as<float>();
-    if (!(p.obs_clip > 0)) Bad(path, norm["clip"], "normalisation.clip", "must be > 0");
-    const YAML::Node layers = Need(path, root, "actor");
-    if (!layers.IsSequence() || layers.size() == 0) Bad(path, layers, "actor", "must be a list of layers");
-    std::vector<LayerShape> shape;
-    std::vector<DenseLayer> dense;
-    int in = inputs;
-    for (size_t k = 0; k < layers.size(); ++k) {
-      const YAML::Node l = layers[k];
-      const std::string where = "actor[" + std::to_string(k) + "]";
-      DenseLayer d;
-      const std::string act = Need(path, l, "activation").as<std::string>();
-      try {
-        d.act = ActivationFromName(act);
-      } catch (const std::invalid_argument&) {
-        Bad(path, l["activation"], where + ".activation (" + act + ")", "must be linear, relu or tanh");
-      }
-      const int rows = Need(path, l, "rows").as<int>(), cols = Need(path, l, "cols").as<int>();
-      if (cols != in) Bad(path, l["cols"], where + ".cols (" + std::to_string(cols) + ")", "must be " + std::to_string(in) + " (the previous layer's rows)");
-      if (rows < 1 || rows > 4096) Bad(path, l["rows"], where + ".rows (" + std::to_string(rows) + ")", "must be in [1, 4096]");
-      const Eigen::VectorXf w = Floats(path, Need(path, l, "weights"), where + ".weights", static_cast<Eigen::Index>(rows) * cols);
-      d.w = Eigen::Map<const Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(w.data(), rows, cols);
-      d.b = Floats(path, Need(path, l, "bias"), where + ".bias", rows);
-      shape.push_back({rows, d.act});
-      dense.push_back(std::move(d));
-      in = rows;
-    }
-    if (in != outputs) Bad(path, layers, "actor", "must end in " + std::to_string(outputs) + " outputs");
-    p.actor = Mlp(inputs, shape);
-    p.actor.SetLayers(dense);
-    if (const YAML::Node t = root["training"]; t && t.IsMap()) {
-      if (t["scenarios"]) p.scenarios = t["scenarios"].as<std::vector<std::string>>();
-      if (t["episodes"]) p.episodes = t["episodes"].as<long long>();
-      if (t["seed"]) p.seed = t["seed"].as<std::uint64_t>();
-      if (t["revision"]) p.revision = t["revision"].as<std::string>();
-      if (t["wall_s"]) p.wall_s = t["wall_s"].as<double>();
-      if (t["config"]) {
-        YAML::Emitter e;
-        e << t["config"];
-        p.config_yaml = std::string(e.c_str()) + "\n";
-      }
-    }
+    CheckFormat(path, root);
+    const std::string obs = ReadObservation(path, root, &p);
+    ReadBasePilot(path, root, &p);
+    const auto [inputs, outputs] = ReadSizes(path, root, p, obs);
+    ReadNormalisation(path, root, inputs, &p);
+    p.actor = ReadActor(path, root, inputs, outputs);
+    ReadTraining(root, &p);
     return p;
   } catch (const YAML::Exception& e) {
     throw common::InputError(path + ":" + std::to_string(e.mark.line + 1) + ": " + e.msg);

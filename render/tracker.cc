@@ -188,6 +188,60 @@ cv::Rect SearchRegion(const cv::Rect& box, const cv::Rect& image) {
   return roi & image;
 }
 
+// A contour of the ring mask as FindColour tests it: its bounding box, convex hull and the hull's moments
+// (m00: the hull's area), and whether it touches the image border (the pad partly outside).
+struct RingCandidate {
+  cv::Rect bound;
+  std::vector<cv::Point> hull;
+  cv::Moments moments;
+  bool at_border = false;
+};
+
+bool TouchesBorder(const cv::Rect& bound, const cv::Rect& image) {
+  return bound.x <= kBorderTouchPx || bound.y <= kBorderTouchPx ||
+         bound.x + bound.width >= image.width - kBorderTouchPx ||
+         bound.y + bound.height >= image.height - kBorderTouchPx;
+}
+
+// Whether any of the points (other markers' centres) lies inside or on the hull.
+bool ContainsAny(const std::vector<cv::Point>& hull, const std::vector<cv::Point2f>& points) {
+  bool inside = false;
+  for (const auto& f : points) inside = inside || cv::pointPolygonTest(hull, f, false) >= 0;
+  return inside;
+}
+
+// The ring's centre: the hull's centroid, or in full view the diagonal intersection of its quadrilateral.
+cv::Point2d RingCentre(const RingCandidate& ring) {
+  const cv::Moments& mo = ring.moments;
+  cv::Point2d centre(mo.m10 / mo.m00, mo.m01 / mo.m00);
+  if (!ring.at_border) {
+    // The pad's outline is a quadrilateral (a perspective square): its diagonals meet at the centre.
+    std::vector<cv::Point> quad;
+    const double perimeter = cv::arcLength(ring.hull, true);
+    for (double eps : {0.02, 0.04, 0.08}) {
+      cv::approxPolyDP(ring.hull, quad, eps * perimeter, true);
+      if (quad.size() <= 4) break;
+    }
+    if (quad.size() == 4) {
+      std::array<cv::Point2f, 4> q;
+      for (int k = 0; k < 4; ++k) q[k] = quad[k];
+      centre = DiagonalIntersection(q);
+    }
+  }
+  return centre;
+}
+
+Detection ColourDetection(const RingCandidate& ring, const cv::Point2d& centre) {
+  Detection d;
+  d.found = true;
+  d.method = Detection::Method::kColour;
+  d.center_px = {centre.x, centre.y};
+  d.box = cv::boundingRect(ring.hull);
+  const double size_term = std::clamp(std::sqrt(ring.moments.m00) / kColourFullConfidenceSidePx, 0.2, 1.0);
+  d.confidence = kColourConfidenceMax * size_term * (ring.at_border ? kPartialFactor : 1.0);
+  return d;
+}
+
 }  // namespace
 
 struct PadTracker::Impl {
@@ -202,6 +256,11 @@ struct PadTracker::Impl {
   std::optional<Detection> FindMarker(const cv::Rect& roi, double min_side_px, bool half_resolution,
                                       std::vector<cv::Point2f>* foreign);
   std::optional<Detection> FindColour(const cv::Mat& bgr, const std::vector<cv::Point2f>& foreign);
+  // FindColour's steps.
+  std::vector<std::vector<cv::Point>> RingContours(const cv::Mat& bgr);
+  bool IsRingShaped(const std::vector<cv::Point>& contour, const cv::Rect& image, RingCandidate* ring) const;
+  bool HasWhiteInside(const RingCandidate& ring);
+  double ColourScore(const cv::Point2d& centre, double hull_area) const;
 };
 
 // ArUco detection in gray(roi) (at half resolution if asked: a big marker is found as well there, in a
@@ -290,6 +349,26 @@ std::optional<Detection> PadTracker::Impl::FindMarker(const cv::Rect& roi, doubl
 // (or the largest). Its centre: the diagonal intersection of the hull's quadrilateral in full view, the
 // hull's centroid when cut by the image border (the visible part's centre).
 std::optional<Detection> PadTracker::Impl::FindColour(const cv::Mat& bgr, const std::vector<cv::Point2f>& foreign) {
+  const std::vector<std::vector<cv::Point>> contours = RingContours(bgr);
+  const cv::Rect image(0, 0, bgr.cols, bgr.rows);
+  std::optional<Detection> best;
+  double best_score = 0.0;
+  RingCandidate ring;
+  for (const auto& contour : contours) {
+    if (!IsRingShaped(contour, image, &ring) || !HasWhiteInside(ring)) continue;
+    // A readable marker of another id inside: another pad, not ours.
+    if (ContainsAny(ring.hull, foreign)) continue;
+    const cv::Point2d centre = RingCentre(ring);
+    const double score = ColourScore(centre, ring.moments.m00);
+    if (best && score <= best_score) continue;
+    best_score = score;
+    best = ColourDetection(ring, centre);
+  }
+  return best;
+}
+
+// The ring mask (in `mask`) and its outer contours.
+std::vector<std::vector<cv::Point>> PadTracker::Impl::RingContours(const cv::Mat& bgr) {
   cv::blur(bgr, smooth, cv::Size(3, 3));
   cv::cvtColor(smooth, hsv, cv::COLOR_BGR2HSV);
   cv::inRange(hsv, cv::Scalar(kHueMin, kSatMin, kValMin), cv::Scalar(kHueMax, 255, 255), mask);
@@ -298,81 +377,55 @@ std::optional<Detection> PadTracker::Impl::FindColour(const cv::Mat& bgr, const 
   cv::morphologyEx(mask, mask, cv::MORPH_CLOSE, kKernel);
   std::vector<std::vector<cv::Point>> contours;
   cv::findContours(mask, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
+  return contours;
+}
 
-  const cv::Rect image(0, 0, bgr.cols, bgr.rows);
-  std::optional<Detection> best;
-  double best_score = 0.0;
-  std::vector<cv::Point> hull, hull_local, quad;
-  for (const auto& contour : contours) {
-    const cv::Rect bound = cv::boundingRect(contour);
-    if (bound.area() < kMinColourAreaPx) continue;
-    cv::convexHull(contour, hull);
-    const cv::Moments mo = cv::moments(hull);
-    const double hull_area = mo.m00;
-    if (hull_area < kMinColourAreaPx) continue;
-    // A ring: its pixels are a part of its hull (the white square and marker inside are not orange).
-    const double fill = cv::countNonZero(mask(bound)) / hull_area;
-    if (fill > kMaxRingFill) continue;
-    const bool at_border = bound.x <= kBorderTouchPx || bound.y <= kBorderTouchPx ||
-                           bound.x + bound.width >= image.width - kBorderTouchPx ||
-                           bound.y + bound.height >= image.height - kBorderTouchPx;
-    const cv::RotatedRect rr = cv::minAreaRect(hull);
-    const double aspect = std::max(rr.size.width, rr.size.height) / std::max(1.0f, std::min(rr.size.width, rr.size.height));
-    if (aspect > (at_border ? kMaxAspectAtBorder : kMaxAspect)) continue;
-    // In full view the ring is closed: its outer contour encloses nearly all of its hull. Cut by the
-    // border it is a U, open on the border side.
-    if (!at_border && cv::contourArea(contour) < kMinSolidity * hull_area) continue;
-    // Inside the ring: the white square, brighter than the ring.
-    hull_mask.create(bound.size(), CV_8UC1);
-    hull_mask.setTo(0);
-    hull_local = hull;
-    for (auto& q : hull_local) q -= bound.tl();
-    cv::fillConvexPoly(hull_mask, hull_local, cv::Scalar(255));
-    const cv::Mat ring = mask(bound), grey = gray(bound);
-    cv::bitwise_and(ring, hull_mask, ring_in_hull);
-    const double ring_grey = cv::mean(grey, ring_in_hull)[0];
-    cv::subtract(hull_mask, ring, hull_mask);  // the non-orange inside
-    const int inside = cv::countNonZero(hull_mask);
-    cv::compare(grey, kWhiteOverRing * ring_grey, bright, cv::CMP_GT);
-    cv::bitwise_and(bright, hull_mask, bright);
-    if (inside == 0 || cv::countNonZero(bright) < kMinWhiteShare * inside) continue;
-    // A readable marker of another id inside: another pad, not ours.
-    bool other_pad = false;
-    for (const auto& f : foreign) other_pad = other_pad || cv::pointPolygonTest(hull, f, false) >= 0;
-    if (other_pad) continue;
+// The shape tests of a contour: area, ring fill, aspect and (in full view) solidity. Fills *ring.
+bool PadTracker::Impl::IsRingShaped(const std::vector<cv::Point>& contour, const cv::Rect& image,
+                                    RingCandidate* ring) const {
+  ring->bound = cv::boundingRect(contour);
+  const cv::Rect& bound = ring->bound;
+  if (bound.area() < kMinColourAreaPx) return false;
+  cv::convexHull(contour, ring->hull);
+  ring->moments = cv::moments(ring->hull);
+  const double hull_area = ring->moments.m00;
+  if (hull_area < kMinColourAreaPx) return false;
+  // A ring: its pixels are a part of its hull (the white square and marker inside are not orange).
+  const double fill = cv::countNonZero(mask(bound)) / hull_area;
+  if (fill > kMaxRingFill) return false;
+  ring->at_border = TouchesBorder(bound, image);
+  const cv::RotatedRect rr = cv::minAreaRect(ring->hull);
+  const double aspect =
+      std::max(rr.size.width, rr.size.height) / std::max(1.0f, std::min(rr.size.width, rr.size.height));
+  if (aspect > (ring->at_border ? kMaxAspectAtBorder : kMaxAspect)) return false;
+  // In full view the ring is closed: its outer contour encloses nearly all of its hull. Cut by the
+  // border it is a U, open on the border side.
+  return ring->at_border || cv::contourArea(contour) >= kMinSolidity * hull_area;
+}
 
-    cv::Point2d centre(mo.m10 / mo.m00, mo.m01 / mo.m00);
-    if (!at_border) {
-      // The pad's outline is a quadrilateral (a perspective square): its diagonals meet at the centre.
-      const double perimeter = cv::arcLength(hull, true);
-      for (double eps : {0.02, 0.04, 0.08}) {
-        cv::approxPolyDP(hull, quad, eps * perimeter, true);
-        if (quad.size() <= 4) break;
-      }
-      if (quad.size() == 4) {
-        std::array<cv::Point2f, 4> q;
-        for (int k = 0; k < 4; ++k) q[k] = quad[k];
-        centre = DiagonalIntersection(q);
-      }
-    }
-    // Score: nearest to the previous detection, else the largest.
-    double score = hull_area;
-    if (previous) {
-      const double dist = std::hypot(centre.x - previous->center_px.x(), centre.y - previous->center_px.y());
-      score = 1.0 / (1.0 + dist);
-    }
-    if (best && score <= best_score) continue;
-    best_score = score;
-    Detection d;
-    d.found = true;
-    d.method = Detection::Method::kColour;
-    d.center_px = {centre.x, centre.y};
-    d.box = cv::boundingRect(hull);
-    const double size_term = std::clamp(std::sqrt(hull_area) / kColourFullConfidenceSidePx, 0.2, 1.0);
-    d.confidence = kColourConfidenceMax * size_term * (at_border ? kPartialFactor : 1.0);
-    best = d;
-  }
-  return best;
+// Inside the ring: the white square, brighter than the ring.
+bool PadTracker::Impl::HasWhiteInside(const RingCandidate& ring) {
+  const cv::Rect& bound = ring.bound;
+  hull_mask.create(bound.size(), CV_8UC1);
+  hull_mask.setTo(0);
+  std::vector<cv::Point> hull_local = ring.hull;
+  for (auto& q : hull_local) q -= bound.tl();
+  cv::fillConvexPoly(hull_mask, hull_local, cv::Scalar(255));
+  const cv::Mat ring_pixels = mask(bound), grey = gray(bound);
+  cv::bitwise_and(ring_pixels, hull_mask, ring_in_hull);
+  const double ring_grey = cv::mean(grey, ring_in_hull)[0];
+  cv::subtract(hull_mask, ring_pixels, hull_mask);  // the non-orange inside
+  const int inside = cv::countNonZero(hull_mask);
+  cv::compare(grey, kWhiteOverRing * ring_grey, bright, cv::CMP_GT);
+  cv::bitwise_and(bright, hull_mask, bright);
+  return inside > 0 && cv::countNonZero(bright) >= kMinWhiteShare * inside;
+}
+
+// Score: nearest to the previous detection, else the largest.
+double PadTracker::Impl::ColourScore(const cv::Point2d& centre, double hull_area) const {
+  if (!previous) return hull_area;
+  const double dist = std::hypot(centre.x - previous->center_px.x(), centre.y - previous->center_px.y());
+  return 1.0 / (1.0 + dist);
 }
 
 PadTracker::PadTracker(const std::string& dictionary, int marker_id) : impl_(std::make_unique<Impl>()) {
