@@ -47,8 +47,9 @@ int RunTrain(int argc, char** argv) {
 
   learning::TrainConfig config = learning::PresetConfig(preset);
   if (!algo.empty()) {
-    if (algo != "ddpg" && algo != "td3") throw common::InputError("--algo (" + algo + ") must be ddpg or td3");
-    config.algo = algo == "ddpg" ? learning::Algo::kDdpg : learning::Algo::kTd3;
+    const auto a = common::FromName(learning::kAlgoNames, algo);
+    if (!a) throw common::InputError("--algo (" + algo + ") must be " + common::AllowedNames(learning::kAlgoNames));
+    config.algo = *a;
   }
   if (episodes) config.episodes = *episodes;
   if (envs) config.envs = *envs;

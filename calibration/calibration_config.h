@@ -7,8 +7,9 @@
 #include <string>
 #include <vector>
 
-#include "logs/log_config.h"
+#include "common/enum_names.h"
 #include "common/field_error.h"
+#include "logs/log_config.h"
 
 namespace alight::calibration {
 
@@ -37,6 +38,8 @@ struct RobustLoss {
   Kind kind = Kind::kHuber;
   double scale = 3.0;  ///< [sigma] residuals beyond this are down-weighted
 };
+inline constexpr auto kRobustLossNames = std::to_array<common::EnumName<RobustLoss::Kind>>(
+    {{RobustLoss::Kind::kHuber, "huber"}, {RobustLoss::Kind::kCauchy, "cauchy"}, {RobustLoss::Kind::kNone, "none"}});
 
 /// Everything calibrate reads from --config; the defaults calibrate an alight log of a vehicle whose
 /// mass is known.

@@ -92,17 +92,17 @@ void ReadLog(common::YamlReader& r, const YAML::Node& n, logs::LogConfig* log) {
   }
   if (n["frame"]) {
     const std::string s = r.String(n["frame"], "log.frame");
-    if (s == "enu_flu") log->units.frame = logs::LogFrame::kEnuFlu;
-    else if (s == "ned_frd") log->units.frame = logs::LogFrame::kNedFrd;
-    else r.Fail(n["frame"], "log.frame", s, "must be enu_flu (alight's) or ned_frd (PX4's)");
+    const auto frame = common::FromName(logs::kLogFrameNames, s);
+    if (!frame) r.Fail(n["frame"], "log.frame", s, "must be " + common::AllowedNames(logs::kLogFrameNames));
+    log->units.frame = *frame;
   }
   if (const YAML::Node cmd = n["command"]) {
     r.RequireMap(cmd, "log.command", {"kind", "map", "issued_previous_row"});
     if (cmd["kind"]) {
       const std::string s = r.String(cmd["kind"], "log.command.kind");
-      if (s == "rpm") log->command.kind = logs::CommandKind::kRpm;
-      else if (s == "normalised" || s == "normalized") log->command.kind = logs::CommandKind::kNormalised;
-      else r.Fail(cmd["kind"], "log.command.kind", s, "must be rpm or normalised");
+      const auto kind = common::FromName(logs::kCommandKindNames, s);
+      if (!kind) r.Fail(cmd["kind"], "log.command.kind", s, "must be " + common::AllowedNames(logs::kCommandKindNames));
+      log->command.kind = *kind;
     }
     if (const YAML::Node m = cmd["map"]) {
       if (!m.IsSequence() || m.size() < 2 || m.size() > 3)
@@ -168,10 +168,9 @@ CalibrationConfig ParseCalibrationConfig(const std::string& text, const std::str
     r.RequireMap(l, "loss", {"type", "scale"});
     if (l["type"]) {
       const std::string s = r.String(l["type"], "loss.type");
-      if (s == "huber") cfg.loss.kind = RobustLoss::Kind::kHuber;
-      else if (s == "cauchy") cfg.loss.kind = RobustLoss::Kind::kCauchy;
-      else if (s == "none") cfg.loss.kind = RobustLoss::Kind::kNone;
-      else r.Fail(l["type"], "loss.type", s, "must be huber, cauchy or none");
+      const auto kind = common::FromName(kRobustLossNames, s);
+      if (!kind) r.Fail(l["type"], "loss.type", s, "must be " + common::AllowedNames(kRobustLossNames));
+      cfg.loss.kind = *kind;
     }
     r.OptionalNumber(l, "loss", "scale", &cfg.loss.scale);
   }

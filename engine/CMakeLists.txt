@@ -8,6 +8,7 @@ add_library(alight_engine
   observation.cc
   flight_log.cc
   physics_bench.cc
+  scenario.cc
   wind.cc)
 add_library(alight::engine ALIAS alight_engine)
 target_link_libraries(alight_engine PUBLIC alight::vehicles PRIVATE alight::bullet Threads::Threads)

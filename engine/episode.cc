@@ -49,17 +49,7 @@ Touchdown JudgeTouchdown(const World::Motion& s, const Eigen::Vector3d& v_before
 
 }  // namespace
 
-std::string EndReasonName(EndReason r) {
-  switch (r) {
-    case EndReason::kRunning: return "running";
-    case EndReason::kTouchdown: return "touchdown";
-    case EndReason::kTargetLost: return "target_lost";
-    case EndReason::kGroundContact: return "ground_contact";
-    case EndReason::kTimeLimit: return "time_limit";
-    case EndReason::kNonFinite: return "non_finite";
-  }
-  return "?";
-}
+std::string EndReasonName(EndReason r) { return std::string(common::NameOf(kEndReasonNames, r)); }
 
 double PaperReward(const Eigen::Vector2d& d) {
   const double x = d.x() / 0.6667, y = d.y() / 0.5;
@@ -114,7 +104,9 @@ struct Episode::Impl {
   }
 };
 
-Episode::Episode(const Scenario& s) : scenario_(s), outcomes_(s.uavs.size()), impl_(std::make_unique<Impl>()) {
+Episode::Episode(const Scenario& s) : scenario_(s), outcomes_(s.uavs.size()) {
+  if (auto e = Validate(s)) throw std::invalid_argument(e->Message());
+  impl_ = std::make_unique<Impl>();
   Impl& m = *impl_;
   m.pilot_every = std::max(1LL, std::llround(1.0 / (s.episode_spec.pilot_rate * m.world.config().dt)));
   m.carrier = MakeCarrier(s);

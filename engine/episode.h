@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "common/enum_names.h"
 #include "engine/flight_log.h"
 #include "engine/frame_source.h"
 #include "engine/observation.h"
@@ -17,7 +18,11 @@
 namespace alight::engine {
 
 enum class EndReason { kRunning, kTouchdown, kTargetLost, kGroundContact, kTimeLimit, kNonFinite };
-std::string EndReasonName(EndReason reason);  ///< "running", "touchdown", "target_lost", ...
+inline constexpr auto kEndReasonNames = std::to_array<common::EnumName<EndReason>>(
+    {{EndReason::kRunning, "running"}, {EndReason::kTouchdown, "touchdown"}, {EndReason::kTargetLost, "target_lost"},
+     {EndReason::kGroundContact, "ground_contact"}, {EndReason::kTimeLimit, "time_limit"},
+     {EndReason::kNonFinite, "non_finite"}});
+std::string EndReasonName(EndReason reason);  ///< NameOf(kEndReasonNames, reason)
 
 /// What touchdown (the first Bullet contact of the UAV with the deck) looked like.
 struct Touchdown {
@@ -43,6 +48,7 @@ struct UavOutcome {
 
 class Episode {
  public:
+  /// Throws std::invalid_argument with the first rule the scenario breaks (Validate(const Scenario&)).
   explicit Episode(const Scenario& scenario);
   ~Episode();
 

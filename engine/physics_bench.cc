@@ -113,7 +113,7 @@ double ScenarioStep(const std::shared_ptr<const vehicles::MulticopterModel>& mod
   s.camera.cx = 319.5;
   s.camera.cy = 239.5;
   s.camera.pixel_noise = 0.5;
-  s.episode_spec.time_limit = 1e6;
+  s.episode_spec.time_limit = 3600.0;  // the longest a task may run: far past any measurement
   s.episode_spec.end_on_target_lost = false;
   Episode ep(s);
   const double max_tilt = s.episode_spec.max_tilt_deg * std::numbers::pi / 180.0;

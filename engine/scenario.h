@@ -1,15 +1,20 @@
 // A concrete scenario in engine terms: everything one episode needs, plain values only (no
-// distributions). scenarios/ fills it from a YAML file; engine/episode.* runs it.
+// distributions). scenarios/ fills it from a YAML file; engine/episode.* runs it. Validate() beside
+// each struct holds its rules (the scenario file's ranges), so a scenario built in C++ is checked too.
 #pragma once
 
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <Eigen/Core>
 
+#include "common/enum_names.h"
+#include "common/field_error.h"
 #include "engine/wind.h"
 #include "engine/world.h"
 #include "vehicles/carrier_motion.h"
@@ -32,10 +37,17 @@ struct UavSpec {
 struct PadSpec {
   double size = 1.0;                          ///< [m] side of the pad
   Eigen::Vector2d offset = Eigen::Vector2d::Zero();  ///< [m] pad centre from the deck centre, deck axes
-  std::string dictionary = "DICT_4X4_50";     ///< OpenCV ArUco dictionary
+  std::string dictionary = "DICT_4X4_50";     ///< OpenCV ArUco dictionary, one of kMarkerDictionaries
   int marker_id = 0;
   double marker_size = 0.8;                   ///< [m] side of the marker inside the pad
 };
+
+/// The ArUco dictionaries a pad's marker may use, by OpenCV name.
+inline constexpr std::array<std::string_view, 9> kMarkerDictionaries{
+    "DICT_4X4_50", "DICT_4X4_100", "DICT_4X4_250", "DICT_5X5_50", "DICT_5X5_100",
+    "DICT_6X6_50", "DICT_6X6_250", "DICT_7X7_50",  "DICT_ARUCO_ORIGINAL"};
+/// The largest marker id of a dictionary of kMarkerDictionaries (its size - 1), -1 for other names.
+int MaxMarkerId(std::string_view dictionary);
 
 /// What the UAVs land on.
 struct CarrierSpec {
@@ -65,7 +77,7 @@ struct CameraSpec {
 /// How the rendered pipeline's images look (randomisable, for domain randomisation); the oracle
 /// ignores it.
 struct AppearanceSpec {
-  std::string ground = "grass";   ///< grass, asphalt or water
+  std::string ground = "grass";   ///< one of kGrounds
   double light = 1.0;             ///< [-] light intensity, 0.3 (dusk) to 1.5 (bright sun)
   Eigen::Vector3d sun_direction = {0.3, 0.2, 1.0};  ///< toward the sun, W (normalised)
   double haze = 0.0;              ///< [-] 0 clear to 1 thick
@@ -74,12 +86,23 @@ struct AppearanceSpec {
   double blur = 0.0;              ///< [px] Gaussian blur sigma
 };
 
+/// The grounds the renderer draws under the carrier (AppearanceSpec::ground).
+inline constexpr std::array<std::string_view, 3> kGrounds{"grass", "asphalt", "water"};
+
 /// Other sensors.
 struct SensorSpec {
   RangefinderParams rangefinder;
   double velocity_noise = 0.0;  ///< [m/s] Gaussian on body velocity u, v
   double rate_noise = 0.0;      ///< [rad/s] Gaussian on p, q
 };
+
+/// Which observation vector the task's pilot sees: the paper's (eq. 9), `extended` for moving decks
+/// (adds the pad's image-plane rate and the previous action), or `estimated` (the extended vector with
+/// the pad estimator's deck velocity in place of the image-plane rate); docs/training.md.
+enum class TaskObservation { kPaper, kExtended, kEstimated };
+inline constexpr auto kTaskObservationNames = std::to_array<common::EnumName<TaskObservation>>(
+    {{TaskObservation::kPaper, "paper"}, {TaskObservation::kExtended, "extended"},
+     {TaskObservation::kEstimated, "estimated"}});
 
 /// Touchdown criteria (for success in evaluation) and how the episode is flown and ended.
 struct EpisodeSpec {
@@ -89,7 +112,7 @@ struct EpisodeSpec {
   double max_tilt_deg = 20.0;    ///< [deg] the pilot's normalised action 1 maps to this roll or pitch
   bool end_on_target_lost = true;  ///< the paper's termination: the pad leaves the field of view
   double blind_height = 1.0;       ///< [m] below this height above the pad, losing it from view ends nothing (the final blind descent; the paper cut its AI pilot at 1.5 m)
-  std::string observation = "paper";  ///< "paper" (eq. 9) or "extended"
+  TaskObservation observation = TaskObservation::kPaper;  ///< paper (eq. 9), extended or estimated
   double success_radius = 0.5;        ///< [m] touchdown within this of the pad centre
   double max_vertical_speed = 1.0;    ///< [m/s] relative to the deck at touchdown
   double max_horizontal_speed = 1.0;  ///< [m/s]
@@ -113,5 +136,20 @@ struct Scenario {
   SensorSpec sensors;
   EpisodeSpec episode_spec;
 };
+
+// The rules of each part, as the scenario file states them (docs/scenario-format.md): the first one
+// broken, its field named by the file's keys relative to the part's own key ("mean.speed" for wind,
+// "success.radius" for the task), or nullopt.
+std::optional<common::FieldError> Validate(const UavSpec& uav);
+/// 1 to 64 UAVs, each valid, none starting inside another (1.45 arm lengths apart); fields "uavs[i]...".
+std::optional<common::FieldError> ValidateUavs(const std::vector<UavSpec>& uavs);
+/// The deck, the pad and its marker, and the motion of the carrier's kind (its model's rules included).
+std::optional<common::FieldError> Validate(const CarrierSpec& carrier);
+std::optional<common::FieldError> Validate(const CameraSpec& camera);
+std::optional<common::FieldError> Validate(const AppearanceSpec& appearance);
+std::optional<common::FieldError> Validate(const SensorSpec& sensors);
+std::optional<common::FieldError> Validate(const EpisodeSpec& task);
+/// Every part, fields named from the top ("wind.mean.speed", "task.time_limit"); Episode throws on it.
+std::optional<common::FieldError> Validate(const Scenario& scenario);
 
 }  // namespace alight::engine

@@ -82,7 +82,7 @@ void Require(bool ok, const std::string& field, double value, const std::string&
   if (!ok) Invalid(field, value, rule);
 }
 
-void Validate(const WindParams& p, double horizon) {
+void CheckModelParams(const WindParams& p, double horizon) {
   const MeanWindParams& m = p.mean;
   Require(std::isfinite(m.speed) && m.speed >= 0.0, "mean.speed", m.speed, "must be finite and >= 0");
   Require(std::isfinite(m.direction_deg), "mean.direction_deg", m.direction_deg, "must be finite");
@@ -131,6 +131,33 @@ void Validate(const WindParams& p, double horizon) {
 }
 
 }  // namespace
+
+std::optional<common::FieldError> Validate(const WindParams& w) {
+  using common::InRange;
+  const MeanWindParams& m = w.mean;
+  if (auto e = InRange("mean.speed", m.speed, 0, 40)) return e;
+  if (auto e = InRange("mean.direction_deg", m.direction_deg, -360, 360)) return e;
+  if (auto e = InRange("mean.reference_height", m.reference_height, 0.5, 300)) return e;
+  if (auto e = InRange("mean.exponent", m.power_exponent, 0, 1)) return e;
+  if (auto e = InRange("mean.roughness_length", m.roughness_length, 1e-4, 2, true)) return e;
+  if (m.profile == MeanWindParams::Profile::kLogarithmic && m.roughness_length >= m.reference_height)
+    return common::FieldError{"mean.roughness_length", common::FormatValue(m.roughness_length),
+                              "must be below reference_height"};
+  if (auto e = InRange("turbulence.w20", w.turbulence.w20, 0, 40)) return e;
+  if (auto e = InRange("turbulence.airspeed_floor", w.turbulence.airspeed_floor, 0.1, 20)) return e;
+  for (std::size_t i = 0; i < w.gusts.size(); ++i) {
+    const GustParams& g = w.gusts[i];
+    const std::string gp = "gusts[" + std::to_string(i) + "].";
+    if (auto e = InRange(gp + "start", g.start, 0, 1e5)) return e;
+    if (auto e = InRange(gp + "duration", g.duration, 0.05, 100, true)) return e;
+    if (auto e = common::EachInRange(gp + "amplitude", g.amplitude_W, -40, 40)) return e;
+  }
+  const RandomGustParams& r = w.random_gusts;
+  if (auto e = InRange("random_gusts.rate", r.rate, 0, 10)) return e;
+  if (auto e = common::OrderedRange("random_gusts.amplitude", r.amplitude_min, r.amplitude_max, 0, 40)) return e;
+  if (auto e = common::OrderedRange("random_gusts.duration", r.duration_min, r.duration_max, 0.05, 100)) return e;
+  return InRange("random_gusts.vertical_fraction", r.vertical_fraction, 0, 1);
+}
 
 double W20ForSeverity(TurbulenceSeverity severity) {
   switch (severity) {
@@ -181,7 +208,7 @@ Eigen::Vector3d GustAt(const GustParams& gust, double t) {
 
 WindModel::WindModel(const WindParams& params, std::uint64_t seed, double horizon)
     : params_(params), rng_(seed) {
-  Validate(params_, horizon);
+  CheckModelParams(params_, horizon);
   mean_direction_ = MeanDirection(params_.mean);
   u_axis_ = params_.mean.speed > 0.0 ? mean_direction_ : Eigen::Vector2d::UnitX();
   const TurbulenceSeverity severity = params_.turbulence.severity;

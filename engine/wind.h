@@ -3,10 +3,12 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include <Eigen/Core>
 
+#include "common/field_error.h"
 #include "common/random.h"
 
 namespace alight::engine {
@@ -57,6 +59,11 @@ struct WindParams {
   std::vector<GustParams> gusts;  ///< scheduled
   RandomGustParams random_gusts;
 };
+
+/// The scenario file's rules for the wind (docs/scenario-format.md): the first one broken, its field
+/// named by the file's keys under `wind` ("mean.speed", "gusts[0].duration"), or nullopt. WindModel
+/// itself accepts more (any finite speed, say) and checks its own preconditions.
+std::optional<common::FieldError> Validate(const WindParams& wind);
 
 /// Dryden scale lengths and intensities at a height (MIL-F-8785C low altitude, h < 1000 ft).
 struct DrydenScales {

@@ -22,7 +22,8 @@ LandingEnv::LandingEnv(const std::vector<std::string>& scenario_paths, Observati
     const engine::Scenario s = scenarios::ParseScenario(scenarios::Sample(specs_[i], specs_[i].seed, 0));
     const ObservationKind k = Resolve(kind_, s);
     if (i > 0 && k != resolved)
-      throw common::InputError(scenario_paths[i] + ": task.observation (" + s.episode_spec.observation +
+      throw common::InputError(scenario_paths[i] + ": task.observation (" +
+                               std::string(common::NameOf(engine::kTaskObservationNames, s.episode_spec.observation)) +
                                ") differs from " + scenario_paths[0] + "'s; choose one with --observation");
     resolved = k;
   }

@@ -6,20 +6,12 @@
 
 namespace alight::learning {
 
-std::string ActivationName(Activation a) {
-  switch (a) {
-    case Activation::kLinear: return "linear";
-    case Activation::kRelu: return "relu";
-    case Activation::kTanh: return "tanh";
-  }
-  return "?";
-}
+std::string ActivationName(Activation a) { return std::string(common::NameOf(kActivationNames, a)); }
 
 Activation ActivationFromName(const std::string& name) {
-  if (name == "linear") return Activation::kLinear;
-  if (name == "relu") return Activation::kRelu;
-  if (name == "tanh") return Activation::kTanh;
-  throw std::invalid_argument("unknown activation '" + name + "' (known: linear, relu, tanh)");
+  if (const auto a = common::FromName(kActivationNames, name)) return *a;
+  throw std::invalid_argument("unknown activation '" + name + "' (known: " + common::ListedNames(kActivationNames) +
+                              ")");
 }
 
 Mlp::Mlp(int inputs, std::vector<LayerShape> layers) : inputs_(inputs), shape_(std::move(layers)) {

@@ -2,18 +2,22 @@
 // and Adam. Parameters live in one contiguous vector (easy to average, save and optimise).
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
 
 #include <Eigen/Core>
 
+#include "common/enum_names.h"
 #include "learning/rng.h"
 
 namespace alight::learning {
 
 enum class Activation { kLinear, kRelu, kTanh };
-std::string ActivationName(Activation a);  ///< "linear", "relu", "tanh"
+inline constexpr auto kActivationNames = std::to_array<common::EnumName<Activation>>(
+    {{Activation::kLinear, "linear"}, {Activation::kRelu, "relu"}, {Activation::kTanh, "tanh"}});
+std::string ActivationName(Activation a);  ///< by kActivationNames
 Activation ActivationFromName(const std::string& name);  ///< throws std::invalid_argument
 
 /// One dense layer y = act(W x + b), as exported (ONNX) or saved.

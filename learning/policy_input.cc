@@ -11,30 +11,23 @@
 namespace alight::learning {
 
 ObservationKind ObservationKindFromName(const std::string& name) {
-  if (name == "scenario") return ObservationKind::kScenario;
-  if (name == "paper") return ObservationKind::kPaper;
-  if (name == "extended") return ObservationKind::kExtended;
-  if (name == "estimated") return ObservationKind::kEstimated;
-  throw common::InputError("observation (" + name + ") must be scenario, paper, extended or estimated");
+  if (const auto kind = common::FromName(kObservationKindNames, name)) return *kind;
+  throw common::InputError("observation (" + name + ") must be " + common::AllowedNames(kObservationKindNames));
 }
 
 std::string ObservationKindName(ObservationKind kind) {
-  switch (kind) {
-    case ObservationKind::kScenario: return "scenario";
-    case ObservationKind::kPaper: return "paper";
-    case ObservationKind::kExtended: return "extended";
-    case ObservationKind::kEstimated: return "estimated";
-  }
-  return "?";
+  return std::string(common::NameOf(kObservationKindNames, kind));
 }
 
 int ObservationSize(ObservationKind resolved) { return resolved == ObservationKind::kPaper ? 9 : 13; }
 
 ObservationKind Resolve(ObservationKind kind, const engine::Scenario& scenario) {
   if (kind != ObservationKind::kScenario) return kind;
-  const std::string& name = scenario.episode_spec.observation;
-  if (name == "extended") return ObservationKind::kExtended;
-  if (name == "estimated") return ObservationKind::kEstimated;
+  switch (scenario.episode_spec.observation) {
+    case engine::TaskObservation::kPaper: return ObservationKind::kPaper;
+    case engine::TaskObservation::kExtended: return ObservationKind::kExtended;
+    case engine::TaskObservation::kEstimated: return ObservationKind::kEstimated;
+  }
   return ObservationKind::kPaper;
 }
 
@@ -63,12 +56,11 @@ Eigen::VectorXf ObservationVector(const engine::Observation& o, ObservationKind 
 }
 
 BasePilot BasePilotFromName(const std::string& name) {
-  if (name == "none") return BasePilot::kNone;
-  if (name == "pid") return BasePilot::kPid;
-  throw common::InputError("base_pilot (" + name + ") must be none or pid");
+  if (const auto base = common::FromName(kBasePilotNames, name)) return *base;
+  throw common::InputError("base_pilot (" + name + ") must be " + common::AllowedNames(kBasePilotNames));
 }
 
-std::string BasePilotName(BasePilot base) { return base == BasePilot::kPid ? "pid" : "none"; }
+std::string BasePilotName(BasePilot base) { return std::string(common::NameOf(kBasePilotNames, base)); }
 
 PolicyInput::PolicyInput(ObservationKind resolved, const BaseSpec& base, const engine::Scenario& scenario)
     : kind_(resolved), task_(scenario.episode_spec) {

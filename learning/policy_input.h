@@ -3,20 +3,25 @@
 // that builds the actor's input and turns its output into a command (docs/training.md).
 #pragma once
 
+#include <array>
 #include <memory>
 #include <string>
 
 #include <Eigen/Core>
 
+#include "common/enum_names.h"
 #include "guidance/pilot.h"
 #include "engine/scenario.h"
 #include "guidance/pad_estimator.h"
 
 namespace alight::learning {
 
-/// Which observation vector the pilot sees.
+/// Which observation vector the pilot sees: kScenario is the scenario's task.observation.
 enum class ObservationKind { kScenario, kPaper, kExtended, kEstimated };
-/// "scenario", "paper", "extended", "estimated"
+inline constexpr auto kObservationKindNames = std::to_array<common::EnumName<ObservationKind>>(
+    {{ObservationKind::kScenario, "scenario"}, {ObservationKind::kPaper, "paper"},
+     {ObservationKind::kExtended, "extended"}, {ObservationKind::kEstimated, "estimated"}});
+/// By kObservationKindNames; throws common::InputError "observation (NAME) must be scenario, paper, ..."
 ObservationKind ObservationKindFromName(const std::string& name);
 std::string ObservationKindName(ObservationKind kind);
 /// The size of the vector for `kind` once resolved (paper 9, extended and estimated 13).
@@ -35,7 +40,10 @@ Eigen::VectorXf ObservationVector(const engine::Observation& o, ObservationKind 
 /// What the actor's output is added to (residual policy learning: Silver et al. 2018, Johannink et
 /// al. 2019): nothing, or the PID baseline's command for the same observation.
 enum class BasePilot { kNone, kPid };
-BasePilot BasePilotFromName(const std::string& name);  ///< "none", "pid"
+inline constexpr auto kBasePilotNames =
+    std::to_array<common::EnumName<BasePilot>>({{BasePilot::kNone, "none"}, {BasePilot::kPid, "pid"}});
+/// By kBasePilotNames; throws common::InputError "base_pilot (NAME) must be none or pid"
+BasePilot BasePilotFromName(const std::string& name);
 std::string BasePilotName(BasePilot base);
 /// The base pilot and the size of the residual: the command is base + residual_scale * actor output.
 struct BaseSpec {

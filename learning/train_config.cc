@@ -7,10 +7,11 @@
 
 #include "common/input_error.h"
 #include "engine/flight_log.h"
+#include "learning/policy_input.h"
 
 namespace alight::learning {
 
-std::string AlgoName(Algo a) { return a == Algo::kDdpg ? "ddpg" : "td3"; }
+std::string AlgoName(Algo a) { return std::string(common::NameOf(kAlgoNames, a)); }
 
 TrainConfig PresetConfig(const std::string& name) {
   TrainConfig c;
@@ -84,7 +85,7 @@ std::string DescribeConfig(const TrainConfig& c) {
     << "policy_delay: " << c.policy_delay << "\n"
     << "target_noise: " << Num(c.target_noise) << "\n"
     << "target_noise_clip: " << Num(c.target_noise_clip) << "\n"
-    << "exploration: " << (c.exploration == Exploration::kGaussian ? "gaussian" : "ornstein_uhlenbeck") << "\n"
+    << "exploration: " << common::NameOf(kExplorationNames, c.exploration) << "\n"
     << "exploration_sigma: " << Num(c.exploration_sigma) << "\n"
     << "ou_theta: " << Num(c.ou_theta) << "\n"
     << "running_normalisation: " << (c.running_normalisation ? "true" : "false") << "\n"
@@ -115,8 +116,9 @@ TrainConfig ParseConfig(const std::string& text, const std::string& source, cons
       if (key == "preset") c.preset = v.as<std::string>();
       else if (key == "algo") {
         const auto a = v.as<std::string>();
-        if (a != "ddpg" && a != "td3") Fail(key, a, "must be ddpg or td3");
-        c.algo = a == "ddpg" ? Algo::kDdpg : Algo::kTd3;
+        const auto algo = common::FromName(kAlgoNames, a);
+        if (!algo) Fail(key, a, "must be " + common::AllowedNames(kAlgoNames));
+        c.algo = *algo;
       } else if (key == "actor_hidden") c.actor_hidden = v.as<std::vector<int>>();
       else if (key == "critic_hidden") c.critic_hidden = v.as<std::vector<int>>();
       else if (key == "critic_split_state") c.critic_split_state = v.as<int>();
@@ -137,8 +139,9 @@ TrainConfig ParseConfig(const std::string& text, const std::string& source, cons
       else if (key == "target_noise_clip") c.target_noise_clip = v.as<float>();
       else if (key == "exploration") {
         const auto e = v.as<std::string>();
-        if (e != "gaussian" && e != "ornstein_uhlenbeck") Fail(key, e, "must be gaussian or ornstein_uhlenbeck");
-        c.exploration = e == "gaussian" ? Exploration::kGaussian : Exploration::kOrnsteinUhlenbeck;
+        const auto exploration = common::FromName(kExplorationNames, e);
+        if (!exploration) Fail(key, e, "must be " + common::AllowedNames(kExplorationNames));
+        c.exploration = *exploration;
       } else if (key == "exploration_sigma") c.exploration_sigma = v.as<float>();
       else if (key == "ou_theta") c.ou_theta = v.as<float>();
       else if (key == "running_normalisation") c.running_normalisation = v.as<bool>();
@@ -190,9 +193,8 @@ void Validate(const TrainConfig& c) {
   if (c.checkpoint_every < 1) Fail("checkpoint_every", std::to_string(c.checkpoint_every), "must be >= 1");
   if (c.validate_episodes < 0 || c.validate_episodes > 10000)
     Fail("validate_episodes", std::to_string(c.validate_episodes), "must be in [0, 10000]");
-  if (c.observation != "scenario" && c.observation != "paper" && c.observation != "extended" &&
-      c.observation != "estimated")
-    Fail("observation", c.observation, "must be scenario, paper, extended or estimated");
+  if (!common::FromName(kObservationKindNames, c.observation))
+    Fail("observation", c.observation, "must be " + common::AllowedNames(kObservationKindNames));
   if (!(c.lost_penalty >= -1e6f && c.lost_penalty <= 0.0f))
     Fail("lost_penalty", Num(c.lost_penalty), "must be in [-1e6, 0]");
   if (!(c.bc_alpha >= 0.0f && c.bc_alpha <= 1e6f)) Fail("bc_alpha", Num(c.bc_alpha), "must be in [0, 1e6]");
@@ -203,7 +205,8 @@ void Validate(const TrainConfig& c) {
   if (c.actor_burn_in < 0) Fail("actor_burn_in", std::to_string(c.actor_burn_in), "must be >= 0");
   if (!(c.residual_scale > 0.0f && c.residual_scale <= 1.0f))
     Fail("residual_scale", Num(c.residual_scale), "must be in (0, 1]");
-  if (c.base_pilot != "none" && c.base_pilot != "pid") Fail("base_pilot", c.base_pilot, "must be none or pid");
+  if (!common::FromName(kBasePilotNames, c.base_pilot))
+    Fail("base_pilot", c.base_pilot, "must be " + common::AllowedNames(kBasePilotNames));
 }
 
 }  // namespace alight::learning

@@ -2,14 +2,20 @@
 // and policy file: `paper` is the paper's DDPG (Section III.A), the default is TD3.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
 
+#include "common/enum_names.h"
+
 namespace alight::learning {
 
 enum class Algo { kDdpg, kTd3 };
+inline constexpr auto kAlgoNames = std::to_array<common::EnumName<Algo>>({{Algo::kDdpg, "ddpg"}, {Algo::kTd3, "td3"}});
 enum class Exploration { kGaussian, kOrnsteinUhlenbeck };
+inline constexpr auto kExplorationNames = std::to_array<common::EnumName<Exploration>>(
+    {{Exploration::kGaussian, "gaussian"}, {Exploration::kOrnsteinUhlenbeck, "ornstein_uhlenbeck"}});
 
 struct TrainConfig {
   std::string preset = "default";  ///< "default" (TD3) or "paper" (the paper's DDPG)

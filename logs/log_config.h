@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "common/enum_names.h"
 #include "common/field_error.h"
 #include "logs/flight_data.h"
 
@@ -17,6 +18,8 @@ enum class LogFrame {
   kEnuFlu,  ///< alight's: W = X east, Y north, Z up; B = X nose, Y left, Z up
   kNedFrd,  ///< PX4's: W = X north, Y east, Z down; B = X nose, Y right, Z down
 };
+inline constexpr auto kLogFrameNames = std::to_array<common::EnumName<LogFrame>>(
+    {{LogFrame::kEnuFlu, "enu_flu", "alight's"}, {LogFrame::kNedFrd, "ned_frd", "PX4's"}});
 
 /// The CSV column map: which column holds which signal, in which unit. Empty names: not in the log.
 /// The default is alight's own flight log (docs/flight-log.md).
@@ -42,6 +45,12 @@ struct LogUnits {
   double rpm_scale = 1.0;    ///< [rpm per file unit] 60/(2 pi) for rad/s
   LogFrame frame = LogFrame::kEnuFlu;
 };
+
+/// The command kinds a log config may name (`command.kind`; kNone is no choice: it means no commands).
+inline constexpr auto kCommandKindNames = std::to_array<common::EnumName<CommandKind>>(
+    {{CommandKind::kRpm, "rpm"},
+     {CommandKind::kNormalised, "normalised"},
+     {.value = CommandKind::kNormalised, .name = "normalized", .alias = true}});
 
 /// How logged commands become desired rotor speed: rpm = a0 + a1 u + a2 u^2 for normalised commands.
 struct CommandMap {

@@ -1,6 +1,7 @@
-// Scenario file parser: YAML -> engine::Scenario, with range checks that name file, line and key.
+// Scenario file parser: YAML -> engine::Scenario; the engine's Validate()s judge it, named by file, line and key.
 #include "scenarios/scenario_file.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <functional>
@@ -9,10 +10,13 @@
 #include <memory>
 #include <numbers>
 #include <optional>
+#include <string_view>
 #include <system_error>
 
 #include "common/csv.h"
+#include "common/enum_names.h"
 #include "common/input_error.h"
+#include "scenarios/scenario_names.h"
 #include "scenarios/vehicle_file.h"
 
 namespace alight::scenarios {
@@ -24,10 +28,29 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 std::string Join(const std::string& prefix, const std::string& key) { return prefix.empty() ? key : prefix + "." + key; }
 
-// Typed reads with range rules over a common::YamlReader.
+// The node at a dotted path of the document ("carrier.truck.path.waypoints[1][0]"), if it is there.
+std::optional<YAML::Node> NodeAt(const YAML::Node& n, std::string_view path) {
+  if (!n.IsDefined()) return std::nullopt;
+  if (path.empty()) return n;
+  if (path[0] == '[') {
+    const size_t close = path.find(']');
+    if (close == std::string_view::npos || !n.IsSequence()) return std::nullopt;
+    const size_t i = std::stoul(std::string(path.substr(1, close - 1)));
+    if (i >= n.size()) return std::nullopt;
+    return NodeAt(n[i], path.substr(close + 1));
+  }
+  if (path[0] == '.') path.remove_prefix(1);
+  const std::string key(path.substr(0, path.find_first_of(".[")));
+  if (!n.IsMap()) return std::nullopt;
+  return NodeAt(n[key], path.substr(key.size()));
+}
+
+// Typed reads over a common::YamlReader. The rules of what is read are the engine's Validate()s, whose
+// errors Check() reports at the field's line; what stays here is what the engine never sees (fov_deg,
+// given focal lengths, a sea state code, the vehicle's drag, whole pixels) and which keys go together.
 class Fields {
  public:
-  explicit Fields(common::YamlReader* r) : r_(r) {}
+  Fields(common::YamlReader* r, const YAML::Node& doc) : r_(r), doc_(doc) {}
   common::YamlReader& r() { return *r_; }
 
   /// Reads map[key] into *v if present; checks lo <= v <= hi (or strict when open).
@@ -39,13 +62,8 @@ class Fields {
     *v = r_->Number(n, path);
     CheckRange(n, path, *v, lo, hi, lo_open);
   }
-  void Int(const YAML::Node& map, const std::string& prefix, const std::string& key, int* v, int lo, int hi) {
-    const YAML::Node n = map[key];
-    if (!n) return;
-    const std::string path = Join(prefix, key);
-    *v = r_->Integer(n, path);
-    if (*v < lo || *v > hi)
-      r_->Fail(n, path, n.Scalar(), "must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  void Int(const YAML::Node& map, const std::string& prefix, const std::string& key, int* v) {
+    if (const YAML::Node n = map[key]) *v = r_->Integer(n, Join(prefix, key));
   }
   void Bool(const YAML::Node& map, const std::string& prefix, const std::string& key, bool* v) {
     const YAML::Node n = map[key];
@@ -69,41 +87,52 @@ class Fields {
       CheckRange(n[i], p, (*v)[i], lo, hi, false);
     }
   }
-  /// A [low, high] pair with low <= high inside [lo, hi].
-  void Range2(const YAML::Node& map, const std::string& prefix, const std::string& key, double* a, double* b,
-              double lo, double hi) {
+  /// A [low, high] pair.
+  void Pair(const YAML::Node& map, const std::string& prefix, const std::string& key, double* a, double* b) {
     Eigen::Vector2d v(*a, *b);
-    Vec<2>(map, prefix, key, &v, lo, hi);
-    if (v[0] > v[1]) r_->Fail(map[key], Join(prefix, key), common::Describe(map[key]), "needs low <= high");
+    Vec<2>(map, prefix, key, &v);
     *a = v[0];
     *b = v[1];
   }
-  std::string Enum(const YAML::Node& map, const std::string& prefix, const std::string& key,
-                   std::initializer_list<const char*> allowed, const std::string& fallback) {
+  /// One of a table's names, read into its value (`fallback` when the key is absent).
+  template <class Table, class E>
+  E Choice(const YAML::Node& map, const std::string& prefix, const std::string& key, const Table& table, E fallback) {
     const YAML::Node n = map[key];
     if (!n) return fallback;
     const std::string s = r_->String(n, Join(prefix, key));
-    std::string list;
-    for (const char* a : allowed) {
-      if (s == a) return s;
-      list += (list.empty() ? "" : ", ") + std::string(a);
-    }
-    r_->Fail(n, Join(prefix, key), s, "must be one of " + list);
+    if (const std::optional<E> v = common::FromName(table, s)) return *v;
+    r_->Fail(n, Join(prefix, key), s, "must be one of " + common::ListedNames(table));
+  }
+  /// One of a list of strings (`fallback` when the key is absent).
+  template <std::size_t N>
+  std::string OneOf(const YAML::Node& map, const std::string& prefix, const std::string& key,
+                    const std::array<std::string_view, N>& names, const std::string& fallback) {
+    const YAML::Node n = map[key];
+    if (!n) return fallback;
+    const std::string s = r_->String(n, Join(prefix, key));
+    if (std::find(names.begin(), names.end(), s) == names.end())
+      r_->Fail(n, Join(prefix, key), s, "must be one of " + common::ListedNames(names));
+    return s;
   }
   /// Fails unless lo <= v <= hi (lo < v when lo_open).
   void CheckRange(const YAML::Node& n, const std::string& path, double v, double lo, double hi, bool lo_open) {
-    const bool bad_lo = lo_open ? !(v > lo) : !(v >= lo);
-    if (bad_lo || v > hi) {
-      std::string rule;
-      if (hi == kInf) rule = std::string("must be ") + (lo_open ? "> " : ">= ") + common::FormatValue(lo);
-      else if (lo == -kInf) rule = "must be <= " + common::FormatValue(hi);
-      else rule = std::string("must be in ") + (lo_open ? "(" : "[") + common::FormatValue(lo) + ", " + common::FormatValue(hi) + "]";
-      r_->Fail(n, path, n.IsScalar() ? n.Scalar() : common::Describe(n), rule);
-    }
+    if (auto e = common::InRange(path, v, lo, hi, lo_open))
+      r_->Fail(n, path, n.IsScalar() ? n.Scalar() : common::Describe(n), e->rule);
+  }
+  /// Fails with the error a Validate() found in the part under `prefix`, at its field's line; a
+  /// field's own value shows as the file holds it (as written, or as drawn), the way reads show it.
+  void Check(const std::string& prefix, const std::optional<common::FieldError>& e) {
+    if (!e) return;
+    const std::string path = Join(prefix, e->field);
+    std::string value = e->value;
+    if (const std::optional<YAML::Node> n = e->own_value ? NodeAt(doc_, path) : std::nullopt)
+      value = n->IsScalar() ? n->Scalar() : common::Describe(*n);
+    r_->FailAt(path, value, e->rule);
   }
 
  private:
   common::YamlReader* r_;
+  YAML::Node doc_;
 };
 
 // Vehicle models already compiled for this scenario, by file: 64 UAVs of one type load it once.
@@ -129,44 +158,34 @@ void ParseUav(Fields& f, const YAML::Node& n, const std::string& path, const fs:
     if (auto e = vehicles::Validate(p)) f.r().FailAt(Join(path, e->field), e->value, e->rule);
     u->model = std::make_shared<const vehicles::MulticopterModel>(vehicles::Compile(p));
   }
-  f.Vec<3>(n, path, "position", &u->position, -1e4, 1e4);
-  if (u->position.z() <= 0.0)
-    f.r().Fail(n["position"], Join(path, "position[2]"), common::FormatValue(u->position.z()), "must be > 0 (height above the pad)");
-  f.Vec<3>(n, path, "velocity", &u->velocity, -50, 50);
-  f.Num(n, path, "yaw_deg", &u->yaw_deg, -360, 360);
-  f.Vec<3>(n, path, "external_force", &u->external_force, -1e3, 1e3);
-  f.Num(n, path, "start_time", &u->start_time, 0, 1e5);
+  f.Vec<3>(n, path, "position", &u->position);
+  f.Vec<3>(n, path, "velocity", &u->velocity);
+  f.Num(n, path, "yaw_deg", &u->yaw_deg);
+  f.Vec<3>(n, path, "external_force", &u->external_force);
+  f.Num(n, path, "start_time", &u->start_time);
+  f.Check(path, engine::Validate(*u));
 }
 
 void ParsePad(Fields& f, const YAML::Node& n, const std::string& path, engine::PadSpec* p) {
   f.r().RequireMap(n, path, {"size", "offset", "marker"});
-  f.Num(n, path, "size", &p->size, 0.05, 50, true);
-  f.Vec<2>(n, path, "offset", &p->offset, -50, 50);
+  f.Num(n, path, "size", &p->size);
+  f.Vec<2>(n, path, "offset", &p->offset);
   p->marker_size = 0.8 * p->size;
   if (const YAML::Node m = n["marker"]) {
     const std::string mp = Join(path, "marker");
     f.r().RequireMap(m, mp, {"dictionary", "id", "size"});
-    p->dictionary = f.Enum(m, mp, "dictionary",
-                           {"DICT_4X4_50", "DICT_4X4_100", "DICT_4X4_250", "DICT_5X5_50", "DICT_5X5_100", "DICT_6X6_50",
-                            "DICT_6X6_250", "DICT_7X7_50", "DICT_ARUCO_ORIGINAL"},
-                           p->dictionary);
-    const int max_id = p->dictionary.find("_50") != std::string::npos ? 49 : p->dictionary.find("_100") != std::string::npos ? 99
-                     : p->dictionary.find("_250") != std::string::npos ? 249 : 1023;
-    f.Int(m, mp, "id", &p->marker_id, 0, max_id);
-    f.Num(m, mp, "size", &p->marker_size, 0.01, p->size);
+    p->dictionary = f.OneOf(m, mp, "dictionary", engine::kMarkerDictionaries, p->dictionary);
+    f.Int(m, mp, "id", &p->marker_id);
+    f.Num(m, mp, "size", &p->marker_size);
   }
 }
 
 void ParsePath(Fields& f, const YAML::Node& n, const std::string& path, vehicles::PathParams* p) {
   f.r().RequireMap(n, path, {"type", "start", "heading_deg", "radius", "waypoints", "spline"});
-  const std::string type = f.Enum(n, path, "type", {"straight", "arc", "polyline"}, "straight");
-  p->kind = type == "arc" ? vehicles::PathParams::Kind::kArc
-          : type == "polyline" ? vehicles::PathParams::Kind::kPolyline : vehicles::PathParams::Kind::kStraight;
-  f.Vec<2>(n, path, "start", &p->start, -1e5, 1e5);
-  f.Num(n, path, "heading_deg", &p->heading_deg, -360, 360);
-  f.Num(n, path, "radius", &p->radius, -1e5, 1e5);
-  if (p->kind == vehicles::PathParams::Kind::kArc && std::abs(p->radius) < 5.0)
-    f.r().Fail(n["radius"] ? n["radius"] : n, Join(path, "radius"), common::FormatValue(p->radius), "must be at least 5 m in magnitude");
+  p->kind = f.Choice(n, path, "type", kPathKindNames, vehicles::PathParams::Kind::kStraight);
+  f.Vec<2>(n, path, "start", &p->start);
+  f.Num(n, path, "heading_deg", &p->heading_deg);
+  f.Num(n, path, "radius", &p->radius);
   f.Bool(n, path, "spline", &p->spline);
   if (const YAML::Node w = n["waypoints"]) {
     const std::string wp = Join(path, "waypoints");
@@ -176,46 +195,36 @@ void ParsePath(Fields& f, const YAML::Node& n, const std::string& path, vehicles
       const std::string ip = wp + "[" + std::to_string(i) + "]";
       if (!w[i].IsSequence() || w[i].size() != 2) f.r().Fail(w[i], ip, common::Describe(w[i]), "must be [x, y]");
       Eigen::Vector2d q;
-      for (int k = 0; k < 2; ++k) {
-        const std::string kp = ip + "[" + std::to_string(k) + "]";
-        q[k] = f.r().Number(w[i][k], kp);
-        f.CheckRange(w[i][k], kp, q[k], -1e5, 1e5, false);
-      }
+      for (int k = 0; k < 2; ++k) q[k] = f.r().Number(w[i][k], ip + "[" + std::to_string(k) + "]");
       p->waypoints.push_back(q);
-      if (i > 0 && (p->waypoints[i] - p->waypoints[i - 1]).norm() < 0.1)
-        f.r().Fail(w[i], ip, common::Describe(w[i]), "must be at least 0.1 m from the previous waypoint");
     }
   }
-  if (p->kind == vehicles::PathParams::Kind::kPolyline && p->waypoints.size() < 2)
-    f.r().Fail(n, Join(path, "waypoints"), std::to_string(p->waypoints.size()) + " points", "a polyline needs at least 2");
 }
 
 void ParseTruck(Fields& f, const YAML::Node& n, const std::string& path, vehicles::TruckParams* t) {
   f.r().RequireMap(n, path, {"path", "speed", "vibration", "deck_height"});
   if (const YAML::Node p = n["path"]) ParsePath(f, p, Join(path, "path"), &t->path);
-  f.Num(n, path, "deck_height", &t->deck_height, 0.0, 10.0);
+  f.Num(n, path, "deck_height", &t->deck_height);
   if (const YAML::Node s = n["speed"]) {
     const std::string sp = Join(path, "speed");
     f.r().RequireMap(s, sp, {"profile", "speed", "target_speed", "accel", "start_time", "drive_time", "stop_time"});
-    const std::string k = f.Enum(s, sp, "profile", {"constant", "accelerate", "brake", "stop_and_go"}, "constant");
-    using K = vehicles::SpeedProfileParams::Kind;
-    t->speed.kind = k == "accelerate" ? K::kAccelerate : k == "brake" ? K::kBrake : k == "stop_and_go" ? K::kStopAndGo : K::kConstant;
-    f.Num(s, sp, "speed", &t->speed.speed, 0, 60);
-    f.Num(s, sp, "target_speed", &t->speed.target_speed, 0, 60);
-    f.Num(s, sp, "accel", &t->speed.accel, 0, 20, true);
-    f.Num(s, sp, "start_time", &t->speed.start_time, 0, 1e5);
-    f.Num(s, sp, "drive_time", &t->speed.drive_time, 0, 1e5, true);
-    f.Num(s, sp, "stop_time", &t->speed.stop_time, 0, 1e5);
+    t->speed.kind = f.Choice(s, sp, "profile", kSpeedProfileNames, vehicles::SpeedProfileParams::Kind::kConstant);
+    f.Num(s, sp, "speed", &t->speed.speed);
+    f.Num(s, sp, "target_speed", &t->speed.target_speed);
+    f.Num(s, sp, "accel", &t->speed.accel);
+    f.Num(s, sp, "start_time", &t->speed.start_time);
+    f.Num(s, sp, "drive_time", &t->speed.drive_time);
+    f.Num(s, sp, "stop_time", &t->speed.stop_time);
   }
   if (const YAML::Node v = n["vibration"]) {
     const std::string vp = Join(path, "vibration");
     f.r().RequireMap(v, vp, {"heave", "roll_deg", "pitch_deg", "frequency", "components", "reference_speed"});
-    f.Num(v, vp, "heave", &t->vibration.heave_amplitude, 0, 0.5);
-    f.Num(v, vp, "roll_deg", &t->vibration.roll_amplitude_deg, 0, 10);
-    f.Num(v, vp, "pitch_deg", &t->vibration.pitch_amplitude_deg, 0, 10);
-    f.Range2(v, vp, "frequency", &t->vibration.frequency_min, &t->vibration.frequency_max, 0.1, 50);
-    f.Int(v, vp, "components", &t->vibration.components, 1, 32);
-    f.Num(v, vp, "reference_speed", &t->vibration.reference_speed, 0, 60, true);
+    f.Num(v, vp, "heave", &t->vibration.heave_amplitude);
+    f.Num(v, vp, "roll_deg", &t->vibration.roll_amplitude_deg);
+    f.Num(v, vp, "pitch_deg", &t->vibration.pitch_amplitude_deg);
+    f.Pair(v, vp, "frequency", &t->vibration.frequency_min, &t->vibration.frequency_max);
+    f.Int(v, vp, "components", &t->vibration.components);
+    f.Num(v, vp, "reference_speed", &t->vibration.reference_speed);
   }
 }
 
@@ -231,14 +240,14 @@ bool SeaStateCode(int code, double* hs, double* tp) {
 
 void ParseBoat(Fields& f, const YAML::Node& n, const std::string& path, vehicles::BoatParams* b) {
   f.r().RequireMap(n, path, {"start", "heading_deg", "speed", "sea", "deck_height", "length", "beam", "roll_gain", "pitch_gain"});
-  f.Vec<2>(n, path, "start", &b->start, -1e5, 1e5);
-  f.Num(n, path, "heading_deg", &b->heading_deg, -360, 360);
-  f.Num(n, path, "speed", &b->speed, 0, 30);
-  f.Num(n, path, "deck_height", &b->deck_height, 0, 30);
-  f.Num(n, path, "length", &b->length, 1, 400);
-  f.Num(n, path, "beam", &b->beam, 1, 100);
-  f.Num(n, path, "roll_gain", &b->roll_gain, 0, 5);
-  f.Num(n, path, "pitch_gain", &b->pitch_gain, 0, 5);
+  f.Vec<2>(n, path, "start", &b->start);
+  f.Num(n, path, "heading_deg", &b->heading_deg);
+  f.Num(n, path, "speed", &b->speed);
+  f.Num(n, path, "deck_height", &b->deck_height);
+  f.Num(n, path, "length", &b->length);
+  f.Num(n, path, "beam", &b->beam);
+  f.Num(n, path, "roll_gain", &b->roll_gain);
+  f.Num(n, path, "pitch_gain", &b->pitch_gain);
   if (const YAML::Node s = n["sea"]) {
     const std::string sp = Join(path, "sea");
     f.r().RequireMap(s, sp, {"state", "significant_wave_height", "peak_period", "gamma", "direction_deg", "components"});
@@ -247,88 +256,75 @@ void ParseBoat(Fields& f, const YAML::Node& n, const std::string& path, vehicles
       if (!SeaStateCode(c, &b->sea.significant_wave_height, &b->sea.peak_period))
         f.r().Fail(code, Join(sp, "state"), code.Scalar(), "must be a WMO sea state code in [1, 7]");
     }
-    f.Num(s, sp, "significant_wave_height", &b->sea.significant_wave_height, 0, 15);
-    f.Num(s, sp, "peak_period", &b->sea.peak_period, 1, 25);
-    f.Num(s, sp, "gamma", &b->sea.gamma, 1, 7);
-    f.Num(s, sp, "direction_deg", &b->sea.direction_deg, -360, 360);
-    f.Int(s, sp, "components", &b->sea.components, 1, 256);
+    f.Num(s, sp, "significant_wave_height", &b->sea.significant_wave_height);
+    f.Num(s, sp, "peak_period", &b->sea.peak_period);
+    f.Num(s, sp, "gamma", &b->sea.gamma);
+    f.Num(s, sp, "direction_deg", &b->sea.direction_deg);
+    f.Int(s, sp, "components", &b->sea.components);
   }
 }
 
 void ParseCarrier(Fields& f, const YAML::Node& n, engine::CarrierSpec* c) {
   const std::string path = "carrier";
   f.r().RequireMap(n, path, {"type", "deck", "pad", "position", "yaw_deg", "velocity", "truck", "boat"});
-  const std::string type = f.Enum(n, path, "type", {"pad", "moving_pad", "truck", "boat"}, "");
-  if (type.empty()) f.r().Fail(n, "carrier.type", "missing", "is required (pad, moving_pad, truck or boat)");
-  c->kind = type == "truck" ? engine::CarrierSpec::Kind::kTruck : type == "boat" ? engine::CarrierSpec::Kind::kBoat
-                                                                               : engine::CarrierSpec::Kind::kPad;
+  if (!n["type"])
+    f.r().Fail(n, "carrier.type", "missing", "is required (" + common::AllowedNames(kCarrierTypeNames) + ")");
+  const CarrierType type = f.Choice(n, path, "type", kCarrierTypeNames, CarrierType::kPad);
+  const bool truck = type == CarrierType::kTruck, boat = type == CarrierType::kBoat;
+  c->kind = truck ? engine::CarrierSpec::Kind::kTruck : boat ? engine::CarrierSpec::Kind::kBoat
+                                                             : engine::CarrierSpec::Kind::kPad;
   auto only_for = [&](const char* key, bool allowed) {
-    if (n[key] && !allowed) f.r().Fail(n[key], Join(path, key), common::Describe(n[key]), "is not used by carrier type " + type);
+    if (n[key] && !allowed)
+      f.r().Fail(n[key], Join(path, key), common::Describe(n[key]),
+                 "is not used by carrier type " + std::string(common::NameOf(kCarrierTypeNames, type)));
   };
-  only_for("velocity", type == "moving_pad");
-  only_for("position", type == "pad" || type == "moving_pad");
-  only_for("yaw_deg", type == "pad" || type == "moving_pad");
-  only_for("truck", type == "truck");
-  only_for("boat", type == "boat");
+  only_for("velocity", type == CarrierType::kMovingPad);
+  only_for("position", !truck && !boat);
+  only_for("yaw_deg", !truck && !boat);
+  only_for("truck", truck);
+  only_for("boat", boat);
   // Decks: a pad lies on the ground; trucks and boats carry theirs.
-  c->deck_size = type == "truck" ? Eigen::Vector2d(6.0, 2.4) : type == "boat" ? Eigen::Vector2d(8.0, 6.0) : Eigen::Vector2d(2.0, 2.0);
-  c->deck_thickness = type == "truck" ? 0.1 : type == "boat" ? 0.2 : 0.02;
+  c->deck_size = truck ? Eigen::Vector2d(6.0, 2.4) : boat ? Eigen::Vector2d(8.0, 6.0) : Eigen::Vector2d(2.0, 2.0);
+  c->deck_thickness = truck ? 0.1 : boat ? 0.2 : 0.02;
   if (const YAML::Node d = n["deck"]) {
     f.r().RequireMap(d, "carrier.deck", {"size", "thickness"});
-    f.Vec<2>(d, "carrier.deck", "size", &c->deck_size, 0.2, 500);
-    f.Num(d, "carrier.deck", "thickness", &c->deck_thickness, 0.01, 5, true);
+    f.Vec<2>(d, "carrier.deck", "size", &c->deck_size);
+    f.Num(d, "carrier.deck", "thickness", &c->deck_thickness);
   }
   c->pad.size = std::min(1.0, std::min(c->deck_size[0], c->deck_size[1]));
   c->pad.marker_size = 0.8 * c->pad.size;
   if (const YAML::Node p = n["pad"]) ParsePad(f, p, "carrier.pad", &c->pad);
-  if (std::abs(c->pad.offset[0]) + c->pad.size / 2 > c->deck_size[0] / 2 + 1e-9 ||
-      std::abs(c->pad.offset[1]) + c->pad.size / 2 > c->deck_size[1] / 2 + 1e-9)
-    f.r().FailAt("carrier.pad", "size " + common::FormatValue(c->pad.size), "must fit on the deck (" +
-                 common::FormatValue(c->deck_size[0]) + " x " + common::FormatValue(c->deck_size[1]) + " m)");
-  f.Vec<3>(n, path, "position", &c->pad_motion.position, -1e5, 1e5);
-  f.Num(n, path, "yaw_deg", &c->pad_motion.yaw_deg, -360, 360);
-  f.Vec<2>(n, path, "velocity", &c->pad_motion.velocity, -30, 30);
+  f.Vec<3>(n, path, "position", &c->pad_motion.position);
+  f.Num(n, path, "yaw_deg", &c->pad_motion.yaw_deg);
+  f.Vec<2>(n, path, "velocity", &c->pad_motion.velocity);
   if (const YAML::Node t = n["truck"]) ParseTruck(f, t, "carrier.truck", &c->truck);
   if (const YAML::Node b = n["boat"]) ParseBoat(f, b, "carrier.boat", &c->boat);
-  // The carrier models' own rules, for what the ranges above cannot see (accelerate needs
-  // target_speed >= speed, say): an common::InputError here rather than std::invalid_argument in Episode.
-  std::optional<common::FieldError> e;
-  std::string at = path;
-  switch (c->kind) {
-    case engine::CarrierSpec::Kind::kTruck: e = vehicles::Validate(c->truck), at = "carrier.truck"; break;
-    case engine::CarrierSpec::Kind::kBoat: e = vehicles::Validate(c->boat), at = "carrier.boat"; break;
-    case engine::CarrierSpec::Kind::kPad: e = vehicles::Validate(c->pad_motion); break;
-  }
-  if (e) f.r().FailAt(Join(at, e->field), e->value, e->rule);
+  // The carrier models' own rules come with it (accelerate needs target_speed >= speed, say): an
+  // common::InputError here rather than std::invalid_argument in Episode.
+  f.Check(path, engine::Validate(*c));
 }
 
 void ParseWind(Fields& f, const YAML::Node& n, engine::WindParams* w) {
   f.r().RequireMap(n, "wind", {"mean", "turbulence", "gusts", "random_gusts"});
   if (const YAML::Node m = n["mean"]) {
     f.r().RequireMap(m, "wind.mean", {"speed", "direction_deg", "profile", "reference_height", "exponent", "roughness_length"});
-    f.Num(m, "wind.mean", "speed", &w->mean.speed, 0, 40);
-    f.Num(m, "wind.mean", "direction_deg", &w->mean.direction_deg, -360, 360);
-    const std::string p = f.Enum(m, "wind.mean", "profile", {"uniform", "power_law", "log"}, "uniform");
-    using P = engine::MeanWindParams::Profile;
-    w->mean.profile = p == "power_law" ? P::kPowerLaw : p == "log" ? P::kLogarithmic : P::kUniform;
-    f.Num(m, "wind.mean", "reference_height", &w->mean.reference_height, 0.5, 300);
-    f.Num(m, "wind.mean", "exponent", &w->mean.power_exponent, 0, 1);
-    f.Num(m, "wind.mean", "roughness_length", &w->mean.roughness_length, 1e-4, 2, true);
-    if (w->mean.profile == P::kLogarithmic && w->mean.roughness_length >= w->mean.reference_height)
-      f.r().FailAt("wind.mean.roughness_length", common::FormatValue(w->mean.roughness_length), "must be below reference_height");
+    f.Num(m, "wind.mean", "speed", &w->mean.speed);
+    f.Num(m, "wind.mean", "direction_deg", &w->mean.direction_deg);
+    w->mean.profile = f.Choice(m, "wind.mean", "profile", kWindProfileNames, engine::MeanWindParams::Profile::kUniform);
+    f.Num(m, "wind.mean", "reference_height", &w->mean.reference_height);
+    f.Num(m, "wind.mean", "exponent", &w->mean.power_exponent);
+    f.Num(m, "wind.mean", "roughness_length", &w->mean.roughness_length);
   }
   if (const YAML::Node t = n["turbulence"]) {
-    f.r().RequireMap(t, "wind.turbulence", {"severity", "w20", "airspeed_floor"});
-    const std::string s = f.Enum(t, "wind.turbulence", "severity", {"none", "light", "moderate", "severe", "custom"}, "none");
     using S = engine::TurbulenceSeverity;
-    w->turbulence.severity = s == "light" ? S::kLight : s == "moderate" ? S::kModerate : s == "severe" ? S::kSevere
-                           : s == "custom" ? S::kCustom : S::kNone;
-    f.Num(t, "wind.turbulence", "w20", &w->turbulence.w20, 0, 40);
+    f.r().RequireMap(t, "wind.turbulence", {"severity", "w20", "airspeed_floor"});
+    w->turbulence.severity = f.Choice(t, "wind.turbulence", "severity", kTurbulenceSeverityNames, S::kNone);
+    f.Num(t, "wind.turbulence", "w20", &w->turbulence.w20);
     if (t["w20"] && w->turbulence.severity != S::kCustom)
       f.r().Fail(t["w20"], "wind.turbulence.w20", t["w20"].Scalar(), "needs severity: custom");
     if (w->turbulence.severity == S::kCustom && !t["w20"])
       f.r().Fail(t, "wind.turbulence.w20", "missing", "is required with severity: custom");
-    f.Num(t, "wind.turbulence", "airspeed_floor", &w->turbulence.airspeed_floor, 0.1, 20);
+    f.Num(t, "wind.turbulence", "airspeed_floor", &w->turbulence.airspeed_floor);
   }
   if (const YAML::Node g = n["gusts"]) {
     if (!g.IsSequence()) f.r().Fail(g, "wind.gusts", common::Describe(g), "must be a list of {start, duration, amplitude}");
@@ -339,30 +335,31 @@ void ParseWind(Fields& f, const YAML::Node& n, engine::WindParams* w) {
       f.r().Required(g[i], gp, "start");
       f.r().Required(g[i], gp, "duration");
       f.r().Required(g[i], gp, "amplitude");
-      f.Num(g[i], gp, "start", &gust.start, 0, 1e5);
-      f.Num(g[i], gp, "duration", &gust.duration, 0.05, 100, true);
-      f.Vec<3>(g[i], gp, "amplitude", &gust.amplitude_W, -40, 40);
+      f.Num(g[i], gp, "start", &gust.start);
+      f.Num(g[i], gp, "duration", &gust.duration);
+      f.Vec<3>(g[i], gp, "amplitude", &gust.amplitude_W);
       w->gusts.push_back(gust);
     }
   }
   if (const YAML::Node r = n["random_gusts"]) {
     const std::string rp = "wind.random_gusts";
     f.r().RequireMap(r, rp, {"rate", "amplitude", "duration", "vertical_fraction"});
-    f.Num(r, rp, "rate", &w->random_gusts.rate, 0, 10);
-    f.Range2(r, rp, "amplitude", &w->random_gusts.amplitude_min, &w->random_gusts.amplitude_max, 0, 40);
-    f.Range2(r, rp, "duration", &w->random_gusts.duration_min, &w->random_gusts.duration_max, 0.05, 100);
-    f.Num(r, rp, "vertical_fraction", &w->random_gusts.vertical_fraction, 0, 1);
+    f.Num(r, rp, "rate", &w->random_gusts.rate);
+    f.Pair(r, rp, "amplitude", &w->random_gusts.amplitude_min, &w->random_gusts.amplitude_max);
+    f.Pair(r, rp, "duration", &w->random_gusts.duration_min, &w->random_gusts.duration_max);
+    f.Num(r, rp, "vertical_fraction", &w->random_gusts.vertical_fraction);
   }
+  f.Check("wind", engine::Validate(*w));
 }
 
 void ParseCamera(Fields& f, const YAML::Node& n, engine::CameraSpec* c) {
   const std::string cp = "camera";
   f.r().RequireMap(n, cp, {"resolution", "fov_deg", "intrinsics", "distortion", "rate", "latency", "pixel_noise", "dropout", "offset"});
   Eigen::Vector2d res(c->width, c->height);
-  f.Vec<2>(n, cp, "resolution", &res, 16, 8192);
-  c->width = static_cast<int>(res[0]);
-  c->height = static_cast<int>(res[1]);
-  if (res[0] != c->width || res[1] != c->height) f.r().FailAt("camera.resolution", common::Describe(n["resolution"]), "must be whole pixels");
+  f.Vec<2>(n, cp, "resolution", &res);
+  // Clamped into int range here; Validate rejects what is out of its range, then whole pixels are asked for.
+  c->width = static_cast<int>(std::clamp(res[0], -1.0, 1e6));
+  c->height = static_cast<int>(std::clamp(res[1], -1.0, 1e6));
   if (n["fov_deg"] && n["intrinsics"]) f.r().Fail(n["intrinsics"], "camera.intrinsics", "a map", "conflicts with fov_deg: give one");
   double fov = 78.0;  // the paper's Logitech C920: 78 deg diagonal; used here as the horizontal field
   f.Num(n, cp, "fov_deg", &fov, 10, 170);
@@ -370,90 +367,90 @@ void ParseCamera(Fields& f, const YAML::Node& n, engine::CameraSpec* c) {
   c->cx = (c->width - 1) / 2.0;
   c->cy = (c->height - 1) / 2.0;
   if (const YAML::Node k = n["intrinsics"]) {
+    // Given focal lengths have a range of their own (one from fov_deg may be below 1 px on a tiny image).
     f.r().RequireMap(k, "camera.intrinsics", {"fx", "fy", "cx", "cy"});
     for (const char* key : {"fx", "fy", "cx", "cy"}) f.r().Required(k, "camera.intrinsics", key);
     f.Num(k, "camera.intrinsics", "fx", &c->fx, 1, 1e5, true);
     f.Num(k, "camera.intrinsics", "fy", &c->fy, 1, 1e5, true);
-    f.Num(k, "camera.intrinsics", "cx", &c->cx, 0, c->width);
-    f.Num(k, "camera.intrinsics", "cy", &c->cy, 0, c->height);
+    f.Num(k, "camera.intrinsics", "cx", &c->cx);
+    f.Num(k, "camera.intrinsics", "cy", &c->cy);
   }
   if (const YAML::Node d = n["distortion"]) {
     if (!d.IsSequence() || d.size() != 5) f.r().Fail(d, "camera.distortion", common::Describe(d), "must be [k1, k2, p1, p2, k3]");
-    for (int i = 0; i < 5; ++i) {
-      const std::string p = "camera.distortion[" + std::to_string(i) + "]";
-      c->distortion[i] = f.r().Number(d[i], p);
-      if (std::abs(c->distortion[i]) > 2.0) f.r().Fail(d[i], p, d[i].Scalar(), "must be in [-2, 2]");
-    }
+    for (int i = 0; i < 5; ++i) c->distortion[i] = f.r().Number(d[i], "camera.distortion[" + std::to_string(i) + "]");
   }
-  f.Num(n, cp, "rate", &c->rate, 1, 1000);
-  f.Num(n, cp, "latency", &c->latency, 0, 2);
-  f.Num(n, cp, "pixel_noise", &c->pixel_noise, 0, 100);
-  f.Num(n, cp, "dropout", &c->dropout, 0, 1);
-  f.Vec<3>(n, cp, "offset", &c->offset_B, -5, 5);
+  f.Num(n, cp, "rate", &c->rate);
+  f.Num(n, cp, "latency", &c->latency);
+  f.Num(n, cp, "pixel_noise", &c->pixel_noise);
+  f.Num(n, cp, "dropout", &c->dropout);
+  f.Vec<3>(n, cp, "offset", &c->offset_B);
+  f.Check(cp, engine::Validate(*c));
+  if (res[0] != c->width || res[1] != c->height)
+    f.r().FailAt("camera.resolution", common::Describe(n["resolution"]), "must be whole pixels");
 }
 
 void ParseAppearance(Fields& f, const YAML::Node& n, engine::AppearanceSpec* a) {
   const std::string ap = "appearance";
   f.r().RequireMap(n, ap, {"ground", "light", "sun_direction", "haze", "glare", "image_noise", "blur"});
-  a->ground = f.Enum(n, ap, "ground", {"grass", "asphalt", "water"}, a->ground);
-  f.Num(n, ap, "light", &a->light, 0.05, 3);
-  f.Vec<3>(n, ap, "sun_direction", &a->sun_direction, -1, 1);
-  if (a->sun_direction.z() <= 0) f.r().FailAt("appearance.sun_direction[2]", common::FormatValue(a->sun_direction.z()), "must be > 0 (the sun above the horizon)");
-  f.Num(n, ap, "haze", &a->haze, 0, 1);
-  f.Num(n, ap, "glare", &a->glare, 0, 1);
-  f.Num(n, ap, "image_noise", &a->image_noise, 0, 64);
-  f.Num(n, ap, "blur", &a->blur, 0, 10);
+  a->ground = f.OneOf(n, ap, "ground", engine::kGrounds, a->ground);
+  f.Num(n, ap, "light", &a->light);
+  f.Vec<3>(n, ap, "sun_direction", &a->sun_direction);
+  f.Num(n, ap, "haze", &a->haze);
+  f.Num(n, ap, "glare", &a->glare);
+  f.Num(n, ap, "image_noise", &a->image_noise);
+  f.Num(n, ap, "blur", &a->blur);
+  f.Check(ap, engine::Validate(*a));
 }
 
 void ParseSensors(Fields& f, const YAML::Node& n, engine::SensorSpec* s) {
   f.r().RequireMap(n, "sensors", {"rangefinder", "velocity_noise", "rate_noise"});
   if (const YAML::Node r = n["rangefinder"]) {
     f.r().RequireMap(r, "sensors.rangefinder", {"min_range", "max_range", "noise"});
-    f.Num(r, "sensors.rangefinder", "min_range", &s->rangefinder.min_range, 0, 10);
-    f.Num(r, "sensors.rangefinder", "max_range", &s->rangefinder.max_range, 0.5, 1000);
-    f.Num(r, "sensors.rangefinder", "noise", &s->rangefinder.noise_std, 0, 5);
-    if (s->rangefinder.min_range >= s->rangefinder.max_range)
-      f.r().FailAt("sensors.rangefinder.min_range", common::FormatValue(s->rangefinder.min_range), "must be < max_range");
+    f.Num(r, "sensors.rangefinder", "min_range", &s->rangefinder.min_range);
+    f.Num(r, "sensors.rangefinder", "max_range", &s->rangefinder.max_range);
+    f.Num(r, "sensors.rangefinder", "noise", &s->rangefinder.noise_std);
   }
-  f.Num(n, "sensors", "velocity_noise", &s->velocity_noise, 0, 10);
-  f.Num(n, "sensors", "rate_noise", &s->rate_noise, 0, 10);
+  f.Num(n, "sensors", "velocity_noise", &s->velocity_noise);
+  f.Num(n, "sensors", "rate_noise", &s->rate_noise);
+  f.Check("sensors", engine::Validate(*s));
 }
 
 void ParseTask(Fields& f, const YAML::Node& n, engine::EpisodeSpec* e) {
   const std::string tp = "task";
   f.r().RequireMap(n, tp, {"time_limit", "descent_rate", "pilot_rate", "max_tilt_deg", "end_on_target_lost", "blind_height",
                            "observation", "success", "normalisation"});
-  f.Num(n, tp, "time_limit", &e->time_limit, 0.1, 3600);
-  f.Num(n, tp, "descent_rate", &e->descent_rate, 0, 5);
-  f.Num(n, tp, "pilot_rate", &e->pilot_rate, 1, 1000);
-  f.Num(n, tp, "max_tilt_deg", &e->max_tilt_deg, 1, 45);
+  f.Num(n, tp, "time_limit", &e->time_limit);
+  f.Num(n, tp, "descent_rate", &e->descent_rate);
+  f.Num(n, tp, "pilot_rate", &e->pilot_rate);
+  f.Num(n, tp, "max_tilt_deg", &e->max_tilt_deg);
   f.Bool(n, tp, "end_on_target_lost", &e->end_on_target_lost);
-  f.Num(n, tp, "blind_height", &e->blind_height, 0, 100);
-  e->observation = f.Enum(n, tp, "observation", {"paper", "extended", "estimated"}, e->observation);
+  f.Num(n, tp, "blind_height", &e->blind_height);
+  e->observation = f.Choice(n, tp, "observation", engine::kTaskObservationNames, e->observation);
   if (const YAML::Node s = n["success"]) {
     const std::string sp = "task.success";
     f.r().RequireMap(s, sp, {"radius", "max_vertical_speed", "max_horizontal_speed", "max_tilt_deg"});
-    f.Num(s, sp, "radius", &e->success_radius, 0.01, 100, true);
-    f.Num(s, sp, "max_vertical_speed", &e->max_vertical_speed, 0.01, 20, true);
-    f.Num(s, sp, "max_horizontal_speed", &e->max_horizontal_speed, 0.01, 20, true);
-    f.Num(s, sp, "max_tilt_deg", &e->max_tilt_at_touchdown_deg, 0.1, 90, true);
+    f.Num(s, sp, "radius", &e->success_radius);
+    f.Num(s, sp, "max_vertical_speed", &e->max_vertical_speed);
+    f.Num(s, sp, "max_horizontal_speed", &e->max_horizontal_speed);
+    f.Num(s, sp, "max_tilt_deg", &e->max_tilt_at_touchdown_deg);
   }
   if (const YAML::Node s = n["normalisation"]) {
     const std::string sp = "task.normalisation";
     f.r().RequireMap(s, sp, {"height", "velocity", "rate", "angle_deg"});
-    f.Num(s, sp, "height", &e->norm_height, 0.1, 1000, true);
-    f.Num(s, sp, "velocity", &e->norm_velocity, 0.1, 100, true);
-    f.Num(s, sp, "rate", &e->norm_rate, 0.1, 100, true);
-    f.Num(s, sp, "angle_deg", &e->norm_angle_deg, 1, 90);
+    f.Num(s, sp, "height", &e->norm_height);
+    f.Num(s, sp, "velocity", &e->norm_velocity);
+    f.Num(s, sp, "rate", &e->norm_rate);
+    f.Num(s, sp, "angle_deg", &e->norm_angle_deg);
   }
+  f.Check(tp, engine::Validate(*e));
 }
 
 }  // namespace
 
 engine::Scenario ParseScenario(const ConcreteScenario& c) {
   common::YamlReader reader(c.source, &c.origins);
-  Fields f(&reader);
   const YAML::Node& doc = c.tree;
+  Fields f(&reader, doc);
   reader.RequireMap(doc, "", {"name", "description", "seed", "episode", "uavs", "carrier", "wind", "camera", "appearance", "sensors", "task"});
   Scenario s;
   s.seed = c.seed;
@@ -470,16 +467,7 @@ engine::Scenario ParseScenario(const ConcreteScenario& c) {
     ParseUav(f, uavs[i], "uavs[" + std::to_string(i) + "]", base, &models, &u);
     s.uavs.push_back(std::move(u));
   }
-  // Bodies that overlap at the start are thrown apart by the contact solver (a runaway state): keep
-  // the spheres around their collision boxes (arm_length x arm_length x 0.3 arm_length) apart.
-  auto reach = [](const engine::UavSpec& u) { return 1.45 * u.model->params.arm_length; };
-  for (size_t j = 1; j < s.uavs.size(); ++j)
-    for (size_t i = 0; i < j; ++i)
-      if (const double gap = reach(s.uavs[i]) + reach(s.uavs[j]); (s.uavs[j].position - s.uavs[i].position).norm() < gap)
-        reader.FailAt("uavs[" + std::to_string(j) + "].position", common::FormatValue(s.uavs[j].position.x()) + ", " +
-                          common::FormatValue(s.uavs[j].position.y()) + ", " + common::FormatValue(s.uavs[j].position.z()),
-                      "is within " + common::FormatValue(gap) + " m of uavs[" + std::to_string(i) +
-                          "].position (the two would start inside each other)");
+  f.Check("", engine::ValidateUavs(s.uavs));  // each is valid: what is left is their spacing
   ParseCarrier(f, reader.Required(doc, "", "carrier"), &s.carrier);
   if (const YAML::Node w = doc["wind"]) ParseWind(f, w, &s.wind);
   if (const YAML::Node cam = doc["camera"]) ParseCamera(f, cam, &s.camera);

@@ -48,7 +48,7 @@ v::MulticopterParams ParseVehicle(const std::string& text, const std::string& so
   p.name = r.String(r.Required(doc, "", "name"), "name");
   const YAML::Node frame = r.Required(doc, "", "frame");
   const auto type = v::ParseFrameType(r.String(frame, "frame"));
-  if (!type) r.Fail(frame, "frame", frame.Scalar(), "must be one of plus, x, hexa_x, custom");
+  if (!type) r.Fail(frame, "frame", frame.Scalar(), "must be one of " + common::ListedNames(v::kFrameTypeNames));
   p.frame = *type;
   p.mass = r.Number(r.Required(doc, "", "mass"), "mass");
   p.arm_length = r.Number(r.Required(doc, "", "arm_length"), "arm_length");

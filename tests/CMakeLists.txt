@@ -26,6 +26,7 @@ target_include_directories(test_engine SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 alight_test(test_scenarios
   SOURCES scenarios/test_vehicle_file.cc scenarios/test_shipped_vehicles.cc scenarios/test_scenario_spec.cc
           scenarios/test_scenario_file.cc scenarios/test_shipped_scenarios.cc scenarios/test_fuzz_regressions.cc
+          scenarios/test_enum_names.cc
   LIBS alight::scenarios alight::guidance)
 alight_test(test_apps
   SOURCES apps/test_cli.cc apps/test_learning_cli.cc

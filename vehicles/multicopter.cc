@@ -44,23 +44,9 @@ std::optional<common::FieldError> ValidateController(const ControllerParams& c) 
 
 }  // namespace
 
-std::optional<FrameType> ParseFrameType(const std::string& name) {
-  if (name == "plus") return FrameType::kPlus;
-  if (name == "x") return FrameType::kX;
-  if (name == "hexa_x") return FrameType::kHexaX;
-  if (name == "custom") return FrameType::kCustom;
-  return std::nullopt;
-}
+std::optional<FrameType> ParseFrameType(const std::string& name) { return common::FromName(kFrameTypeNames, name); }
 
-std::string FrameTypeName(FrameType frame) {
-  switch (frame) {
-    case FrameType::kPlus: return "plus";
-    case FrameType::kX: return "x";
-    case FrameType::kHexaX: return "hexa_x";
-    case FrameType::kCustom: return "custom";
-  }
-  return "?";
-}
+std::string FrameTypeName(FrameType frame) { return std::string(common::NameOf(kFrameTypeNames, frame)); }
 
 std::vector<Rotor> RotorLayout(const MulticopterParams& params) {
   switch (params.frame) {

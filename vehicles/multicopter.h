@@ -1,12 +1,14 @@
 // Multicopter parameters (the vehicle file), their validation, and the compiled read-only model.
 #pragma once
 
+#include <array>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include <Eigen/Core>
 
+#include "common/enum_names.h"
 #include "common/field_error.h"
 
 namespace alight::vehicles {
@@ -15,8 +17,10 @@ inline constexpr double kGravity = 9.81;  ///< [m/s^2]
 
 /// Rotor layouts. The named frames are shorthands for `kCustom` rotor lists (see RotorLayout()).
 enum class FrameType { kPlus, kX, kHexaX, kCustom };
+inline constexpr auto kFrameTypeNames = std::to_array<common::EnumName<FrameType>>(
+    {{FrameType::kPlus, "plus"}, {FrameType::kX, "x"}, {FrameType::kHexaX, "hexa_x"}, {FrameType::kCustom, "custom"}});
 
-/// "plus", "x", "hexa_x", "custom"; nullopt for anything else.
+/// By kFrameTypeNames; nullopt for anything else.
 std::optional<FrameType> ParseFrameType(const std::string& name);
 std::string FrameTypeName(FrameType frame);
 

@@ -4,6 +4,7 @@
 #include "common/input_error.h"
 #include "calibration/config_file.h"
 #include "scenarios/vehicle_file.h"
+#include "tests/common/enum_round_trip.h"
 
 using namespace alight;
 using calibration::kDelay;
@@ -99,4 +100,20 @@ TEST_CASE("an emitted vehicle parses back to the same parameters", "[calibration
   REQUIRE(q.rotors.size() == 4);
   CHECK(q.rotors[1].p_B == c.rotors[1].p_B);
   CHECK(q.rotors[1].spin == c.rotors[1].spin);
+}
+
+TEST_CASE("the log frame, command kind and loss names parse back, an alias included", "[calibration][enum_names]") {
+  testing::CheckRoundTrip(logs::kLogFrameNames);
+  testing::CheckRoundTrip(logs::kCommandKindNames);
+  testing::CheckRoundTrip(calibration::kRobustLossNames);
+  CHECK(common::FromName(logs::kCommandKindNames, "normalized") == logs::CommandKind::kNormalised);
+  CHECK(common::NameOf(logs::kCommandKindNames, logs::CommandKind::kNormalised) == "normalised");
+  CHECK_THROWS_WITH(calibration::ParseCalibrationConfig("log:\n  frame: nwu\n", "c.yaml"),
+                    "c.yaml:2: log.frame (nwu) must be enu_flu (alight's) or ned_frd (PX4's)");
+  CHECK_THROWS_WITH(calibration::ParseCalibrationConfig("log:\n  command: {kind: pwm}\n", "c.yaml"),
+                    "c.yaml:2: log.command.kind (pwm) must be rpm or normalised");
+  CHECK_THROWS_WITH(calibration::ParseCalibrationConfig("loss: {type: l1}\n", "c.yaml"),
+                    "c.yaml:1: loss.type (l1) must be huber, cauchy or none");
+  CHECK(calibration::ParseCalibrationConfig("log:\n  command: {kind: normalized}\n", "c.yaml").log.command.kind ==
+        logs::CommandKind::kNormalised);
 }

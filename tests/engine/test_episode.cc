@@ -235,10 +235,36 @@ TEST_CASE("two UAVs land one after the other - the waiting one follows the deck"
 
 TEST_CASE("a non-finite state ends the episode with its reason", "[engine][episode]") {
   engine::Scenario s = Base();
+  // A scenario holding a NaN is refused; a pilot's NaN command can still make the state non-finite.
   s.uavs[0].external_force = {std::nan(""), 0, 0};
-  engine::Episode ep(s);
-  guidance::HoldPilot hold(20.0);
-  guidance::RunEpisode(&ep, {&hold}, nullptr);
+  CHECK_THROWS_WITH(engine::Episode(s), Catch::Contains("uavs[0].external_force[0] (nan)"));
+  class NanYaw : public guidance::Pilot {
+   public:
+    engine::PilotAction Act(const engine::Observation&) override {
+      engine::PilotAction a;
+      a.yaw = std::nan("");
+      return a;
+    }
+    std::string Name() const override { return "nan-yaw"; }
+  } nan_yaw;
+  engine::Episode ep(Base());
+  guidance::RunEpisode(&ep, {&nan_yaw}, nullptr);
   CHECK(ep.outcome(0).reason == EndReason::kNonFinite);
   CHECK_THAT(ep.outcome(0).detail, Catch::Contains("non-finite"));
+}
+
+TEST_CASE("an episode refuses a scenario that breaks a rule, naming the field", "[engine][episode]") {
+  engine::Scenario s = Base();
+  REQUIRE_FALSE(engine::Validate(s).has_value());
+  s.camera.dropout = 1.5;
+  REQUIRE(engine::Validate(s).has_value());
+  CHECK(engine::Validate(s)->field == "camera.dropout");
+  CHECK_THROWS_AS(engine::Episode(s), std::invalid_argument);
+  CHECK_THROWS_WITH(engine::Episode(s), "camera.dropout (1.5) must be in [0, 1]");
+  s = Base();
+  s.episode_spec.observation = static_cast<engine::TaskObservation>(9);
+  CHECK(engine::Validate(s)->Message() == "task.observation (9) must be paper, extended or estimated");
+  s = Base();
+  s.uavs.clear();
+  CHECK(engine::Validate(s)->field == "uavs");
 }

@@ -5,6 +5,9 @@
 
 #include "learning/agent.h"
 #include "learning/mlp.h"
+#include "learning/policy_input.h"
+#include "learning/train_config.h"
+#include "tests/common/enum_round_trip.h"
 
 using namespace alight::learning;
 
@@ -136,4 +139,20 @@ TEST_CASE("The critic's dQ/da matches finite differences, joint and the paper's 
     head.params()[0] = keep;
     CHECK(g0 == Approx((up - down) / (2.0 * h)).margin(2e-3));
   }
+}
+
+TEST_CASE("learning's enum names parse back, and the old names and messages hold", "[learning][enum_names]") {
+  using namespace alight::learning;
+  alight::testing::CheckRoundTrip(kActivationNames);
+  alight::testing::CheckRoundTrip(kObservationKindNames);
+  alight::testing::CheckRoundTrip(kBasePilotNames);
+  alight::testing::CheckRoundTrip(kAlgoNames);
+  alight::testing::CheckRoundTrip(kExplorationNames);
+  CHECK(ActivationFromName("tanh") == Activation::kTanh);
+  CHECK_THROWS_WITH(ActivationFromName("gelu"), "unknown activation 'gelu' (known: linear, relu, tanh)");
+  CHECK(ObservationKindName(ObservationKind::kEstimated) == "estimated");
+  CHECK_THROWS_WITH(ObservationKindFromName("pixels"),
+                    "observation (pixels) must be scenario, paper, extended or estimated");
+  CHECK_THROWS_WITH(BasePilotFromName("lqr"), "base_pilot (lqr) must be none or pid");
+  CHECK(AlgoName(Algo::kTd3) == "td3");
 }

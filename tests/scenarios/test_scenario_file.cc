@@ -99,7 +99,7 @@ task:
   CHECK(s.camera.distortion[0] == -0.1);
   CHECK(s.camera.latency == 0.12);
   CHECK(s.sensors.rangefinder.max_range == 30);
-  CHECK(s.episode_spec.observation == "extended");
+  CHECK(s.episode_spec.observation == engine::TaskObservation::kExtended);
   CHECK_FALSE(s.episode_spec.end_on_target_lost);
   CHECK(s.episode_spec.success_radius == 0.3);
 }

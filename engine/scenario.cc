@@ -1,0 +1,231 @@
+// Validate() of a scenario's parts: the scenario file's rules (docs/scenario-format.md) on the engine
+// structs, fields named by the file's keys.
+#include "engine/scenario.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace alight::engine {
+namespace {
+
+using common::EachInRange;
+using common::FieldError;
+using common::FormatValue;
+using common::InRange;
+using Error = std::optional<FieldError>;
+
+constexpr std::size_t kMaxUavs = 64;
+constexpr double kMinArcRadius = 5.0;        // [m]
+constexpr double kMinWaypointSpacing = 0.1;  // [m]
+
+// The error with its field put under `prefix` ("carrier", "pad.size" -> "carrier.pad.size").
+Error Under(const std::string& prefix, Error e) {
+  if (e) e->field = prefix + "." + e->field;
+  return e;
+}
+
+std::string Point(const Eigen::Vector3d& p) {
+  return FormatValue(p.x()) + ", " + FormatValue(p.y()) + ", " + FormatValue(p.z());
+}
+
+Error ValidatePath(const vehicles::PathParams& p) {
+  using Kind = vehicles::PathParams::Kind;
+  if (auto e = EachInRange("path.start", p.start, -1e5, 1e5)) return e;
+  if (auto e = InRange("path.heading_deg", p.heading_deg, -360, 360)) return e;
+  if (auto e = InRange("path.radius", p.radius, -1e5, 1e5)) return e;
+  if (p.kind == Kind::kArc && std::abs(p.radius) < kMinArcRadius)
+    return FieldError{"path.radius", FormatValue(p.radius), "must be at least 5 m in magnitude"};
+  for (std::size_t i = 0; i < p.waypoints.size(); ++i) {
+    const std::string wp = "path.waypoints[" + std::to_string(i) + "]";
+    const Eigen::Vector2d& w = p.waypoints[i];
+    if (auto e = EachInRange(wp, w, -1e5, 1e5)) return e;
+    if (i > 0 && (w - p.waypoints[i - 1]).norm() < kMinWaypointSpacing)
+      return FieldError{wp, FormatValue(w.x()) + ", " + FormatValue(w.y()),
+                        "must be at least 0.1 m from the previous waypoint", true};
+  }
+  if (p.kind == Kind::kPolyline && p.waypoints.size() < 2)
+    return FieldError{"path.waypoints", std::to_string(p.waypoints.size()) + " points", "a polyline needs at least 2"};
+  return std::nullopt;
+}
+
+Error ValidateTruck(const vehicles::TruckParams& t) {
+  if (auto e = ValidatePath(t.path)) return e;
+  if (auto e = InRange("deck_height", t.deck_height, 0.0, 10.0)) return e;
+  const vehicles::SpeedProfileParams& s = t.speed;
+  if (auto e = InRange("speed.speed", s.speed, 0, 60)) return e;
+  if (auto e = InRange("speed.target_speed", s.target_speed, 0, 60)) return e;
+  if (auto e = InRange("speed.accel", s.accel, 0, 20, true)) return e;
+  if (auto e = InRange("speed.start_time", s.start_time, 0, 1e5)) return e;
+  if (auto e = InRange("speed.drive_time", s.drive_time, 0, 1e5, true)) return e;
+  if (auto e = InRange("speed.stop_time", s.stop_time, 0, 1e5)) return e;
+  const vehicles::VibrationParams& v = t.vibration;
+  if (auto e = InRange("vibration.heave", v.heave_amplitude, 0, 0.5)) return e;
+  if (auto e = InRange("vibration.roll_deg", v.roll_amplitude_deg, 0, 10)) return e;
+  if (auto e = InRange("vibration.pitch_deg", v.pitch_amplitude_deg, 0, 10)) return e;
+  if (auto e = common::OrderedRange("vibration.frequency", v.frequency_min, v.frequency_max, 0.1, 50)) return e;
+  if (auto e = common::IntegerInRange("vibration.components", v.components, 1, 32)) return e;
+  if (auto e = InRange("vibration.reference_speed", v.reference_speed, 0, 60, true)) return e;
+  return vehicles::Validate(t);
+}
+
+Error ValidateBoat(const vehicles::BoatParams& b) {
+  if (auto e = EachInRange("start", b.start, -1e5, 1e5)) return e;
+  if (auto e = InRange("heading_deg", b.heading_deg, -360, 360)) return e;
+  if (auto e = InRange("speed", b.speed, 0, 30)) return e;
+  if (auto e = InRange("deck_height", b.deck_height, 0, 30)) return e;
+  if (auto e = InRange("length", b.length, 1, 400)) return e;
+  if (auto e = InRange("beam", b.beam, 1, 100)) return e;
+  if (auto e = InRange("roll_gain", b.roll_gain, 0, 5)) return e;
+  if (auto e = InRange("pitch_gain", b.pitch_gain, 0, 5)) return e;
+  const vehicles::SeaStateParams& s = b.sea;
+  if (auto e = InRange("sea.significant_wave_height", s.significant_wave_height, 0, 15)) return e;
+  if (auto e = InRange("sea.peak_period", s.peak_period, 1, 25)) return e;
+  if (auto e = InRange("sea.gamma", s.gamma, 1, 7)) return e;
+  if (auto e = InRange("sea.direction_deg", s.direction_deg, -360, 360)) return e;
+  if (auto e = common::IntegerInRange("sea.components", s.components, 1, 256)) return e;
+  return vehicles::Validate(b);
+}
+
+Error ValidatePadMotion(const vehicles::PadMotionParams& p) {
+  if (auto e = EachInRange("position", p.position, -1e5, 1e5)) return e;
+  if (auto e = InRange("yaw_deg", p.yaw_deg, -360, 360)) return e;
+  if (auto e = EachInRange("velocity", p.velocity, -30, 30)) return e;
+  return vehicles::Validate(p);
+}
+
+Error ValidatePad(const PadSpec& p) {
+  if (auto e = InRange("size", p.size, 0.05, 50, true)) return e;
+  if (auto e = EachInRange("offset", p.offset, -50, 50)) return e;
+  const int max_id = MaxMarkerId(p.dictionary);
+  if (max_id < 0)
+    return FieldError{"marker.dictionary", p.dictionary,
+                      "must be one of " + common::ListedNames(kMarkerDictionaries), true};
+  if (auto e = common::IntegerInRange("marker.id", p.marker_id, 0, max_id)) return e;
+  return InRange("marker.size", p.marker_size, 0.01, p.size);
+}
+
+}  // namespace
+
+int MaxMarkerId(std::string_view dictionary) {
+  if (std::find(kMarkerDictionaries.begin(), kMarkerDictionaries.end(), dictionary) == kMarkerDictionaries.end())
+    return -1;
+  if (dictionary == "DICT_ARUCO_ORIGINAL") return 1023;
+  const std::string_view size = dictionary.substr(dictionary.rfind('_') + 1);  // "DICT_4X4_250": 250 markers
+  return size == "50" ? 49 : size == "100" ? 99 : 249;
+}
+
+std::optional<FieldError> Validate(const UavSpec& u) {
+  if (!u.model) return FieldError{"vehicle", u.vehicle, "has no vehicle model"};
+  if (auto e = EachInRange("position", u.position, -1e4, 1e4)) return e;
+  if (u.position.z() <= 0.0)
+    return FieldError{"position[2]", FormatValue(u.position.z()), "must be > 0 (height above the pad)"};
+  if (auto e = EachInRange("velocity", u.velocity, -50, 50)) return e;
+  if (auto e = InRange("yaw_deg", u.yaw_deg, -360, 360)) return e;
+  if (auto e = EachInRange("external_force", u.external_force, -1e3, 1e3)) return e;
+  return InRange("start_time", u.start_time, 0, 1e5);
+}
+
+std::optional<FieldError> ValidateUavs(const std::vector<UavSpec>& uavs) {
+  if (uavs.empty() || uavs.size() > kMaxUavs)
+    return FieldError{"uavs", std::to_string(uavs.size()) + " UAVs", "must be a list of 1 to 64 UAVs"};
+  auto name = [](std::size_t i) { return "uavs[" + std::to_string(i) + "]"; };
+  for (std::size_t i = 0; i < uavs.size(); ++i)
+    if (auto e = Under(name(i), Validate(uavs[i]))) return e;
+  // Bodies that overlap at the start are thrown apart by the contact solver (a runaway state): keep
+  // the spheres around their collision boxes (arm_length x arm_length x 0.3 arm_length) apart.
+  auto reach = [](const UavSpec& u) { return 1.45 * u.model->params.arm_length; };
+  for (std::size_t j = 1; j < uavs.size(); ++j)
+    for (std::size_t i = 0; i < j; ++i)
+      if (const double gap = reach(uavs[i]) + reach(uavs[j]); (uavs[j].position - uavs[i].position).norm() < gap)
+        return FieldError{name(j) + ".position", Point(uavs[j].position),
+                          "is within " + FormatValue(gap) + " m of " + name(i) +
+                              ".position (the two would start inside each other)"};
+  return std::nullopt;
+}
+
+std::optional<FieldError> Validate(const CarrierSpec& c) {
+  if (auto e = EachInRange("deck.size", c.deck_size, 0.2, 500)) return e;
+  if (auto e = InRange("deck.thickness", c.deck_thickness, 0.01, 5, true)) return e;
+  if (auto e = Under("pad", ValidatePad(c.pad))) return e;
+  const double half_pad = c.pad.size / 2;
+  if (std::abs(c.pad.offset[0]) + half_pad > c.deck_size[0] / 2 + 1e-9 ||
+      std::abs(c.pad.offset[1]) + half_pad > c.deck_size[1] / 2 + 1e-9)
+    return FieldError{"pad", "size " + FormatValue(c.pad.size), "must fit on the deck (" +
+                      FormatValue(c.deck_size[0]) + " x " + FormatValue(c.deck_size[1]) + " m)"};
+  switch (c.kind) {
+    case CarrierSpec::Kind::kPad: return ValidatePadMotion(c.pad_motion);
+    case CarrierSpec::Kind::kTruck: return Under("truck", ValidateTruck(c.truck));
+    case CarrierSpec::Kind::kBoat: return Under("boat", ValidateBoat(c.boat));
+  }
+  return FieldError{"kind", std::to_string(static_cast<int>(c.kind)), "is not a carrier kind"};
+}
+
+std::optional<FieldError> Validate(const CameraSpec& c) {
+  if (auto e = InRange("resolution[0]", c.width, 16, 8192)) return e;
+  if (auto e = InRange("resolution[1]", c.height, 16, 8192)) return e;
+  if (auto e = common::Positive("intrinsics.fx", c.fx)) return e;
+  if (auto e = common::Positive("intrinsics.fy", c.fy)) return e;
+  if (auto e = InRange("intrinsics.cx", c.cx, 0, c.width)) return e;
+  if (auto e = InRange("intrinsics.cy", c.cy, 0, c.height)) return e;
+  if (auto e = EachInRange("distortion", c.distortion, -2, 2)) return e;
+  if (auto e = InRange("rate", c.rate, 1, 1000)) return e;
+  if (auto e = InRange("latency", c.latency, 0, 2)) return e;
+  if (auto e = InRange("pixel_noise", c.pixel_noise, 0, 100)) return e;
+  if (auto e = InRange("dropout", c.dropout, 0, 1)) return e;
+  return EachInRange("offset", c.offset_B, -5, 5);
+}
+
+std::optional<FieldError> Validate(const AppearanceSpec& a) {
+  if (std::find(kGrounds.begin(), kGrounds.end(), a.ground) == kGrounds.end())
+    return FieldError{"ground", a.ground, "must be one of " + common::ListedNames(kGrounds), true};
+  if (auto e = InRange("light", a.light, 0.05, 3)) return e;
+  if (auto e = EachInRange("sun_direction", a.sun_direction, -1, 1)) return e;
+  if (a.sun_direction.z() <= 0)
+    return FieldError{"sun_direction[2]", FormatValue(a.sun_direction.z()), "must be > 0 (the sun above the horizon)"};
+  if (auto e = InRange("haze", a.haze, 0, 1)) return e;
+  if (auto e = InRange("glare", a.glare, 0, 1)) return e;
+  if (auto e = InRange("image_noise", a.image_noise, 0, 64)) return e;
+  return InRange("blur", a.blur, 0, 10);
+}
+
+std::optional<FieldError> Validate(const SensorSpec& s) {
+  const RangefinderParams& r = s.rangefinder;
+  if (auto e = InRange("rangefinder.min_range", r.min_range, 0, 10)) return e;
+  if (auto e = InRange("rangefinder.max_range", r.max_range, 0.5, 1000)) return e;
+  if (auto e = InRange("rangefinder.noise", r.noise_std, 0, 5)) return e;
+  if (r.min_range >= r.max_range)
+    return FieldError{"rangefinder.min_range", FormatValue(r.min_range), "must be < max_range"};
+  if (auto e = InRange("velocity_noise", s.velocity_noise, 0, 10)) return e;
+  return InRange("rate_noise", s.rate_noise, 0, 10);
+}
+
+std::optional<FieldError> Validate(const EpisodeSpec& t) {
+  if (auto e = InRange("time_limit", t.time_limit, 0.1, 3600)) return e;
+  if (auto e = InRange("descent_rate", t.descent_rate, 0, 5)) return e;
+  if (auto e = InRange("pilot_rate", t.pilot_rate, 1, 1000)) return e;
+  if (auto e = InRange("max_tilt_deg", t.max_tilt_deg, 1, 45)) return e;
+  if (auto e = InRange("blind_height", t.blind_height, 0, 100)) return e;
+  if (common::NameOf(kTaskObservationNames, t.observation) == "?")
+    return FieldError{"observation", std::to_string(static_cast<int>(t.observation)),
+                      "must be " + common::AllowedNames(kTaskObservationNames)};
+  if (auto e = InRange("success.radius", t.success_radius, 0.01, 100, true)) return e;
+  if (auto e = InRange("success.max_vertical_speed", t.max_vertical_speed, 0.01, 20, true)) return e;
+  if (auto e = InRange("success.max_horizontal_speed", t.max_horizontal_speed, 0.01, 20, true)) return e;
+  if (auto e = InRange("success.max_tilt_deg", t.max_tilt_at_touchdown_deg, 0.1, 90, true)) return e;
+  if (auto e = InRange("normalisation.height", t.norm_height, 0.1, 1000, true)) return e;
+  if (auto e = InRange("normalisation.velocity", t.norm_velocity, 0.1, 100, true)) return e;
+  if (auto e = InRange("normalisation.rate", t.norm_rate, 0.1, 100, true)) return e;
+  return InRange("normalisation.angle_deg", t.norm_angle_deg, 1, 90);
+}
+
+std::optional<FieldError> Validate(const Scenario& s) {
+  if (auto e = ValidateUavs(s.uavs)) return e;
+  if (auto e = Under("carrier", Validate(s.carrier))) return e;
+  if (auto e = Under("wind", Validate(s.wind))) return e;
+  if (auto e = Under("camera", Validate(s.camera))) return e;
+  if (auto e = Under("appearance", Validate(s.appearance))) return e;
+  if (auto e = Under("sensors", Validate(s.sensors))) return e;
+  return Under("task", Validate(s.episode_spec));
+}
+
+}  // namespace alight::engine
