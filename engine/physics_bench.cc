@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <barrier>
 #include <chrono>
+#include <memory>
 #include <numbers>
 #include <thread>
 
@@ -113,18 +114,19 @@ double ScenarioStep(const std::shared_ptr<const vehicles::MulticopterModel>& mod
   s.camera.cx = 319.5;
   s.camera.cy = 239.5;
   s.camera.pixel_noise = 0.5;
-  s.episode_spec.time_limit = 3600.0;  // the longest a task may run: far past any measurement
+  s.episode_spec.time_limit = 3600.0;  // the longest a task may run; a longer measurement starts again
   s.episode_spec.end_on_target_lost = false;
-  Episode ep(s);
+  auto ep = std::make_unique<Episode>(s);
   const double max_tilt = s.episode_spec.max_tilt_deg * std::numbers::pi / 180.0;
-  const long long pilot_every = ep.pilot_every();  // 20 Hz
+  const long long pilot_every = ep->pilot_every();  // 20 Hz
   long long steps = 0;
   auto step = [&] {
+    if (ep->Done()) ep = std::make_unique<Episode>(s);  // past the hour: a new episode, never idle steps
     if (steps % pilot_every == 0) {
-      const Observation o = ep.Observe(0);
-      ep.SetAction(0, HoldAction(o, max_tilt, /*follow_carrier=*/true), o);
+      const Observation o = ep->Observe(0);
+      ep->SetAction(0, HoldAction(o, max_tilt, /*follow_carrier=*/true), o);
     }
-    ep.StepPhysics();
+    ep->StepPhysics();
     ++steps;
   };
   for (int i = 0; i < 500; ++i) step();
