@@ -24,6 +24,10 @@ if(ALIGHT_BUILD_FUZZERS)
 endif()
 
 if(ALIGHT_SANITIZE)
+  # Under ASan, Eigen switches to its own aligned allocator (Memory.h); Ceres and OpenCV, built without
+  # it, then free blocks our code allocated and back. glibc's malloc and ASan's are 16-byte aligned on
+  # x86-64, which is all Eigen needs there, so keep the system allocator on both sides.
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()

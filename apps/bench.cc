@@ -12,8 +12,8 @@
 namespace alight::apps {
 namespace {
 
-constexpr double kTargetCostRatio = 1.7;   // one UAV against the bare Bullet step
-constexpr double kTargetThreadGain = 1.8;  // 64 UAVs, 2 threads against 1
+constexpr double kTargetCostRatio = 1.7;      // one UAV against the bare Bullet step
+constexpr double kTargetThreadGain = 1.8;     // 64 UAVs, 2 threads against 1
 constexpr double kTargetScenarioRatio = 1.3;  // full scenario against the bare UAV step
 
 void PrintJson(const engine::PhysicsBenchResult& r, const std::string& vehicle) {
@@ -23,14 +23,16 @@ void PrintJson(const engine::PhysicsBenchResult& r, const std::string& vehicle) 
               r.bare_us_per_step, r.bare_steps_per_s);
   for (size_t i = 0; i < r.cases.size(); ++i) {
     const auto& c = r.cases[i];
-    std::printf("    {\"uavs\": %d, \"worlds\": %d, \"threads\": %d, \"uav_steps_per_s\": %.0f, "
-                "\"us_per_uav_step\": %.4f, \"cost_ratio_to_bare\": %.3f, \"thread_speedup\": %.3f}%s\n",
-                c.uavs, c.worlds, c.threads, c.uav_steps_per_s, c.us_per_uav_step, c.cost_ratio, c.thread_speedup,
-                i + 1 < r.cases.size() ? "," : "");
+    std::printf(
+        "    {\"uavs\": %d, \"worlds\": %d, \"threads\": %d, \"uav_steps_per_s\": %.0f, "
+        "\"us_per_uav_step\": %.4f, \"cost_ratio_to_bare\": %.3f, \"thread_speedup\": %.3f}%s\n",
+        c.uavs, c.worlds, c.threads, c.uav_steps_per_s, c.us_per_uav_step, c.cost_ratio, c.thread_speedup,
+        i + 1 < r.cases.size() ? "," : "");
   }
-  std::printf("  ],\n  \"scenario\": {\"name\": \"truck 5 m/s, moderate Dryden, gusts, oracle camera 30 Hz, pilot 20 Hz\", "
-              "\"us_per_uav_step\": %.4f, \"ratio_to_uav_step\": %.3f}\n}\n",
-              r.scenario_us_per_uav_step, r.scenario_ratio_to_uav);
+  std::printf(
+      "  ],\n  \"scenario\": {\"name\": \"truck 5 m/s, moderate Dryden, gusts, oracle camera 30 Hz, pilot 20 Hz\", "
+      "\"us_per_uav_step\": %.4f, \"ratio_to_uav_step\": %.3f}\n}\n",
+      r.scenario_us_per_uav_step, r.scenario_ratio_to_uav);
 }
 
 void PrintTable(const engine::PhysicsBenchResult& r, const std::string& vehicle) {
@@ -38,8 +40,8 @@ void PrintTable(const engine::PhysicsBenchResult& r, const std::string& vehicle)
               r.precision.c_str());
   std::printf("baseline: bare Bullet step of one rigid body with one force: %.3f us (%.0f steps/s)\n\n",
               r.bare_us_per_step, r.bare_steps_per_s);
-  std::printf("%5s %7s %8s %16s %12s %10s %9s\n", "uavs", "worlds", "threads", "UAV-steps/s", "us/UAV-step",
-              "x bare", "speedup");
+  std::printf("%5s %7s %8s %16s %12s %10s %9s\n", "uavs", "worlds", "threads", "UAV-steps/s", "us/UAV-step", "x bare",
+              "speedup");
   for (const auto& c : r.cases) {
     char speed[32] = "-";
     if (c.threads > 1) std::snprintf(speed, sizeof(speed), "%.2fx", c.thread_speedup);
@@ -55,9 +57,10 @@ void PrintTable(const engine::PhysicsBenchResult& r, const std::string& vehicle)
   std::printf("target: 64 UAVs on 2 threads >= %.1fx 1 thread: %.2fx (%s)\n", kTargetThreadGain, gain,
               gain >= kTargetThreadGain ? "met" : "NOT met");
   std::printf("1 UAV: %.0fx real time at 1 kHz\n", one.uav_steps_per_s / 1000.0);
-  std::printf("\nfull scenario (truck 5 m/s, moderate Dryden turbulence and gusts, oracle camera 30 Hz, rangefinder,\n"
-              "pilot 20 Hz): %.3f us per UAV-step, %.2fx the bare UAV step above\n",
-              r.scenario_us_per_uav_step, r.scenario_ratio_to_uav);
+  std::printf(
+      "\nfull scenario (truck 5 m/s, moderate Dryden turbulence and gusts, oracle camera 30 Hz, rangefinder,\n"
+      "pilot 20 Hz): %.3f us per UAV-step, %.2fx the bare UAV step above\n",
+      r.scenario_us_per_uav_step, r.scenario_ratio_to_uav);
   std::printf("target: full scenario <= %.1fx the bare UAV step: %.2fx (%s)\n", kTargetScenarioRatio,
               r.scenario_ratio_to_uav, r.scenario_ratio_to_uav <= kTargetScenarioRatio ? "met" : "NOT met");
 }
@@ -70,10 +73,11 @@ void PrintRender(const render::RenderBenchResult& r, bool json) {
     std::printf("{\n  \"benchmark\": \"render\",\n  \"platform\": \"%s\",\n  \"rows\": [\n", r.platform.c_str());
     for (size_t i = 0; i < r.rows.size(); ++i) {
       const auto& x = r.rows[i];
-      std::printf("    {\"width\": %d, \"height\": %d, \"clear_read_fps\": %.1f, \"render_fps\": %.1f, "
-                  "\"render_track_fps\": %.1f, \"track_found\": %.3f}%s\n",
-                  x.width, x.height, x.clear_read_fps, x.render_fps, x.render_track_fps, x.track_found,
-                  i + 1 < r.rows.size() ? "," : "");
+      std::printf(
+          "    {\"width\": %d, \"height\": %d, \"clear_read_fps\": %.1f, \"render_fps\": %.1f, "
+          "\"render_track_fps\": %.1f, \"track_found\": %.3f}%s\n",
+          x.width, x.height, x.clear_read_fps, x.render_fps, x.render_track_fps, x.track_found,
+          i + 1 < r.rows.size() ? "," : "");
     }
     std::printf("  ]\n}\n");
     return;
@@ -102,18 +106,29 @@ int RunBench(int argc, char** argv) {
   bool json = false;
   double seconds = 0.4;
   int repeats = 3;
-  app.add_option("benchmark", which, "physics, render, train or calibrate")->required()->check(CLI::IsMember({"physics", "render", "train", "calibrate"}));
+  app.add_option("benchmark", which, "physics, render, train or calibrate")
+      ->required()
+      ->check(CLI::IsMember({"physics", "render", "train", "calibrate"}));
   app.add_flag("--json", json, "print JSON instead of a table");
   app.add_option("--vehicle", vehicle, "vehicle file or shipped name")->capture_default_str();
-  app.add_option("--seconds", seconds, "[s] stepping per measurement")->capture_default_str()->check(CLI::PositiveNumber);
-  app.add_option("--repeats", repeats, "best of this many measurements")->capture_default_str()->check(CLI::Range(1, 100));
+  app.add_option("--seconds", seconds, "[s] stepping per measurement")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  app.add_option("--repeats", repeats, "best of this many measurements")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 100));
   std::string data_dir;
-  app.add_option("--data", data_dir, "calibrate: folder of .ulg files (default: ../shared/data/px4-ulog beside the source)");
+  app.add_option("--data", data_dir,
+                 "calibrate: folder of .ulg files (default: ../shared/data/px4-ulog beside the source)");
   std::string task = "all", train_out = "out/bench-train";
   int eval_episodes = 200;
-  app.add_option("--task", task, "train: paper, truck or all")->capture_default_str()->check(CLI::IsMember({"paper", "truck", "all"}));
+  app.add_option("--task", task, "train: paper, truck or all")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"paper", "truck", "all"}));
   app.add_option("--out", train_out, "train: folder for the runs (policies, metrics)")->capture_default_str();
-  app.add_option("--eval-episodes", eval_episodes, "train: held-out episodes per task")->capture_default_str()->check(CLI::Range(1, 100000));
+  app.add_option("--eval-episodes", eval_episodes, "train: held-out episodes per task")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 100000));
   if (int rc = ParseArgs(app, argc, argv); rc >= 0) return rc;
   if (which == "calibrate") return RunCalibrateBench(json, data_dir);
   if (which == "train") return RunTrainBenchCommand(json, task, train_out, eval_episodes);

@@ -49,7 +49,8 @@ double CatMbPerS(const std::string& path, size_t bytes) {
 int RunCalibrateBench(bool json, const std::string& data_dir) {
   if (!json) std::fprintf(stderr, "simulating a 60 s log and fitting it (about 10 s)...\n");
   const calibration::CalibrationBenchResult r = calibration::RunCalibrationBench(60.0);
-  const std::string ulog_dir = data_dir.empty() ? std::string(ALIGHT_SOURCE_DIR) + "/../shared/data/px4-ulog" : data_dir;
+  const std::string ulog_dir =
+      data_dir.empty() ? std::string(ALIGHT_SOURCE_DIR) + "/../shared/data/px4-ulog" : data_dir;
   const std::vector<std::string> files = UlogFiles(ulog_dir);
   logs::UlogBenchResult u;
   std::vector<double> cat;
@@ -58,25 +59,30 @@ int RunCalibrateBench(bool json, const std::string& data_dir) {
     for (const auto& f : u.files) cat.push_back(CatMbPerS(f.path, f.bytes));
   }
   if (json) {
-    std::printf("{\n  \"benchmark\": \"calibrate\",\n  \"fit\": {\"log_seconds\": %.1f, \"samples\": %lld, "
-                "\"free_parameters\": %d, \"usable\": %s, \"fit_seconds\": %.4f, \"solve_seconds\": %.4f, "
-                "\"iterations\": %d, \"residual_blocks\": %lld, \"residual_evaluations\": %lld, "
-                "\"jacobian_evaluations\": %lld, \"trivial_seconds\": %.4f, \"ratio\": %.3f, \"target_seconds\": %.1f},\n",
-                r.log_seconds, r.samples, r.free_parameters, r.usable ? "true" : "false", r.fit_seconds, r.solve_seconds,
-                r.iterations, r.residual_blocks, r.residual_evaluations, r.jacobian_evaluations, r.trivial_seconds, r.ratio,
-                kTargetFitSeconds);
+    std::printf(
+        "{\n  \"benchmark\": \"calibrate\",\n  \"fit\": {\"log_seconds\": %.1f, \"samples\": %lld, "
+        "\"free_parameters\": %d, \"usable\": %s, \"fit_seconds\": %.4f, \"solve_seconds\": %.4f, "
+        "\"iterations\": %d, \"residual_blocks\": %lld, \"residual_evaluations\": %lld, "
+        "\"jacobian_evaluations\": %lld, \"trivial_seconds\": %.4f, \"ratio\": %.3f, \"target_seconds\": %.1f},\n",
+        r.log_seconds, r.samples, r.free_parameters, r.usable ? "true" : "false", r.fit_seconds, r.solve_seconds,
+        r.iterations, r.residual_blocks, r.residual_evaluations, r.jacobian_evaluations, r.trivial_seconds, r.ratio,
+        kTargetFitSeconds);
     std::printf("  \"ulog\": [");
     for (size_t i = 0; i < u.files.size(); ++i)
-      std::printf("%s\n    {\"path\": \"%s\", \"bytes\": %zu, \"parse_mb_s\": %.1f, \"read_mb_s\": %.1f, \"cat_mb_s\": %.1f, "
-                  "\"ratio\": %.3f}", i ? "," : "", u.files[i].path.c_str(), u.files[i].bytes, u.files[i].parse_mb_s,
-                  u.files[i].read_mb_s, cat[i], u.files[i].ratio);
+      std::printf(
+          "%s\n    {\"path\": \"%s\", \"bytes\": %zu, \"parse_mb_s\": %.1f, \"read_mb_s\": %.1f, \"cat_mb_s\": %.1f, "
+          "\"ratio\": %.3f}",
+          i ? "," : "", u.files[i].path.c_str(), u.files[i].bytes, u.files[i].parse_mb_s, u.files[i].read_mb_s, cat[i],
+          u.files[i].ratio);
     std::printf("%s]\n}\n", u.files.empty() ? "" : "\n  ");
     return kExitOk;
   }
-  std::printf("calibration benchmark: %.0f s log at 1 kHz (%lld samples), %d free parameters, one thread\n", r.log_seconds,
-              r.samples, r.free_parameters);
-  std::printf("fit        %.3f s in all, %.3f s in ceres::Solve (%d iterations, %lld residual blocks, %lld + %lld evaluations)\n",
-              r.fit_seconds, r.solve_seconds, r.iterations, r.residual_blocks, r.jacobian_evaluations, r.residual_evaluations);
+  std::printf("calibration benchmark: %.0f s log at 1 kHz (%lld samples), %d free parameters, one thread\n",
+              r.log_seconds, r.samples, r.free_parameters);
+  std::printf(
+      "fit        %.3f s in all, %.3f s in ceres::Solve (%d iterations, %lld residual blocks, %lld + %lld "
+      "evaluations)\n",
+      r.fit_seconds, r.solve_seconds, r.iterations, r.residual_blocks, r.jacobian_evaluations, r.residual_evaluations);
   std::printf("baseline   %.3f s: Ceres evaluating as many trivial blocks as often; solve / baseline = %.2fx\n",
               r.trivial_seconds, r.ratio);
   if (!r.usable) std::printf("fit NOT usable: %s\n", r.why.c_str());
@@ -87,13 +93,16 @@ int RunCalibrateBench(bool json, const std::string& data_dir) {
     std::printf("\nULog: no .ulg files in %s (skipped; give --data DIR)\n", ulog_dir.c_str());
     return kExitOk;
   }
-  std::printf("\nULog parse speed, same run, beside `cat FILE > /dev/null` (one cat reading the file 200 times) and\n"
-              "beside copying the bytes from the page cache into memory (read; ratio = parse / read):\n"
-              "%10s %12s %12s %12s %8s %10s  %s\n", "MB", "parse MB/s", "read MB/s", "cat MB/s", "ratio", "x cat", "file");
+  std::printf(
+      "\nULog parse speed, same run, beside `cat FILE > /dev/null` (one cat reading the file 200 times) and\n"
+      "beside copying the bytes from the page cache into memory (read; ratio = parse / read):\n"
+      "%10s %12s %12s %12s %8s %10s  %s\n",
+      "MB", "parse MB/s", "read MB/s", "cat MB/s", "ratio", "x cat", "file");
   for (size_t i = 0; i < u.files.size(); ++i) {
     const auto& f = u.files[i];
-    std::printf("%10.2f %12.1f %12.1f %12.1f %8.2f %9.2fx  %s\n", double(f.bytes) / 1e6, f.parse_mb_s, f.read_mb_s, cat[i],
-                f.ratio, cat[i] > 0 ? f.parse_mb_s / cat[i] : 0.0, std::filesystem::path(f.path).filename().c_str());
+    std::printf("%10.2f %12.1f %12.1f %12.1f %8.2f %9.2fx  %s\n", double(f.bytes) / 1e6, f.parse_mb_s, f.read_mb_s,
+                cat[i], f.ratio, cat[i] > 0 ? f.parse_mb_s / cat[i] : 0.0,
+                std::filesystem::path(f.path).filename().c_str());
   }
   return kExitOk;
 }

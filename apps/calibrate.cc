@@ -5,12 +5,12 @@
 
 #include "apps/cli.h"
 #include "apps/commands.h"
+#include "calibration/config_file.h"
 #include "calibration/fit.h"
 #include "calibration/fit_report.h"
-#include "logs/load_log.h"
 #include "common/atomic_file.h"
 #include "common/input_error.h"
-#include "calibration/config_file.h"
+#include "logs/load_log.h"
 #include "scenarios/vehicle_file.h"
 
 namespace alight::apps {
@@ -20,7 +20,8 @@ namespace {
 std::string Stem(const std::string& out) {
   for (const char* ext : {".yaml", ".yml"}) {
     const std::string e = ext;
-    if (out.size() > e.size() && out.compare(out.size() - e.size(), e.size(), e) == 0) return out.substr(0, out.size() - e.size());
+    if (out.size() > e.size() && out.compare(out.size() - e.size(), e.size(), e) == 0)
+      return out.substr(0, out.size() - e.size());
   }
   return out;
 }
@@ -28,14 +29,16 @@ std::string Stem(const std::string& out) {
 }  // namespace
 
 int RunCalibrate(int argc, char** argv) {
-  CLI::App app("Fit a vehicle's physical parameters to a flight log (docs/calibration.md). Writes the fitted "
-               "vehicle to --out and, next to it, FITTED.report.json, FITTED.report.md and FITTED.plots/*.png "
-               "(FITTED is --out without .yaml). A fit that is not usable writes the report only, says why, "
-               "and exits 2.",
-               "calibrate");
+  CLI::App app(
+      "Fit a vehicle's physical parameters to a flight log (docs/calibration.md). Writes the fitted "
+      "vehicle to --out and, next to it, FITTED.report.json, FITTED.report.md and FITTED.plots/*.png "
+      "(FITTED is --out without .yaml). A fit that is not usable writes the report only, says why, "
+      "and exits 2.",
+      "calibrate");
   std::string log_path, vehicle_path, config_path, out_path;
   bool quiet = false, no_plots = false;
-  app.add_option("--log", log_path, "flight log: .ulg (PX4 ULog) or CSV (alight's, or any layout via the config)")->required();
+  app.add_option("--log", log_path, "flight log: .ulg (PX4 ULog) or CSV (alight's, or any layout via the config)")
+      ->required();
   app.add_option("--vehicle", vehicle_path, "vehicle file (or shipped name) with the starting values")->required();
   app.add_option("--config", config_path, "calibration config (YAML): column map, what to fit, weights");
   app.add_option("--out", out_path, "fitted vehicle file to write (YAML, loadable by every command)")->required();
@@ -55,8 +58,9 @@ int RunCalibrate(int argc, char** argv) {
   const std::string stem = Stem(out_path);
   const calibration::ReportFiles files = calibration::WriteReport(fit, context, stem, config.plots && !no_plots);
   if (fit.usable) {
-    common::WriteFileAtomic(out_path, scenarios::EmitVehicle(fit.vehicle, "Fitted by alight calibrate from " + log_path + " (report: " +
-                                                            files.markdown + ")"));
+    common::WriteFileAtomic(out_path,
+                            scenarios::EmitVehicle(fit.vehicle, "Fitted by alight calibrate from " + log_path +
+                                                                    " (report: " + files.markdown + ")"));
     scenarios::LoadVehicle(out_path);  // what was written loads
   }
   if (!quiet) {
@@ -64,8 +68,8 @@ int RunCalibrate(int argc, char** argv) {
     for (int id = 0; id < calibration::kParameterCount; ++id) {
       const auto& p = fit.parameters[id];
       if (!p.fitted) continue;
-      std::printf("%-16s %-11s %14.6g %14.6g %9.2g%s\n", calibration::ParameterNames()[id], calibration::ParameterUnits()[id],
-                  p.initial, p.value, p.std, p.excited ? "" : "  (not excited)");
+      std::printf("%-16s %-11s %14.6g %14.6g %9.2g%s\n", calibration::ParameterNames()[id],
+                  calibration::ParameterUnits()[id], p.initial, p.value, p.std, p.excited ? "" : "  (not excited)");
     }
     for (const auto& s : fit.residuals)
       std::printf("rms %-22s %10.4g -> %10.4g %s\n", s.name.c_str(), s.rms_before, s.rms_after, s.unit.c_str());

@@ -26,7 +26,7 @@ int RunTrainBenchCommand(bool json, const std::string& task, const std::string& 
 
 /// Exit codes shared by every subcommand.
 inline constexpr int kExitOk = 0;
-inline constexpr int kExitBadInput = 2;    ///< bad arguments or input files: one line on stderr
-inline constexpr int kExitRunEnded = 3;    ///< the run stopped early (non-finite or runaway state)
+inline constexpr int kExitBadInput = 2;  ///< bad arguments or input files: one line on stderr
+inline constexpr int kExitRunEnded = 3;  ///< the run stopped early (non-finite or runaway state)
 
 }  // namespace alight::apps

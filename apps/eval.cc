@@ -12,11 +12,11 @@
 #include "apps/pilots.h"
 #include "apps/revision.h"
 #include "common/atomic_file.h"
-#include "render/egl_context.h"
-#include "render/rendered_source.h"
 #include "common/input_error.h"
 #include "learning/evaluator.h"
 #include "learning/plots.h"
+#include "render/egl_context.h"
+#include "render/rendered_source.h"
 #include "scenarios/scenario_file.h"
 #include "scenarios/scenario_spec.h"
 
@@ -40,9 +40,10 @@ struct EvalArgs {
 
 /// Parses argv into *a and checks it. Returns -1 to go on, or the exit code to return now (0 after --help).
 int ParseEvalArgs(int argc, char** argv, EvalArgs* a) {
-  CLI::App app("Flies pilots on the same held-out episodes of scenario files and reports success, touchdown "
-               "error, relative speeds, time to land and target loss with 95 % intervals (docs/eval.md).",
-               "eval");
+  CLI::App app(
+      "Flies pilots on the same held-out episodes of scenario files and reports success, touchdown "
+      "error, relative speeds, time to land and target loss with 95 % intervals (docs/eval.md).",
+      "eval");
   app.add_option("pilot", a->pilot, std::string("the pilot to evaluate: a policy file, or ") + kPilotHelp)->required();
   app.add_option("scenarios", a->scenario_paths, "scenario files")->required();
   app.add_option("--pilot", a->more_pilots, "another pilot to fly on the same episodes (repeatable)");

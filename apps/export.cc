@@ -22,12 +22,13 @@ int RunExport(int argc, char** argv) {
   e.obs_mean = p.obs_mean;
   e.obs_scale = p.obs_scale;
   e.obs_clip = p.obs_clip;
-  e.producer_note = "alight policy " + policy_path + " (observation " + learning::ObservationKindName(p.observation) +
-                    (p.base.pilot == learning::BasePilot::kNone
-                         ? std::string()
-                         : ", base_pilot " + learning::BasePilotName(p.base.pilot) + ": the action times residual_scale " +
-                               std::to_string(p.base.residual_scale) + " is a residual to add to its command") +
-                    ", revision " + p.revision + ")";
+  e.producer_note =
+      "alight policy " + policy_path + " (observation " + learning::ObservationKindName(p.observation) +
+      (p.base.pilot == learning::BasePilot::kNone
+           ? std::string()
+           : ", base_pilot " + learning::BasePilotName(p.base.pilot) + ": the action times residual_scale " +
+                 std::to_string(p.base.residual_scale) + " is a residual to add to its command") +
+      ", revision " + p.revision + ")";
   learning::ExportActorOnnx(e, onnx_path);
   const learning::ActorOnnxInfo info = learning::CheckActorOnnx(onnx_path);
   std::printf("export: %s -> %s (opset %d, %d nodes, observation [N, %d] -> action [N, %d]; onnx::checker passed)\n",

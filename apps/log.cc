@@ -9,9 +9,10 @@
 namespace alight::apps {
 
 int RunLog(int argc, char** argv) {
-  CLI::App app("Flight logs (docs/log-info.md): `info` prints a PX4 ULog's topics, rates, parameters, dropouts "
-               "and messages, or a CSV flight log's columns and rate, and which calibration channels are present.",
-               "log");
+  CLI::App app(
+      "Flight logs (docs/log-info.md): `info` prints a PX4 ULog's topics, rates, parameters, dropouts "
+      "and messages, or a CSV flight log's columns and rate, and which calibration channels are present.",
+      "log");
   std::string action, path;
   app.add_option("action", action, "info")->required()->check(CLI::IsMember({"info"}));
   app.add_option("file", path, "flight log: .ulg (PX4 ULog) or .csv (docs/flight-log.md)")->required();

@@ -9,25 +9,26 @@
 namespace {
 
 void Usage(FILE* out) {
-  std::fprintf(out,
-               "alight: a scenario engine for vision-based autonomous landing of multicopters\n"
-               "\n"
-               "usage: alight <command> [options]   (alight <command> --help for its options)\n"
-               "\n"
-               "commands:\n"
-               "  simulate   a scripted flight (--vehicle, --commands) or a scenario episode (SCENARIO.yaml)\n"
-               "  scenario   check or sample a scenario file\n"
-               "  train      train a landing pilot (DDPG/TD3) on scenario files\n"
-               "  eval       fly pilots (policies, baselines) on held-out episodes: success, errors, 95%% intervals\n"
-               "  export     a policy's actor as ONNX\n"
-               "  plot       the learning curve of a training run (metrics.csv -> PNG)\n"
-               "  render     a scenario episode through the renderer and tracker: video, frames, log\n"
-               "  bench      benchmarks: bench physics|render [--json]\n"
-               "  log        log info FILE: a flight log's topics, rates and what calibration can use\n"
-               "  calibrate  fit a vehicle file to a flight log (--log, --vehicle, --out; writes a report beside it)\n"
-               "  replay     a flight log's commands through the simulation: error vs horizon (--log, --vehicle, --report)\n"
-               "\n"
-               "docs: docs/README.md\n");
+  std::fprintf(
+      out,
+      "alight: a scenario engine for vision-based autonomous landing of multicopters\n"
+      "\n"
+      "usage: alight <command> [options]   (alight <command> --help for its options)\n"
+      "\n"
+      "commands:\n"
+      "  simulate   a scripted flight (--vehicle, --commands) or a scenario episode (SCENARIO.yaml)\n"
+      "  scenario   check or sample a scenario file\n"
+      "  train      train a landing pilot (DDPG/TD3) on scenario files\n"
+      "  eval       fly pilots (policies, baselines) on held-out episodes: success, errors, 95%% intervals\n"
+      "  export     a policy's actor as ONNX\n"
+      "  plot       the learning curve of a training run (metrics.csv -> PNG)\n"
+      "  render     a scenario episode through the renderer and tracker: video, frames, log\n"
+      "  bench      benchmarks: bench physics|render [--json]\n"
+      "  log        log info FILE: a flight log's topics, rates and what calibration can use\n"
+      "  calibrate  fit a vehicle file to a flight log (--log, --vehicle, --out; writes a report beside it)\n"
+      "  replay     a flight log's commands through the simulation: error vs horizon (--log, --vehicle, --report)\n"
+      "\n"
+      "docs: docs/README.md\n");
 }
 
 }  // namespace

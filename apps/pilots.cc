@@ -3,8 +3,8 @@
 
 #include <filesystem>
 
-#include "engine/command_script.h"
 #include "common/input_error.h"
+#include "engine/command_script.h"
 #include "guidance/baselines.h"
 #include "learning/policy_file.h"
 
@@ -26,7 +26,8 @@ learning::PilotFactory MakePilotFactory(const std::string& spec) {
     return [file](const engine::Scenario& s, int uav) {
       const auto script = engine::LoadCommandScript(file, *s.uavs.at(uav).model);
       if (script.kind != engine::CommandScript::Kind::kAttitude)
-        throw common::InputError(file + ": a pilot script must be attitude-level (t, roll_deg, pitch_deg, yaw_deg, climb_rate)");
+        throw common::InputError(
+            file + ": a pilot script must be attitude-level (t, roll_deg, pitch_deg, yaw_deg, climb_rate)");
       return std::make_unique<guidance::ScriptPilot>(script, s.episode_spec.max_tilt_deg);
     };
   }

@@ -18,9 +18,9 @@
 #include "apps/pilots.h"
 #include "common/atomic_file.h"
 #include "common/csv.h"
+#include "common/input_error.h"
 #include "engine/episode.h"
 #include "guidance/pilot_loop.h"
-#include "common/input_error.h"
 #include "render/rendered_source.h"
 #include "scenarios/scenario_file.h"
 #include "scenarios/scenario_spec.h"
@@ -34,9 +34,13 @@ namespace {
 class FrameRecorder {
  public:
   FrameRecorder(const std::string& out_dir, const engine::CameraSpec& camera, int png_every)
-      : out_dir_(out_dir), camera_(camera), png_every_(png_every),
-        video_path_((fs::path(out_dir) / "camera.avi").string()), video_tmp_(video_path_ + ".tmp.avi"),
-        video_(video_tmp_, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), camera.rate, cv::Size(camera.width, camera.height)) {
+      : out_dir_(out_dir),
+        camera_(camera),
+        png_every_(png_every),
+        video_path_((fs::path(out_dir) / "camera.avi").string()),
+        video_tmp_(video_path_ + ".tmp.avi"),
+        video_(video_tmp_, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), camera.rate,
+               cv::Size(camera.width, camera.height)) {
     if (!video_.isOpened()) throw std::runtime_error(video_path_ + ": cannot open the video for writing");
   }
 
@@ -74,10 +78,12 @@ class FrameRecorder {
   const std::string& video_path() const { return video_path_; }
 
   void PrintSummary() const {
-    std::printf("frames       %lld rendered (%.2f ms each, render + track), pad in view in %lld, tracked in %lld (%.1f %%)\n",
-                frames_seen_, frames_seen_ ? 1e3 * time_sum_ / frames_seen_ : 0.0, frames_in_view_, frames_found_,
-                frames_in_view_ ? 100.0 * frames_found_ / frames_in_view_ : 0.0);
-    if (frames_found_) std::printf("tracker      %.2f px RMS from the oracle projection\n", std::sqrt(err2_ / frames_found_));
+    std::printf(
+        "frames       %lld rendered (%.2f ms each, render + track), pad in view in %lld, tracked in %lld (%.1f %%)\n",
+        frames_seen_, frames_seen_ ? 1e3 * time_sum_ / frames_seen_ : 0.0, frames_in_view_, frames_found_,
+        frames_in_view_ ? 100.0 * frames_found_ / frames_in_view_ : 0.0);
+    if (frames_found_)
+      std::printf("tracker      %.2f px RMS from the oracle projection\n", std::sqrt(err2_ / frames_found_));
   }
 
  private:
@@ -103,21 +109,24 @@ struct RenderArgs {
 
 /// Parses argv into *a. Returns -1 to go on, or the exit code to return now (0 after --help).
 int ParseRenderArgs(int argc, char** argv, RenderArgs* a) {
-  CLI::App app("One scenario episode through the rendered pipeline (docs/render.md): DIR/camera.avi with "
-               "the paper's overlay, DIR/frame_*.png, DIR/log.csv (oracle and tracked pixels) and "
-               "DIR/log.scenario.yaml.",
-               "render");
+  CLI::App app(
+      "One scenario episode through the rendered pipeline (docs/render.md): DIR/camera.avi with "
+      "the paper's overlay, DIR/frame_*.png, DIR/log.csv (oracle and tracked pixels) and "
+      "DIR/log.scenario.yaml.",
+      "render");
   app.add_option("scenario", a->scenario_path, "scenario file (YAML)");
   app.add_option("--seed", a->seed, "seed (default: the scenario's)");
   app.add_option("--episode", a->episode, "episode index (default: the file's, else 0)");
   app.add_option("--out", a->out_dir, "folder for the video, frames and log");
   app.add_option("--pilot", a->pilot, kPilotHelp)->capture_default_str();
   app.add_option("--duration", a->duration, "[s] time limit (default: the scenario's)");
-  app.add_option("--png-every", a->png_every, "write every Nth frame as PNG (0: none)")->capture_default_str()
+  app.add_option("--png-every", a->png_every, "write every Nth frame as PNG (0: none)")
+      ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
   app.add_option("--processing-latency", a->latency,
                  "measured (the wall time of rendering and tracking each frame) or a fixed time in seconds "
-                 "(bit-reproducible)")->capture_default_str();
+                 "(bit-reproducible)")
+      ->capture_default_str();
   app.add_flag("--info", a->info, "print the EGL platform and GL driver, then exit");
   return ParseArgs(app, argc, argv);
 }
@@ -156,9 +165,9 @@ double RunRenderedEpisode(engine::Episode* ep, const EpisodePilots& pilots, cons
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
 }
 
-void PrintRenderSummary(const engine::Scenario& scenario, const render::EglContext& context,
-                        const engine::Episode& ep, double wall, const FrameRecorder& frames,
-                        const std::string& log_path, const std::string& out_dir) {
+void PrintRenderSummary(const engine::Scenario& scenario, const render::EglContext& context, const engine::Episode& ep,
+                        double wall, const FrameRecorder& frames, const std::string& log_path,
+                        const std::string& out_dir) {
   const auto& o = ep.outcome(0);
   std::printf("scenario     %s (seed %llu, episode %llu), rendered on %s\n", scenario.name.c_str(),
               (unsigned long long)scenario.seed, (unsigned long long)scenario.episode, context.platform().c_str());

@@ -5,21 +5,22 @@
 
 #include "apps/cli.h"
 #include "apps/commands.h"
-#include "logs/load_log.h"
+#include "calibration/config_file.h"
 #include "calibration/replay.h"
 #include "common/atomic_file.h"
 #include "common/input_error.h"
-#include "calibration/config_file.h"
+#include "logs/load_log.h"
 #include "scenarios/vehicle_file.h"
 
 namespace alight::apps {
 
 int RunReplay(int argc, char** argv) {
-  CLI::App app("Replay a flight log through the Bullet simulation (docs/replay.md): every --stride seconds the "
-               "vehicle is put in the logged state and flown by the logged motor commands; the report gives the "
-               "position, velocity and attitude error against the log at each horizon. Run it with the vehicle "
-               "before and after `alight calibrate` to see the sim-to-real gap closed.",
-               "replay");
+  CLI::App app(
+      "Replay a flight log through the Bullet simulation (docs/replay.md): every --stride seconds the "
+      "vehicle is put in the logged state and flown by the logged motor commands; the report gives the "
+      "position, velocity and attitude error against the log at each horizon. Run it with the vehicle "
+      "before and after `alight calibrate` to see the sim-to-real gap closed.",
+      "replay");
   std::string log_path, vehicle_path, report_path, config_path;
   calibration::ReplayOptions options;
   bool quiet = false;
@@ -28,8 +29,12 @@ int RunReplay(int argc, char** argv) {
   app.add_option("--report", report_path, "report to write (JSON, atomically)")->required();
   app.add_option("--config", config_path, "calibration config: its log section (column map, command map) is used");
   app.add_option("--horizons", options.horizons, "[s] horizons")->capture_default_str()->delimiter(',');
-  app.add_option("--stride", options.stride, "[s] between window starts")->capture_default_str()->check(CLI::PositiveNumber);
-  app.add_option("--delay", options.delay, "[s] command delay (the fit's `delay`)")->capture_default_str()->check(CLI::NonNegativeNumber);
+  app.add_option("--stride", options.stride, "[s] between window starts")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  app.add_option("--delay", options.delay, "[s] command delay (the fit's `delay`)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   app.add_flag("--quiet", quiet, "print only errors");
   if (int rc = ParseArgs(app, argc, argv); rc >= 0) return rc;
   for (double h : options.horizons)
@@ -44,7 +49,8 @@ int RunReplay(int argc, char** argv) {
   common::WriteFileAtomic(report_path, calibration::ReplayJson(r));
   if (!quiet) {
     std::printf("replay of %s with %s: %d windows of %.2f s every %.2f s (%d skipped)\n", log_path.c_str(),
-                r.vehicle.c_str(), r.windows, r.horizons.empty() ? 0.0 : r.horizons.back().horizon, options.stride, r.skipped);
+                r.vehicle.c_str(), r.windows, r.horizons.empty() ? 0.0 : r.horizons.back().horizon, options.stride,
+                r.skipped);
     std::printf("%9s %14s %14s %14s %14s %14s %14s\n", "horizon", "pos rms [m]", "pos max [m]", "vel rms [m/s]",
                 "vel max [m/s]", "att rms [deg]", "att max [deg]");
     for (const auto& e : r.horizons)

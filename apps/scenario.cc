@@ -11,9 +11,10 @@
 namespace alight::apps {
 
 int RunScenario(int argc, char** argv) {
-  CLI::App app("Scenario files (docs/scenario-format.md): `check` validates every corner of a spec's "
-               "distributions; `sample` prints the concrete scenario of one episode as YAML, loadable again.",
-               "scenario");
+  CLI::App app(
+      "Scenario files (docs/scenario-format.md): `check` validates every corner of a spec's "
+      "distributions; `sample` prints the concrete scenario of one episode as YAML, loadable again.",
+      "scenario");
   std::string action, path;
   std::optional<std::uint64_t> seed, episode;
   int draws = 16;
@@ -21,7 +22,8 @@ int RunScenario(int argc, char** argv) {
   app.add_option("file", path, "scenario file (YAML)")->required();
   app.add_option("--seed", seed, "seed (default: the file's)");
   app.add_option("--episode", episode, "episode index (default: the file's, else 0)");
-  app.add_option("--draws", draws, "check: random episodes to validate besides the corners")->capture_default_str()
+  app.add_option("--draws", draws, "check: random episodes to validate besides the corners")
+      ->capture_default_str()
       ->check(CLI::Range(0, 100000));
   if (int rc = ParseArgs(app, argc, argv); rc >= 0) return rc;
 
@@ -33,7 +35,8 @@ int RunScenario(int argc, char** argv) {
                 path.c_str(), s.name.c_str(), s.uavs.size(), r.distributions, r.corners, r.random);
     return kExitOk;
   }
-  const auto concrete = scenarios::Sample(spec, seed.value_or(spec.seed), episode.value_or(scenarios::SpecEpisode(spec)));
+  const auto concrete =
+      scenarios::Sample(spec, seed.value_or(spec.seed), episode.value_or(scenarios::SpecEpisode(spec)));
   scenarios::ParseScenario(concrete);  // validate before printing
   std::fputs(scenarios::EmitConcrete(concrete).c_str(), stdout);
   return kExitOk;

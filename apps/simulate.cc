@@ -7,10 +7,10 @@
 
 #include "apps/cli.h"
 #include "apps/commands.h"
-#include "engine/command_script.h"
 #include "common/csv.h"
-#include "engine/flight_log.h"
 #include "common/input_error.h"
+#include "engine/command_script.h"
+#include "engine/flight_log.h"
 #include "engine/world.h"
 #include "scenarios/vehicle_file.h"
 
@@ -38,13 +38,16 @@ struct SimulateArgs {
 
 /// Parses argv into *a. Returns -1 to go on, or the exit code to return now (0 after --help).
 int ParseSimulateArgs(int argc, char** argv, SimulateArgs* a) {
-  CLI::App app("Scripted flight: a vehicle flies a motor-speed or attitude-level command script "
-               "(docs/simulate.md). For a scenario episode: alight simulate SCENARIO.yaml --help.",
-               "simulate");
+  CLI::App app(
+      "Scripted flight: a vehicle flies a motor-speed or attitude-level command script "
+      "(docs/simulate.md). For a scenario episode: alight simulate SCENARIO.yaml --help.",
+      "simulate");
   app.add_option("--vehicle", a->vehicle_path, "vehicle file, or a shipped vehicle's name (paper-quad, t810-hexa)")
       ->required();
-  app.add_option("--commands", a->commands_path, "command script (CSV): t with rpm_1..rpm_N, or t, roll_deg, "
-                                                 "pitch_deg, yaw_deg, climb_rate")->required();
+  app.add_option("--commands", a->commands_path,
+                 "command script (CSV): t with rpm_1..rpm_N, or t, roll_deg, "
+                 "pitch_deg, yaw_deg, climb_rate")
+      ->required();
   app.add_option("--log", a->log_path, "flight log to write (CSV, written atomically)")->required();
   app.add_option("--duration", a->duration, "[s] flight time (default: the script's last row time)");
   app.add_option("--start", a->start, "[m] start position x,y,z in W")->capture_default_str();
@@ -106,12 +109,11 @@ void PrintSummary(const SimulateArgs& a, const vehicles::MulticopterModel& model
   std::printf("vehicle      %s (%s, %d rotors, hover %.0f rpm)\n", model.params.name.c_str(),
               vehicles::FrameTypeName(model.params.frame).c_str(), model.RotorCount(), model.hover_rpm);
   std::printf("script       %s (%s, %zu rows)\n", a.commands_path.c_str(),
-              script.kind == engine::CommandScript::Kind::kMotorSpeeds ? "motor speeds" : "attitude",
-              script.t.size());
+              script.kind == engine::CommandScript::Kind::kMotorSpeeds ? "motor speeds" : "attitude", script.t.size());
   std::printf("flight       %.3f s in %lld steps of %.0f ms, %.4f s wall (%.0fx real time)\n", world.time(),
               stats.steps, dt * 1e3, stats.wall, stats.wall > 0 ? world.time() / stats.wall : 0.0);
-  std::printf("final        position (%.3f, %.3f, %.3f) m, velocity (%.3f, %.3f, %.3f) m/s\n", s.p_W.x(),
-              s.p_W.y(), s.p_W.z(), s.v_W.x(), s.v_W.y(), s.v_W.z());
+  std::printf("final        position (%.3f, %.3f, %.3f) m, velocity (%.3f, %.3f, %.3f) m/s\n", s.p_W.x(), s.p_W.y(),
+              s.p_W.z(), s.v_W.x(), s.v_W.y(), s.v_W.z());
   std::printf("             roll %.2f deg, pitch %.2f deg, yaw %.2f deg\n", s.euler[0] * kRadToDeg,
               s.euler[1] * kRadToDeg, s.euler[2] * kRadToDeg);
   std::printf("extremes     max tilt %.2f deg, min altitude %.3f m\n", stats.max_tilt * kRadToDeg, stats.min_z);

@@ -11,10 +11,10 @@
 #include "apps/commands.h"
 #include "apps/pilots.h"
 #include "common/atomic_file.h"
+#include "common/input_error.h"
 #include "engine/command_script.h"
 #include "engine/episode.h"
 #include "guidance/pilot_loop.h"
-#include "common/input_error.h"
 #include "scenarios/scenario_file.h"
 #include "scenarios/scenario_spec.h"
 
@@ -38,9 +38,10 @@ struct SimulateScenarioArgs {
 
 /// Parses argv into *a. Returns -1 to go on, or the exit code to return now (0 after --help).
 int ParseSimulateScenarioArgs(int argc, char** argv, SimulateScenarioArgs* a) {
-  CLI::App app("One scenario episode with a simple pilot (docs/simulate.md): the log, and the concrete "
-               "scenario beside it (OUT.scenario.yaml) so the episode can be re-run alone.",
-               "simulate");
+  CLI::App app(
+      "One scenario episode with a simple pilot (docs/simulate.md): the log, and the concrete "
+      "scenario beside it (OUT.scenario.yaml) so the episode can be re-run alone.",
+      "simulate");
   app.add_option("scenario", a->scenario_path, "scenario file (YAML)")->required();
   app.add_option("--seed", a->seed, "seed (default: the scenario's)");
   app.add_option("--episode", a->episode, "episode index (default: the file's, else 0)");
@@ -68,10 +69,11 @@ void PrintOutcome(int i, const engine::UavOutcome& o) {
               o.detail.empty() ? "" : ": ", o.detail.c_str());
   if (o.touched_down) {
     const auto& td = o.touchdown;
-    std::printf("  touchdown  offset (%.3f, %.3f) m = %.3f m from the pad centre, vertical %.2f m/s, "
-                "horizontal %.2f m/s, tilt %.1f deg: %s\n",
-                td.offset.x(), td.offset.y(), td.distance, td.vertical_speed, td.horizontal_speed, td.tilt_deg,
-                td.success ? "success" : "not a success");
+    std::printf(
+        "  touchdown  offset (%.3f, %.3f) m = %.3f m from the pad centre, vertical %.2f m/s, "
+        "horizontal %.2f m/s, tilt %.1f deg: %s\n",
+        td.offset.x(), td.offset.y(), td.distance, td.vertical_speed, td.horizontal_speed, td.tilt_deg,
+        td.success ? "success" : "not a success");
   }
   std::printf("  pilot      %d steps, return %.2f%s\n", o.pilot_steps, o.total_reward,
               o.target_ever_lost ? ", target lost from view" : "");

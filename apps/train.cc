@@ -16,9 +16,10 @@
 namespace alight::apps {
 
 int RunTrain(int argc, char** argv) {
-  CLI::App app("Trains an actor-critic landing pilot on scenario files (docs/training.md): metrics.csv, "
-               "checkpoint.bin (atomic, every --checkpoint-every episodes), policy.yaml in --out.",
-               "train");
+  CLI::App app(
+      "Trains an actor-critic landing pilot on scenario files (docs/training.md): metrics.csv, "
+      "checkpoint.bin (atomic, every --checkpoint-every episodes), policy.yaml in --out.",
+      "train");
   std::vector<std::string> scenarios;
   std::string out, preset = "default", algo, observation;
   std::optional<int> episodes, envs, checkpoint_every;
@@ -33,11 +34,13 @@ int RunTrain(int argc, char** argv) {
   app.add_option("--algo", algo, "ddpg or td3 (overrides the preset's)");
   app.add_option("--episodes", episodes, "episodes in all (rounded up to a multiple of --envs)");
   app.add_option("--envs", envs, "environments stepped together (the results depend on this)");
-  app.add_option("--threads", threads, "threads stepping them (the results do not depend on this)")->capture_default_str();
+  app.add_option("--threads", threads, "threads stepping them (the results do not depend on this)")
+      ->capture_default_str();
   app.add_option("--seed", seed, "training seed");
   app.add_option("--observation", observation, "scenario, paper, extended or estimated (overrides the preset's)");
   app.add_option("--checkpoint-every", checkpoint_every, "[episodes] between checkpoints");
-  app.add_option("--max-minutes", max_minutes, "stop (with a checkpoint) after this much wall time; --resume continues");
+  app.add_option("--max-minutes", max_minutes,
+                 "stop (with a checkpoint) after this much wall time; --resume continues");
   app.add_option("--set", sets, "KEY=VALUE: any training-config key (docs/training.md), repeatable");
   std::string init;
   app.add_option("--init", init, "start the actor from this policy file (fine-tuning; the critics start fresh)");
@@ -61,7 +64,8 @@ int RunTrain(int argc, char** argv) {
     if (eq == std::string::npos) throw common::InputError("--set (" + kv + ") must be KEY=VALUE");
     config = learning::ParseConfig(kv.substr(0, eq) + ": " + kv.substr(eq + 1), "--set", config);
   }
-  if (threads < 1 || threads > 256) throw common::InputError("--threads (" + std::to_string(threads) + ") must be in [1, 256]");
+  if (threads < 1 || threads > 256)
+    throw common::InputError("--threads (" + std::to_string(threads) + ") must be in [1, 256]");
   if (max_minutes < 0) throw common::InputError("--max-minutes must be >= 0");
 
   learning::TrainOptions options;
@@ -72,7 +76,8 @@ int RunTrain(int argc, char** argv) {
   options.threads = threads;
   options.revision = SourceRevision();
   options.max_wall_seconds = max_minutes * 60.0;
-  if (!quiet) options.progress = [](const std::string& line) { std::printf("%s\n", line.c_str()), std::fflush(stdout); };
+  if (!quiet)
+    options.progress = [](const std::string& line) { std::printf("%s\n", line.c_str()), std::fflush(stdout); };
   if (!quiet)
     std::printf("train: %s (%s), %d episodes on %d environment%s, %d thread%s, seed %llu -> %s\n",
                 config.preset.c_str(), learning::AlgoName(config.algo).c_str(), config.episodes, config.envs,
@@ -87,9 +92,12 @@ int RunTrain(int argc, char** argv) {
               r.env_seconds, r.update_seconds, r.act_seconds, r.validate_seconds, other);
   std::printf("train: policy %s (best on validation), %s/last.yaml (latest)\n", r.policy_path.c_str(), out.c_str());
   const std::string curve = (std::filesystem::path(out) / "learning_curve.png").string();
-  std::printf("train: %s\n", learning::PlotLearningCurve(r.episodes, "alight train: " + config.preset + " (" +
-                                                            learning::AlgoName(config.algo) + "), seed " +
-                                                            std::to_string(config.seed), curve).c_str());
+  std::printf("train: %s\n",
+              learning::PlotLearningCurve(r.episodes,
+                                          "alight train: " + config.preset + " (" + learning::AlgoName(config.algo) +
+                                              "), seed " + std::to_string(config.seed),
+                                          curve)
+                  .c_str());
   return kExitOk;
 }
 

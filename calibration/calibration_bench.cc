@@ -81,13 +81,15 @@ CalibrationBenchResult RunCalibrationBench(double log_seconds) {
   truth_values[kMotorGain] = truth.motor_gain;
   truth_values[kDelay] = kDelaySamples * 1e-3;
   for (int id : fit.free)
-    r.errors.emplace_back(ParameterNames()[id], std::abs(fit.parameters[id].value - truth_values[id]) / truth_values[id]);
+    r.errors.emplace_back(ParameterNames()[id],
+                          std::abs(fit.parameters[id].value - truth_values[id]) / truth_values[id]);
 
   // Baseline: as many trivial blocks, evaluated as often.
   ceres::Problem problem;
   double x = 1.0;
   for (long long b = 0; b < r.residual_blocks; ++b)
-    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<TrivialResidual, 1, 1>(new TrivialResidual(double(b % 7))), nullptr, &x);
+    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<TrivialResidual, 1, 1>(new TrivialResidual(double(b % 7))),
+                             nullptr, &x);
   std::vector<double> residuals, gradient;
   ceres::CRSMatrix jacobian;
   const auto t0 = std::chrono::steady_clock::now();

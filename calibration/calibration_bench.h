@@ -9,19 +9,19 @@
 namespace alight::calibration {
 
 struct CalibrationBenchResult {
-  double log_seconds = 0.0;     ///< [s] of flight
-  long long samples = 0;        ///< log rows
+  double log_seconds = 0.0;  ///< [s] of flight
+  long long samples = 0;     ///< log rows
   int free_parameters = 0;
   bool usable = false;
-  std::string why;              ///< when not usable
-  double fit_seconds = 0.0;     ///< [s] Fit(), all of it (samples, problem, solve, covariance)
-  double solve_seconds = 0.0;   ///< [s] ceres::Solve alone
+  std::string why;             ///< when not usable
+  double fit_seconds = 0.0;    ///< [s] Fit(), all of it (samples, problem, solve, covariance)
+  double solve_seconds = 0.0;  ///< [s] ceres::Solve alone
   int iterations = 0;
   long long residual_blocks = 0;
   long long residual_evaluations = 0;
   long long jacobian_evaluations = 0;
-  double trivial_seconds = 0.0;  ///< [s] the same evaluations of as many trivial residual blocks
-  double ratio = 0.0;            ///< solve_seconds / trivial_seconds
+  double trivial_seconds = 0.0;                        ///< [s] the same evaluations of as many trivial residual blocks
+  double ratio = 0.0;                                  ///< solve_seconds / trivial_seconds
   std::vector<std::pair<std::string, double>> errors;  ///< relative error of each free parameter
 };
 

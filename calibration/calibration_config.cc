@@ -10,15 +10,15 @@ using common::FormatValue;
 
 const std::array<const char*, kParameterCount>& ParameterNames() {
   static const std::array<const char*, kParameterCount> names = {
-      "k_thrust",   "k_moment",        "mass",  "inertia_x",  "inertia_y",  "inertia_z",  "drag_x",    "drag_y",
-      "drag_z",     "motor_gain",      "motor_gain_down", "delay", "command_a0", "command_a1", "command_a2"};
+      "k_thrust",   "k_moment",        "mass",  "inertia_x",  "inertia_y",  "inertia_z", "drag_x", "drag_y", "drag_z",
+      "motor_gain", "motor_gain_down", "delay", "command_a0", "command_a1", "command_a2"};
   return names;
 }
 
 const std::array<const char*, kParameterCount>& ParameterUnits() {
-  static const std::array<const char*, kParameterCount> units = {
-      "N/rpm^2", "N m/rpm^2", "kg",  "kg m^2", "kg m^2", "kg m^2", "N/(m/s)", "N/(m/s)",
-      "N/(m/s)", "1/s",       "1/s", "s",      "rpm",    "rpm",    "rpm"};
+  static const std::array<const char*, kParameterCount> units = {"N/rpm^2", "N m/rpm^2", "kg",      "kg m^2",  "kg m^2",
+                                                                 "kg m^2",  "N/(m/s)",   "N/(m/s)", "N/(m/s)", "1/s",
+                                                                 "1/s",     "s",         "rpm",     "rpm",     "rpm"};
   return units;
 }
 
@@ -46,22 +46,27 @@ std::optional<common::FieldError> Validate(const CalibrationConfig& c) {
   for (int id = 0; id < kParameterCount; ++id) {
     const ParameterSpec& s = c.parameters[id];
     const std::string name = std::string("parameters.") + ParameterNames()[id];
-    for (const auto& [v, what] : {std::pair{s.initial, ".initial"}, std::pair{s.lower, ".lower"}, std::pair{s.upper, ".upper"}})
+    for (const auto& [v, what] :
+         {std::pair{s.initial, ".initial"}, std::pair{s.lower, ".lower"}, std::pair{s.upper, ".upper"}})
       if (v && !std::isfinite(*v)) return common::FieldError{name + what, common::FormatValue(*v), "must be finite"};
     if (s.lower && s.upper && !(*s.lower < *s.upper))
-      return common::FieldError{name + ".lower", common::FormatValue(*s.lower), "must be < upper (" + common::FormatValue(*s.upper) + ")"};
+      return common::FieldError{name + ".lower", common::FormatValue(*s.lower),
+                                "must be < upper (" + common::FormatValue(*s.upper) + ")"};
     if (s.initial && s.lower && *s.initial < *s.lower)
-      return common::FieldError{name + ".initial", common::FormatValue(*s.initial), "must be >= lower (" + common::FormatValue(*s.lower) + ")"};
+      return common::FieldError{name + ".initial", common::FormatValue(*s.initial),
+                                "must be >= lower (" + common::FormatValue(*s.lower) + ")"};
     if (s.initial && s.upper && *s.initial > *s.upper)
-      return common::FieldError{name + ".initial", common::FormatValue(*s.initial), "must be <= upper (" + common::FormatValue(*s.upper) + ")"};
+      return common::FieldError{name + ".initial", common::FormatValue(*s.initial),
+                                "must be <= upper (" + common::FormatValue(*s.upper) + ")"};
   }
   if (c.parameters[kDelay].lower && *c.parameters[kDelay].lower < 0.0)
-    return common::FieldError{"parameters.delay.lower", common::FormatValue(*c.parameters[kDelay].lower), "must be >= 0 (a response cannot precede its command)"};
+    return common::FieldError{"parameters.delay.lower", common::FormatValue(*c.parameters[kDelay].lower),
+                              "must be >= 0 (a response cannot precede its command)"};
   if (c.log.command.kind == logs::CommandKind::kRpm)
     for (int id : {kCommandA0, kCommandA1, kCommandA2})
       if (c.parameters[id].fit)
         return common::FieldError{std::string("parameters.") + ParameterNames()[id] + ".fit", "true",
-                          "needs log.command.kind normalised (rpm commands need no map)"};
+                                  "needs log.command.kind normalised (rpm commands need no map)"};
   if (auto e = common::Positive("weights.specific_force", c.sigma_specific_force)) return e;
   if (auto e = common::Positive("weights.angular_acceleration", c.sigma_angular_acceleration)) return e;
   if (auto e = common::Positive("weights.rpm", c.sigma_rpm)) return e;
@@ -69,12 +74,15 @@ std::optional<common::FieldError> Validate(const CalibrationConfig& c) {
   if (auto e = common::Positive("derivative_half_span", c.derivative_half_span)) return e;
   if (auto e = common::Positive("motor_window", c.motor_window)) return e;
   if (c.time_range && !((*c.time_range)[0] < (*c.time_range)[1]))
-    return common::FieldError{"segments.time_range", common::FormatValue((*c.time_range)[0]) + ", " + common::FormatValue((*c.time_range)[1]),
-                      "must be [start, end] with start < end"};
+    return common::FieldError{"segments.time_range",
+                              common::FormatValue((*c.time_range)[0]) + ", " + common::FormatValue((*c.time_range)[1]),
+                              "must be [start, end] with start < end"};
   if (auto e = common::NonNegative("segments.min_thrust_to_weight", c.min_thrust_to_weight)) return e;
   if (!(c.saturation_margin >= 0.0 && c.saturation_margin < 0.5))
-    return common::FieldError{"segments.saturation_margin", common::FormatValue(c.saturation_margin), "must be in [0, 0.5)"};
-  if (c.max_iterations < 1) return common::FieldError{"solver.max_iterations", std::to_string(c.max_iterations), "must be >= 1"};
+    return common::FieldError{"segments.saturation_margin", common::FormatValue(c.saturation_margin),
+                              "must be in [0, 0.5)"};
+  if (c.max_iterations < 1)
+    return common::FieldError{"solver.max_iterations", std::to_string(c.max_iterations), "must be >= 1"};
   if (c.threads < 1) return common::FieldError{"solver.threads", std::to_string(c.threads), "must be >= 1"};
   if (auto e = common::Positive("identifiability.max_relative_std", c.max_relative_std)) return e;
   return std::nullopt;

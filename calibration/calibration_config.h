@@ -23,8 +23,22 @@ struct ParameterSpec {
 
 /// Every quantity the fit knows, in ParameterSpec order of `ParameterNames()`.
 enum ParameterId {
-  kKThrust, kKMoment, kMass, kInertiaX, kInertiaY, kInertiaZ, kDragX, kDragY, kDragZ,
-  kMotorGain, kMotorGainDown, kDelay, kCommandA0, kCommandA1, kCommandA2, kParameterCount
+  kKThrust,
+  kKMoment,
+  kMass,
+  kInertiaX,
+  kInertiaY,
+  kInertiaZ,
+  kDragX,
+  kDragY,
+  kDragZ,
+  kMotorGain,
+  kMotorGainDown,
+  kDelay,
+  kCommandA0,
+  kCommandA1,
+  kCommandA2,
+  kParameterCount
 };
 
 /// "k_thrust", "k_moment", "mass", "inertia_x", ..., "command_a2" (the config keys).
@@ -51,11 +65,11 @@ struct CalibrationConfig {
   double sigma_angular_acceleration = 0.5;  ///< [rad/s^2]
   double sigma_rpm = 10.0;                  ///< [rpm]
   RobustLoss loss;
-  double derivative_half_span = 0.01;   ///< [s] h: residuals are span means over 2h, spans side by side
-  double motor_window = 0.1;            ///< [s] multiple-shooting window of the motor model
+  double derivative_half_span = 0.01;               ///< [s] h: residuals are span means over 2h, spans side by side
+  double motor_window = 0.1;                        ///< [s] multiple-shooting window of the motor model
   std::optional<std::array<double, 2>> time_range;  ///< [s] only this part of the log
-  double min_thrust_to_weight = 0.3;    ///< [-] below this (at the initial k_thrust) a sample is "landed"
-  double saturation_margin = 0.01;      ///< [-] commands within this fraction of the range ends are "saturated"
+  double min_thrust_to_weight = 0.3;                ///< [-] below this (at the initial k_thrust) a sample is "landed"
+  double saturation_margin = 0.01;  ///< [-] commands within this fraction of the range ends are "saturated"
   int max_iterations = 100;
   int threads = 1;
   double max_relative_std = 0.1;  ///< [-] a fitted parameter with std / |value| above this is "not excited"

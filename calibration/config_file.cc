@@ -10,7 +10,6 @@
 namespace alight::calibration {
 namespace {
 
-
 template <size_t N>
 void Names(common::YamlReader& r, const YAML::Node& n, const std::string& path, std::array<std::string, N>* out) {
   if (!n.IsSequence() || n.size() != N)
@@ -19,7 +18,8 @@ void Names(common::YamlReader& r, const YAML::Node& n, const std::string& path, 
 }
 
 void NameList(common::YamlReader& r, const YAML::Node& n, const std::string& path, std::vector<std::string>* out) {
-  if (!n.IsSequence() || n.size() == 0) r.Fail(n, path, common::Describe(n), "must be a list of column names, one per motor");
+  if (!n.IsSequence() || n.size() == 0)
+    r.Fail(n, path, common::Describe(n), "must be a list of column names, one per motor");
   for (size_t i = 0; i < n.size(); ++i) out->push_back(r.String(n[i], path + "[" + std::to_string(i) + "]"));
 }
 
@@ -31,8 +31,9 @@ bool Bool(common::YamlReader& r, const YAML::Node& n, const std::string& path) {
 }
 
 void ReadColumns(common::YamlReader& r, const YAML::Node& n, logs::ColumnMap* m) {
-  r.RequireMap(n, "log.columns",
-               {"t", "position", "velocity", "quaternion", "euler", "rates", "acc", "rpm", "command", "battery_v", "armed"});
+  r.RequireMap(
+      n, "log.columns",
+      {"t", "position", "velocity", "quaternion", "euler", "rates", "acc", "rpm", "command", "battery_v", "armed"});
   *m = logs::ColumnMap{};
   m->defaults = false;
   m->position = {};
@@ -54,7 +55,8 @@ void ReadColumns(common::YamlReader& r, const YAML::Node& n, logs::ColumnMap* m)
   if (m->quaternion[0].empty() && m->euler[0].empty())
     r.Fail(n, "log.columns.quaternion", "missing", "is required (or log.columns.euler)");
   if (m->rates[0].empty()) r.Fail(n, "log.columns.rates", "missing", "is required");
-  if (m->rpm.empty() && m->command.empty()) r.Fail(n, "log.columns.rpm", "missing", "is required (or log.columns.command)");
+  if (m->rpm.empty() && m->command.empty())
+    r.Fail(n, "log.columns.rpm", "missing", "is required (or log.columns.command)");
 }
 
 void ReadLog(common::YamlReader& r, const YAML::Node& n, logs::LogConfig* log) {
@@ -71,23 +73,34 @@ void ReadLog(common::YamlReader& r, const YAML::Node& n, logs::LogConfig* log) {
     r.RequireMap(u, "log.units", {"time", "angles", "rotor_speed"});
     if (u["time"]) {
       const std::string s = r.String(u["time"], "log.units.time");
-      if (s == "s") log->units.time_scale = 1.0;
-      else if (s == "ms") log->units.time_scale = 1e-3;
-      else if (s == "us") log->units.time_scale = 1e-6;
-      else r.Fail(u["time"], "log.units.time", s, "must be s, ms or us");
+      if (s == "s")
+        log->units.time_scale = 1.0;
+      else if (s == "ms")
+        log->units.time_scale = 1e-3;
+      else if (s == "us")
+        log->units.time_scale = 1e-6;
+      else
+        r.Fail(u["time"], "log.units.time", s, "must be s, ms or us");
     }
     if (u["angles"]) {
       const std::string s = r.String(u["angles"], "log.units.angles");
-      if (s == "rad") log->units.angle_scale = 1.0;
-      else if (s == "deg") log->units.angle_scale = std::numbers::pi / 180.0;
-      else r.Fail(u["angles"], "log.units.angles", s, "must be rad or deg");
+      if (s == "rad")
+        log->units.angle_scale = 1.0;
+      else if (s == "deg")
+        log->units.angle_scale = std::numbers::pi / 180.0;
+      else
+        r.Fail(u["angles"], "log.units.angles", s, "must be rad or deg");
     }
     if (u["rotor_speed"]) {
       const std::string s = r.String(u["rotor_speed"], "log.units.rotor_speed");
-      if (s == "rpm") log->units.rpm_scale = 1.0;
-      else if (s == "rad/s") log->units.rpm_scale = 60.0 / (2.0 * std::numbers::pi);
-      else if (s == "hz") log->units.rpm_scale = 60.0;
-      else r.Fail(u["rotor_speed"], "log.units.rotor_speed", s, "must be rpm, rad/s or hz");
+      if (s == "rpm")
+        log->units.rpm_scale = 1.0;
+      else if (s == "rad/s")
+        log->units.rpm_scale = 60.0 / (2.0 * std::numbers::pi);
+      else if (s == "hz")
+        log->units.rpm_scale = 60.0;
+      else
+        r.Fail(u["rotor_speed"], "log.units.rotor_speed", s, "must be rpm, rad/s or hz");
     }
   }
   if (n["frame"]) {
@@ -106,16 +119,19 @@ void ReadLog(common::YamlReader& r, const YAML::Node& n, logs::LogConfig* log) {
     }
     if (const YAML::Node m = cmd["map"]) {
       if (!m.IsSequence() || m.size() < 2 || m.size() > 3)
-        r.Fail(m, "log.command.map", common::Describe(m), "must be [a0, a1] or [a0, a1, a2] (rpm = a0 + a1 u + a2 u^2)");
+        r.Fail(m, "log.command.map", common::Describe(m),
+               "must be [a0, a1] or [a0, a1, a2] (rpm = a0 + a1 u + a2 u^2)");
       log->command.coefficients = {0.0, 0.0, 0.0};
       for (size_t i = 0; i < m.size(); ++i)
         log->command.coefficients[i] = r.Number(m[i], "log.command.map[" + std::to_string(i) + "]");
     }
-    if (cmd["issued_previous_row"]) log->command.issued_previous_row = Bool(r, cmd["issued_previous_row"], "log.command.issued_previous_row");
+    if (cmd["issued_previous_row"])
+      log->command.issued_previous_row = Bool(r, cmd["issued_previous_row"], "log.command.issued_previous_row");
   }
   if (const YAML::Node o = n["rotor_order"]) {
     if (!o.IsSequence()) r.Fail(o, "log.rotor_order", common::Describe(o), "must be a list of rotor numbers");
-    for (size_t i = 0; i < o.size(); ++i) log->rotor_order.push_back(r.Integer(o[i], "log.rotor_order[" + std::to_string(i) + "]"));
+    for (size_t i = 0; i < o.size(); ++i)
+      log->rotor_order.push_back(r.Integer(o[i], "log.rotor_order[" + std::to_string(i) + "]"));
   }
 }
 
@@ -130,7 +146,8 @@ void ReadParameters(common::YamlReader& r, const YAML::Node& n, std::array<Param
     if (id < 0) {
       std::string list;
       for (const char* a : names) list += (list.empty() ? "" : ", ") + std::string(a);
-      r.Fail(kv.first, "parameters." + key, common::Describe(kv.second), "is not a known parameter (known: " + list + ")");
+      r.Fail(kv.first, "parameters." + key, common::Describe(kv.second),
+             "is not a known parameter (known: " + list + ")");
     }
     const std::string path = "parameters." + key;
     ParameterSpec& s = (*specs)[id];
@@ -154,8 +171,9 @@ CalibrationConfig ParseCalibrationConfig(const std::string& text, const std::str
   const YAML::Node doc = r.Parse(text);
   CalibrationConfig cfg = DefaultCalibrationConfig();
   if (doc.IsNull()) return cfg;  // an empty file: all defaults
-  r.RequireMap(doc, "", {"log", "parameters", "weights", "loss", "segments", "derivative_half_span", "motor_window",
-                         "solver", "identifiability", "report"});
+  r.RequireMap(doc, "",
+               {"log", "parameters", "weights", "loss", "segments", "derivative_half_span", "motor_window", "solver",
+                "identifiability", "report"});
   if (doc["log"]) ReadLog(r, doc["log"], &cfg.log);
   if (doc["parameters"]) ReadParameters(r, doc["parameters"], &cfg.parameters);
   if (const YAML::Node w = doc["weights"]) {
@@ -177,8 +195,10 @@ CalibrationConfig ParseCalibrationConfig(const std::string& text, const std::str
   if (const YAML::Node s = doc["segments"]) {
     r.RequireMap(s, "segments", {"time_range", "min_thrust_to_weight", "saturation_margin"});
     if (const YAML::Node t = s["time_range"]) {
-      if (!t.IsSequence() || t.size() != 2) r.Fail(t, "segments.time_range", common::Describe(t), "must be [start, end] in s");
-      cfg.time_range = std::array<double, 2>{r.Number(t[0], "segments.time_range[0]"), r.Number(t[1], "segments.time_range[1]")};
+      if (!t.IsSequence() || t.size() != 2)
+        r.Fail(t, "segments.time_range", common::Describe(t), "must be [start, end] in s");
+      cfg.time_range =
+          std::array<double, 2>{r.Number(t[0], "segments.time_range[0]"), r.Number(t[1], "segments.time_range[1]")};
     }
     r.OptionalNumber(s, "segments", "min_thrust_to_weight", &cfg.min_thrust_to_weight);
     r.OptionalNumber(s, "segments", "saturation_margin", &cfg.saturation_margin);
@@ -204,7 +224,8 @@ CalibrationConfig ParseCalibrationConfig(const std::string& text, const std::str
 
 CalibrationConfig LoadCalibrationConfig(const std::string& path) {
   std::string text, why;
-  if (!common::ReadYamlFile(path, &text, &why)) throw common::InputError(path + ": cannot read the calibration config (it " + why + ")");
+  if (!common::ReadYamlFile(path, &text, &why))
+    throw common::InputError(path + ": cannot read the calibration config (it " + why + ")");
   return ParseCalibrationConfig(text, path);
 }
 

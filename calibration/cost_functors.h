@@ -89,8 +89,9 @@ class AngularAccelerationResidual {
     return true;
   }
 
-  static ceres::CostFunction* Create(const Eigen::Vector3d& m_F, const Eigen::Vector3d& m_M, const Eigen::Vector3d& products,
-                                     const Eigen::Vector3d& w_dot_meas, double sigma, const std::array<double, 5>& scales) {
+  static ceres::CostFunction* Create(const Eigen::Vector3d& m_F, const Eigen::Vector3d& m_M,
+                                     const Eigen::Vector3d& products, const Eigen::Vector3d& w_dot_meas, double sigma,
+                                     const std::array<double, 5>& scales) {
     return new ceres::AutoDiffCostFunction<AngularAccelerationResidual, 3, 1, 1, 1, 1, 1>(
         new AngularAccelerationResidual(m_F, m_M, products, w_dot_meas, sigma, scales));
   }
@@ -117,7 +118,12 @@ class MotorWindowResidual {
   /// dt [s] the sample step; scales: [1/s], [1/s], [s], [rpm] x3; sigma [rpm].
   MotorWindowResidual(std::vector<Eigen::VectorXd> u, std::vector<Eigen::VectorXd> rpm_meas, int lead, double dt,
                       double sigma, const std::array<double, 6>& scales)
-      : u_(std::move(u)), rpm_meas_(std::move(rpm_meas)), lead_(lead), dt_(dt), inv_sigma_(1.0 / sigma), scales_(scales) {}
+      : u_(std::move(u)),
+        rpm_meas_(std::move(rpm_meas)),
+        lead_(lead),
+        dt_(dt),
+        inv_sigma_(1.0 / sigma),
+        scales_(scales) {}
 
   int Steps() const { return static_cast<int>(rpm_meas_.size()) - 1; }
   int Rotors() const { return static_cast<int>(rpm_meas_[0].size()); }
@@ -158,7 +164,8 @@ class MotorWindowResidual {
   static ceres::CostFunction* Create(std::vector<Eigen::VectorXd> u, std::vector<Eigen::VectorXd> rpm_meas, int lead,
                                      double dt, double sigma, const std::array<double, 6>& scales) {
     auto* f = new MotorWindowResidual(std::move(u), std::move(rpm_meas), lead, dt, sigma, scales);
-    return new ceres::AutoDiffCostFunction<MotorWindowResidual, ceres::DYNAMIC, 1, 1, 1, 1, 1, 1>(f, f->ResidualCount());
+    return new ceres::AutoDiffCostFunction<MotorWindowResidual, ceres::DYNAMIC, 1, 1, 1, 1, 1, 1>(f,
+                                                                                                  f->ResidualCount());
   }
 
  private:
@@ -184,7 +191,8 @@ class TiedMotorWindowResidual {
   static ceres::CostFunction* Create(std::vector<Eigen::VectorXd> u, std::vector<Eigen::VectorXd> rpm_meas, int lead,
                                      double dt, double sigma, std::array<double, 6> scales) {
     scales[1] = scales[0];
-    auto* f = new TiedMotorWindowResidual(MotorWindowResidual(std::move(u), std::move(rpm_meas), lead, dt, sigma, scales));
+    auto* f =
+        new TiedMotorWindowResidual(MotorWindowResidual(std::move(u), std::move(rpm_meas), lead, dt, sigma, scales));
     return new ceres::AutoDiffCostFunction<TiedMotorWindowResidual, ceres::DYNAMIC, 1, 1, 1, 1, 1>(
         f, f->window_.ResidualCount());
   }
@@ -223,11 +231,21 @@ class CommandWindowResidual {
   /// (lead + warmup + 2h Spans() rows; row `lead` is the run-in's first sample, the rows before it
   /// the delay's history); spans: the log's span means, in order; h [samples]; dt [s];
   /// sigmas [m/s^2], [rad/s^2]; scales: one per ParameterId, in its unit.
-  CommandWindowResidual(std::vector<Eigen::VectorXd> u, std::vector<CommandSpan> spans, Eigen::Matrix<double, 3, Eigen::Dynamic> a_F,
-                        Eigen::Matrix<double, 3, Eigen::Dynamic> a_M, int lead, int warmup, int half_span, double dt,
-                        double sigma_f, double sigma_w, const std::array<double, kParameterCount>& scales)
-      : u_(std::move(u)), spans_(std::move(spans)), a_F_(std::move(a_F)), a_M_(std::move(a_M)), lead_(lead), warmup_(warmup),
-        h_(half_span), dt_(dt), inv_sigma_f_(1.0 / sigma_f), inv_sigma_w_(1.0 / sigma_w), scales_(scales) {}
+  CommandWindowResidual(std::vector<Eigen::VectorXd> u, std::vector<CommandSpan> spans,
+                        Eigen::Matrix<double, 3, Eigen::Dynamic> a_F, Eigen::Matrix<double, 3, Eigen::Dynamic> a_M,
+                        int lead, int warmup, int half_span, double dt, double sigma_f, double sigma_w,
+                        const std::array<double, kParameterCount>& scales)
+      : u_(std::move(u)),
+        spans_(std::move(spans)),
+        a_F_(std::move(a_F)),
+        a_M_(std::move(a_M)),
+        lead_(lead),
+        warmup_(warmup),
+        h_(half_span),
+        dt_(dt),
+        inv_sigma_f_(1.0 / sigma_f),
+        inv_sigma_w_(1.0 / sigma_w),
+        scales_(scales) {}
 
   int Spans() const { return static_cast<int>(spans_.size()); }
   int Rotors() const { return static_cast<int>(a_F_.cols()); }
@@ -299,9 +317,9 @@ class CommandWindowResidual {
   }
 
   template <typename T>
-  bool operator()(const T* k_thrust, const T* k_moment, const T* mass, const T* ix, const T* iy, const T* iz, const T* dx,
-                  const T* dy, const T* dz, const T* k_up, const T* k_down, const T* delay, const T* a0, const T* a1,
-                  const T* a2, T* r) const {
+  bool operator()(const T* k_thrust, const T* k_moment, const T* mass, const T* ix, const T* iy, const T* iz,
+                  const T* dx, const T* dy, const T* dz, const T* k_up, const T* k_down, const T* delay, const T* a0,
+                  const T* a1, const T* a2, T* r) const {
     const T* x[kParameterCount] = {k_thrust, k_moment, mass, ix, iy, iz, dx, dy, dz, k_up, k_down, delay, a0, a1, a2};
     std::array<T, kParameterCount> v;
     for (int id = 0; id < kParameterCount; ++id) v[id] = x[id][0] * scales_[id];
@@ -309,13 +327,14 @@ class CommandWindowResidual {
   }
 
   static ceres::CostFunction* Create(std::vector<Eigen::VectorXd> u, std::vector<CommandSpan> spans,
-                                     Eigen::Matrix<double, 3, Eigen::Dynamic> a_F, Eigen::Matrix<double, 3, Eigen::Dynamic> a_M,
-                                     int lead, int warmup, int half_span, double dt, double sigma_f, double sigma_w,
+                                     Eigen::Matrix<double, 3, Eigen::Dynamic> a_F,
+                                     Eigen::Matrix<double, 3, Eigen::Dynamic> a_M, int lead, int warmup, int half_span,
+                                     double dt, double sigma_f, double sigma_w,
                                      const std::array<double, kParameterCount>& scales) {
-    auto* f = new CommandWindowResidual(std::move(u), std::move(spans), std::move(a_F), std::move(a_M), lead, warmup, half_span,
-                                        dt, sigma_f, sigma_w, scales);
-    return new ceres::AutoDiffCostFunction<CommandWindowResidual, ceres::DYNAMIC, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1>(
-        f, f->ResidualCount());
+    auto* f = new CommandWindowResidual(std::move(u), std::move(spans), std::move(a_F), std::move(a_M), lead, warmup,
+                                        half_span, dt, sigma_f, sigma_w, scales);
+    return new ceres::AutoDiffCostFunction<CommandWindowResidual, ceres::DYNAMIC, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1,
+                                           1, 1>(f, f->ResidualCount());
   }
 
  private:
@@ -335,20 +354,23 @@ class TiedCommandWindowResidual {
   explicit TiedCommandWindowResidual(CommandWindowResidual window) : window_(std::move(window)) {}
 
   template <typename T>
-  bool operator()(const T* k_thrust, const T* k_moment, const T* mass, const T* ix, const T* iy, const T* iz, const T* dx,
-                  const T* dy, const T* dz, const T* k, const T* delay, const T* a0, const T* a1, const T* a2, T* r) const {
+  bool operator()(const T* k_thrust, const T* k_moment, const T* mass, const T* ix, const T* iy, const T* iz,
+                  const T* dx, const T* dy, const T* dz, const T* k, const T* delay, const T* a0, const T* a1,
+                  const T* a2, T* r) const {
     return window_(k_thrust, k_moment, mass, ix, iy, iz, dx, dy, dz, k, k, delay, a0, a1, a2, r);
   }
 
   static ceres::CostFunction* Create(std::vector<Eigen::VectorXd> u, std::vector<CommandSpan> spans,
-                                     Eigen::Matrix<double, 3, Eigen::Dynamic> a_F, Eigen::Matrix<double, 3, Eigen::Dynamic> a_M,
-                                     int lead, int warmup, int half_span, double dt, double sigma_f, double sigma_w,
+                                     Eigen::Matrix<double, 3, Eigen::Dynamic> a_F,
+                                     Eigen::Matrix<double, 3, Eigen::Dynamic> a_M, int lead, int warmup, int half_span,
+                                     double dt, double sigma_f, double sigma_w,
                                      std::array<double, kParameterCount> scales) {
     scales[kMotorGainDown] = scales[kMotorGain];
-    auto* f = new TiedCommandWindowResidual(CommandWindowResidual(std::move(u), std::move(spans), std::move(a_F), std::move(a_M),
-                                                                  lead, warmup, half_span, dt, sigma_f, sigma_w, scales));
-    return new ceres::AutoDiffCostFunction<TiedCommandWindowResidual, ceres::DYNAMIC, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1>(
-        f, f->window_.ResidualCount());
+    auto* f = new TiedCommandWindowResidual(CommandWindowResidual(std::move(u), std::move(spans), std::move(a_F),
+                                                                  std::move(a_M), lead, warmup, half_span, dt, sigma_f,
+                                                                  sigma_w, scales));
+    return new ceres::AutoDiffCostFunction<TiedCommandWindowResidual, ceres::DYNAMIC, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1,
+                                           1, 1, 1>(f, f->window_.ResidualCount());
   }
 
  private:

@@ -36,7 +36,8 @@ class Multisine {
 
 }  // namespace
 
-logs::FlightData SimulateExcitationFlight(std::shared_ptr<const vehicles::MulticopterModel> model, const ExcitationOptions& o) {
+logs::FlightData SimulateExcitationFlight(std::shared_ptr<const vehicles::MulticopterModel> model,
+                                          const ExcitationOptions& o) {
   std::mt19937_64 rng(o.seed);
   const double deg = kPi / 180.0;
   const Multisine roll({0.31, 0.73, 1.37, 2.11, 3.3}, o.tilt_deg * deg, &rng);
@@ -44,7 +45,9 @@ logs::FlightData SimulateExcitationFlight(std::shared_ptr<const vehicles::Multic
   const Multisine yaw({0.13, 0.37, 0.83}, o.yaw_deg * deg, &rng);
   const Multisine climb({0.17, 0.47, 1.1}, o.climb_rate, &rng);
   std::normal_distribution<double> unit(0.0, 1.0);
-  auto noise3 = [&](double s) { return s > 0 ? Eigen::Vector3d(s * unit(rng), s * unit(rng), s * unit(rng)) : Eigen::Vector3d::Zero().eval(); };
+  auto noise3 = [&](double s) {
+    return s > 0 ? Eigen::Vector3d(s * unit(rng), s * unit(rng), s * unit(rng)) : Eigen::Vector3d::Zero().eval();
+  };
 
   engine::World world;
   engine::UavInitialState init;
@@ -55,7 +58,8 @@ logs::FlightData SimulateExcitationFlight(std::shared_ptr<const vehicles::Multic
   const long long steps = std::llround(o.duration / dt);
 
   std::optional<engine::FlightLogWriter> csv;
-  if (!o.csv_path.empty()) csv.emplace(o.csv_path, n, o.specific_force ? engine::SpecificForceColumns() : std::vector<std::string>{});
+  if (!o.csv_path.empty())
+    csv.emplace(o.csv_path, n, o.specific_force ? engine::SpecificForceColumns() : std::vector<std::string>{});
 
   logs::FlightData d;
   d.source = o.csv_path.empty() ? "excitation flight" : o.csv_path;
@@ -76,7 +80,9 @@ logs::FlightData SimulateExcitationFlight(std::shared_ptr<const vehicles::Multic
     if (o.specific_force) d.acc_B.push_back(s.acc_B);
     d.rpm.push_back(s.rpm);
     d.command.push_back(s.rpm_cmd);
-    if (csv) csv->Append(t, s, o.specific_force ? std::vector<double>{s.acc_B.x(), s.acc_B.y(), s.acc_B.z()} : std::vector<double>{});
+    if (csv)
+      csv->Append(
+          t, s, o.specific_force ? std::vector<double>{s.acc_B.x(), s.acc_B.y(), s.acc_B.z()} : std::vector<double>{});
   };
   log(0.0, world.Uav(0));
   for (long long k = 0; k < steps; ++k) {

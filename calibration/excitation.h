@@ -13,18 +13,18 @@ namespace alight::calibration {
 
 /// What to fly and how noisy the sensors are (standard deviations; 0 = exact).
 struct ExcitationOptions {
-  double duration = 20.0;       ///< [s]
-  std::uint64_t seed = 1;       ///< multisine phases and noise
-  double tilt_deg = 15.0;       ///< [deg] peak roll and pitch command (sum of the multisine's amplitudes)
-  double yaw_deg = 120.0;       ///< [deg] peak yaw command
-  double climb_rate = 1.0;      ///< [m/s] peak climb-rate command
-  double start_altitude = 50.0; ///< [m]
-  double noise_gyro = 0.0;      ///< [rad/s]
-  double noise_acc = 0.0;       ///< [m/s^2] on the specific force
-  double noise_rpm = 0.0;       ///< [rpm] on the measured rotor speeds
-  double noise_position = 0.0;  ///< [m]
-  double noise_velocity = 0.0;  ///< [m/s]
-  bool specific_force = true;   ///< log acc_B (else leave it for the fit to derive from velocity)
+  double duration = 20.0;        ///< [s]
+  std::uint64_t seed = 1;        ///< multisine phases and noise
+  double tilt_deg = 15.0;        ///< [deg] peak roll and pitch command (sum of the multisine's amplitudes)
+  double yaw_deg = 120.0;        ///< [deg] peak yaw command
+  double climb_rate = 1.0;       ///< [m/s] peak climb-rate command
+  double start_altitude = 50.0;  ///< [m]
+  double noise_gyro = 0.0;       ///< [rad/s]
+  double noise_acc = 0.0;        ///< [m/s^2] on the specific force
+  double noise_rpm = 0.0;        ///< [rpm] on the measured rotor speeds
+  double noise_position = 0.0;   ///< [m]
+  double noise_velocity = 0.0;   ///< [m/s]
+  bool specific_force = true;    ///< log acc_B (else leave it for the fit to derive from velocity)
   /// When set, the same samples are also written there as an alight flight log (CSV with acc columns).
   std::string csv_path;
 };
@@ -33,6 +33,6 @@ struct ExcitationOptions {
 /// are at the time they were issued (as logs::ReadCsvLog returns an alight log). Throws std::runtime_error
 /// when the flight ends early (a runaway state).
 logs::FlightData SimulateExcitationFlight(std::shared_ptr<const vehicles::MulticopterModel> model,
-                                    const ExcitationOptions& options);
+                                          const ExcitationOptions& options);
 
 }  // namespace alight::calibration

@@ -63,8 +63,8 @@ FamilySigmas Sigmas(const CalibrationConfig& c) {
 
 struct Block {
   Kind kind;
-  int sample;  // log index (one-step) or window start
-  int slot;    // index into the FitSamples vectors (one-step), -1 for windows
+  int sample;                 // log index (one-step) or window start
+  int slot;                   // index into the FitSamples vectors (one-step), -1 for windows
   ceres::CostFunction* cost;  // owned by the problem
   std::vector<double*> params;
 };
@@ -178,7 +178,7 @@ struct FitProblem {
   const std::array<ParameterSpec, kParameterCount>& specs;
   const bool tied;  ///< motor_gain_down held: one motor gain for both directions
   const vehicles::MulticopterModel model;
-  const int n;  ///< rotors
+  const int n;                                        ///< rotors
   const std::array<double, kParameterCount> initial;  ///< SI units
   const std::array<double, kParameterCount> scale;    ///< SI units
   std::array<double, kParameterCount> x;              ///< initial / scale, then what the solver made of it
@@ -265,7 +265,7 @@ void AddMotorWindowBlocks(FitProblem* p) {
   auto& x = p->x;
   const double dt = s.stats.dt, sigma = p->config.sigma_rpm;
   const std::array<double, 6> motor_scales = {scale[kMotorGain], scale[kMotorGainDown], scale[kDelay],
-                                              scale[kCommandA0], scale[kCommandA1], scale[kCommandA2]};
+                                              scale[kCommandA0], scale[kCommandA1],     scale[kCommandA2]};
   for (int start : s.window_start) {
     std::vector<Eigen::VectorXd> u(p->data.command.begin() + (start - s.window_lead),
                                    p->data.command.begin() + (start + s.window_steps + 1));
@@ -303,10 +303,9 @@ void ConfigureParameters(FitProblem* p, FitResult* res) {
     res->parameters[id].initial = p->initial[id];
     if (!p->problem.HasParameterBlock(x)) {
       if (specs[id].fit)
-        res->warnings.push_back(std::string(ParameterNames()[id]) +
-                                " is held: no residual of this log depends on it (" +
-                                (p->data.command.empty() ? "the log has no motor commands" : "no usable motor window") +
-                                ")");
+        res->warnings.push_back(
+            std::string(ParameterNames()[id]) + " is held: no residual of this log depends on it (" +
+            (p->data.command.empty() ? "the log has no motor commands" : "no usable motor window") + ")");
       continue;
     }
     if (!specs[id].fit) {
@@ -585,9 +584,9 @@ void WarnCorrelations(FitResult* res) {
   for (int a = 0; a < f; ++a)
     for (int b = a + 1; b < f; ++b)
       if (std::abs(res->correlation(a, b)) > kStrongCorrelation)
-        res->warnings.push_back(std::string(ParameterNames()[res->free[a]]) + " and " +
-                                ParameterNames()[res->free[b]] + " are strongly correlated (" +
-                                common::FormatValue(res->correlation(a, b)) + "): the log barely tells them apart");
+        res->warnings.push_back(std::string(ParameterNames()[res->free[a]]) + " and " + ParameterNames()[res->free[b]] +
+                                " are strongly correlated (" + common::FormatValue(res->correlation(a, b)) +
+                                "): the log barely tells them apart");
 }
 
 // What the values rest on: the command map (without measured speeds) and a held mass.
@@ -597,7 +596,9 @@ void WarnAssumptions(const FitProblem& p, const std::array<double, kParameterCou
                       common::FormatValue(value[kCommandA2]);
     res->warnings.push_back(
         "no measured rotor speeds: the speeds are predicted from the commands through the motor model and the command "
-        "map [" + map + "] rpm, so k_thrust and k_moment are only as right as the map's scale (a map off by a factor s "
+        "map [" +
+        map +
+        "] rpm, so k_thrust and k_moment are only as right as the map's scale (a map off by a factor s "
         "gives them off by 1/s^2)" +
         std::string(p.specs[kKThrust].fit ? "" : "; k_thrust is held, so the map's scale comes from it"));
   }

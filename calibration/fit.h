@@ -19,13 +19,14 @@ struct ParameterResult {
   bool fitted = false;
   double initial = 0.0;
   double value = 0.0;
-  double std = 0.0;         ///< 1-sigma, scaled by the residuals' reduced chi-square; 0 when held
-  bool excited = true;      ///< false: std / |value| above the config's max_relative_std
+  double std = 0.0;     ///< 1-sigma, scaled by the residuals' reduced chi-square; 0 when held
+  bool excited = true;  ///< false: std / |value| above the config's max_relative_std
 };
 
 /// RMS of one residual kind before and after the fit, in its physical unit.
 struct ResidualStats {
-  std::string name;  ///< "specific_force", "angular_acceleration", "rpm", "command_specific_force", "command_angular_acceleration"
+  std::string name;  ///< "specific_force", "angular_acceleration", "rpm", "command_specific_force",
+                     ///< "command_angular_acceleration"
   std::string unit;
   long long count = 0;  ///< scalar residuals
   double rms_before = 0.0;
@@ -46,18 +47,18 @@ struct SampleStats {
   long long non_finite = 0;
   long long outside_time_range = 0;
   long long disarmed = 0;
-  long long landed = 0;     ///< rotor thrust under min_thrust_to_weight of the weight
-  long long saturated = 0;  ///< a command or rotor speed at an end of its range
-  double dt = 0.0;          ///< [s] median sample step
+  long long landed = 0;               ///< rotor thrust under min_thrust_to_weight of the weight
+  long long saturated = 0;            ///< a command or rotor speed at an end of its range
+  double dt = 0.0;                    ///< [s] median sample step
   std::string specific_force_source;  ///< "acc columns" or "differentiated velocity"
-  int motor_windows = 0;     ///< motor windows, or command windows for a log without measured speeds
-  std::string rotor_speed_source;  ///< "measured" or "commands through the motor model"
-  int command_warmup = 0;    ///< [samples] motor-model run-in before each command window (commands only)
+  int motor_windows = 0;              ///< motor windows, or command windows for a log without measured speeds
+  std::string rotor_speed_source;     ///< "measured" or "commands through the motor model"
+  int command_warmup = 0;             ///< [samples] motor-model run-in before each command window (commands only)
 };
 
 struct FitResult {
   bool usable = false;
-  std::string why;  ///< when not usable: the reason, ready to print
+  std::string why;                      ///< when not usable: the reason, ready to print
   vehicles::MulticopterParams vehicle;  ///< the input vehicle with the fitted values (valid when usable)
   std::array<ParameterResult, kParameterCount> parameters;
   std::vector<ResidualStats> residuals;
@@ -76,14 +77,15 @@ struct FitResult {
   long long residual_evaluations = 0;
   long long jacobian_evaluations = 0;
   long long residual_blocks = 0;
-  std::string termination;  ///< Ceres's brief report
+  std::string termination;        ///< Ceres's brief report
   double thrust_to_weight = 0.0;  ///< n k_F rpm_max^2 / (m g) with the fitted values
 };
 
 /// Fits `vehicle`'s parameters to `data` as `config` says. Throws common::InputError for a log that
 /// cannot be fitted at all (missing channels, rotor count, too short); a solve that is not usable
 /// (Ceres failed, or a parameter the log does not excite) returns usable = false with `why`.
-FitResult Fit(const logs::FlightData& data, const vehicles::MulticopterParams& vehicle, const CalibrationConfig& config);
+FitResult Fit(const logs::FlightData& data, const vehicles::MulticopterParams& vehicle,
+              const CalibrationConfig& config);
 
 /// The vehicle with the values of the parameters the vehicle file holds (k_thrust, k_moment, mass,
 /// inertia, drag, motor_gain; with up/down gains the vehicle file gets their mean).

@@ -24,12 +24,14 @@ std::string Num(double v) {
 std::string JsonString(const std::string& s) {
   std::string o = "\"";
   for (const char c : s) {
-    if (c == '"' || c == '\\') o += '\\', o += c;
+    if (c == '"' || c == '\\')
+      o += '\\', o += c;
     else if (static_cast<unsigned char>(c) < 0x20) {
       char hex[8];
       std::snprintf(hex, sizeof hex, "\\u%04x", static_cast<unsigned char>(c));
       o += hex;
-    } else o += c;
+    } else
+      o += c;
   }
   return o + "\"";
 }
@@ -51,9 +53,7 @@ std::string ShellQuote(const std::string& s) {
   return o + "'";
 }
 
-void WriteFile(const std::string& path, const std::string& text) {
-  common::WriteFileAtomic(path, text);
-}
+void WriteFile(const std::string& path, const std::string& text) { common::WriteFileAtomic(path, text); }
 
 }  // namespace
 
@@ -94,17 +94,20 @@ std::string ReportJson(const FitResult& r, const ReportContext& c, const ReportF
   for (size_t i = 0; i < r.warnings.size(); ++i) j += (i ? ", " : "") + Str(r.warnings[i]);
   const SampleStats& s = r.samples;
   j += "],\n  \"samples\": {\"total\": " + std::to_string(s.total) + ", \"used\": " + std::to_string(s.used) +
-       ", \"non_finite\": " + std::to_string(s.non_finite) + ", \"outside_time_range\": " + std::to_string(s.outside_time_range) +
+       ", \"non_finite\": " + std::to_string(s.non_finite) +
+       ", \"outside_time_range\": " + std::to_string(s.outside_time_range) +
        ", \"disarmed\": " + std::to_string(s.disarmed) + ", \"landed\": " + std::to_string(s.landed) +
        ", \"saturated\": " + std::to_string(s.saturated) + ", \"dt\": " + Num(s.dt) +
        ", \"motor_windows\": " + std::to_string(s.motor_windows) +
        ", \"specific_force_source\": " + Str(s.specific_force_source) +
-       ", \"rotor_speed_source\": " + Str(s.rotor_speed_source) + ", \"command_warmup\": " + std::to_string(s.command_warmup) +
-       "},\n";
-  j += "  \"solver\": {\"iterations\": " + std::to_string(r.iterations) + ", \"solve_seconds\": " + Num(r.solve_seconds) +
-       ", \"total_seconds\": " + Num(r.total_seconds) + ", \"residual_blocks\": " + std::to_string(r.residual_blocks) +
+       ", \"rotor_speed_source\": " + Str(s.rotor_speed_source) +
+       ", \"command_warmup\": " + std::to_string(s.command_warmup) + "},\n";
+  j += "  \"solver\": {\"iterations\": " + std::to_string(r.iterations) +
+       ", \"solve_seconds\": " + Num(r.solve_seconds) + ", \"total_seconds\": " + Num(r.total_seconds) +
+       ", \"residual_blocks\": " + std::to_string(r.residual_blocks) +
        ", \"residual_evaluations\": " + std::to_string(r.residual_evaluations) +
-       ", \"jacobian_evaluations\": " + std::to_string(r.jacobian_evaluations) + ", \"report\": " + Str(r.termination) + "},\n";
+       ", \"jacobian_evaluations\": " + std::to_string(r.jacobian_evaluations) + ", \"report\": " + Str(r.termination) +
+       "},\n";
   j += "  \"plots\": [";
   for (size_t i = 0; i < files.plots.size(); ++i) j += (i ? ", " : "") + Str(files.plots[i]);
   j += "],\n  \"plot_note\": " + Str(files.plot_note) + "\n}\n";
@@ -113,17 +116,21 @@ std::string ReportJson(const FitResult& r, const ReportContext& c, const ReportF
 
 std::string ReportMarkdown(const FitResult& r, const ReportContext& c, const ReportFiles& files) {
   std::string m = "# Calibration report\n\n";
-  m += "- log: `" + c.log_path + "`\n- vehicle: `" + c.vehicle_path + "`\n- config: " +
-       (c.config_path.empty() ? std::string("defaults") : "`" + c.config_path + "`") + "\n";
-  if (r.usable) m += "- fitted vehicle: `" + c.fitted_path + "`\n\n";
-  else m += "\n**The fit is not usable; no vehicle file was written:** " + r.why + "\n\n";
-  m += "## Parameters\n\n| parameter | unit | initial | fitted | ± std | std / value | |\n|---|---|---|---|---|---|---|\n";
+  m += "- log: `" + c.log_path + "`\n- vehicle: `" + c.vehicle_path +
+       "`\n- config: " + (c.config_path.empty() ? std::string("defaults") : "`" + c.config_path + "`") + "\n";
+  if (r.usable)
+    m += "- fitted vehicle: `" + c.fitted_path + "`\n\n";
+  else
+    m += "\n**The fit is not usable; no vehicle file was written:** " + r.why + "\n\n";
+  m += "## Parameters\n\n| parameter | unit | initial | fitted | ± std | std / value | "
+       "|\n|---|---|---|---|---|---|---|\n";
   for (int id = 0; id < kParameterCount; ++id) {
     const ParameterResult& p = r.parameters[id];
     if (!p.fitted) continue;
     m += "| " + std::string(ParameterNames()[id]) + " | " + ParameterUnits()[id] + " | " + Sig(p.initial, 6) + " | " +
-         Sig(p.value, 6) + " | " + Sig(p.std, 2) + " | " + (p.value != 0.0 ? Sig(100.0 * p.std / std::abs(p.value), 2) + " %" : "-") +
-         " | " + (p.excited ? "" : "**not excited**") + " |\n";
+         Sig(p.value, 6) + " | " + Sig(p.std, 2) + " | " +
+         (p.value != 0.0 ? Sig(100.0 * p.std / std::abs(p.value), 2) + " %" : "-") + " | " +
+         (p.excited ? "" : "**not excited**") + " |\n";
   }
   m += "\nHeld: ";
   bool first = true;
@@ -135,23 +142,27 @@ std::string ReportMarkdown(const FitResult& r, const ReportContext& c, const Rep
   m += ".\n\nThrust-to-weight ratio with the fitted values: " + Sig(r.thrust_to_weight, 4) + ".\n\n";
   m += "## Residuals (RMS)\n\n| residual | unit | count | before | after |\n|---|---|---|---|---|\n";
   for (const auto& s : r.residuals)
-    m += "| " + s.name + " | " + s.unit + " | " + std::to_string(s.count) + " | " + Sig(s.rms_before) + " | " + Sig(s.rms_after) + " |\n";
+    m += "| " + s.name + " | " + s.unit + " | " + std::to_string(s.count) + " | " + Sig(s.rms_before) + " | " +
+         Sig(s.rms_after) + " |\n";
   if (!r.warnings.empty()) {
     m += "\n## Warnings\n\n";
     for (const auto& w : r.warnings) m += "- " + w + "\n";
   }
   const SampleStats& s = r.samples;
-  m += "\n## Samples\n\n" + std::to_string(s.used) + " of " + std::to_string(s.total) + " samples used (step " + Sig(s.dt * 1e3) +
-       " ms; left out: " + std::to_string(s.landed) + " landed, " + std::to_string(s.saturated) + " saturated, " +
-       std::to_string(s.non_finite) + " non-finite, " + std::to_string(s.disarmed) + " disarmed, " +
-       std::to_string(s.outside_time_range) + " outside the time range); specific force from " + s.specific_force_source +
-       "; rotor speeds " + s.rotor_speed_source + "; " + std::to_string(s.motor_windows) +
-       (s.rotor_speed_source == "measured" ? std::string(" motor windows") : " command windows (run-in " + std::to_string(s.command_warmup) + " samples)") +
+  m += "\n## Samples\n\n" + std::to_string(s.used) + " of " + std::to_string(s.total) + " samples used (step " +
+       Sig(s.dt * 1e3) + " ms; left out: " + std::to_string(s.landed) + " landed, " + std::to_string(s.saturated) +
+       " saturated, " + std::to_string(s.non_finite) + " non-finite, " + std::to_string(s.disarmed) + " disarmed, " +
+       std::to_string(s.outside_time_range) + " outside the time range); specific force from " +
+       s.specific_force_source + "; rotor speeds " + s.rotor_speed_source + "; " + std::to_string(s.motor_windows) +
+       (s.rotor_speed_source == "measured"
+            ? std::string(" motor windows")
+            : " command windows (run-in " + std::to_string(s.command_warmup) + " samples)") +
        ".\n\nResidual families: ";
   for (size_t i = 0; i < r.residual_families.size(); ++i) m += (i ? ", " : "") + r.residual_families[i];
   m += ".\n\n";
-  m += "## Solver\n\n" + std::to_string(r.iterations) + " iterations, " + Sig(r.solve_seconds) + " s in ceres::Solve, " +
-       Sig(r.total_seconds) + " s in all; " + std::to_string(r.residual_blocks) + " residual blocks.\n\n    " + r.termination + "\n";
+  m += "## Solver\n\n" + std::to_string(r.iterations) + " iterations, " + Sig(r.solve_seconds) +
+       " s in ceres::Solve, " + Sig(r.total_seconds) + " s in all; " + std::to_string(r.residual_blocks) +
+       " residual blocks.\n\n    " + r.termination + "\n";
   m += "\n## Plots\n\n";
   if (files.plots.empty()) m += files.plot_note + "\n";
   for (const auto& p : files.plots) m += "![" + std::filesystem::path(p).stem().string() + "](" + p + ")\n";
@@ -178,15 +189,17 @@ ReportFiles WriteReport(const FitResult& r, const ReportContext& c, const std::s
       const std::string base = (dir / t.name).string();
       WriteFile(base + ".dat", data);
       const std::string png = base + ".png";
-      std::string gp = "set terminal pngcairo size 1200,500\nset output " + Str(png) + "\nset xlabel 't [s]'\nset ylabel " +
-                       Str(t.name + " [" + t.unit + "]") + "\nset grid\nplot " + Str(base + ".dat") +
-                       " using 1:2 with lines lw 1 lc rgb '#888888' title 'logged', '' using 1:3 with lines lc rgb "
-                       "'#d62728' title 'predicted, initial', '' using 1:4 with lines lc rgb '#1f77b4' title 'predicted, fitted'\n";
+      std::string gp =
+          "set terminal pngcairo size 1200,500\nset output " + Str(png) + "\nset xlabel 't [s]'\nset ylabel " +
+          Str(t.name + " [" + t.unit + "]") + "\nset grid\nplot " + Str(base + ".dat") +
+          " using 1:2 with lines lw 1 lc rgb '#888888' title 'logged', '' using 1:3 with lines lc rgb "
+          "'#d62728' title 'predicted, initial', '' using 1:4 with lines lc rgb '#1f77b4' title 'predicted, fitted'\n";
       WriteFile(base + ".gp", gp);
       if (std::system(("gnuplot " + ShellQuote(base + ".gp") + " >/dev/null 2>&1").c_str()) == 0 && fs::exists(png))
         files.plots.push_back(png);
     }
-    if (files.plots.empty()) files.plot_note = "No plots: gnuplot failed (see the .gp scripts in " + dir.string() + ").";
+    if (files.plots.empty())
+      files.plot_note = "No plots: gnuplot failed (see the .gp scripts in " + dir.string() + ").";
   }
   WriteFile(files.json, ReportJson(r, c, files));
   WriteFile(files.markdown, ReportMarkdown(r, c, files));

@@ -13,8 +13,8 @@ namespace alight::calibration {
 struct ReportContext {
   std::string log_path;
   std::string vehicle_path;
-  std::string config_path;    ///< empty: defaults
-  std::string fitted_path;    ///< the fitted vehicle file (empty when the fit was not usable)
+  std::string config_path;  ///< empty: defaults
+  std::string fitted_path;  ///< the fitted vehicle file (empty when the fit was not usable)
 };
 
 /// The files written, and whether the plots were drawn.

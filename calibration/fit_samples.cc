@@ -10,29 +10,33 @@
 namespace alight::calibration {
 namespace {
 
-constexpr double kMinDuration = 1.0;   // [s] of used samples
+constexpr double kMinDuration = 1.0;  // [s] of used samples
 constexpr long long kMinSamples = 100;
 
 bool AllFinite(const Eigen::VectorXd& v) { return v.allFinite(); }
 
 }  // namespace
 
-FitSamples PrepareSamples(const logs::FlightData& d, const vehicles::MulticopterModel& model, const CalibrationConfig& c,
-                          const std::array<double, kParameterCount>& p) {
+FitSamples PrepareSamples(const logs::FlightData& d, const vehicles::MulticopterModel& model,
+                          const CalibrationConfig& c, const std::array<double, kParameterCount>& p) {
   const std::string& src = d.source;
   const int n = model.RotorCount();
   const double rpm_max = model.params.rpm_max, rpm_min = model.params.rpm_min;
-  if (d.size() < 3) throw common::InputError(src + ": log (" + std::to_string(d.size()) + " samples) is too short to fit");
+  if (d.size() < 3)
+    throw common::InputError(src + ": log (" + std::to_string(d.size()) + " samples) is too short to fit");
   if (d.q_WB.empty()) throw common::InputError(src + ": attitude (quaternion) is missing: the fit needs it");
   if (d.w_B.empty()) throw common::InputError(src + ": body rates are missing: the fit needs them");
   if (d.rotors != n)
-    throw common::InputError(src + ": motors (" + std::to_string(d.rotors) + " in the log) must match the vehicle's rotors (" +
-                             std::to_string(n) + ", " + model.params.name + ")");
+    throw common::InputError(src + ": motors (" + std::to_string(d.rotors) +
+                             " in the log) must match the vehicle's rotors (" + std::to_string(n) + ", " +
+                             model.params.name + ")");
   if (d.rpm.empty() && d.command.empty())
-    throw common::InputError(src + ": measured rotor speeds (rpm) and motor commands are missing: the fit needs one of them");
+    throw common::InputError(src +
+                             ": measured rotor speeds (rpm) and motor commands are missing: the fit needs one of them");
   const bool commands_only = d.rpm.empty();
   if (d.acc_B.empty() && d.v_W.empty())
-    throw common::InputError(src + ": specific force is missing: the log needs acc columns or velocity to differentiate");
+    throw common::InputError(src +
+                             ": specific force is missing: the log needs acc columns or velocity to differentiate");
 
   FitSamples s;
   SampleStats& st = s.stats;
@@ -86,8 +90,11 @@ FitSamples PrepareSamples(const logs::FlightData& d, const vehicles::Multicopter
     if (!d.command.empty() && d.command[k].allFinite()) {
       for (int i = 0; i < n; ++i) {
         const double u = d.command[k][i];
-        if (normalised) saturated = saturated || u >= 1.0 - margin || u <= margin;
-        else saturated = saturated || u >= rpm_max - margin * (rpm_max - rpm_min) || u <= rpm_min + margin * (rpm_max - rpm_min);
+        if (normalised)
+          saturated = saturated || u >= 1.0 - margin || u <= margin;
+        else
+          saturated =
+              saturated || u >= rpm_max - margin * (rpm_max - rpm_min) || u <= rpm_min + margin * (rpm_max - rpm_min);
       }
     }
     if (saturated) {
@@ -128,8 +135,10 @@ FitSamples PrepareSamples(const logs::FlightData& d, const vehicles::Multicopter
     const Eigen::Matrix3d R = d.q_WB[k].toRotationMatrix();
     s.index.push_back(static_cast<int>(k));
     s.w_dot_meas.push_back((d.w_B[k + h] - d.w_B[k - h]) / span_t);
-    if (!d.acc_B.empty()) s.f_meas.push_back(acc * inv);
-    else s.f_meas.push_back(R.transpose() * ((d.v_W[k + h] - d.v_W[k - h]) / span_t + g_W));
+    if (!d.acc_B.empty())
+      s.f_meas.push_back(acc * inv);
+    else
+      s.f_meas.push_back(R.transpose() * ((d.v_W[k + h] - d.v_W[k - h]) / span_t + g_W));
     s.v_B.push_back(v_B * inv);
     s.products.push_back(prod * inv);
     if (commands_only) return;
@@ -162,7 +171,8 @@ FitSamples PrepareSamples(const logs::FlightData& d, const vehicles::Multicopter
     for (long long k = before; k + W < N;) {
       bool good = span_ok(k, k + W);
       for (long long j = k - before; good && j < k + W; ++j) good = d.command[j].allFinite();
-      for (long long j = k - before; good && j < k + W; ++j) good = std::abs(d.t[j + 1] - d.t[j] - st.dt) <= 0.01 * st.dt;
+      for (long long j = k - before; good && j < k + W; ++j)
+        good = std::abs(d.t[j + 1] - d.t[j] - st.dt) <= 0.01 * st.dt;
       if (!good) {
         ++k;
         continue;
@@ -177,11 +187,11 @@ FitSamples PrepareSamples(const logs::FlightData& d, const vehicles::Multicopter
   st.used = static_cast<long long>(s.index.size()) * 2 * h;
   const double used_s = double(st.used) * st.dt;
   if (st.used < kMinSamples || used_s < kMinDuration)
-    throw common::InputError(src + ": usable flight (" + std::to_string(st.used) + " samples, " + common::FormatValue(used_s) +
-                             " s of " + common::FormatValue(d.duration()) + " s: " + std::to_string(st.landed) + " landed, " +
-                             std::to_string(st.saturated) + " saturated, " + std::to_string(st.non_finite) +
-                             " non-finite, " + std::to_string(st.disarmed) + " disarmed) must be at least " +
-                             common::FormatValue(kMinDuration) + " s");
+    throw common::InputError(
+        src + ": usable flight (" + std::to_string(st.used) + " samples, " + common::FormatValue(used_s) + " s of " +
+        common::FormatValue(d.duration()) + " s: " + std::to_string(st.landed) + " landed, " +
+        std::to_string(st.saturated) + " saturated, " + std::to_string(st.non_finite) + " non-finite, " +
+        std::to_string(st.disarmed) + " disarmed) must be at least " + common::FormatValue(kMinDuration) + " s");
 
   // Motor windows: uniform steps, finite commands over the lead, usable samples inside.
   if (!d.command.empty() && !commands_only) {

@@ -31,10 +31,10 @@ struct FitSamples {
   // Logs without measured rotor speeds (commands only): the one-step vectors above hold the spans of
   // the command windows (sum_rpm2, m_F, m_M stay empty), and each window is one residual block.
   bool commands_only = false;
-  int command_window_spans = 0;          ///< spans per command window
-  int command_warmup = 0;                ///< [samples] motor-model run-in before each command window
-  std::vector<int> command_window_start; ///< sample index of each command window's first span start
-  std::vector<int> command_window_first; ///< index into `index` of each window's first span
+  int command_window_spans = 0;           ///< spans per command window
+  int command_warmup = 0;                 ///< [samples] motor-model run-in before each command window
+  std::vector<int> command_window_start;  ///< sample index of each command window's first span start
+  std::vector<int> command_window_first;  ///< index into `index` of each window's first span
   SampleStats stats;
 };
 

@@ -6,8 +6,8 @@
 #include <numbers>
 
 #include "calibration/fit_report.h"
-#include "engine/flight_log.h"
 #include "common/input_error.h"
+#include "engine/flight_log.h"
 #include "engine/world.h"
 #include "vehicles/rigid_body.h"
 

@@ -14,25 +14,25 @@ namespace alight::calibration {
 
 struct ReplayOptions {
   std::vector<double> horizons{0.1, 0.25, 0.5, 1.0};  ///< [s] where the error is measured
-  double stride = 0.5;  ///< [s] between window starts
-  double delay = 0.0;   ///< [s] command-to-response delay (from a fit's report)
-  std::array<double, 3> command_map{0.0, 1.0, 0.0};  ///< rpm = a0 + a1 u + a2 u^2 (identity for rpm commands)
+  double stride = 0.5;                                ///< [s] between window starts
+  double delay = 0.0;                                 ///< [s] command-to-response delay (from a fit's report)
+  std::array<double, 3> command_map{0.0, 1.0, 0.0};   ///< rpm = a0 + a1 u + a2 u^2 (identity for rpm commands)
 };
 
 /// Prediction error at one horizon over all windows.
 struct HorizonError {
   double horizon = 0.0;  ///< [s]
   int windows = 0;
-  double position_rms = 0.0, position_max = 0.0;  ///< [m] |p_sim - p_log|
-  double velocity_rms = 0.0, velocity_max = 0.0;  ///< [m/s]
+  double position_rms = 0.0, position_max = 0.0;          ///< [m] |p_sim - p_log|
+  double velocity_rms = 0.0, velocity_max = 0.0;          ///< [m/s]
   double attitude_rms_deg = 0.0, attitude_max_deg = 0.0;  ///< [deg] angle of R_log^T R_sim
 };
 
 struct ReplayResult {
   std::string vehicle;
   std::string log;
-  int windows = 0;          ///< windows started
-  int skipped = 0;          ///< window starts left out (non-finite log samples)
+  int windows = 0;            ///< windows started
+  int skipped = 0;            ///< window starts left out (non-finite log samples)
   double log_duration = 0.0;  ///< [s]
   std::vector<HorizonError> horizons;
 };

@@ -49,17 +49,20 @@ inline std::optional<FieldError> InRange(const std::string& field, double v, dou
   const bool bad_lo = lo_open ? !(v > lo) : !(v >= lo);
   if (!bad_lo && !(v > hi)) return std::nullopt;
   std::string rule;
-  if (hi == kInf) rule = std::string("must be ") + (lo_open ? "> " : ">= ") + FormatValue(lo);
-  else if (lo == -kInf) rule = "must be <= " + FormatValue(hi);
-  else rule = std::string("must be in ") + (lo_open ? "(" : "[") + FormatValue(lo) + ", " + FormatValue(hi) + "]";
+  if (hi == kInf)
+    rule = std::string("must be ") + (lo_open ? "> " : ">= ") + FormatValue(lo);
+  else if (lo == -kInf)
+    rule = "must be <= " + FormatValue(hi);
+  else
+    rule = std::string("must be in ") + (lo_open ? "(" : "[") + FormatValue(lo) + ", " + FormatValue(hi) + "]";
   return FieldError{field, FormatValue(v), rule, true};
 }
 
 /// nullopt when lo <= v <= hi, else "FIELD (v) must be an integer in [lo, hi]", as the field's own value.
 inline std::optional<FieldError> IntegerInRange(const std::string& field, int v, int lo, int hi) {
   if (v >= lo && v <= hi) return std::nullopt;
-  return FieldError{field, std::to_string(v), "must be an integer in [" + std::to_string(lo) + ", " +
-                                                  std::to_string(hi) + "]", true};
+  return FieldError{field, std::to_string(v),
+                    "must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]", true};
 }
 
 /// InRange for each element of a vector (anything with size() and []), named "FIELD[i]".
@@ -71,8 +74,7 @@ std::optional<FieldError> EachInRange(const std::string& field, const Vector& v,
 }
 
 /// A [low, high] pair: each in [lo, hi], then "FIELD (low, high) needs low <= high".
-inline std::optional<FieldError> OrderedRange(const std::string& field, double low, double high, double lo,
-                                              double hi) {
+inline std::optional<FieldError> OrderedRange(const std::string& field, double low, double high, double lo, double hi) {
   if (auto e = InRange(field + "[0]", low, lo, hi)) return e;
   if (auto e = InRange(field + "[1]", high, lo, hi)) return e;
   if (low > high) return FieldError{field, FormatValue(low) + ", " + FormatValue(high), "needs low <= high", true};

@@ -21,9 +21,12 @@ class InputError : public std::runtime_error {
     out.reserve(s.size());
     for (const char c : s) {
       const auto u = static_cast<unsigned char>(c);
-      if (c == '\n') out += "\\n";
-      else if (c == '\r') out += "\\r";
-      else if (c == '\t') out += "\\t";
+      if (c == '\n')
+        out += "\\n";
+      else if (c == '\r')
+        out += "\\r";
+      else if (c == '\t')
+        out += "\\t";
       else if (u < 0x20 || u == 0x7f) {
         char hex[5];
         std::snprintf(hex, sizeof hex, "\\x%02x", u);

@@ -57,8 +57,7 @@ YAML::Node YamlReader::Parse(const std::string& text) const {
   }
 }
 
-std::string YamlReader::FromOrigins(const std::string& path, const std::string& value,
-                                    const std::string& rule) const {
+std::string YamlReader::FromOrigins(const std::string& path, const std::string& value, const std::string& rule) const {
   if (origins_ == nullptr) return "";
   std::string p = path;
   while (!p.empty()) {
@@ -70,7 +69,8 @@ std::string YamlReader::FromOrigins(const std::string& path, const std::string& 
     const size_t cut = p.find_last_of(".[");
     p = cut == std::string::npos ? "" : p.substr(0, cut);
   }
-  if (auto it = origins_->find(""); it != origins_->end()) return it->second.where + ": " + path + " (" + value + ") " + rule;
+  if (auto it = origins_->find(""); it != origins_->end())
+    return it->second.where + ": " + path + " (" + value + ") " + rule;
   return "";
 }
 

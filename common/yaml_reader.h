@@ -7,8 +7,8 @@
 #include <map>
 #include <string>
 
-#include <Eigen/Core>
 #include <yaml-cpp/yaml.h>
+#include <Eigen/Core>
 
 namespace alight::common {
 

@@ -3,7 +3,6 @@
 
 #include <cmath>
 
-
 namespace alight::engine {
 
 CameraModel::CameraModel(const CameraSpec& spec) : spec_(spec) {}
@@ -12,9 +11,7 @@ Eigen::Matrix3d CameraModel::CameraToWorld(double yaw) {
   const double c = std::cos(yaw), s = std::sin(yaw);
   Eigen::Matrix3d R;
   // Columns: x_I = -Y_heading (right), y_I = -X_heading (aft, image down), z_I = -Z_W.
-  R << s, -c, 0,
-      -c, -s, 0,
-       0,  0, -1;
+  R << s, -c, 0, -c, -s, 0, 0, 0, -1;
   return R;
 }
 

@@ -60,8 +60,8 @@ class OracleCamera {
   /// Records the due frame at t from a frame source's result instead of the oracle projection (the
   /// `rendered` source): the truth still decides InViewAtLastFrame(); processing_time [s] adds to the
   /// configured latency.
-  void TakeProcessedFrame(double t, const Eigen::Vector3d& pad_W, const Eigen::Vector3d& cam_W, double yaw,
-                          bool found, const Eigen::Vector2d& px, double processing_time);
+  void TakeProcessedFrame(double t, const Eigen::Vector3d& pad_W, const Eigen::Vector3d& cam_W, double yaw, bool found,
+                          const Eigen::Vector2d& px, double processing_time);
   /// The true (noise-free) pixel of the pad centre at the newest frame, when in view.
   const Eigen::Vector2d& TruePixelAtLastFrame() const { return true_px_; }
   /// Delivers the frames whose latency has passed by t (call every physics step, after TakeFrame).

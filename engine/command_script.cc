@@ -154,7 +154,7 @@ class ScriptParser {
     }
     script_.t.push_back(t);
     script_.commands.push_back(script_.kind == CommandScript::Kind::kMotorSpeeds ? UavCommand::MotorSpeeds(rpm)
-                                                                                  : UavCommand::Attitude(att));
+                                                                                 : UavCommand::Attitude(att));
   }
 
   /// Column c's value (text v) into the attitude command; roll and pitch within the vehicle's max tilt.
@@ -195,8 +195,7 @@ const UavCommand& CommandScript::At(double time) const {
   return commands[i];
 }
 
-CommandScript ParseCommandScript(std::istream& in, const std::string& source,
-                                 const vehicles::MulticopterModel& model) {
+CommandScript ParseCommandScript(std::istream& in, const std::string& source, const vehicles::MulticopterModel& model) {
   return ScriptParser(in, source, model).Parse();
 }
 

@@ -15,8 +15,8 @@ namespace alight::engine {
 struct CommandScript {
   enum class Kind { kMotorSpeeds, kAttitude };
   Kind kind = Kind::kAttitude;
-  std::vector<double> t;                ///< [s] row times, strictly increasing
-  std::vector<UavCommand> commands;     ///< one a row, angles already in rad
+  std::vector<double> t;             ///< [s] row times, strictly increasing
+  std::vector<UavCommand> commands;  ///< one a row, angles already in rad
 
   /// The command in force at time t [s]: the last row with t_i <= t (the first row before it).
   const UavCommand& At(double t) const;

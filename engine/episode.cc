@@ -5,8 +5,8 @@
 #include <numbers>
 #include <stdexcept>
 
-#include "engine/camera.h"
 #include "common/seeds.h"
+#include "engine/camera.h"
 #include "engine/wind.h"
 #include "vehicles/carrier_motion.h"
 
@@ -124,10 +124,10 @@ Episode::Episode(const Scenario& s) : scenario_(s), outcomes_(s.uavs.size()) {
     init.euler = Eigen::Vector3d(0, 0, u.yaw_deg * kDegToRad);
     m.world.AddUav(u.model, init);
     m.world.SetExternalForce(static_cast<int>(i), u.external_force);
-    m.uavs.push_back(Impl::Uav{WindModel(s.wind, common::StreamSeed(s.seed, s.episode, common::Stream::kWind, i), s.episode_spec.time_limit),
-                               OracleCamera(s.camera, common::StreamSeed(s.seed, s.episode, common::Stream::kCamera, i)),
-                               common::Random(common::StreamSeed(s.seed, s.episode, common::Stream::kSensors, i)), init.p_W,
-                               init.euler[2]});
+    m.uavs.push_back(Impl::Uav{
+        WindModel(s.wind, common::StreamSeed(s.seed, s.episode, common::Stream::kWind, i), s.episode_spec.time_limit),
+        OracleCamera(s.camera, common::StreamSeed(s.seed, s.episode, common::Stream::kCamera, i)),
+        common::Random(common::StreamSeed(s.seed, s.episode, common::Stream::kSensors, i)), init.p_W, init.euler[2]});
     m.uavs.back().started = u.start_time <= 0.0;
   }
 }
@@ -193,7 +193,8 @@ Observation Episode::Observe(int i) {
   }
   if (u.seen_t_before >= 0.0 && u.seen_t > u.seen_t_before)
     o.d_rate = (u.seen_d - u.seen_d_before) / (u.seen_t - u.seen_t_before);
-  o.last_action = Eigen::Vector2d(std::isnan(u.act_roll) ? 0.0 : u.act_roll, std::isnan(u.act_pitch) ? 0.0 : u.act_pitch);
+  o.last_action =
+      Eigen::Vector2d(std::isnan(u.act_roll) ? 0.0 : u.act_roll, std::isnan(u.act_pitch) ? 0.0 : u.act_pitch);
   o.p_W = s.p_W;
   o.v_W = s.v_W;
   const vehicles::CarrierPose& deck = m.DeckAt(o.t);
@@ -261,7 +262,8 @@ void Episode::StartWaitingUavs() {
       u.started = true;
     } else if (m.steps % m.pilot_every == 0) {
       const Observation o = Observe(i);
-      SetAction(i, HoldAction(o, scenario_.episode_spec.max_tilt_deg * std::numbers::pi / 180.0, /*follow_carrier=*/true), o);
+      SetAction(
+          i, HoldAction(o, scenario_.episode_spec.max_tilt_deg * std::numbers::pi / 180.0, /*follow_carrier=*/true), o);
     }
   }
 }
@@ -396,15 +398,15 @@ Eigen::Vector2d Episode::TruePadPixel(int uav) const {
 }
 
 std::vector<std::string> Episode::ExtraColumns() {
-  return {"wind_x", "wind_y", "wind_z", "carrier_x", "carrier_y", "carrier_z", "h_range", "dx_px",
-          "dy_px",  "act_roll", "act_pitch", "reward", "uav"};
+  return {"wind_x", "wind_y", "wind_z",   "carrier_x", "carrier_y", "carrier_z", "h_range",
+          "dx_px",  "dy_px",  "act_roll", "act_pitch", "reward",    "uav"};
 }
 
 std::vector<double> Episode::ExtraValues(int i) const {
   const Impl::Uav& u = impl_->uavs.at(i);
   const vehicles::CarrierPose& deck = impl_->DeckAt(time());
-  return {u.wind_W.x(), u.wind_W.y(), u.wind_W.z(), deck.p_W.x(), deck.p_W.y(), deck.p_W.z(), u.h, u.d_px.x(),
-          u.d_px.y(),   u.act_roll,   u.act_pitch,  u.reward,     double(i)};
+  return {u.wind_W.x(), u.wind_W.y(), u.wind_W.z(), deck.p_W.x(), deck.p_W.y(), deck.p_W.z(), u.h,
+          u.d_px.x(),   u.d_px.y(),   u.act_roll,   u.act_pitch,  u.reward,     double(i)};
 }
 
 }  // namespace alight::engine

@@ -18,10 +18,13 @@
 namespace alight::engine {
 
 enum class EndReason { kRunning, kTouchdown, kTargetLost, kGroundContact, kTimeLimit, kNonFinite };
-inline constexpr auto kEndReasonNames = std::to_array<common::EnumName<EndReason>>(
-    {{EndReason::kRunning, "running"}, {EndReason::kTouchdown, "touchdown"}, {EndReason::kTargetLost, "target_lost"},
-     {EndReason::kGroundContact, "ground_contact"}, {EndReason::kTimeLimit, "time_limit"},
-     {EndReason::kNonFinite, "non_finite"}});
+inline constexpr auto kEndReasonNames =
+    std::to_array<common::EnumName<EndReason>>({{EndReason::kRunning, "running"},
+                                                {EndReason::kTouchdown, "touchdown"},
+                                                {EndReason::kTargetLost, "target_lost"},
+                                                {EndReason::kGroundContact, "ground_contact"},
+                                                {EndReason::kTimeLimit, "time_limit"},
+                                                {EndReason::kNonFinite, "non_finite"}});
 std::string EndReasonName(EndReason reason);  ///< NameOf(kEndReasonNames, reason)
 
 /// What touchdown (the first Bullet contact of the UAV with the deck) looked like.
@@ -54,8 +57,8 @@ class Episode {
 
   int UavCount() const;
   double time() const;
-  bool Done() const;                       ///< every UAV has ended
-  bool Active(int uav) const;              ///< started and not ended
+  bool Done() const;           ///< every UAV has ended
+  bool Active(int uav) const;  ///< started and not ended
   const Scenario& scenario() const { return scenario_; }
   const UavOutcome& outcome(int uav) const { return outcomes_.at(uav); }
 

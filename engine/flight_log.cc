@@ -8,8 +8,8 @@
 namespace alight::engine {
 
 std::vector<std::string> FlightLogColumns(int rotors) {
-  std::vector<std::string> c = {"t",  "x",  "y",  "z",  "vx",   "vy",    "vz",  "qw", "qx",
-                                "qy", "qz", "roll", "pitch", "yaw", "p", "q", "r"};
+  std::vector<std::string> c = {"t",  "x",  "y",    "z",     "vx",  "vy", "vz", "qw", "qx",
+                                "qy", "qz", "roll", "pitch", "yaw", "p",  "q",  "r"};
   for (int i = 1; i <= rotors; ++i) c.push_back("rpm_" + std::to_string(i));
   for (int i = 1; i <= rotors; ++i) c.push_back("rpm_cmd_" + std::to_string(i));
   return c;
@@ -39,9 +39,9 @@ void FlightLogWriter::Append(double t, const UavSnapshot& s, const std::vector<d
   if (s.rpm.size() > rotors_ || s.rpm_cmd.size() != s.rpm.size() || extra.size() != extra_)
     throw std::logic_error("FlightLogWriter: row does not match the log's columns");
   line_.clear();
-  const double fixed[] = {t,          s.p_W.x(),    s.p_W.y(),    s.p_W.z(),    s.v_W.x(),    s.v_W.y(),
-                          s.v_W.z(),  s.q_WB.w(),   s.q_WB.x(),   s.q_WB.y(),   s.q_WB.z(),   s.euler[0],
-                          s.euler[1], s.euler[2],   s.w_B[0],     s.w_B[1],     s.w_B[2]};
+  const double fixed[] = {t,          s.p_W.x(),  s.p_W.y(),  s.p_W.z(),  s.v_W.x(),  s.v_W.y(),
+                          s.v_W.z(),  s.q_WB.w(), s.q_WB.x(), s.q_WB.y(), s.q_WB.z(), s.euler[0],
+                          s.euler[1], s.euler[2], s.w_B[0],   s.w_B[1],   s.w_B[2]};
   for (double v : fixed) {
     AppendNumber(&line_, v);
     line_ += ',';

@@ -11,12 +11,12 @@ namespace alight::engine {
 
 /// One camera frame to process.
 struct FrameRequest {
-  double t = 0.0;                                  ///< [s] exposure time
+  double t = 0.0;  ///< [s] exposure time
   int uav = 0;
   Eigen::Vector3d camera_W = Eigen::Vector3d::Zero();  ///< [m] gimbal position
-  double yaw = 0.0;                                ///< [rad] UAV heading
-  vehicles::CarrierPose deck;                      ///< the deck's pose (top centre)
-  Eigen::Vector3d v_B = Eigen::Vector3d::Zero();   ///< [m/s] body velocity, for overlays
+  double yaw = 0.0;                                    ///< [rad] UAV heading
+  vehicles::CarrierPose deck;                          ///< the deck's pose (top centre)
+  Eigen::Vector3d v_B = Eigen::Vector3d::Zero();       ///< [m/s] body velocity, for overlays
 };
 
 /// What processing the frame found.

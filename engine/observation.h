@@ -11,12 +11,12 @@ namespace alight::engine {
 
 /// One UAV's observation at a pilot step.
 struct Observation {
-  double t = 0.0;               ///< [s]
-  double h = 0.0;               ///< [m] rangefinder: height above whatever is below (NaN: no return)
-  bool target_seen = false;     ///< the newest camera result (after latency) found the pad
-  Eigen::Vector2d d_px = Eigen::Vector2d::Zero();    ///< [px] pad centre minus image centre (NaN: not seen)
+  double t = 0.0;                                  ///< [s]
+  double h = 0.0;                                  ///< [m] rangefinder: height above whatever is below (NaN: no return)
+  bool target_seen = false;                        ///< the newest camera result (after latency) found the pad
+  Eigen::Vector2d d_px = Eigen::Vector2d::Zero();  ///< [px] pad centre minus image centre (NaN: not seen)
   Eigen::Vector2d d_norm = Eigen::Vector2d::Zero();  ///< dX_I, dY_I: d_px over half the image size
-  double frame_age = 0.0;       ///< [s] since that frame was exposed
+  double frame_age = 0.0;                            ///< [s] since that frame was exposed
   Eigen::Vector2d uv_B = Eigen::Vector2d::Zero();    ///< [m/s] body velocity u, v (with sensor noise)
   Eigen::Vector2d pq_B = Eigen::Vector2d::Zero();    ///< [rad/s] body rates p, q (with sensor noise)
   Eigen::Vector3d euler = Eigen::Vector3d::Zero();   ///< [rad] roll, pitch, yaw
@@ -26,18 +26,18 @@ struct Observation {
   /// The pilot's previous normalised action (roll, pitch), as clamped to [-1, 1]; zero before the first.
   Eigen::Vector2d last_action = Eigen::Vector2d::Zero();
   // Truth, for privileged pilots (hold, the state-feedback upper bound) and for evaluation.
-  Eigen::Vector3d p_W = Eigen::Vector3d::Zero();      ///< [m]
-  Eigen::Vector3d v_W = Eigen::Vector3d::Zero();      ///< [m/s]
-  Eigen::Vector3d pad_W = Eigen::Vector3d::Zero();    ///< [m] pad centre
-  Eigen::Vector3d pad_v_W = Eigen::Vector3d::Zero();  ///< [m/s]
-  Eigen::Vector3d hold_W = Eigen::Vector3d::Zero();   ///< [m] the UAV's start point
+  Eigen::Vector3d p_W = Eigen::Vector3d::Zero();           ///< [m]
+  Eigen::Vector3d v_W = Eigen::Vector3d::Zero();           ///< [m/s]
+  Eigen::Vector3d pad_W = Eigen::Vector3d::Zero();         ///< [m] pad centre
+  Eigen::Vector3d pad_v_W = Eigen::Vector3d::Zero();       ///< [m/s]
+  Eigen::Vector3d hold_W = Eigen::Vector3d::Zero();        ///< [m] the UAV's start point
   Eigen::Vector3d start_offset = Eigen::Vector3d::Zero();  ///< [m] the start point from the pad at t = 0
 };
 
 /// A pilot's command for the next pilot period.
 struct PilotAction {
-  double roll = 0.0;   ///< [-] normalised desired roll in [-1, 1], times the task's max tilt (eq. 10)
-  double pitch = 0.0;  ///< [-] normalised desired pitch
+  double roll = 0.0;                 ///< [-] normalised desired roll in [-1, 1], times the task's max tilt (eq. 10)
+  double pitch = 0.0;                ///< [-] normalised desired pitch
   std::optional<double> climb_rate;  ///< [m/s]; default: the task's constant descent
   std::optional<double> yaw;         ///< [rad]; default: hold the start heading
 };

@@ -165,8 +165,8 @@ PhysicsBenchResult RunPhysicsBench(std::shared_ptr<const vehicles::MulticopterMo
   for (int rep = 0; rep < std::max(1, options.repeats); ++rep) {
     bare = std::min(bare, BareBulletStep(options.seconds_per_case));
     for (size_t i = 0; i < shapes.size(); ++i)
-      best[i] = std::min(best[i], TimeCase(model, shapes[i].uavs, shapes[i].worlds, shapes[i].threads,
-                                           options.seconds_per_case));
+      best[i] = std::min(
+          best[i], TimeCase(model, shapes[i].uavs, shapes[i].worlds, shapes[i].threads, options.seconds_per_case));
     scenario = std::min(scenario, ScenarioStep(model, options.seconds_per_case));
   }
   r.bare_us_per_step = bare;

@@ -16,8 +16,8 @@ struct PhysicsBenchOptions {
 };
 
 struct PhysicsBenchCase {
-  int uavs = 1;      ///< UAVs in all
-  int worlds = 1;    ///< worlds they are spread over (contiguous blocks per thread)
+  int uavs = 1;    ///< UAVs in all
+  int worlds = 1;  ///< worlds they are spread over (contiguous blocks per thread)
   int threads = 1;
   double uav_steps_per_s = 0.0;
   double us_per_uav_step = 0.0;  ///< [us] wall time per UAV-step
@@ -26,8 +26,8 @@ struct PhysicsBenchCase {
 };
 
 struct PhysicsBenchResult {
-  std::string precision;         ///< "double" or "float": the Bullet build linked
-  double bare_us_per_step = 0.0; ///< [us] one body, one force, stepSimulation(1 ms, 0)
+  std::string precision;          ///< "double" or "float": the Bullet build linked
+  double bare_us_per_step = 0.0;  ///< [us] one body, one force, stepSimulation(1 ms, 0)
   double bare_steps_per_s = 0.0;
   std::vector<PhysicsBenchCase> cases;
   /// A full scenario episode for one UAV: truck at 5 m/s, moderate Dryden turbulence with gusts,

@@ -98,8 +98,8 @@ Error ValidatePad(const PadSpec& p) {
   if (auto e = EachInRange("offset", p.offset, -50, 50)) return e;
   const int max_id = MaxMarkerId(p.dictionary);
   if (max_id < 0)
-    return FieldError{"marker.dictionary", p.dictionary,
-                      "must be one of " + common::ListedNames(kMarkerDictionaries), true};
+    return FieldError{"marker.dictionary", p.dictionary, "must be one of " + common::ListedNames(kMarkerDictionaries),
+                      true};
   if (auto e = common::IntegerInRange("marker.id", p.marker_id, 0, max_id)) return e;
   return InRange("marker.size", p.marker_size, 0.01, p.size);
 }
@@ -137,9 +137,9 @@ std::optional<FieldError> ValidateUavs(const std::vector<UavSpec>& uavs) {
   for (std::size_t j = 1; j < uavs.size(); ++j)
     for (std::size_t i = 0; i < j; ++i)
       if (const double gap = reach(uavs[i]) + reach(uavs[j]); (uavs[j].position - uavs[i].position).norm() < gap)
-        return FieldError{name(j) + ".position", Point(uavs[j].position),
-                          "is within " + FormatValue(gap) + " m of " + name(i) +
-                              ".position (the two would start inside each other)"};
+        return FieldError{
+            name(j) + ".position", Point(uavs[j].position),
+            "is within " + FormatValue(gap) + " m of " + name(i) + ".position (the two would start inside each other)"};
   return std::nullopt;
 }
 
@@ -150,8 +150,9 @@ std::optional<FieldError> Validate(const CarrierSpec& c) {
   const double half_pad = c.pad.size / 2;
   if (std::abs(c.pad.offset[0]) + half_pad > c.deck_size[0] / 2 + 1e-9 ||
       std::abs(c.pad.offset[1]) + half_pad > c.deck_size[1] / 2 + 1e-9)
-    return FieldError{"pad", "size " + FormatValue(c.pad.size), "must fit on the deck (" +
-                      FormatValue(c.deck_size[0]) + " x " + FormatValue(c.deck_size[1]) + " m)"};
+    return FieldError{
+        "pad", "size " + FormatValue(c.pad.size),
+        "must fit on the deck (" + FormatValue(c.deck_size[0]) + " x " + FormatValue(c.deck_size[1]) + " m)"};
   switch (c.kind) {
     case CarrierSpec::Kind::kPad: return ValidatePadMotion(c.pad_motion);
     case CarrierSpec::Kind::kTruck: return Under("truck", ValidateTruck(c.truck));

@@ -24,27 +24,28 @@ namespace alight::engine {
 
 /// One UAV of the episode.
 struct UavSpec {
-  std::string vehicle;                                   ///< the vehicle file as named in the scenario
+  std::string vehicle;  ///< the vehicle file as named in the scenario
   std::shared_ptr<const vehicles::MulticopterModel> model;
-  Eigen::Vector3d position = {0.0, 0.0, 10.0};  ///< [m] start, relative to the pad centre at t = 0 (W axes)
+  Eigen::Vector3d position = {0.0, 0.0, 10.0};         ///< [m] start, relative to the pad centre at t = 0 (W axes)
   Eigen::Vector3d velocity = Eigen::Vector3d::Zero();  ///< [m/s] start velocity in W
   double yaw_deg = 0.0;                                ///< [deg] start heading, held by the outer loop
-  Eigen::Vector3d external_force = Eigen::Vector3d::Zero();  ///< [N] constant force in W (the paper's "small external forces")
-  double start_time = 0.0;  ///< [s] the UAV holds its start position until then (e.g. to land one after another)
+  Eigen::Vector3d external_force =
+      Eigen::Vector3d::Zero();  ///< [N] constant force in W (the paper's "small external forces")
+  double start_time = 0.0;      ///< [s] the UAV holds its start position until then (e.g. to land one after another)
 };
 
 /// The landing pad on the deck: a square with an ArUco marker (drawn by the renderer).
 struct PadSpec {
-  double size = 1.0;                          ///< [m] side of the pad
+  double size = 1.0;                                 ///< [m] side of the pad
   Eigen::Vector2d offset = Eigen::Vector2d::Zero();  ///< [m] pad centre from the deck centre, deck axes
-  std::string dictionary = "DICT_4X4_50";     ///< OpenCV ArUco dictionary, one of kMarkerDictionaries
+  std::string dictionary = "DICT_4X4_50";            ///< OpenCV ArUco dictionary, one of kMarkerDictionaries
   int marker_id = 0;
-  double marker_size = 0.8;                   ///< [m] side of the marker inside the pad
+  double marker_size = 0.8;  ///< [m] side of the marker inside the pad
 };
 
 /// The ArUco dictionaries a pad's marker may use, by OpenCV name.
 inline constexpr std::array<std::string_view, 9> kMarkerDictionaries{
-    "DICT_4X4_50", "DICT_4X4_100", "DICT_4X4_250", "DICT_5X5_50", "DICT_5X5_100",
+    "DICT_4X4_50", "DICT_4X4_100", "DICT_4X4_250", "DICT_5X5_50",        "DICT_5X5_100",
     "DICT_6X6_50", "DICT_6X6_250", "DICT_7X7_50",  "DICT_ARUCO_ORIGINAL"};
 /// The largest marker id of a dictionary of kMarkerDictionaries (its size - 1), -1 for other names.
 int MaxMarkerId(std::string_view dictionary);
@@ -64,26 +65,26 @@ struct CarrierSpec {
 /// The gimbaled down-looking camera (paper Figs. 3-4): Z of the camera stays along -Z_W, the top of
 /// the image points along the nose's heading. OpenCV pinhole with Brown-Conrady distortion.
 struct CameraSpec {
-  int width = 640, height = 480;      ///< [px]
-  double fx = 0, fy = 0, cx = 0, cy = 0;  ///< [px] (from the field of view when not given)
+  int width = 640, height = 480;                       ///< [px]
+  double fx = 0, fy = 0, cx = 0, cy = 0;               ///< [px] (from the field of view when not given)
   std::array<double, 5> distortion = {0, 0, 0, 0, 0};  ///< k1, k2, p1, p2, k3
-  double rate = 30.0;          ///< [Hz] frames per second
-  double latency = 0.05;       ///< [s] from exposure to the pilot
-  double pixel_noise = 0.0;    ///< [px] Gaussian, per axis
-  double dropout = 0.0;        ///< [-] probability that a frame yields no detection
+  double rate = 30.0;                                  ///< [Hz] frames per second
+  double latency = 0.05;                               ///< [s] from exposure to the pilot
+  double pixel_noise = 0.0;                            ///< [px] Gaussian, per axis
+  double dropout = 0.0;                                ///< [-] probability that a frame yields no detection
   Eigen::Vector3d offset_B = Eigen::Vector3d::Zero();  ///< [m] gimbal centre in B
 };
 
 /// How the rendered pipeline's images look (randomisable, for domain randomisation); the oracle
 /// ignores it.
 struct AppearanceSpec {
-  std::string ground = "grass";   ///< one of kGrounds
-  double light = 1.0;             ///< [-] light intensity, 0.3 (dusk) to 1.5 (bright sun)
+  std::string ground = "grass";                     ///< one of kGrounds
+  double light = 1.0;                               ///< [-] light intensity, 0.3 (dusk) to 1.5 (bright sun)
   Eigen::Vector3d sun_direction = {0.3, 0.2, 1.0};  ///< toward the sun, W (normalised)
-  double haze = 0.0;              ///< [-] 0 clear to 1 thick
-  double glare = 0.0;             ///< [-] 0 none to 1 strong
-  double image_noise = 0.0;       ///< [grey levels] Gaussian noise std on the 8-bit image
-  double blur = 0.0;              ///< [px] Gaussian blur sigma
+  double haze = 0.0;                                ///< [-] 0 clear to 1 thick
+  double glare = 0.0;                               ///< [-] 0 none to 1 strong
+  double image_noise = 0.0;                         ///< [grey levels] Gaussian noise std on the 8-bit image
+  double blur = 0.0;                                ///< [px] Gaussian blur sigma
 };
 
 /// The grounds the renderer draws under the carrier (AppearanceSpec::ground).
@@ -100,28 +101,30 @@ struct SensorSpec {
 /// (adds the pad's image-plane rate and the previous action), or `estimated` (the extended vector with
 /// the pad estimator's deck velocity in place of the image-plane rate); docs/training.md.
 enum class TaskObservation { kPaper, kExtended, kEstimated };
-inline constexpr auto kTaskObservationNames = std::to_array<common::EnumName<TaskObservation>>(
-    {{TaskObservation::kPaper, "paper"}, {TaskObservation::kExtended, "extended"},
-     {TaskObservation::kEstimated, "estimated"}});
+inline constexpr auto kTaskObservationNames =
+    std::to_array<common::EnumName<TaskObservation>>({{TaskObservation::kPaper, "paper"},
+                                                      {TaskObservation::kExtended, "extended"},
+                                                      {TaskObservation::kEstimated, "estimated"}});
 
 /// Touchdown criteria (for success in evaluation) and how the episode is flown and ended.
 struct EpisodeSpec {
-  double time_limit = 60.0;      ///< [s]
-  double descent_rate = 0.5;     ///< [m/s] the outer loop's constant descent
-  double pilot_rate = 20.0;      ///< [Hz]
-  double max_tilt_deg = 20.0;    ///< [deg] the pilot's normalised action 1 maps to this roll or pitch
+  double time_limit = 60.0;        ///< [s]
+  double descent_rate = 0.5;       ///< [m/s] the outer loop's constant descent
+  double pilot_rate = 20.0;        ///< [Hz]
+  double max_tilt_deg = 20.0;      ///< [deg] the pilot's normalised action 1 maps to this roll or pitch
   bool end_on_target_lost = true;  ///< the paper's termination: the pad leaves the field of view
-  double blind_height = 1.0;       ///< [m] below this height above the pad, losing it from view ends nothing (the final blind descent; the paper cut its AI pilot at 1.5 m)
+  double blind_height = 1.0;       ///< [m] below this height above the pad, losing it from view ends nothing (the final
+                                   ///< blind descent; the paper cut its AI pilot at 1.5 m)
   TaskObservation observation = TaskObservation::kPaper;  ///< paper (eq. 9), extended or estimated
-  double success_radius = 0.5;        ///< [m] touchdown within this of the pad centre
-  double max_vertical_speed = 1.0;    ///< [m/s] relative to the deck at touchdown
-  double max_horizontal_speed = 1.0;  ///< [m/s]
+  double success_radius = 0.5;                            ///< [m] touchdown within this of the pad centre
+  double max_vertical_speed = 1.0;                        ///< [m/s] relative to the deck at touchdown
+  double max_horizontal_speed = 1.0;                      ///< [m/s]
   double max_tilt_at_touchdown_deg = 15.0;
   // Normalisation of the paper's observation (eq. 9) to [-1, 1].
-  double norm_height = 10.0;    ///< [m]
-  double norm_velocity = 5.0;   ///< [m/s]
-  double norm_rate = 3.0;       ///< [rad/s]
-  double norm_angle_deg = 30.0; ///< [deg]
+  double norm_height = 10.0;     ///< [m]
+  double norm_velocity = 5.0;    ///< [m/s]
+  double norm_rate = 3.0;        ///< [rad/s]
+  double norm_angle_deg = 30.0;  ///< [deg]
 };
 
 struct Scenario {

@@ -14,9 +14,9 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 constexpr double kSqrt3 = std::numbers::sqrt3;
-constexpr double kFoot = 0.3048;                 // [m]
-constexpr double kKnot = 1852.0 / 3600.0;        // [m/s]
-constexpr double kMaxHeight = 1000.0 * kFoot;    // [m] top of the low-altitude model
+constexpr double kFoot = 0.3048;               // [m]
+constexpr double kKnot = 1852.0 / 3600.0;      // [m/s]
+constexpr double kMaxHeight = 1000.0 * kFoot;  // [m] top of the low-altitude model
 // Below this horizontal relative wind [m/s] the u axis keeps its last direction (hover in calm air).
 constexpr double kAxisMinSpeed = 0.1;
 
@@ -61,10 +61,8 @@ Eigen::Vector2d MeanDirection(const MeanWindParams& params) {
 double MeanSpeedAt(const MeanWindParams& p, double height) {
   if (!(height >= 0.0)) return 0.0;
   switch (p.profile) {
-    case MeanWindParams::Profile::kUniform:
-      return p.speed;
-    case MeanWindParams::Profile::kPowerLaw:
-      return p.speed * std::pow(height / p.reference_height, p.power_exponent);
+    case MeanWindParams::Profile::kUniform: return p.speed;
+    case MeanWindParams::Profile::kPowerLaw: return p.speed * std::pow(height / p.reference_height, p.power_exponent);
     case MeanWindParams::Profile::kLogarithmic:
       if (height <= p.roughness_length) return 0.0;
       return p.speed * std::log(height / p.roughness_length) / std::log(p.reference_height / p.roughness_length);
@@ -87,12 +85,12 @@ void CheckModelParams(const WindParams& p, double horizon) {
   Require(std::isfinite(m.speed) && m.speed >= 0.0, "mean.speed", m.speed, "must be finite and >= 0");
   Require(std::isfinite(m.direction_deg), "mean.direction_deg", m.direction_deg, "must be finite");
   if (m.profile != MeanWindParams::Profile::kUniform) {
-    Require(std::isfinite(m.reference_height) && m.reference_height > 0.0, "mean.reference_height",
-            m.reference_height, "must be finite and > 0");
+    Require(std::isfinite(m.reference_height) && m.reference_height > 0.0, "mean.reference_height", m.reference_height,
+            "must be finite and > 0");
   }
   if (m.profile == MeanWindParams::Profile::kPowerLaw) {
-    Require(std::isfinite(m.power_exponent) && m.power_exponent >= 0.0, "mean.power_exponent",
-            m.power_exponent, "must be finite and >= 0");
+    Require(std::isfinite(m.power_exponent) && m.power_exponent >= 0.0, "mean.power_exponent", m.power_exponent,
+            "must be finite and >= 0");
   }
   if (m.profile == MeanWindParams::Profile::kLogarithmic) {
     Require(m.roughness_length > 0.0 && m.roughness_length < m.reference_height, "mean.roughness_length",
@@ -102,10 +100,10 @@ void CheckModelParams(const WindParams& p, double horizon) {
   if (t.severity == TurbulenceSeverity::kCustom) {
     Require(std::isfinite(t.w20) && t.w20 >= 0.0, "turbulence.w20", t.w20, "must be finite and >= 0");
   }
-  Require(std::isfinite(t.airspeed_floor) && t.airspeed_floor > 0.0, "turbulence.airspeed_floor",
-          t.airspeed_floor, "must be finite and > 0");
-  Require(std::isfinite(t.min_height) && t.min_height > 0.0 && t.min_height <= kMaxHeight,
-          "turbulence.min_height", t.min_height, "must be in (0, 304.8] m");
+  Require(std::isfinite(t.airspeed_floor) && t.airspeed_floor > 0.0, "turbulence.airspeed_floor", t.airspeed_floor,
+          "must be finite and > 0");
+  Require(std::isfinite(t.min_height) && t.min_height > 0.0 && t.min_height <= kMaxHeight, "turbulence.min_height",
+          t.min_height, "must be in (0, 304.8] m");
   for (std::size_t i = 0; i < p.gusts.size(); ++i) {
     const GustParams& g = p.gusts[i];
     const std::string name = "gusts[" + std::to_string(i) + "]";
@@ -117,8 +115,8 @@ void CheckModelParams(const WindParams& p, double horizon) {
   Require(std::isfinite(r.rate) && r.rate >= 0.0, "random_gusts.rate", r.rate, "must be finite and >= 0");
   if (r.rate > 0.0) {
     Require(std::isfinite(horizon), "horizon", horizon, "must be finite");
-    Require(std::isfinite(r.amplitude_min) && r.amplitude_min >= 0.0, "random_gusts.amplitude_min",
-            r.amplitude_min, "must be finite and >= 0");
+    Require(std::isfinite(r.amplitude_min) && r.amplitude_min >= 0.0, "random_gusts.amplitude_min", r.amplitude_min,
+            "must be finite and >= 0");
     Require(std::isfinite(r.amplitude_max) && r.amplitude_max >= r.amplitude_min, "random_gusts.amplitude_max",
             r.amplitude_max, "must be finite and >= amplitude_min");
     Require(std::isfinite(r.duration_min) && r.duration_min > 0.0, "random_gusts.duration_min", r.duration_min,
@@ -206,8 +204,7 @@ Eigen::Vector3d GustAt(const GustParams& gust, double t) {
   return (0.5 * (1.0 - std::cos(2.0 * kPi * s / gust.duration))) * gust.amplitude_W;
 }
 
-WindModel::WindModel(const WindParams& params, std::uint64_t seed, double horizon)
-    : params_(params), rng_(seed) {
+WindModel::WindModel(const WindParams& params, std::uint64_t seed, double horizon) : params_(params), rng_(seed) {
   CheckModelParams(params_, horizon);
   mean_direction_ = MeanDirection(params_.mean);
   u_axis_ = params_.mean.speed > 0.0 ? mean_direction_ : Eigen::Vector2d::UnitX();

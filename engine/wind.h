@@ -16,10 +16,10 @@ namespace alight::engine {
 /// Mean wind: `speed` at `reference_height`, scaled with height by the profile.
 struct MeanWindParams {
   enum class Profile { kUniform, kPowerLaw, kLogarithmic };
-  double speed = 0.0;               ///< [m/s] at reference_height
-  double direction_deg = 0.0;       ///< [deg] direction the air moves TOWARD, from +X_W toward +Y_W (0: blows east)
+  double speed = 0.0;          ///< [m/s] at reference_height
+  double direction_deg = 0.0;  ///< [deg] direction the air moves TOWARD, from +X_W toward +Y_W (0: blows east)
   Profile profile = Profile::kUniform;
-  double reference_height = 6.096;  ///< [m] (20 ft)
+  double reference_height = 6.096;    ///< [m] (20 ft)
   double power_exponent = 1.0 / 7.0;  ///< [-] kPowerLaw: speed * (h / h_ref)^exponent
   double roughness_length = 0.03;     ///< [m] kLogarithmic: speed * ln(h / z0) / ln(h_ref / z0)
 };
@@ -37,19 +37,19 @@ struct TurbulenceParams {
 
 /// A discrete gust: v(t) = A/2 (1 - cos(2 pi (t - start) / duration)) for start <= t <= start + duration.
 struct GustParams {
-  double start = 0.0;                                    ///< [s]
-  double duration = 1.0;                                 ///< [s] full length; the peak is at its middle
-  Eigen::Vector3d amplitude_W = Eigen::Vector3d::Zero(); ///< [m/s] peak air velocity, W
+  double start = 0.0;                                     ///< [s]
+  double duration = 1.0;                                  ///< [s] full length; the peak is at its middle
+  Eigen::Vector3d amplitude_W = Eigen::Vector3d::Zero();  ///< [m/s] peak air velocity, W
 };
 
 /// Gusts drawn at random: a Poisson process of `rate`, horizontal direction uniform, magnitude and
 /// duration uniform in their ranges, vertical part `vertical_fraction` of the magnitude (random sign).
 struct RandomGustParams {
-  double rate = 0.0;            ///< [1/s] mean gusts per second; 0: none
-  double amplitude_min = 1.0;   ///< [m/s]
-  double amplitude_max = 3.0;   ///< [m/s]
-  double duration_min = 0.5;    ///< [s]
-  double duration_max = 2.0;    ///< [s]
+  double rate = 0.0;               ///< [1/s] mean gusts per second; 0: none
+  double amplitude_min = 1.0;      ///< [m/s]
+  double amplitude_max = 3.0;      ///< [m/s]
+  double duration_min = 0.5;       ///< [s]
+  double duration_max = 2.0;       ///< [s]
   double vertical_fraction = 0.0;  ///< [-] in [0, 1]
 };
 
@@ -109,10 +109,10 @@ class WindModel {
  private:
   /// Discrete coefficients of the shaping filters for one (height, airspeed, dt); see wind.cc.
   struct Coefficients {
-    double height = -1.0, airspeed = -1.0, dt = -1.0;  // what they were computed for
-    double sigma_u = 0.0, sigma_v = 0.0, sigma_w = 0.0;   // [m/s]
-    double decay_uv = 1.0, gain_u = 0.0;                  // u: z' = decay z + gain n
-    double a_uv = 0.0, l11_uv = 0.0, l21_uv = 0.0, l22_uv = 0.0;  // v: chi' = Phi chi + L n
+    double height = -1.0, airspeed = -1.0, dt = -1.0;                        // what they were computed for
+    double sigma_u = 0.0, sigma_v = 0.0, sigma_w = 0.0;                      // [m/s]
+    double decay_uv = 1.0, gain_u = 0.0;                                     // u: z' = decay z + gain n
+    double a_uv = 0.0, l11_uv = 0.0, l21_uv = 0.0, l22_uv = 0.0;             // v: chi' = Phi chi + L n
     double decay_w = 1.0, a_w = 0.0, l11_w = 0.0, l21_w = 0.0, l22_w = 0.0;  // w, likewise
   };
   void UpdateCoefficients(double height, double airspeed, double dt);
@@ -122,9 +122,9 @@ class WindModel {
   WindParams params_;
   common::Random rng_;
   std::vector<GustParams> gusts_;
-  double w20_ = 0.0;                                        // [m/s] 0: no turbulence
+  double w20_ = 0.0;                                           // [m/s] 0: no turbulence
   Eigen::Vector2d mean_direction_ = Eigen::Vector2d::UnitX();  // unit, horizontal
-  Eigen::Vector2d u_axis_ = Eigen::Vector2d::UnitX();       // unit, horizontal, held below kAxisMinSpeed
+  Eigen::Vector2d u_axis_ = Eigen::Vector2d::UnitX();          // unit, horizontal, held below kAxisMinSpeed
   Coefficients coeffs_;
   // Filter states, normalised so that each has the same stationary distribution at every height and
   // airspeed: z_u ~ N(0, 1); chi ~ N(0, [[1/2, 1/4], [1/4, 1/4]]) with sqrt(3) chi_1 + (1 - sqrt(3))
@@ -138,4 +138,3 @@ class WindModel {
 };
 
 }  // namespace alight::engine
-

@@ -1,8 +1,8 @@
 // The Bullet world stepping UAVs at a fixed step.
 #include "engine/world.h"
 
-#include <cmath>
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <stdexcept>
 #include <vector>
@@ -39,7 +39,7 @@ struct UavSlot {
   Eigen::Vector3d external_W = Eigen::Vector3d::Zero();
   bool parked = false;
   const btCollisionObject* touching_ground = nullptr;  // set after each step
-  std::vector<const btCollisionObject*> touching;       // kinematic bodies in contact after each step
+  std::vector<const btCollisionObject*> touching;      // kinematic bodies in contact after each step
 };
 
 struct StaticBody {
@@ -86,15 +86,18 @@ struct World::Impl {
     for (int m = 0; m < d->getNumManifolds(); ++m) {
       const btPersistentManifold* pm = d->getManifoldByIndexInternal(m);
       bool touching = false;
-      for (int c = 0; c < pm->getNumContacts() && !touching; ++c) touching = pm->getContactPoint(c).getDistance() < btScalar(1e-3);
+      for (int c = 0; c < pm->getNumContacts() && !touching; ++c)
+        touching = pm->getContactPoint(c).getDistance() < btScalar(1e-3);
       if (!touching) continue;
       for (int side = 0; side < 2; ++side) {
         const btCollisionObject* a = side ? pm->getBody1() : pm->getBody0();
         const btCollisionObject* b = side ? pm->getBody0() : pm->getBody1();
         for (auto& u : uavs) {
           if (u.body.get() != a) continue;
-          if (config.ground_plane && !statics.empty() && b == statics[0].body.get()) u.touching_ground = b;
-          else u.touching.push_back(b);
+          if (config.ground_plane && !statics.empty() && b == statics[0].body.get())
+            u.touching_ground = b;
+          else
+            u.touching.push_back(b);
         }
       }
     }
@@ -131,8 +134,8 @@ int World::AddUav(std::shared_ptr<const v::MulticopterModel> model, const UavIni
   s.rigid = v::RigidBodyModel<double>::FromModel(*s.model);
   s.motor_decay = v::MotorDecay(p.motor_gain, impl_->config.dt);
   // Collision: the box that bounds the rotor hubs, 0.6 l high (landing gear included).
-  s.shape = std::make_unique<btBoxShape>(btVector3(btScalar(p.arm_length), btScalar(p.arm_length),
-                                                   btScalar(0.3 * p.arm_length)));
+  s.shape = std::make_unique<btBoxShape>(
+      btVector3(btScalar(p.arm_length), btScalar(p.arm_length), btScalar(0.3 * p.arm_length)));
   btRigidBody::btRigidBodyConstructionInfo info(btScalar(p.mass), nullptr, s.shape.get(), ToBt(p.inertia));
   const Eigen::Matrix3d R = v::RotationZXY<double>(init.euler);
   info.m_startWorldTransform = btTransform(ToBt(R), ToBt(init.p_W));
@@ -186,7 +189,8 @@ void World::SetKinematicAwake(int body, bool awake) {
   if (k.asleep == !awake) return;
   // Asleep, the box leaves the Bullet world altogether: no bounding box, pair or solver cost.
   if (awake)
-    impl_->bullet.world->addRigidBody(k.body.get(), btBroadphaseProxy::KinematicFilter, btBroadphaseProxy::DefaultFilter);
+    impl_->bullet.world->addRigidBody(k.body.get(), btBroadphaseProxy::KinematicFilter,
+                                      btBroadphaseProxy::DefaultFilter);
   else
     impl_->bullet.world->removeRigidBody(k.body.get());
   k.asleep = !awake;
@@ -244,7 +248,8 @@ bool World::Step() {
       m.vz = v_W.z();
       v::Mix(*s.model, v::ControllerStep(*s.model, s.command.attitude, m, dt, &s.controller), &s.rpm_cmd);
     } else {
-      for (int k = 0; k < s.rpm_cmd.size(); ++k) s.rpm_cmd[k] = v::ClampMotorCommand(s.model->params, s.command.rpm_des[k]);
+      for (int k = 0; k < s.rpm_cmd.size(); ++k)
+        s.rpm_cmd[k] = v::ClampMotorCommand(s.model->params, s.command.rpm_des[k]);
     }
     v::BodyWrench<double> wrench = v::RotorWrench<double>(s.rigid, s.rpm);
     wrench.force_B += v::DragForce<double>(s.rigid, R.transpose() * (v_W - s.wind_W));
@@ -275,8 +280,8 @@ bool World::Step() {
       return false;
     }
     if (p.cwiseAbs().maxCoeff() > kRunawayPosition || vel.norm() > kRunawaySpeed || rate.norm() > kRunawayRate) {
-      w.End("uav " + std::to_string(i) + ": runaway state (|p| " + common::FormatValue(p.norm()) + " m, |v| " + common::FormatValue(vel.norm()) +
-            " m/s, |w| " + common::FormatValue(rate.norm()) + " rad/s)");
+      w.End("uav " + std::to_string(i) + ": runaway state (|p| " + common::FormatValue(p.norm()) + " m, |v| " +
+            common::FormatValue(vel.norm()) + " m/s, |w| " + common::FormatValue(rate.norm()) + " rad/s)");
       return false;
     }
   }

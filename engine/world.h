@@ -16,26 +16,26 @@ namespace alight::engine {
 
 /// Read-only settings of a world.
 struct WorldConfig {
-  double dt = 0.001;            ///< [s] physics, motor and attitude-loop step (the paper's 1 ms)
-  bool ground_plane = true;     ///< static plane z = 0
-  double ground_friction = 0.8; ///< [-] Coulomb coefficient of the ground and of static boxes
+  double dt = 0.001;             ///< [s] physics, motor and attitude-loop step (the paper's 1 ms)
+  bool ground_plane = true;      ///< static plane z = 0
+  double ground_friction = 0.8;  ///< [-] Coulomb coefficient of the ground and of static boxes
 };
 
 /// Where a UAV starts.
 struct UavInitialState {
-  Eigen::Vector3d p_W{0.0, 0.0, 10.0};            ///< [m]
-  Eigen::Vector3d v_W = Eigen::Vector3d::Zero();   ///< [m/s]
-  Eigen::Vector3d euler = Eigen::Vector3d::Zero(); ///< [rad] (phi, theta, psi)
-  Eigen::Vector3d w_B = Eigen::Vector3d::Zero();   ///< [rad/s]
-  Eigen::VectorXd rpm;                             ///< [rpm] actual motor speeds; empty: hover
+  Eigen::Vector3d p_W{0.0, 0.0, 10.0};              ///< [m]
+  Eigen::Vector3d v_W = Eigen::Vector3d::Zero();    ///< [m/s]
+  Eigen::Vector3d euler = Eigen::Vector3d::Zero();  ///< [rad] (phi, theta, psi)
+  Eigen::Vector3d w_B = Eigen::Vector3d::Zero();    ///< [rad/s]
+  Eigen::VectorXd rpm;                              ///< [rpm] actual motor speeds; empty: hover
 };
 
 /// What a UAV is told to do for the next steps: motor speeds directly, or the inner loop's inputs.
 struct UavCommand {
   enum class Mode { kMotorSpeeds, kAttitude };
   Mode mode = Mode::kAttitude;
-  Eigen::VectorXd rpm_des;               ///< [rpm] kMotorSpeeds, clipped to [0, rpm_max]
-  vehicles::AttitudeCommand attitude;    ///< kAttitude
+  Eigen::VectorXd rpm_des;             ///< [rpm] kMotorSpeeds, clipped to [0, rpm_max]
+  vehicles::AttitudeCommand attitude;  ///< kAttitude
 
   static UavCommand MotorSpeeds(Eigen::VectorXd rpm) { return {Mode::kMotorSpeeds, std::move(rpm), {}}; }
   static UavCommand Attitude(const vehicles::AttitudeCommand& a) { return {Mode::kAttitude, {}, a}; }
@@ -43,13 +43,13 @@ struct UavCommand {
 
 /// A UAV's state as read off the world (derived, never stored).
 struct UavSnapshot {
-  Eigen::Vector3d p_W;       ///< [m] centre of mass
-  Eigen::Vector3d v_W;       ///< [m/s]
-  Eigen::Quaterniond q_WB;   ///< rotates B into W
-  Eigen::Vector3d euler;     ///< [rad] (phi, theta, psi), Z-X-Y order
-  Eigen::Vector3d w_B;       ///< [rad/s] (p, q, r)
-  Eigen::VectorXd rpm;       ///< [rpm] actual motor speeds
-  Eigen::VectorXd rpm_cmd;   ///< [rpm] desired motor speeds of the last step
+  Eigen::Vector3d p_W;      ///< [m] centre of mass
+  Eigen::Vector3d v_W;      ///< [m/s]
+  Eigen::Quaterniond q_WB;  ///< rotates B into W
+  Eigen::Vector3d euler;    ///< [rad] (phi, theta, psi), Z-X-Y order
+  Eigen::Vector3d w_B;      ///< [rad/s] (p, q, r)
+  Eigen::VectorXd rpm;      ///< [rpm] actual motor speeds
+  Eigen::VectorXd rpm_cmd;  ///< [rpm] desired motor speeds of the last step
   /// [m/s^2] specific force in B, what an ideal accelerometer at the centre of mass reads: the rotor
   /// force at the current speeds, drag and the external force, over the mass (contacts left out).
   /// It is the force the next step applies, so (v_W(t + dt) - v_W(t)) / dt = R_WB acc_B + g_W in flight.
@@ -118,8 +118,8 @@ class World {
   UavSnapshot Uav(int uav) const;
   /// The UAV's pose and velocity alone, without allocating (for per-step use).
   struct Motion {
-    Eigen::Vector3d p_W;     ///< [m]
-    Eigen::Vector3d v_W;     ///< [m/s]
+    Eigen::Vector3d p_W;  ///< [m]
+    Eigen::Vector3d v_W;  ///< [m/s]
     Eigen::Matrix3d R_WB;
   };
   Motion UavMotion(int uav) const;

@@ -10,9 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "engine/episode.h"
-#include "guidance/pilot_loop.h"
 #include "common/input_error.h"
+#include "engine/episode.h"
 #include "guidance/pilot_loop.h"
 #include "scenarios/scenario_file.h"
 #include "scenarios/scenario_spec.h"
@@ -74,8 +73,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const s::ScenarioSpec again = s::ParseScenarioSpec(emitted, kSource, ALIGHT_FUZZ_BASE_DIR);
     const s::ConcreteScenario c2 = s::Sample(again, again.seed, s::SpecEpisode(again));
     s::ParseScenario(c2);
-    if (s::EmitConcrete(c2) != emitted) Finding("the concrete scenario changed on a round trip:\n" + emitted +
-                                                "--- became ---\n" + s::EmitConcrete(c2), text);
+    if (s::EmitConcrete(c2) != emitted)
+      Finding("the concrete scenario changed on a round trip:\n" + emitted + "--- became ---\n" + s::EmitConcrete(c2),
+              text);
   } catch (const alight::common::InputError& err) {
     Finding(std::string("the emitted concrete scenario does not load: ") + err.what() + "\n" + emitted, text);
   }

@@ -7,10 +7,10 @@
 #include <cstdlib>
 #include <string>
 
+#include "common/input_error.h"
 #include "logs/log_info.h"
 #include "logs/ulog.h"
 #include "logs/ulog_flight_data.h"
-#include "common/input_error.h"
 
 namespace {
 

@@ -25,9 +25,7 @@ engine::PilotAction TiltFor(const Eigen::Vector2d& a, double max_tilt) {
 }
 
 PidGuidancePilot::PidGuidancePilot(const engine::Scenario& s, PidGuidanceGains gains)
-    : g_(gains),
-      max_tilt_(s.episode_spec.max_tilt_deg * kDeg),
-      handoff_(s) {}
+    : g_(gains), max_tilt_(s.episode_spec.max_tilt_deg * kDeg), handoff_(s) {}
 
 engine::PilotAction PidGuidancePilot::Act(const engine::Observation& o) {
   const double dt = last_t_ < 0 ? 0.0 : o.t - last_t_;

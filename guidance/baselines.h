@@ -7,17 +7,17 @@
 
 #include <Eigen/Core>
 
-#include "guidance/pilot.h"
 #include "engine/scenario.h"
 #include "guidance/handoff.h"
+#include "guidance/pilot.h"
 
 namespace alight::guidance {
 
 struct PidGuidanceGains {
-  double kp = 1.5;    ///< [1/s^2] relative position -> desired acceleration
-  double ki = 0.2;    ///< [1/s^3] its integral (drag, wind and the carrier's speed)
-  double kd = 2.0;    ///< [1/s] relative velocity -> desired acceleration
-  double i_limit = 2.0;         ///< [m/s^2] bound of the integral term
+  double kp = 1.5;       ///< [1/s^2] relative position -> desired acceleration
+  double ki = 0.2;       ///< [1/s^3] its integral (drag, wind and the carrier's speed)
+  double kd = 2.0;       ///< [1/s] relative velocity -> desired acceleration
+  double i_limit = 2.0;  ///< [m/s^2] bound of the integral term
 };
 
 /// Visual servoing on (dX_I, dY_I): pixels become metres through the rangefinder height and the

@@ -12,9 +12,9 @@
 
 #include <Eigen/Core>
 
-#include "guidance/pilot.h"
 #include "engine/scenario.h"
 #include "guidance/pad_estimator.h"
+#include "guidance/pilot.h"
 
 namespace alight::guidance {
 
@@ -22,8 +22,8 @@ struct HandoffGains {
   // Stiffer than the PID's approach gains: the last metre takes about two seconds. Measured on 100
   // truck_moderate_turbulence episodes with policies/truck.yaml (docs/design.md): kp 1, kd 1.5 gave
   // 61 % success; 2, 2.5 90 %; 3, 3.5 94 %; 3, 4.5 95 %; 4, 5 93 %; 5, 5 89 % (more tilt at contact).
-  double kp = 3.0;  ///< [1/s^2] relative position -> desired acceleration
-  double kd = 4.5;  ///< [1/s] relative velocity -> desired acceleration
+  double kp = 3.0;           ///< [1/s^2] relative position -> desired acceleration
+  double kd = 4.5;           ///< [1/s] relative velocity -> desired acceleration
   double carrier_tau = 0.8;  ///< [s] time constant of the deck-velocity estimate
   double min_height = 0.3;   ///< [m] the height used for pixel scaling never drops below this
 };

@@ -10,8 +10,8 @@
 
 #include <Eigen/Core>
 
-#include "guidance/pilot.h"
 #include "engine/scenario.h"
+#include "guidance/pilot.h"
 
 namespace alight::guidance {
 

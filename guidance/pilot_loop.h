@@ -17,7 +17,8 @@ using PilotStepObserver = std::function<void(int uav, const Observation& seen, c
 
 /// Observes each active UAV, in order, and sets what its pilot answers; a nullptr pilot leaves that
 /// UAV's command as its driver set it (the learner's UAV in the training environment).
-void AskPilots(engine::Episode* episode, const std::vector<Pilot*>& pilots, const PilotStepObserver& observer = nullptr);
+void AskPilots(engine::Episode* episode, const std::vector<Pilot*>& pilots,
+               const PilotStepObserver& observer = nullptr);
 
 /// Runs an episode to its end with one pilot per UAV, each asked at the task's pilot rate; appends a
 /// row per UAV every `log_every` physics steps to `log` when given (and one at the end), and tells

@@ -112,12 +112,13 @@ UpdateStats Agent::Update(const ReplayBuffer& buffer, const Normaliser& norm) {
     noise_.resize(act_, n);
     for (int j = 0; j < n; ++j)
       for (int i = 0; i < act_; ++i)
-        noise_(i, j) = std::clamp(static_cast<float>(rng_.Normal()) * c.target_noise, -c.target_noise_clip,
-                                  c.target_noise_clip);
+        noise_(i, j) =
+            std::clamp(static_cast<float>(rng_.Normal()) * c.target_noise, -c.target_noise_clip, c.target_noise_clip);
     a2_ = (a2_ + noise_).cwiseMax(-1.0f).cwiseMin(1.0f);
   }
   q_target_ = critic_targets_[0].Forward(s2_, a2_);
-  for (size_t k = 1; k < critic_targets_.size(); ++k) q_target_ = q_target_.cwiseMin(critic_targets_[k].Forward(s2_, a2_));
+  for (size_t k = 1; k < critic_targets_.size(); ++k)
+    q_target_ = q_target_.cwiseMin(critic_targets_[k].Forward(s2_, a2_));
   // n-step transitions bootstrap with gamma^n (n = 1: gamma itself).
   const float gamma_n = static_cast<float>(std::pow(static_cast<double>(c.gamma), c.n_step));
   q_target_ = (r_.array() + gamma_n * (1.0f - d_.array()) * q_target_.row(0).array()).matrix();

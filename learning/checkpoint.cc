@@ -73,7 +73,8 @@ void BinaryReader::Floats(float* data, size_t n, const char* what) {
 
 std::string BinaryReader::String() {
   const auto n = Pod<std::uint64_t>();
-  if (n > bytes_.size()) throw common::InputError(path_ + ": byte " + std::to_string(base_ + pos_) + ": string too long");
+  if (n > bytes_.size())
+    throw common::InputError(path_ + ": byte " + std::to_string(base_ + pos_) + ": string too long");
   std::string s(n, '\0');
   Take(s.data(), n, "a string");
   return s;

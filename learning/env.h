@@ -19,7 +19,7 @@
 namespace alight::learning {
 
 struct EnvStep {
-  float reward = 0.0f;     ///< eq. (11) of the observation after the step (0 when the pad is not seen)
+  float reward = 0.0f;  ///< eq. (11) of the observation after the step (0 when the pad is not seen)
   /// Ended by target loss, a non-finite state, or reaching the blind height (the learner's control
   /// ends there: the hand-off flies the rest, which earns no reward, and the episode's outcome is
   /// the touchdown it makes).
@@ -33,8 +33,7 @@ class LandingEnv {
  public:
   /// `scenario_paths`: the spec files episodes are drawn from; `observation` which vector to expose
   /// (kScenario: each file's task.observation; all files must then agree).
-  LandingEnv(const std::vector<std::string>& scenario_paths, ObservationKind observation,
-             BaseSpec base = {});
+  LandingEnv(const std::vector<std::string>& scenario_paths, ObservationKind observation, BaseSpec base = {});
   ~LandingEnv();
 
   int scenario_count() const { return static_cast<int>(specs_.size()); }

@@ -9,7 +9,8 @@ namespace alight::learning {
 EnvPool::EnvPool(int count, const std::vector<std::string>& paths, ObservationKind observation, int threads,
                  BaseSpec base)
     : threads_(std::clamp(threads, 1, count)), base_(base), envs_(count), errors_(count) {
-  for (int t = 0; t <= threads_; ++t) begin_.push_back(static_cast<int>((static_cast<long long>(count) * t) / threads_));
+  for (int t = 0; t <= threads_; ++t)
+    begin_.push_back(static_cast<int>((static_cast<long long>(count) * t) / threads_));
   if (threads_ == 1) {
     for (auto& e : envs_) e = std::make_unique<LandingEnv>(paths, observation, base_);
     return;

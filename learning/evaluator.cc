@@ -41,12 +41,13 @@ std::vector<TrialResult> Evaluate(const std::string& path, const PilotFactory& f
         }
         std::vector<TrialResult> trials(ep.UavCount());
         const bool keep = k < o.trajectories;
-        guidance::RunEpisode(&ep, raw, nullptr, 1, [&](int u, const engine::Observation& seen, const engine::PilotAction&) {
-          if (keep) {
-            const Eigen::Vector3d rel = seen.p_W - seen.pad_W;
-            trials[u].trajectory.emplace_back(seen.t, rel.x(), rel.y(), rel.z());
-          }
-        });
+        guidance::RunEpisode(&ep, raw, nullptr, 1,
+                             [&](int u, const engine::Observation& seen, const engine::PilotAction&) {
+                               if (keep) {
+                                 const Eigen::Vector3d rel = seen.p_W - seen.pad_W;
+                                 trials[u].trajectory.emplace_back(seen.t, rel.x(), rel.y(), rel.z());
+                               }
+                             });
         for (int u = 0; u < ep.UavCount(); ++u) {
           const engine::UavOutcome& out = ep.outcome(u);
           TrialResult& r = trials[u];
@@ -188,12 +189,14 @@ std::string EvalReportJson(const std::vector<ScenarioEval>& scenarios, int episo
         << ", \"success_rate\": " << IntervalJson(s.success_rate)
         << ", \"target_lost_share\": " << IntervalJson(s.target_lost_share) << ", \"touchdowns\": " << s.touchdowns
         << ", \"touchdown_error_m\": {\"mean\": " << Num(s.touchdown_error.value) << ", \"ci95\": ["
-        << Num(s.touchdown_error.lo) << ", " << Num(s.touchdown_error.hi) << "], \"std\": " << Num(s.touchdown_error_std)
-        << ", \"p95\": " << Num(s.touchdown_error_p95) << "}, \"vertical_speed_mean\": " << Num(s.vertical_speed_mean)
+        << Num(s.touchdown_error.lo) << ", " << Num(s.touchdown_error.hi)
+        << "], \"std\": " << Num(s.touchdown_error_std) << ", \"p95\": " << Num(s.touchdown_error_p95)
+        << "}, \"vertical_speed_mean\": " << Num(s.vertical_speed_mean)
         << ", \"horizontal_speed_mean\": " << Num(s.horizontal_speed_mean)
         << ", \"time_to_land_mean\": " << Num(s.time_to_land_mean) << ", \"return_mean\": " << Num(s.return_mean)
         << ", \"ends\": {";
-      for (size_t k = 0; k < s.ends.size(); ++k) o << (k ? ", " : "") << Str(s.ends[k].first) << ": " << s.ends[k].second;
+      for (size_t k = 0; k < s.ends.size(); ++k)
+        o << (k ? ", " : "") << Str(s.ends[k].first) << ": " << s.ends[k].second;
       o << "}, \"touchdowns_missing\": {\"radius\": " << s.missed[0] << ", \"vertical_speed\": " << s.missed[1]
         << ", \"horizontal_speed\": " << s.missed[2] << ", \"tilt\": " << s.missed[3];
       o << "}}" << (j + 1 < sc.pilots.size() ? "," : "") << "\n";
@@ -212,11 +215,13 @@ std::string EvalReportMarkdown(const std::vector<ScenarioEval>& scenarios, int e
   char b[512];
   for (const auto& sc : scenarios)
     for (const auto& [name, s] : sc.pilots) {
-      std::snprintf(b, sizeof(b), "| %s | %s | %.1f %% (%.1f-%.1f) | %.2f / %.2f | %.2f / %.2f | %.1f | %.1f %% | %d / %d / %d / %d |\n",
-                    sc.scenario_name.c_str(), name.c_str(), 100 * s.success_rate.value, 100 * s.success_rate.lo,
-                    100 * s.success_rate.hi, s.touchdown_error.value, s.touchdown_error_p95, s.vertical_speed_mean,
-                    s.horizontal_speed_mean, s.time_to_land_mean, 100 * s.target_lost_share.value, s.missed[0],
-                    s.missed[1], s.missed[2], s.missed[3]);
+      std::snprintf(
+          b, sizeof(b),
+          "| %s | %s | %.1f %% (%.1f-%.1f) | %.2f / %.2f | %.2f / %.2f | %.1f | %.1f %% | %d / %d / %d / %d |\n",
+          sc.scenario_name.c_str(), name.c_str(), 100 * s.success_rate.value, 100 * s.success_rate.lo,
+          100 * s.success_rate.hi, s.touchdown_error.value, s.touchdown_error_p95, s.vertical_speed_mean,
+          s.horizontal_speed_mean, s.time_to_land_mean, 100 * s.target_lost_share.value, s.missed[0], s.missed[1],
+          s.missed[2], s.missed[3]);
       o << b;
     }
   o << "\n" << episodes << " episodes per scenario, the same seeds for every pilot.\n";

@@ -14,8 +14,8 @@
 #include <Eigen/Core>
 
 #include "engine/episode.h"
-#include "guidance/pilot.h"
 #include "engine/scenario.h"
+#include "guidance/pilot.h"
 
 namespace alight::learning {
 
@@ -26,8 +26,8 @@ struct EvalOptions {
   int episodes = 200;
   std::optional<std::uint64_t> seed;  ///< default: the scenario file's seed (training never uses it)
   std::uint64_t first_episode = 0;
-  int threads = 2;                    ///< the results do not depend on it
-  int trajectories = 0;               ///< keep the trajectories of the first this many episodes
+  int threads = 2;       ///< the results do not depend on it
+  int trajectories = 0;  ///< keep the trajectories of the first this many episodes
   /// Called on the evaluating thread after each episode is built, before it runs (e.g. to switch its
   /// cameras to the rendered pipeline); what it returns is kept alive until the episode is done.
   std::function<std::shared_ptr<void>(engine::Episode&, const engine::Scenario&)> attach;
@@ -37,25 +37,26 @@ struct EvalOptions {
 struct TrialResult {
   std::uint64_t episode = 0;
   int uav = 0;
-  std::string end;                 ///< engine::EndReasonName
-  bool success = false;            ///< touchdown within the task's radius, speed and tilt limits, target never lost
+  std::string end;       ///< engine::EndReasonName
+  bool success = false;  ///< touchdown within the task's radius, speed and tilt limits, target never lost
   bool touched_down = false;
-  double distance = 0.0;           ///< [m] touchdown offset from the pad centre
-  double vertical_speed = 0.0;     ///< [m/s] relative to the deck
-  double horizontal_speed = 0.0;   ///< [m/s] relative to the deck
+  double distance = 0.0;          ///< [m] touchdown offset from the pad centre
+  double vertical_speed = 0.0;    ///< [m/s] relative to the deck
+  double horizontal_speed = 0.0;  ///< [m/s] relative to the deck
   double tilt_deg = 0.0;
-  double time = 0.0;               ///< [s] at the end
-  bool target_lost = false;        ///< the pad left the view at some point (above the blind height)
+  double time = 0.0;         ///< [s] at the end
+  bool target_lost = false;  ///< the pad left the view at some point (above the blind height)
   /// Which of the task's touchdown limits this touchdown broke (all false without a touchdown):
   /// radius, vertical speed, horizontal speed, tilt.
   std::array<bool, 4> missed = {false, false, false, false};
-  double episode_return = 0.0;     ///< sum of eq. (11)
+  double episode_return = 0.0;  ///< sum of eq. (11)
   /// Pilot steps: t [s], then the UAV minus the pad centre [m] in W (x, y, z).
   std::vector<Eigen::Vector4d> trajectory;
 };
 
 /// Flies `episodes` episodes of the scenario file with the factory's pilots (every UAV flown by one).
-std::vector<TrialResult> Evaluate(const std::string& scenario_path, const PilotFactory& factory, const EvalOptions& options);
+std::vector<TrialResult> Evaluate(const std::string& scenario_path, const PilotFactory& factory,
+                                  const EvalOptions& options);
 
 struct Interval {
   double value = 0.0, lo = 0.0, hi = 0.0;
@@ -63,12 +64,12 @@ struct Interval {
 
 struct EvalSummary {
   int trials = 0, successes = 0, touchdowns = 0;
-  Interval success_rate;        ///< Wilson score interval
-  Interval target_lost_share;   ///< Wilson
-  Interval touchdown_error;     ///< [m] mean with a normal-approximation interval (touchdowns only)
+  Interval success_rate;       ///< Wilson score interval
+  Interval target_lost_share;  ///< Wilson
+  Interval touchdown_error;    ///< [m] mean with a normal-approximation interval (touchdowns only)
   double touchdown_error_std = 0.0, touchdown_error_p95 = 0.0;
   double vertical_speed_mean = 0.0, horizontal_speed_mean = 0.0;  ///< [m/s] touchdowns only
-  double time_to_land_mean = 0.0;  ///< [s] successes only
+  double time_to_land_mean = 0.0;                                 ///< [s] successes only
   double return_mean = 0.0;
   std::vector<std::pair<std::string, int>> ends;  ///< end reason -> count
   /// Touchdowns that broke each limit (one may break several): radius, vertical speed,

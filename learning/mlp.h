@@ -17,7 +17,7 @@ namespace alight::learning {
 enum class Activation { kLinear, kRelu, kTanh };
 inline constexpr auto kActivationNames = std::to_array<common::EnumName<Activation>>(
     {{Activation::kLinear, "linear"}, {Activation::kRelu, "relu"}, {Activation::kTanh, "tanh"}});
-std::string ActivationName(Activation a);  ///< by kActivationNames
+std::string ActivationName(Activation a);                ///< by kActivationNames
 Activation ActivationFromName(const std::string& name);  ///< throws std::invalid_argument
 
 /// One dense layer y = act(W x + b), as exported (ONNX) or saved.
@@ -79,7 +79,7 @@ class Mlp {
 };
 
 struct AdamConfig {
-  float lr = 1e-3f;   ///< alpha
+  float lr = 1e-3f;  ///< alpha
   float beta1 = 0.9f;
   float beta2 = 0.999f;
   float eps = 1e-8f;

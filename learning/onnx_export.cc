@@ -78,8 +78,8 @@ void Validate(const ActorExport& a) {
       throw BadActor(name + ".w has " + std::to_string(l.w.cols()) + " columns, the layer before gives " +
                      std::to_string(in));
     if (l.b.size() != l.w.rows())
-      throw BadActor(name + ".b has " + std::to_string(l.b.size()) + " entries, w has " +
-                     std::to_string(l.w.rows()) + " rows");
+      throw BadActor(name + ".b has " + std::to_string(l.b.size()) + " entries, w has " + std::to_string(l.w.rows()) +
+                     " rows");
     RequireFinite(l.w, name + ".w");
     RequireFinite(l.b, name + ".b");
     in = l.w.rows();
@@ -105,8 +105,8 @@ void Validate(const ActorExport& a) {
 }
 
 // A float initializer of the given shape; `data` holds prod(dims) floats in row-major order.
-void AddInitializer(onnx::GraphProto* g, const std::string& name, std::vector<std::int64_t> dims,
-                    const float* data, size_t count, const std::string& doc) {
+void AddInitializer(onnx::GraphProto* g, const std::string& name, std::vector<std::int64_t> dims, const float* data,
+                    size_t count, const std::string& doc) {
   onnx::TensorProto* t = g->add_initializer();
   t->set_name(name);
   t->set_data_type(onnx::TensorProto::FLOAT);
@@ -234,8 +234,8 @@ void CheckModel(const onnx::ModelProto& m) {
 }
 
 // The graph's one input or output, as [N, width] float; throws when it is not.
-std::int64_t BatchWidth(const google::protobuf::RepeatedPtrField<onnx::ValueInfoProto>& values,
-                        const std::string& name, const char* what) {
+std::int64_t BatchWidth(const google::protobuf::RepeatedPtrField<onnx::ValueInfoProto>& values, const std::string& name,
+                        const char* what) {
   if (values.size() != 1 || values[0].name() != name)
     throw std::runtime_error(std::string("the graph must have one ") + what + " named \"" + name + "\"");
   const onnx::TypeProto& type = values[0].type();

@@ -14,14 +14,14 @@ namespace alight::learning {
 /// What the exported graph computes, in order:
 /// a = act_n(...act_1(W_1 * clip((x - mean) / scale, -clip, clip) + b_1)...) * action_scale
 struct ActorExport {
-  std::vector<DenseLayer> layers;       ///< w is out x in, b is out; act relu, tanh or linear
-  Eigen::VectorXf obs_mean;             ///< observation offset, size = layers.front().w.cols()
-  Eigen::VectorXf obs_scale;            ///< observation divisor (> 0), same size
-  float obs_clip = 5.0f;                ///< clip of the normalised observation (<= 0: no clip)
-  Eigen::VectorXf action_scale;         ///< multiplies the last layer's output elementwise (size outputs;
-                                        ///< empty or all ones: no scaling node)
-  std::string producer_note;            ///< e.g. the policy file and training config; stored in the
-                                        ///< model's doc_string and metadata_props["alight.producer_note"]
+  std::vector<DenseLayer> layers;  ///< w is out x in, b is out; act relu, tanh or linear
+  Eigen::VectorXf obs_mean;        ///< observation offset, size = layers.front().w.cols()
+  Eigen::VectorXf obs_scale;       ///< observation divisor (> 0), same size
+  float obs_clip = 5.0f;           ///< clip of the normalised observation (<= 0: no clip)
+  Eigen::VectorXf action_scale;    ///< multiplies the last layer's output elementwise (size outputs;
+                                   ///< empty or all ones: no scaling node)
+  std::string producer_note;       ///< e.g. the policy file and training config; stored in the
+                                   ///< model's doc_string and metadata_props["alight.producer_note"]
 };
 
 /// The ONNX opset (default domain) that ExportActorOnnx writes: 10, the newest whose Clip takes its

@@ -10,9 +10,7 @@
 namespace alight::learning {
 namespace {
 
-void Write(const std::string& path, const std::string& text) {
-  common::WriteFileAtomic(path, text);
-}
+void Write(const std::string& path, const std::string& text) { common::WriteFileAtomic(path, text); }
 
 std::string Escape(const std::string& s) {
   std::string o;
@@ -76,7 +74,8 @@ std::string PlotTrajectories(const std::vector<TrialResult>& trials, const std::
   int blocks = 0;
   for (const auto& r : trials) {
     if (r.trajectory.empty()) continue;
-    for (const auto& p : r.trajectory) d << p[0] << " " << p[1] << " " << p[2] << " " << p[3] << " " << r.episode << "\n";
+    for (const auto& p : r.trajectory)
+      d << p[0] << " " << p[1] << " " << p[2] << " " << p[3] << " " << r.episode << "\n";
     d << "\n\n";
     ++blocks;
   }
@@ -88,7 +87,8 @@ std::string PlotTrajectories(const std::vector<TrialResult>& trials, const std::
     << "set title \"top view\"\nset xlabel \"x [m] (east)\"\nset ylabel \"y [m] (north)\"\nset size ratio -1\n"
     << "plot \"" << Escape(dat) << "\" using 2:3:5 with lines lc palette notitle, "
     << "\"< echo 0 0\" using 1:2 with points pt 7 ps 2 lc rgb \"black\" title \"pad\"\n"
-    << "set title \"side view\"\nset xlabel \"x [m] (east)\"\nset ylabel \"height above the pad [m]\"\nset size noratio\n"
+    << "set title \"side view\"\nset xlabel \"x [m] (east)\"\nset ylabel \"height above the pad [m]\"\nset size "
+       "noratio\n"
     << "plot \"" << Escape(dat) << "\" using 2:4:5 with lines lc palette notitle, "
     << "\"< echo 0 0\" using 1:2 with points pt 7 ps 2 lc rgb \"black\" title \"pad\"\n"
     << "unset multiplot\n";

@@ -58,8 +58,7 @@ void SavePolicy(const Policy& p, const std::string& path) {
     o << "base_pilot: " << BasePilotName(p.base.pilot) << "\nresidual_scale: " << scale << "\n";
   }
   o << "inputs: " << p.actor.inputs() << "\noutputs: " << p.actor.outputs() << "\n"
-    << "normalisation:\n  mean: " << FloatList(p.obs_mean) << "\n  scale: " << FloatList(p.obs_scale)
-    << "\n  clip: ";
+    << "normalisation:\n  mean: " << FloatList(p.obs_mean) << "\n  scale: " << FloatList(p.obs_scale) << "\n  clip: ";
   std::string clip;
   AppendFloat(&clip, p.obs_clip);
   o << clip << "\nactor:\n";

@@ -8,9 +8,9 @@
 
 #include <Eigen/Core>
 
+#include "guidance/handoff.h"
 #include "guidance/pilot.h"
 #include "learning/env.h"
-#include "guidance/handoff.h"
 #include "learning/mlp.h"
 
 namespace alight::learning {
@@ -22,8 +22,8 @@ struct Policy {
   Eigen::VectorXf obs_mean, obs_scale;                    ///< x_n = clip((x - mean) / scale, +-obs_clip)
   float obs_clip = 5.0f;
   // Provenance.
-  std::string config_yaml;              ///< DescribeConfig of the run
-  std::vector<std::string> scenarios;   ///< what it was trained on
+  std::string config_yaml;             ///< DescribeConfig of the run
+  std::vector<std::string> scenarios;  ///< what it was trained on
   long long episodes = 0;
   std::uint64_t seed = 0;
   std::string revision = "unknown";

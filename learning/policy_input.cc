@@ -50,7 +50,8 @@ Eigen::Matrix<double, 13, 1> ExtendedVector(const engine::Observation& o, const 
   return x;
 }
 
-Eigen::VectorXf ObservationVector(const engine::Observation& o, ObservationKind resolved, const engine::EpisodeSpec& task) {
+Eigen::VectorXf ObservationVector(const engine::Observation& o, ObservationKind resolved,
+                                  const engine::EpisodeSpec& task) {
   if (resolved == ObservationKind::kExtended) return ExtendedVector(o, task).cast<float>();
   return PaperVector(o, task).cast<float>();
 }

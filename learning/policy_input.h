@@ -10,17 +10,19 @@
 #include <Eigen/Core>
 
 #include "common/enum_names.h"
-#include "guidance/pilot.h"
 #include "engine/scenario.h"
 #include "guidance/pad_estimator.h"
+#include "guidance/pilot.h"
 
 namespace alight::learning {
 
 /// Which observation vector the pilot sees: kScenario is the scenario's task.observation.
 enum class ObservationKind { kScenario, kPaper, kExtended, kEstimated };
-inline constexpr auto kObservationKindNames = std::to_array<common::EnumName<ObservationKind>>(
-    {{ObservationKind::kScenario, "scenario"}, {ObservationKind::kPaper, "paper"},
-     {ObservationKind::kExtended, "extended"}, {ObservationKind::kEstimated, "estimated"}});
+inline constexpr auto kObservationKindNames =
+    std::to_array<common::EnumName<ObservationKind>>({{ObservationKind::kScenario, "scenario"},
+                                                      {ObservationKind::kPaper, "paper"},
+                                                      {ObservationKind::kExtended, "extended"},
+                                                      {ObservationKind::kEstimated, "estimated"}});
 /// By kObservationKindNames; throws common::InputError "observation (NAME) must be scenario, paper, ..."
 ObservationKind ObservationKindFromName(const std::string& name);
 std::string ObservationKindName(ObservationKind kind);
@@ -35,7 +37,8 @@ Eigen::Matrix<double, 9, 1> PaperVector(const engine::Observation& o, const engi
 /// [1/s, clipped to [-1, 1]], then the pilot's previous normalised action (roll, pitch).
 Eigen::Matrix<double, 13, 1> ExtendedVector(const engine::Observation& o, const engine::EpisodeSpec& task);
 /// The observation vector of a stateless `kind` (paper or extended) as floats.
-Eigen::VectorXf ObservationVector(const engine::Observation& o, ObservationKind resolved, const engine::EpisodeSpec& task);
+Eigen::VectorXf ObservationVector(const engine::Observation& o, ObservationKind resolved,
+                                  const engine::EpisodeSpec& task);
 
 /// What the actor's output is added to (residual policy learning: Silver et al. 2018, Johannink et
 /// al. 2019): nothing, or the PID baseline's command for the same observation.
@@ -73,7 +76,7 @@ class PolicyInput {
 
  private:
   ObservationKind kind_;
-  engine::EpisodeSpec task_;  // the normalisation scales of eq. 9
+  engine::EpisodeSpec task_;                             // the normalisation scales of eq. 9
   static constexpr double kRelativeVelocityScale = 2.0;  // [m/s]: a matched deck moves within this
   std::unique_ptr<guidance::PadEstimator> pad_;
   std::unique_ptr<guidance::Pilot> pid_;

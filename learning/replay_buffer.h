@@ -16,8 +16,14 @@ class ReplayBuffer {
  public:
   ReplayBuffer() = default;
   ReplayBuffer(int capacity, int obs_size, int act_size)
-      : capacity_(capacity), obs_(obs_size), act_(act_size), s_(obs_size, capacity), a_(act_size, capacity),
-        r_(capacity), s2_(obs_size, capacity), d_(capacity) {}
+      : capacity_(capacity),
+        obs_(obs_size),
+        act_(act_size),
+        s_(obs_size, capacity),
+        a_(act_size, capacity),
+        r_(capacity),
+        s2_(obs_size, capacity),
+        d_(capacity) {}
 
   void Add(const Eigen::VectorXf& s, const Eigen::VectorXf& a, float r, const Eigen::VectorXf& s2, bool terminal) {
     s_.col(next_) = s;
@@ -124,8 +130,12 @@ class Normaliser {
  public:
   Normaliser() = default;
   explicit Normaliser(int n, float clip = 5.0f)
-      : clip_(clip), count_(0), mean_d_(Eigen::VectorXd::Zero(n)), m2_(Eigen::VectorXd::Zero(n)),
-        mean_(Eigen::VectorXf::Zero(n)), scale_(Eigen::VectorXf::Ones(n)) {}
+      : clip_(clip),
+        count_(0),
+        mean_d_(Eigen::VectorXd::Zero(n)),
+        m2_(Eigen::VectorXd::Zero(n)),
+        mean_(Eigen::VectorXf::Zero(n)),
+        scale_(Eigen::VectorXf::Ones(n)) {}
 
   void Update(const Eigen::VectorXf& x) {
     ++count_;

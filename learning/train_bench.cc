@@ -4,8 +4,8 @@
 #include <chrono>
 #include <filesystem>
 
-#include "learning/agent.h"
 #include "guidance/baselines.h"
+#include "learning/agent.h"
 #include "learning/policy_file.h"
 
 namespace alight::learning {
@@ -69,7 +69,9 @@ TrainBenchResult RunTrainBench(const std::vector<TrainBenchTask>& tasks, const s
     const PilotFactory learned = [policy](const engine::Scenario& s, int) {
       return std::make_unique<PolicyPilot>(policy, s, "learned");
     };
-    const PilotFactory pid = [](const engine::Scenario& s, int) { return std::make_unique<guidance::PidGuidancePilot>(s); };
+    const PilotFactory pid = [](const engine::Scenario& s, int) {
+      return std::make_unique<guidance::PidGuidancePilot>(s);
+    };
     row.learned = Summarise(Evaluate(task.scenario, learned, eo));
     row.pid = Summarise(Evaluate(task.scenario, pid, eo));
     row.eval_episodes = eval_episodes;

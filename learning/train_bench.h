@@ -13,10 +13,10 @@
 namespace alight::learning {
 
 struct TrainBenchTask {
-  std::string name;         ///< "paper" or "truck"
-  std::string scenario;     ///< the scenario file
-  int episodes = 0;         ///< training episodes (the run stops earlier at the budget)
-  double budget_s = 0.0;    ///< [s] wall-clock budget for training
+  std::string name;             ///< "paper" or "truck"
+  std::string scenario;         ///< the scenario file
+  int episodes = 0;             ///< training episodes (the run stops earlier at the budget)
+  double budget_s = 0.0;        ///< [s] wall-clock budget for training
   double target_success = 0.0;  ///< the issue's target on 200 held-out episodes
 };
 
@@ -25,8 +25,8 @@ std::vector<TrainBenchTask> TrainBenchTasks(const std::string& source_dir);
 
 struct TrainBenchRow {
   TrainBenchTask task;
-  TrainResult train;           ///< wall time, steps, updates and where the time went
-  EvalSummary learned, pid;    ///< on the same held-out episodes
+  TrainResult train;         ///< wall time, steps, updates and where the time went
+  EvalSummary learned, pid;  ///< on the same held-out episodes
   int eval_episodes = 0;
 };
 

@@ -113,55 +113,91 @@ TrainConfig ParseConfig(const std::string& text, const std::string& source, cons
     const std::string key = kv.first.as<std::string>();
     const YAML::Node& v = kv.second;
     try {
-      if (key == "preset") c.preset = v.as<std::string>();
+      if (key == "preset")
+        c.preset = v.as<std::string>();
       else if (key == "algo") {
         const auto a = v.as<std::string>();
         const auto algo = common::FromName(kAlgoNames, a);
         if (!algo) Fail(key, a, "must be " + common::AllowedNames(kAlgoNames));
         c.algo = *algo;
-      } else if (key == "actor_hidden") c.actor_hidden = v.as<std::vector<int>>();
-      else if (key == "critic_hidden") c.critic_hidden = v.as<std::vector<int>>();
-      else if (key == "critic_split_state") c.critic_split_state = v.as<int>();
-      else if (key == "actor_lr") c.actor_lr = v.as<float>();
-      else if (key == "critic_lr") c.critic_lr = v.as<float>();
-      else if (key == "adam_beta1") c.adam_beta1 = v.as<float>();
-      else if (key == "adam_beta2") c.adam_beta2 = v.as<float>();
-      else if (key == "adam_eps") c.adam_eps = v.as<float>();
-      else if (key == "gamma") c.gamma = v.as<float>();
-      else if (key == "tau") c.tau = v.as<float>();
-      else if (key == "batch") c.batch = v.as<int>();
-      else if (key == "buffer_capacity") c.buffer_capacity = v.as<int>();
-      else if (key == "start_steps") c.start_steps = v.as<int>();
-      else if (key == "update_after") c.update_after = v.as<int>();
-      else if (key == "updates_per_step") c.updates_per_step = v.as<float>();
-      else if (key == "policy_delay") c.policy_delay = v.as<int>();
-      else if (key == "target_noise") c.target_noise = v.as<float>();
-      else if (key == "target_noise_clip") c.target_noise_clip = v.as<float>();
+      } else if (key == "actor_hidden")
+        c.actor_hidden = v.as<std::vector<int>>();
+      else if (key == "critic_hidden")
+        c.critic_hidden = v.as<std::vector<int>>();
+      else if (key == "critic_split_state")
+        c.critic_split_state = v.as<int>();
+      else if (key == "actor_lr")
+        c.actor_lr = v.as<float>();
+      else if (key == "critic_lr")
+        c.critic_lr = v.as<float>();
+      else if (key == "adam_beta1")
+        c.adam_beta1 = v.as<float>();
+      else if (key == "adam_beta2")
+        c.adam_beta2 = v.as<float>();
+      else if (key == "adam_eps")
+        c.adam_eps = v.as<float>();
+      else if (key == "gamma")
+        c.gamma = v.as<float>();
+      else if (key == "tau")
+        c.tau = v.as<float>();
+      else if (key == "batch")
+        c.batch = v.as<int>();
+      else if (key == "buffer_capacity")
+        c.buffer_capacity = v.as<int>();
+      else if (key == "start_steps")
+        c.start_steps = v.as<int>();
+      else if (key == "update_after")
+        c.update_after = v.as<int>();
+      else if (key == "updates_per_step")
+        c.updates_per_step = v.as<float>();
+      else if (key == "policy_delay")
+        c.policy_delay = v.as<int>();
+      else if (key == "target_noise")
+        c.target_noise = v.as<float>();
+      else if (key == "target_noise_clip")
+        c.target_noise_clip = v.as<float>();
       else if (key == "exploration") {
         const auto e = v.as<std::string>();
         const auto exploration = common::FromName(kExplorationNames, e);
         if (!exploration) Fail(key, e, "must be " + common::AllowedNames(kExplorationNames));
         c.exploration = *exploration;
-      } else if (key == "exploration_sigma") c.exploration_sigma = v.as<float>();
-      else if (key == "ou_theta") c.ou_theta = v.as<float>();
-      else if (key == "running_normalisation") c.running_normalisation = v.as<bool>();
-      else if (key == "observation") c.observation = v.as<std::string>();
-      else if (key == "base_pilot") c.base_pilot = v.as<std::string>();
-      else if (key == "residual_scale") c.residual_scale = v.as<float>();
-      else if (key == "actor_burn_in") c.actor_burn_in = v.as<int>();
-      else if (key == "demo_episodes") c.demo_episodes = v.as<int>();
-      else if (key == "bc_alpha") c.bc_alpha = v.as<float>();
-      else if (key == "lost_penalty") c.lost_penalty = v.as<float>();
-      else if (key == "n_step") c.n_step = v.as<int>();
-      else if (key == "episodes") c.episodes = v.as<int>();
-      else if (key == "envs") c.envs = v.as<int>();
-      else if (key == "seed") c.seed = v.as<std::uint64_t>();
-      else if (key == "checkpoint_every") c.checkpoint_every = v.as<int>();
-      else if (key == "validate_episodes") c.validate_episodes = v.as<int>();
-      else throw common::InputError(source + ": training config: unknown key '" + key + "'");
+      } else if (key == "exploration_sigma")
+        c.exploration_sigma = v.as<float>();
+      else if (key == "ou_theta")
+        c.ou_theta = v.as<float>();
+      else if (key == "running_normalisation")
+        c.running_normalisation = v.as<bool>();
+      else if (key == "observation")
+        c.observation = v.as<std::string>();
+      else if (key == "base_pilot")
+        c.base_pilot = v.as<std::string>();
+      else if (key == "residual_scale")
+        c.residual_scale = v.as<float>();
+      else if (key == "actor_burn_in")
+        c.actor_burn_in = v.as<int>();
+      else if (key == "demo_episodes")
+        c.demo_episodes = v.as<int>();
+      else if (key == "bc_alpha")
+        c.bc_alpha = v.as<float>();
+      else if (key == "lost_penalty")
+        c.lost_penalty = v.as<float>();
+      else if (key == "n_step")
+        c.n_step = v.as<int>();
+      else if (key == "episodes")
+        c.episodes = v.as<int>();
+      else if (key == "envs")
+        c.envs = v.as<int>();
+      else if (key == "seed")
+        c.seed = v.as<std::uint64_t>();
+      else if (key == "checkpoint_every")
+        c.checkpoint_every = v.as<int>();
+      else if (key == "validate_episodes")
+        c.validate_episodes = v.as<int>();
+      else
+        throw common::InputError(source + ": training config: unknown key '" + key + "'");
     } catch (const YAML::Exception&) {
-      throw common::InputError(source + ":" + std::to_string(v.Mark().line + 1) + ": " + key + " (" +
-                               YAML::Dump(v) + ") has the wrong type");
+      throw common::InputError(source + ":" + std::to_string(v.Mark().line + 1) + ": " + key + " (" + YAML::Dump(v) +
+                               ") has the wrong type");
     }
   }
   return c;

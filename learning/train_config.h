@@ -35,12 +35,12 @@ struct TrainConfig {
   /// Eq. (11) is negative near the image edges, so without it ending the episode by losing the pad
   /// is worth more to the learner than staying near an edge (docs/training.md).
   float lost_penalty = 0.0f;
-  float tau = 0.005f;           ///< target network soft update
+  float tau = 0.005f;  ///< target network soft update
   int batch = 128;
   int buffer_capacity = 400000;
-  int start_steps = 0;          ///< uniform random actions before the policy acts
-  int demo_episodes = 0;        ///< the first episodes are flown by the PID baseline (demonstrations)
-  int update_after = 2000;      ///< transitions in the buffer before the first update
+  int start_steps = 0;            ///< uniform random actions before the policy acts
+  int demo_episodes = 0;          ///< the first episodes are flown by the PID baseline (demonstrations)
+  int update_after = 2000;        ///< transitions in the buffer before the first update
   float updates_per_step = 0.5f;  ///< gradient steps per environment step
   /// Gradient steps that train only the critics before the actor learns (the burn-in of residual
   /// policy learning, Silver et al. 2018: a good initial actor is not spoiled by an untrained critic).
@@ -65,9 +65,9 @@ struct TrainConfig {
   /// With a base pilot: the command is base + residual_scale * the actor's output, in (0, 1].
   float residual_scale = 1.0f;
   int episodes = 1000;
-  int envs = 8;                  ///< environments stepped together (results depend on this, not on threads)
+  int envs = 8;  ///< environments stepped together (results depend on this, not on threads)
   std::uint64_t seed = 1;
-  int checkpoint_every = 50;     ///< [episodes]
+  int checkpoint_every = 50;  ///< [episodes]
   /// Episodes (per scenario file) on validation seeds flown by the deterministic policy at every
   /// checkpoint; the best so far is policy.yaml (0: no validation, policy.yaml is the latest).
   int validate_episodes = 16;

@@ -16,9 +16,9 @@
 
 #include "common/atomic_file.h"
 #include "common/csv.h"
-#include "engine/flight_log.h"
 #include "common/input_error.h"
 #include "common/seeds.h"
+#include "engine/flight_log.h"
 #include "learning/agent.h"
 #include "learning/checkpoint.h"
 #include "learning/env_pool.h"
@@ -84,7 +84,9 @@ void VisitForWriting(const EpisodeRecord& r, Archive* a) {
 class FieldCounter {
  public:
   template <typename T>
-  void Visit(const char* /*name*/, T* /*value*/) { ++count_; }
+  void Visit(const char* /*name*/, T* /*value*/) {
+    ++count_;
+  }
   size_t count() const { return count_; }
 
  private:
@@ -136,8 +138,7 @@ class CsvRowWriter {
 class CsvRowReader {
  public:
   /// `fields`: at least as many as the record has (ReadMetrics checks); `where`: "path:line" for messages.
-  CsvRowReader(const std::vector<std::string>& fields, std::string where)
-      : fields_(fields), where_(std::move(where)) {}
+  CsvRowReader(const std::vector<std::string>& fields, std::string where) : fields_(fields), where_(std::move(where)) {}
 
   template <typename T>
   void Visit(const char* /*name*/, T* v) {
@@ -194,7 +195,7 @@ struct RunState {
   long long round = 0;
   long long env_steps = 0;
   double update_credit = 0.0;
-  double wall_s = 0.0;  // across resumes
+  double wall_s = 0.0;                            // across resumes
   double best_success = -1.0, best_return = 0.0;  // validation of the best policy so far
   std::vector<EpisodeRecord> records;
 };
@@ -504,8 +505,7 @@ void Trainer::Explore(bool random, bool demo) {
     if (random && !demo) {
       for (int k = 0; k < kActSize; ++k) a[k] = static_cast<float>(noise_rng_[i].Uniform(-1.0, 1.0));
     } else if (config_.exploration == Exploration::kGaussian) {
-      for (int k = 0; k < kActSize; ++k)
-        a[k] += config_.exploration_sigma * static_cast<float>(noise_rng_[i].Normal());
+      for (int k = 0; k < kActSize; ++k) a[k] += config_.exploration_sigma * static_cast<float>(noise_rng_[i].Normal());
     } else {
       for (int k = 0; k < kActSize; ++k) {
         ou_[i][k] +=
@@ -581,8 +581,7 @@ void Trainer::RecordRound() {
 /// At the end, every checkpoint_every episodes and when the wall time is up.
 bool Trainer::CheckpointDue() const {
   const long long done = EpisodesDone();
-  return Finished() || (done / config_.checkpoint_every) != ((done - envs_) / config_.checkpoint_every) ||
-         OutOfTime();
+  return Finished() || (done / config_.checkpoint_every) != ((done - envs_) / config_.checkpoint_every) || OutOfTime();
 }
 
 /// Saves last.yaml, policy.yaml (when the best so far), checkpoint.bin and metrics.csv; returns the

@@ -19,8 +19,8 @@ struct TrainOptions {
   /// A policy file whose actor (and normalisation) start the run (fine-tuning, a curriculum); the
   /// critics start fresh. Ignored on --resume (the checkpoint has everything).
   std::string init_policy;
-  int threads = 2;                     ///< environment threads (results do not depend on it)
-  std::string revision = "unknown";    ///< the source revision, written in every metrics file
+  int threads = 2;                   ///< environment threads (results do not depend on it)
+  std::string revision = "unknown";  ///< the source revision, written in every metrics file
   /// Stop (with a checkpoint) after this much wall time [s] (0: no limit); the run can be resumed.
   double max_wall_seconds = 0.0;
   /// Progress lines (every few seconds); nullptr: silent.
@@ -49,26 +49,26 @@ struct EpisodeRecord {
 
   long long episode = 0;
   int scenario = 0;
-  double episode_return = 0.0;  ///< sum of eq. (11) rewards
-  int steps = 0;                ///< pilot steps
-  std::string end;              ///< engine::EndReasonName
-  bool success = false;         ///< touchdown success (docs/training.md)
+  double episode_return = 0.0;       ///< sum of eq. (11) rewards
+  int steps = 0;                     ///< pilot steps
+  std::string end;                   ///< engine::EndReasonName
+  bool success = false;              ///< touchdown success (docs/training.md)
   double touchdown_distance = -1.0;  ///< [m], -1 when no touchdown
-  long long env_steps = 0;      ///< pilot steps of all environments so far
-  long long updates = 0;        ///< gradient steps so far
-  double wall_s = 0.0;          ///< [s] training wall time so far (across resumes)
-  float critic_loss = 0.0f;     ///< mean over this round's updates
+  long long env_steps = 0;           ///< pilot steps of all environments so far
+  long long updates = 0;             ///< gradient steps so far
+  double wall_s = 0.0;               ///< [s] training wall time so far (across resumes)
+  float critic_loss = 0.0f;          ///< mean over this round's updates
 };
 
 struct TrainResult {
   std::vector<EpisodeRecord> episodes;  ///< every episode, including those before a resume
   double wall_s = 0.0;
-  double env_seconds = 0.0;     ///< [s] wall time stepping environments (this process)
-  double update_seconds = 0.0;  ///< [s] wall time in gradient steps (this process)
-  double act_seconds = 0.0;     ///< [s] wall time choosing actions (this process)
+  double env_seconds = 0.0;       ///< [s] wall time stepping environments (this process)
+  double update_seconds = 0.0;    ///< [s] wall time in gradient steps (this process)
+  double act_seconds = 0.0;       ///< [s] wall time choosing actions (this process)
   double validate_seconds = 0.0;  ///< [s] wall time validating checkpoints (this process)
   long long env_steps = 0, updates = 0;
-  bool finished = false;        ///< all episodes done (false: stopped by max_wall_seconds)
+  bool finished = false;  ///< all episodes done (false: stopped by max_wall_seconds)
   std::string policy_path;
 };
 

@@ -62,9 +62,9 @@ class Header {
     if (name.empty()) return -1;
     auto it = index_.find(name);
     if (it == index_.end())
-      throw common::InputError(source_ + ":1: column '" + name + "' (from " + key +
-                               ") is not in the header (columns: " +
-                               (all_.size() > 300 ? all_.substr(0, 300) + ", ..." : all_) + ")");
+      throw common::InputError(
+          source_ + ":1: column '" + name + "' (from " + key +
+          ") is not in the header (columns: " + (all_.size() > 300 ? all_.substr(0, 300) + ", ..." : all_) + ")");
     return it->second;
   }
   // -1 when absent, without an error.
@@ -156,7 +156,8 @@ Columns FindColumns(const Header& h, const LogConfig& config, const std::string&
   c.w = FindAll(h, m.rates, "log.columns.rates", false);
   c.a = FindAll(h, m.acc, "log.columns.acc", opt);
   if (c.q[0] < 0 && c.e[0] < 0)
-    throw common::InputError(source + ":1: attitude (no quaternion or euler columns) is required: set "
+    throw common::InputError(source +
+                             ":1: attitude (no quaternion or euler columns) is required: set "
                              "log.columns.quaternion or log.columns.euler");
   if (c.w[0] < 0)
     throw common::InputError(source + ":1: body rates (no rates columns) are required: set log.columns.rates");
@@ -167,7 +168,8 @@ Columns FindColumns(const Header& h, const LogConfig& config, const std::string&
   for (size_t i = 0; i < cmd_names.size(); ++i)
     c.cmd.push_back(h.Find(cmd_names[i], "log.columns.command[" + std::to_string(i) + "]"));
   if (c.rpm.empty() && c.cmd.empty())
-    throw common::InputError(source + ":1: motor columns (no rpm_N or rpm_cmd_N) are required: set log.columns.rpm "
+    throw common::InputError(source +
+                             ":1: motor columns (no rpm_N or rpm_cmd_N) are required: set log.columns.rpm "
                              "or log.columns.command");
   if (!c.rpm.empty() && !c.cmd.empty() && c.rpm.size() != c.cmd.size())
     throw common::InputError(source + ":1: motor columns (" + std::to_string(c.rpm.size()) + " rpm, " +

@@ -5,8 +5,8 @@
 #include <string>
 #include <string_view>
 
-#include "logs/log_config.h"
 #include "logs/flight_data.h"
+#include "logs/log_config.h"
 
 namespace alight::logs {
 

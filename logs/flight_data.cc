@@ -18,8 +18,7 @@ void CheckRotors(const FlightData& d, const std::vector<Eigen::VectorXd>& channe
   for (size_t i = 0; i < channel.size(); ++i)
     if (channel[i].size() != d.rotors)
       throw std::runtime_error(d.source + ": channel " + name + " sample " + std::to_string(i) + " has " +
-                               std::to_string(channel[i].size()) + " values, rotors is " +
-                               std::to_string(d.rotors));
+                               std::to_string(channel[i].size()) + " values, rotors is " + std::to_string(d.rotors));
 }
 
 }  // namespace

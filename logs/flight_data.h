@@ -21,19 +21,19 @@ enum class CommandKind {
 /// entry per sample. Readers resample other topics onto `t` (linear, quaternions by slerp) and mark
 /// samples they could not fill as NaN.
 struct FlightData {
-  std::string source;                 ///< the file it came from (for messages)
-  int rotors = 0;                     ///< motor count (0 when no motor channel)
-  std::vector<double> t;              ///< [s] from the start of the log
-  std::vector<Eigen::Vector3d> p_W;   ///< [m] position
-  std::vector<Eigen::Vector3d> v_W;   ///< [m/s] velocity
+  std::string source;                    ///< the file it came from (for messages)
+  int rotors = 0;                        ///< motor count (0 when no motor channel)
+  std::vector<double> t;                 ///< [s] from the start of the log
+  std::vector<Eigen::Vector3d> p_W;      ///< [m] position
+  std::vector<Eigen::Vector3d> v_W;      ///< [m/s] velocity
   std::vector<Eigen::Quaterniond> q_WB;  ///< attitude, rotates B into W
-  std::vector<Eigen::Vector3d> w_B;   ///< [rad/s] body rates p, q, r
-  std::vector<Eigen::Vector3d> acc_B; ///< [m/s^2] specific force in B (what an accelerometer measures)
-  std::vector<Eigen::VectorXd> rpm;   ///< [rpm] measured rotor speeds (e.g. esc_status), `rotors` each
+  std::vector<Eigen::Vector3d> w_B;      ///< [rad/s] body rates p, q, r
+  std::vector<Eigen::Vector3d> acc_B;    ///< [m/s^2] specific force in B (what an accelerometer measures)
+  std::vector<Eigen::VectorXd> rpm;      ///< [rpm] measured rotor speeds (e.g. esc_status), `rotors` each
   CommandKind command_kind = CommandKind::kNone;
   std::vector<Eigen::VectorXd> command;  ///< motor commands, `rotors` each, in the unit of command_kind
-  std::vector<double> battery_v;      ///< [V] battery voltage
-  std::vector<bool> armed;            ///< vehicle armed / motors enabled (empty: unknown, assume armed)
+  std::vector<double> battery_v;         ///< [V] battery voltage
+  std::vector<bool> armed;               ///< vehicle armed / motors enabled (empty: unknown, assume armed)
 
   size_t size() const { return t.size(); }
   double duration() const { return t.empty() ? 0.0 : t.back() - t.front(); }

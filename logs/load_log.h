@@ -4,8 +4,8 @@
 #include <string>
 #include <vector>
 
-#include "logs/log_config.h"
 #include "logs/flight_data.h"
+#include "logs/log_config.h"
 
 namespace alight::logs {
 

@@ -16,14 +16,15 @@ std::optional<common::FieldError> Validate(const LogConfig& c) {
   for (size_t i = 0; i < order.size(); ++i) {
     if (order[i] < 1 || order[i] > static_cast<int>(order.size()))
       return common::FieldError{"rotor_order[" + std::to_string(i) + "]", std::to_string(order[i]),
-                        "must be in [1, " + std::to_string(order.size()) + "]"};
+                                "must be in [1, " + std::to_string(order.size()) + "]"};
     for (size_t j = 0; j < i; ++j)
       if (order[j] == order[i])
         return common::FieldError{"rotor_order[" + std::to_string(i) + "]", std::to_string(order[i]),
-                          "appears twice (each rotor once)"};
+                                  "appears twice (each rotor once)"};
   }
   if (c.units.frame == LogFrame::kNedFrd && c.columns.quaternion[0].empty())
-    return common::FieldError{"columns.quaternion", "empty", "is required with frame ned_frd (Euler angles are read in alight's Z-X-Y order only)"};
+    return common::FieldError{"columns.quaternion", "empty",
+                              "is required with frame ned_frd (Euler angles are read in alight's Z-X-Y order only)"};
   return std::nullopt;
 }
 

@@ -28,14 +28,14 @@ struct ColumnMap {
   std::array<std::string, 3> position{"x", "y", "z"};
   std::array<std::string, 3> velocity{"vx", "vy", "vz"};
   std::array<std::string, 4> quaternion{"qw", "qx", "qy", "qz"};  ///< (w, x, y, z), B into W
-  std::array<std::string, 3> euler{};   ///< roll, pitch, yaw; used when quaternion is empty (kEnuFlu only)
+  std::array<std::string, 3> euler{};  ///< roll, pitch, yaw; used when quaternion is empty (kEnuFlu only)
   std::array<std::string, 3> rates{"p", "q", "r"};
   std::array<std::string, 3> acc{"acc_x", "acc_y", "acc_z"};  ///< specific force in B; optional
   std::vector<std::string> rpm;      ///< measured rotor speeds; empty: rpm_1..rpm_N when present
   std::vector<std::string> command;  ///< motor commands; empty: rpm_cmd_1..rpm_cmd_N when present
   std::string battery_v;             ///< optional
   std::string armed;                 ///< optional; non-zero = armed
-  bool defaults = true;  ///< the alight layout: acc, rpm and command columns are optional, found by name
+  bool defaults = true;              ///< the alight layout: acc, rpm and command columns are optional, found by name
 };
 
 /// Units and conventions of the columns.

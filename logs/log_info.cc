@@ -8,9 +8,9 @@
 #include <fstream>
 #include <set>
 
-#include "logs/ulog_flight_data.h"
 #include "common/csv.h"
 #include "common/input_error.h"
+#include "logs/ulog_flight_data.h"
 
 namespace alight::logs {
 namespace {
@@ -22,9 +22,12 @@ template <typename V>
 size_t CountFinite(const std::vector<V>& v) {
   size_t n = 0;
   for (const V& x : v) {
-    if constexpr (std::is_same_v<V, double>) n += std::isfinite(x);
-    else if constexpr (std::is_same_v<V, Eigen::Quaterniond>) n += x.coeffs().allFinite();
-    else n += x.array().isFinite().any();
+    if constexpr (std::is_same_v<V, double>)
+      n += std::isfinite(x);
+    else if constexpr (std::is_same_v<V, Eigen::Quaterniond>)
+      n += x.coeffs().allFinite();
+    else
+      n += x.array().isFinite().any();
   }
   return n;
 }
@@ -45,16 +48,26 @@ std::vector<std::string> Usable(const LogSummary& s) {
   const auto has = [&](const char* c) { return have.count(c) > 0; };
   std::vector<std::string> out;
   const bool motors = has("command") || has("rpm");
-  if (has("rpm") && has("command")) out.push_back("motor lag (motor_gain): rpm against command");
-  else if (has("command")) out.push_back("motor lag (motor_gain): no rpm, so the fit has commands only (lag seen through the body rates)");
-  else out.push_back("motor lag (motor_gain): not possible (no motor commands)");
-  if (motors && has("acc_B")) out.push_back("thrust (k_thrust, mass): specific force acc_B against the motors");
-  else if (motors && has("v_W")) out.push_back("thrust (k_thrust, mass): from v_W (no accelerometer)");
-  else out.push_back("thrust (k_thrust, mass): not possible (needs motors and acc_B or v_W)");
-  if (motors && has("w_B")) out.push_back("moments (inertia, k_moment, arm): body rates w_B against the motors");
-  else out.push_back("moments (inertia, k_moment, arm): not possible (needs motors and w_B)");
-  if (has("v_W") && has("q_WB")) out.push_back("drag: v_W with q_WB");
-  else out.push_back("drag: not possible (needs v_W and q_WB)");
+  if (has("rpm") && has("command"))
+    out.push_back("motor lag (motor_gain): rpm against command");
+  else if (has("command"))
+    out.push_back("motor lag (motor_gain): no rpm, so the fit has commands only (lag seen through the body rates)");
+  else
+    out.push_back("motor lag (motor_gain): not possible (no motor commands)");
+  if (motors && has("acc_B"))
+    out.push_back("thrust (k_thrust, mass): specific force acc_B against the motors");
+  else if (motors && has("v_W"))
+    out.push_back("thrust (k_thrust, mass): from v_W (no accelerometer)");
+  else
+    out.push_back("thrust (k_thrust, mass): not possible (needs motors and acc_B or v_W)");
+  if (motors && has("w_B"))
+    out.push_back("moments (inertia, k_moment, arm): body rates w_B against the motors");
+  else
+    out.push_back("moments (inertia, k_moment, arm): not possible (needs motors and w_B)");
+  if (has("v_W") && has("q_WB"))
+    out.push_back("drag: v_W with q_WB");
+  else
+    out.push_back("drag: not possible (needs v_W and q_WB)");
   if (!has("battery_v")) out.push_back("battery: no voltage (thrust sag with battery voltage not modelled)");
   if (!has("armed")) out.push_back("armed: unknown (every sample taken as armed)");
   return out;
@@ -72,8 +85,10 @@ void ChannelsFromFlightData(const FlightData& d, const std::vector<std::string>&
       // The source's own rate when the note gives it, else the rate of the samples that are filled.
       const size_t hz = c.source.find(" Hz)");
       const size_t comma = c.source.rfind(", ", hz);
-      if (hz != std::string::npos && comma != std::string::npos) c.rate_hz = std::atof(c.source.c_str() + comma + 2);
-      else if (span > 0) c.rate_hz = finite / span;
+      if (hz != std::string::npos && comma != std::string::npos)
+        c.rate_hz = std::atof(c.source.c_str() + comma + 2);
+      else if (span > 0)
+        c.rate_hz = finite / span;
     }
     s->channels.push_back(c);
   };
@@ -178,8 +193,10 @@ LogSummary SummariseCsvLog(const std::string& path) {
   while (cols.count("rpm_" + std::to_string(rpm + 1))) ++rpm;
   while (cols.count("rpm_cmd_" + std::to_string(rpm_cmd + 1))) ++rpm_cmd;
   s.rotors = std::max(rpm, rpm_cmd);
-  s.channels.push_back({"rpm", rpm > 0, rpm ? "rpm_1..rpm_" + std::to_string(rpm) : "missing (rpm_1..)", rpm ? rate : 0});
-  s.channels.push_back({"command", rpm_cmd > 0, rpm_cmd ? "rpm_cmd_1..rpm_cmd_" + std::to_string(rpm_cmd) + " [rpm]" : "missing (rpm_cmd_1..)",
+  s.channels.push_back(
+      {"rpm", rpm > 0, rpm ? "rpm_1..rpm_" + std::to_string(rpm) : "missing (rpm_1..)", rpm ? rate : 0});
+  s.channels.push_back({"command", rpm_cmd > 0,
+                        rpm_cmd ? "rpm_cmd_1..rpm_cmd_" + std::to_string(rpm_cmd) + " [rpm]" : "missing (rpm_cmd_1..)",
                         rpm_cmd ? rate : 0});
   group("battery_v", {"battery_v"});
   group("armed", {"armed"});
@@ -195,7 +212,8 @@ LogSummary SummariseLog(const std::string& path) {
   if (in.gcount() == 7 && std::memcmp(magic, "ULog\x01\x12\x35", 7) == 0) return SummariseUlog(ReadUlogFile(path));
   if (path.size() >= 4 && path.compare(path.size() - 4, 4, ".csv") == 0) return SummariseCsvLog(path);
   if (path.size() >= 4 && path.compare(path.size() - 4, 4, ".ulg") == 0) return SummariseUlog(ReadUlogFile(path));
-  throw common::InputError(path + ": format (neither ULog magic nor a .csv name) must be a PX4 ULog or an alight CSV flight log");
+  throw common::InputError(
+      path + ": format (neither ULog magic nor a .csv name) must be a PX4 ULog or an alight CSV flight log");
 }
 
 std::string FormatLogSummary(const LogSummary& s) {
@@ -223,8 +241,10 @@ std::string FormatLogSummary(const LogSummary& s) {
   }
   out += "what calibration can use:\n";
   for (const auto& c : s.channels) {
-    if (c.present) line("  %-10s yes %8.1f Hz  %s", c.channel.c_str(), c.rate_hz, c.source.c_str());
-    else line("  %-10s no               %s", c.channel.c_str(), c.source.c_str());
+    if (c.present)
+      line("  %-10s yes %8.1f Hz  %s", c.channel.c_str(), c.rate_hz, c.source.c_str());
+    else
+      line("  %-10s no               %s", c.channel.c_str(), c.source.c_str());
   }
   if (s.rotors) line("  rotors     %d", s.rotors);
   // The notes that are not one channel's source (time base, rotor count, why the conversion failed).

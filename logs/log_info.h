@@ -14,23 +14,23 @@ struct LogTopicSummary {
   std::string name;
   int multi_id = 0;
   size_t samples = 0;
-  double rate_hz = 0;   ///< [Hz] samples over the topic's own time span (0 with fewer than 2)
+  double rate_hz = 0;  ///< [Hz] samples over the topic's own time span (0 with fewer than 2)
 };
 
 /// One FlightData channel: where it comes from and how often it is measured.
 struct LogChannelSummary {
   std::string channel;  ///< FlightData's name: t, p_W, v_W, q_WB, w_B, acc_B, rpm, command, battery_v, armed
   bool present = false;
-  std::string source;   ///< topic/field or CSV columns, or why it is missing
-  double rate_hz = 0;   ///< [Hz] of the source (0 when missing)
+  std::string source;  ///< topic/field or CSV columns, or why it is missing
+  double rate_hz = 0;  ///< [Hz] of the source (0 when missing)
 };
 
 /// The summary `alight log info` prints.
 struct LogSummary {
   std::string path;
-  std::string format;          ///< "ulog" or "csv"
-  int version = 0;             ///< ULog version
-  double duration_s = 0;       ///< [s] ULog: last data timestamp minus the start; CSV: last t minus first
+  std::string format;                   ///< "ulog" or "csv"
+  int version = 0;                      ///< ULog version
+  double duration_s = 0;                ///< [s] ULog: last data timestamp minus the start; CSV: last t minus first
   std::vector<LogTopicSummary> topics;  ///< ULog topics (with samples), in file order
   size_t info_keys = 0, info_multiple_keys = 0, parameters = 0, parameter_changes = 0, default_parameters = 0;
   size_t dropouts = 0;

@@ -4,8 +4,8 @@
 #include "logs/ulog.h"
 
 #include <bit>
-#include <charconv>
 #include <cerrno>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -37,10 +37,10 @@ T Load(const std::uint8_t* p) {
 
 std::optional<UlogType> BasicType(std::string_view name) {
   static const std::pair<const char*, UlogType> kTypes[] = {
-      {"int8_t", UlogType::kInt8},   {"uint8_t", UlogType::kUint8},   {"int16_t", UlogType::kInt16},
-      {"uint16_t", UlogType::kUint16}, {"int32_t", UlogType::kInt32}, {"uint32_t", UlogType::kUint32},
-      {"int64_t", UlogType::kInt64}, {"uint64_t", UlogType::kUint64}, {"float", UlogType::kFloat},
-      {"double", UlogType::kDouble}, {"bool", UlogType::kBool},       {"char", UlogType::kChar}};
+      {"int8_t", UlogType::kInt8},     {"uint8_t", UlogType::kUint8},   {"int16_t", UlogType::kInt16},
+      {"uint16_t", UlogType::kUint16}, {"int32_t", UlogType::kInt32},   {"uint32_t", UlogType::kUint32},
+      {"int64_t", UlogType::kInt64},   {"uint64_t", UlogType::kUint64}, {"float", UlogType::kFloat},
+      {"double", UlogType::kDouble},   {"bool", UlogType::kBool},       {"char", UlogType::kChar}};
   for (const auto& [n, t] : kTypes)
     if (name == n) return t;
   return std::nullopt;
@@ -66,12 +66,24 @@ double LoadAsDouble(const std::uint8_t* p, UlogType type) {
 
 std::uint64_t LoadAsU64(const std::uint8_t* p, UlogType type) {
   switch (type) {
-    case UlogType::kUint64: case UlogType::kInt64: return Load<std::uint64_t>(p);
-    case UlogType::kUint32: case UlogType::kInt32: return Load<std::uint32_t>(p);
-    case UlogType::kUint16: case UlogType::kInt16: return Load<std::uint16_t>(p);
-    case UlogType::kUint8: case UlogType::kInt8: case UlogType::kBool: case UlogType::kChar: return *p;
-    case UlogType::kFloat: { const double v = Load<float>(p); return v > 0 && v < 1.8e19 ? static_cast<std::uint64_t>(v) : 0; }
-    case UlogType::kDouble: { const double v = Load<double>(p); return v > 0 && v < 1.8e19 ? static_cast<std::uint64_t>(v) : 0; }
+    case UlogType::kUint64:
+    case UlogType::kInt64: return Load<std::uint64_t>(p);
+    case UlogType::kUint32:
+    case UlogType::kInt32: return Load<std::uint32_t>(p);
+    case UlogType::kUint16:
+    case UlogType::kInt16: return Load<std::uint16_t>(p);
+    case UlogType::kUint8:
+    case UlogType::kInt8:
+    case UlogType::kBool:
+    case UlogType::kChar: return *p;
+    case UlogType::kFloat: {
+      const double v = Load<float>(p);
+      return v > 0 && v < 1.8e19 ? static_cast<std::uint64_t>(v) : 0;
+    }
+    case UlogType::kDouble: {
+      const double v = Load<double>(p);
+      return v > 0 && v < 1.8e19 ? static_cast<std::uint64_t>(v) : 0;
+    }
   }
   return 0;
 }
@@ -95,18 +107,18 @@ std::string TypeChar(std::uint8_t t) {
 
 // One field of a format message: "type[array] name" (views into the file's bytes).
 struct FormatField {
-  std::string_view type;               // without the array suffix
+  std::string_view type;  // without the array suffix
   std::string_view name;
-  int array = 1;                       // 1 also for a plain field (and, as pyulog reads it, for "[0]")
+  int array = 1;  // 1 also for a plain field (and, as pyulog reads it, for "[0]")
   bool is_array = false;
-  std::optional<UlogType> basic;       // the scalar type, or none for a nested type
+  std::optional<UlogType> basic;  // the scalar type, or none for a nested type
 };
 
 // What a data message for one message id needs (kept apart from UlogTopic so the hot path stays small).
 struct IdSlot {
-  int topic = -1;                      // index in Ulog::topics, -1: no subscription
+  int topic = -1;                            // index in Ulog::topics, -1: no subscription
   std::uint32_t min_size = 0, max_size = 0;  // [bytes] sample_size, padded_size
-  std::int32_t ts_offset = -1;         // [bytes] of the timestamp field, -1: none
+  std::int32_t ts_offset = -1;               // [bytes] of the timestamp field, -1: none
   UlogType ts_type = UlogType::kUint64;
 };
 
@@ -179,7 +191,8 @@ class Parser {
   void Warn(size_t offset, const std::string& what) {
     if (u_.warnings.size() < kMaxWarnings)
       u_.warnings.push_back(common::InputError(u_.source + ": byte " + std::to_string(offset) + ": " + what).what());
-    else ++dropped_warnings_;
+    else
+      ++dropped_warnings_;
   }
   void Corrupt(size_t offset, const std::string& what) {
     u_.corrupt = true;
@@ -195,8 +208,7 @@ class Parser {
     u_.version = d_[7];
     u_.start_timestamp = Load<std::uint64_t>(d_ + 8);
     u_.last_timestamp = u_.start_timestamp;
-    if (u_.version > 1)
-      Warn(7, "version (" + std::to_string(u_.version) + ") is newer than 1: read as version 1");
+    if (u_.version > 1) Warn(7, "version (" + std::to_string(u_.version) + ") is newer than 1: read as version 1");
   }
 
   void FlagBits(const std::uint8_t* p, size_t n, size_t pos, bool first) {
@@ -239,7 +251,8 @@ class Parser {
     if (ti < 0) {
       u_.corrupt = true;
       if (unknown_ids_.insert(id).second)
-        Warn(pos, "data for message id " + std::to_string(id) + " with no subscription: skipped (file most likely damaged)");
+        Warn(pos,
+             "data for message id " + std::to_string(id) + " with no subscription: skipped (file most likely damaged)");
       return;
     }
     const size_t len = n - 2;
@@ -263,16 +276,28 @@ class Parser {
   bool Other(std::uint8_t type, const std::uint8_t* p, size_t n, size_t pos) {
     switch (type) {
       case 'F': Format(p, n, pos); return true;
-      case 'I': case 'M': case 'P': case 'Q': Info(type, p, n, pos); return true;
-      case 'A': definitions_ = false; Subscribe(p, n, pos); return true;
-      case 'R':
-        if (n < 2) Corrupt(pos, "remove-subscription message of " + std::to_string(n) + " bytes");
-        else if (Load<std::uint16_t>(p) < slots_.size()) slots_[Load<std::uint16_t>(p)].topic = -1;
+      case 'I':
+      case 'M':
+      case 'P':
+      case 'Q': Info(type, p, n, pos); return true;
+      case 'A':
+        definitions_ = false;
+        Subscribe(p, n, pos);
         return true;
-      case 'L': case 'C': {
+      case 'R':
+        if (n < 2)
+          Corrupt(pos, "remove-subscription message of " + std::to_string(n) + " bytes");
+        else if (Load<std::uint16_t>(p) < slots_.size())
+          slots_[Load<std::uint16_t>(p)].topic = -1;
+        return true;
+      case 'L':
+      case 'C': {
         definitions_ = false;
         const size_t head = type == 'L' ? 9 : 11;
-        if (n < head) { Corrupt(pos, "logged string of " + std::to_string(n) + " bytes"); return true; }
+        if (n < head) {
+          Corrupt(pos, "logged string of " + std::to_string(n) + " bytes");
+          return true;
+        }
         UlogLogged m;
         m.level = p[0];
         if (type == 'C') m.tag = Load<std::uint16_t>(p + 1);
@@ -282,8 +307,10 @@ class Parser {
         return true;
       }
       case 'O':
-        if (n < 2) Corrupt(pos, "dropout message of " + std::to_string(n) + " bytes");
-        else u_.dropouts.push_back({u_.last_timestamp, Load<std::uint16_t>(p)});
+        if (n < 2)
+          Corrupt(pos, "dropout message of " + std::to_string(n) + " bytes");
+        else
+          u_.dropouts.push_back({u_.last_timestamp, Load<std::uint16_t>(p)});
         return true;
       case 'S': ++u_.sync_count; return true;
       default:
@@ -311,7 +338,8 @@ class Parser {
       Fail(pos, "format (" + std::string(s.substr(0, 60)) + ") must read NAME:TYPE FIELD;...");
     const std::string_view name = s.substr(0, colon);
     const size_t stop = s.find(':', colon + 1);
-    const std::string_view body = s.substr(colon + 1, stop == std::string_view::npos ? std::string_view::npos : stop - colon - 1);
+    const std::string_view body =
+        s.substr(colon + 1, stop == std::string_view::npos ? std::string_view::npos : stop - colon - 1);
     const auto begin = static_cast<std::uint32_t>(format_fields_.size());
     size_t start = 0;
     while (start < body.size()) {
@@ -326,11 +354,13 @@ class Parser {
       FormatField f;
       std::string_view type = item.substr(0, space);
       const size_t end_name = item.find(' ', space + 1);
-      f.name = item.substr(space + 1, end_name == std::string_view::npos ? std::string_view::npos : end_name - space - 1);
+      f.name =
+          item.substr(space + 1, end_name == std::string_view::npos ? std::string_view::npos : end_name - space - 1);
       const size_t bracket = type.find('[');
       if (bracket != std::string_view::npos) {
         const size_t close = type.find(']', bracket);
-        const std::string_view digits = close == std::string_view::npos ? std::string_view() : type.substr(bracket + 1, close - bracket - 1);
+        const std::string_view digits =
+            close == std::string_view::npos ? std::string_view() : type.substr(bracket + 1, close - bracket - 1);
         int count = 0;
         const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), count);
         if (digits.empty() || digits.size() > 5 || digits.find_first_not_of("0123456789") != std::string_view::npos ||
@@ -369,19 +399,25 @@ class Parser {
     if (space == std::string_view::npos || space == 0)
       return Corrupt(pos, "message " + TypeChar(type) + " key (" + std::string(key) + ") must read TYPE NAME");
     const size_t end_name = key.find(' ', space + 1);
-    const std::string_view name = key.substr(space + 1, end_name == std::string_view::npos ? std::string_view::npos : end_name - space - 1);
+    const std::string_view name =
+        key.substr(space + 1, end_name == std::string_view::npos ? std::string_view::npos : end_name - space - 1);
     UlogValue v{std::string(key.substr(0, space)), std::string(reinterpret_cast<const char*>(p + i), n - i)};
     if (type == 'I') {
       Put(&u_.info, name, std::move(v));
     } else if (type == 'M') {
       auto it = u_.info_multiple.find(name);
-      if (it == u_.info_multiple.end()) it = u_.info_multiple.emplace(std::string(name), std::vector<std::vector<UlogValue>>()).first;
+      if (it == u_.info_multiple.end())
+        it = u_.info_multiple.emplace(std::string(name), std::vector<std::vector<UlogValue>>()).first;
       auto& lists = it->second;
-      if (extra && !lists.empty()) lists.back().push_back(std::move(v));
-      else lists.push_back({std::move(v)});
+      if (extra && !lists.empty())
+        lists.back().push_back(std::move(v));
+      else
+        lists.push_back({std::move(v)});
     } else if (type == 'P') {
-      if (definitions_) Put(&u_.parameters, name, std::move(v));
-      else u_.parameter_changes.push_back({u_.last_timestamp, std::string(name), std::move(v)});
+      if (definitions_)
+        Put(&u_.parameters, name, std::move(v));
+      else
+        u_.parameter_changes.push_back({u_.last_timestamp, std::string(name), std::move(v)});
     } else {
       u_.default_parameters.push_back({std::string(name), extra, std::move(v)});
     }
@@ -394,8 +430,10 @@ class Parser {
       return;
     }
     const auto it = m->find(name);
-    if (it != m->end()) it->second = std::move(v);
-    else m->emplace(std::string(name), std::move(v));
+    if (it != m->end())
+      it->second = std::move(v);
+    else
+      m->emplace(std::string(name), std::move(v));
   }
 
   void Subscribe(const std::uint8_t* p, size_t n, size_t pos) {
@@ -430,7 +468,8 @@ class Parser {
     slot.topic = index;
     slot.min_size = kept.sample_size;
     slot.max_size = kept.padded_size;
-    slot.ts_offset = kept.timestamp_field >= 0 ? static_cast<std::int32_t>(kept.fields[kept.timestamp_field].offset) : -1;
+    slot.ts_offset =
+        kept.timestamp_field >= 0 ? static_cast<std::int32_t>(kept.fields[kept.timestamp_field].offset) : -1;
     slot.ts_type = kept.timestamp_field >= 0 ? kept.fields[kept.timestamp_field].type : UlogType::kUint64;
     if (index < static_cast<int>(u_.topics.size())) return;
     t.bytes = bytes_;
@@ -443,14 +482,15 @@ class Parser {
   void Flatten(std::string_view type, int depth, size_t pos, std::vector<UlogField>* out, std::uint32_t* offset) {
     const auto it = formats_.find(type);
     if (it == formats_.end()) Fail(pos, "type '" + std::string(type) + "' (in subscription) has no format message");
-    if (depth > kMaxNesting) Fail(pos, "type '" + std::string(type) + "' nests deeper than " + std::to_string(kMaxNesting) + " levels");
+    if (depth > kMaxNesting)
+      Fail(pos, "type '" + std::string(type) + "' nests deeper than " + std::to_string(kMaxNesting) + " levels");
     const size_t base = name_buffer_.size();
     for (std::uint32_t j = it->second.begin; j < it->second.begin + it->second.count; ++j) {
       const FormatField& f = format_fields_[j];  // (Flatten adds no formats: the reference stays valid)
       for (int k = 0; k < f.array; ++k) {
         if (++flatten_steps_ > kMaxFlattenSteps)
-          Fail(pos, "subscriptions expand to more than " + std::to_string(kMaxFlattenSteps) + " fields in all (at type '" +
-                        std::string(type) + "')");
+          Fail(pos, "subscriptions expand to more than " + std::to_string(kMaxFlattenSteps) +
+                        " fields in all (at type '" + std::string(type) + "')");
         name_buffer_.resize(base);
         name_buffer_ += f.name;
         if (f.is_array) {
@@ -480,12 +520,14 @@ class Parser {
   size_t size_;
   Ulog& u_;
   bool definitions_ = true;
-  struct FormatRange { std::uint32_t begin = 0, count = 0; };  // into format_fields_
-  std::vector<FormatField> format_fields_;      // the fields of every format, one after another
+  struct FormatRange {
+    std::uint32_t begin = 0, count = 0;
+  };                                                           // into format_fields_
+  std::vector<FormatField> format_fields_;                     // the fields of every format, one after another
   std::unordered_map<std::string_view, FormatRange> formats_;  // name (a view into the file's bytes) -> its fields
-  std::vector<IdSlot> slots_;                   // by message id
-  std::map<std::pair<std::string, int>, int> topic_of_name_;  // (name, multi id) -> latest index in u_.topics
-  std::string name_buffer_;                     // the field name being built by Flatten
+  std::vector<IdSlot> slots_;                                  // by message id
+  std::map<std::pair<std::string, int>, int> topic_of_name_;   // (name, multi id) -> latest index in u_.topics
+  std::string name_buffer_;                                    // the field name being built by Flatten
   int flatten_steps_ = 0;
   std::set<int> unknown_ids_, bad_size_topics_, unknown_types_;
   size_t dropped_warnings_ = 0;
@@ -495,10 +537,18 @@ class Parser {
 
 int UlogTypeSize(UlogType type) {
   switch (type) {
-    case UlogType::kInt8: case UlogType::kUint8: case UlogType::kBool: case UlogType::kChar: return 1;
-    case UlogType::kInt16: case UlogType::kUint16: return 2;
-    case UlogType::kInt32: case UlogType::kUint32: case UlogType::kFloat: return 4;
-    case UlogType::kInt64: case UlogType::kUint64: case UlogType::kDouble: return 8;
+    case UlogType::kInt8:
+    case UlogType::kUint8:
+    case UlogType::kBool:
+    case UlogType::kChar: return 1;
+    case UlogType::kInt16:
+    case UlogType::kUint16: return 2;
+    case UlogType::kInt32:
+    case UlogType::kUint32:
+    case UlogType::kFloat: return 4;
+    case UlogType::kInt64:
+    case UlogType::kUint64:
+    case UlogType::kDouble: return 8;
   }
   return 1;
 }
@@ -631,8 +681,6 @@ std::vector<std::uint8_t> ReadFileBytes(const std::string& path) {
   return bytes;
 }
 
-Ulog ReadUlogFile(const std::string& path) {
-  return ParseUlog(ReadFileBytes(path), path);
-}
+Ulog ReadUlogFile(const std::string& path) { return ParseUlog(ReadFileBytes(path), path); }
 
 }  // namespace alight::logs

@@ -13,8 +13,20 @@
 namespace alight::logs {
 
 /// A ULog scalar type.
-enum class UlogType : std::uint8_t { kInt8, kUint8, kInt16, kUint16, kInt32, kUint32, kInt64, kUint64,
-                                     kFloat, kDouble, kBool, kChar };
+enum class UlogType : std::uint8_t {
+  kInt8,
+  kUint8,
+  kInt16,
+  kUint16,
+  kInt32,
+  kUint32,
+  kInt64,
+  kUint64,
+  kFloat,
+  kDouble,
+  kBool,
+  kChar
+};
 
 /// Size in bytes of one value of `type`.
 int UlogTypeSize(UlogType type);
@@ -35,11 +47,11 @@ struct UlogTopic {
   std::string name;
   int multi_id = 0;
   int msg_id = 0;
-  std::vector<UlogField> fields;      ///< flattened, trailing `_padding` fields removed
-  std::uint32_t sample_size = 0;      ///< [bytes] of one sample (sum of the field sizes)
-  std::uint32_t padded_size = 0;      ///< [bytes] with the trailing padding (the largest sample accepted)
-  int timestamp_field = -1;           ///< index in fields of the top-level `timestamp`, -1 when absent
-  std::vector<size_t> offsets;        ///< [bytes] where each sample starts in `bytes`
+  std::vector<UlogField> fields;  ///< flattened, trailing `_padding` fields removed
+  std::uint32_t sample_size = 0;  ///< [bytes] of one sample (sum of the field sizes)
+  std::uint32_t padded_size = 0;  ///< [bytes] with the trailing padding (the largest sample accepted)
+  int timestamp_field = -1;       ///< index in fields of the top-level `timestamp`, -1 when absent
+  std::vector<size_t> offsets;    ///< [bytes] where each sample starts in `bytes`
   std::shared_ptr<const std::vector<std::uint8_t>> bytes;  ///< the whole file
 
   /// Number of samples.
@@ -73,21 +85,21 @@ struct UlogValue {
 
 /// A logged string ('L'; with `tag` for a tagged string 'C').
 struct UlogLogged {
-  int level = 0;                 ///< the logged level byte: '0' (emergency) .. '7' (debug)
-  std::uint64_t timestamp = 0;   ///< [us]
+  int level = 0;                ///< the logged level byte: '0' (emergency) .. '7' (debug)
+  std::uint64_t timestamp = 0;  ///< [us]
   std::string message;
-  std::optional<int> tag;        ///< set for tagged strings ('C')
+  std::optional<int> tag;  ///< set for tagged strings ('C')
 };
 
 /// A dropout ('O'): data lost by the logger.
 struct UlogDropout {
-  std::uint64_t timestamp = 0;   ///< [us] the last data timestamp before it
-  int duration_ms = 0;           ///< [ms]
+  std::uint64_t timestamp = 0;  ///< [us] the last data timestamp before it
+  int duration_ms = 0;          ///< [ms]
 };
 
 /// A parameter change in the data section ('P' after the definitions).
 struct UlogParameterChange {
-  std::uint64_t timestamp = 0;   ///< [us] the last data timestamp before it
+  std::uint64_t timestamp = 0;  ///< [us] the last data timestamp before it
   std::string name;
   UlogValue value;
 };
@@ -95,31 +107,32 @@ struct UlogParameterChange {
 /// A default parameter ('Q').
 struct UlogDefaultParameter {
   std::string name;
-  int default_types = 0;         ///< bit 0: system default, bit 1: current setup default
+  int default_types = 0;  ///< bit 0: system default, bit 1: current setup default
   UlogValue value;
 };
 
 /// A whole ULog file. Topics keep the order of their first subscription.
 struct Ulog {
-  std::string source;                     ///< the file name (for messages)
-  int version = 0;                        ///< header version byte (0 or 1 known)
-  std::uint64_t start_timestamp = 0;      ///< [us] header timestamp
-  std::uint64_t last_timestamp = 0;       ///< [us] the largest data timestamp seen (start when none)
+  std::string source;                 ///< the file name (for messages)
+  int version = 0;                    ///< header version byte (0 or 1 known)
+  std::uint64_t start_timestamp = 0;  ///< [us] header timestamp
+  std::uint64_t last_timestamp = 0;   ///< [us] the largest data timestamp seen (start when none)
   std::uint8_t compat_flags[8] = {};
   std::uint8_t incompat_flags[8] = {};
-  std::vector<std::uint64_t> appended_offsets;  ///< [bytes] DATA_APPENDED offsets (non-zero ones)
-  std::map<std::string, UlogValue, std::less<>> info;               ///< 'I', key without the type
-  std::map<std::string, std::vector<std::vector<UlogValue>>, std::less<>> info_multiple;  ///< 'M': lists of continued parts
-  std::map<std::string, UlogValue, std::less<>> parameters;         ///< initial 'P'
-  std::vector<UlogParameterChange> parameter_changes;               ///< 'P' in the data section
-  std::vector<UlogDefaultParameter> default_parameters;             ///< 'Q'
+  std::vector<std::uint64_t> appended_offsets;         ///< [bytes] DATA_APPENDED offsets (non-zero ones)
+  std::map<std::string, UlogValue, std::less<>> info;  ///< 'I', key without the type
+  std::map<std::string, std::vector<std::vector<UlogValue>>, std::less<>>
+      info_multiple;                                         ///< 'M': lists of continued parts
+  std::map<std::string, UlogValue, std::less<>> parameters;  ///< initial 'P'
+  std::vector<UlogParameterChange> parameter_changes;        ///< 'P' in the data section
+  std::vector<UlogDefaultParameter> default_parameters;      ///< 'Q'
   std::vector<UlogTopic> topics;
-  std::vector<UlogLogged> logged;         ///< 'L' and 'C', in file order
+  std::vector<UlogLogged> logged;  ///< 'L' and 'C', in file order
   std::vector<UlogDropout> dropouts;
-  int sync_count = 0;                     ///< 'S' messages
-  bool corrupt = false;                   ///< some message was skipped as corrupt
-  bool truncated = false;                 ///< the file ends inside a message
-  std::vector<std::string> warnings;      ///< one line each: what was skipped or tolerated, with its offset
+  int sync_count = 0;                 ///< 'S' messages
+  bool corrupt = false;               ///< some message was skipped as corrupt
+  bool truncated = false;             ///< the file ends inside a message
+  std::vector<std::string> warnings;  ///< one line each: what was skipped or tolerated, with its offset
 
   /// The topic with this name and multi id, or nullptr.
   const UlogTopic* Find(std::string_view name, int multi_id = 0) const;

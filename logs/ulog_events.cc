@@ -21,8 +21,8 @@ constexpr size_t kMaxJsonBytes = 64u << 20;  // decompressed definitions larger 
 constexpr int kMaxJsonDepth = 64;
 
 // libevents' base types, in this order (the index is what the definitions store).
-constexpr const char* kBaseTypes[] = {"uint8_t", "int8_t", "uint16_t", "int16_t", "uint32_t",
-                                      "int32_t", "uint64_t", "int64_t", "float"};
+constexpr const char* kBaseTypes[] = {"uint8_t", "int8_t",   "uint16_t", "int16_t", "uint32_t",
+                                      "int32_t", "uint64_t", "int64_t",  "float"};
 constexpr int kBaseSize[] = {1, 1, 2, 2, 4, 4, 8, 8, 4};
 constexpr int kFloat = 8;
 
@@ -37,9 +37,9 @@ int BaseType(std::string_view name) {
 struct Json {
   enum Kind : std::uint8_t { kNull, kBool, kNumber, kString, kArray, kObject } kind = kNull;
   bool boolean = false;
-  std::string text;  // a string's value, or a number's text
-  std::vector<Json> items;                             // array
-  std::vector<std::pair<std::string, Json>> members;   // object, in file order
+  std::string text;                                   // a string's value, or a number's text
+  std::vector<Json> items;                            // array
+  std::vector<std::pair<std::string, Json>> members;  // object, in file order
 
   const Json* Get(std::string_view key) const {
     if (kind != kObject) return nullptr;
@@ -73,7 +73,10 @@ class JsonReader {
   }
   bool Eat(char c) {
     Space();
-    if (i_ < s_.size() && s_[i_] == c) { ++i_; return true; }
+    if (i_ < s_.size() && s_[i_] == c) {
+      ++i_;
+      return true;
+    }
     return false;
   }
   void Expect(char c) {
@@ -136,10 +139,14 @@ class JsonReader {
     for (int k = 0; k < 4; ++k) {
       const char h = s_[i_++];
       u <<= 4;
-      if (h >= '0' && h <= '9') u |= h - '0';
-      else if (h >= 'a' && h <= 'f') u |= h - 'a' + 10;
-      else if (h >= 'A' && h <= 'F') u |= h - 'A' + 10;
-      else Fail("bad \\u escape");
+      if (h >= '0' && h <= '9')
+        u |= h - '0';
+      else if (h >= 'a' && h <= 'f')
+        u |= h - 'a' + 10;
+      else if (h >= 'A' && h <= 'F')
+        u |= h - 'A' + 10;
+      else
+        Fail("bad \\u escape");
     }
     return u;
   }
@@ -169,11 +176,16 @@ class JsonReader {
       if (i_ >= s_.size()) Fail("unterminated string");
       const char c = s_[i_++];
       if (c == '"') return out;
-      if (c != '\\') { out += c; continue; }
+      if (c != '\\') {
+        out += c;
+        continue;
+      }
       if (i_ >= s_.size()) Fail("unterminated string");
       const char e = s_[i_++];
       switch (e) {
-        case '"': case '\\': case '/': out += e; break;
+        case '"':
+        case '\\':
+        case '/': out += e; break;
         case 'b': out += '\b'; break;
         case 'f': out += '\f'; break;
         case 'n': out += '\n'; break;
@@ -185,8 +197,10 @@ class JsonReader {
             const size_t save = i_;
             i_ += 2;
             const unsigned lo = Hex4();
-            if (lo >= 0xdc00 && lo < 0xe000) cp = 0x10000 + ((cp - 0xd800) << 10) + (lo - 0xdc00);
-            else i_ = save;
+            if (lo >= 0xdc00 && lo < 0xe000)
+              cp = 0x10000 + ((cp - 0xd800) << 10) + (lo - 0xdc00);
+            else
+              i_ = save;
           }
           Utf8(cp, &out);
           break;
@@ -253,7 +267,8 @@ std::string PyFloatRepr(double v) {
     return out + eb;
   }
   if (exp < 0) return out + "0." + std::string(-exp - 1, '0') + digits;
-  if (static_cast<int>(digits.size()) <= exp + 1) return out + digits + std::string(exp + 1 - digits.size(), '0') + ".0";
+  if (static_cast<int>(digits.size()) <= exp + 1)
+    return out + digits + std::string(exp + 1 - digits.size(), '0') + ".0";
   return out + digits.substr(0, exp + 1) + "." + digits.substr(exp + 1);
 }
 
@@ -270,7 +285,7 @@ std::string Fixed(double v, int decimals) {
 struct Number {
   bool is_float = false;
   bool is_signed = false;
-  std::int64_t i = 0;   // the integer (unsigned ones as their bits)
+  std::int64_t i = 0;  // the integer (unsigned ones as their bits)
   double f = 0;
 };
 
@@ -278,14 +293,54 @@ Number LoadNumber(int type, const std::uint8_t* p) {
   Number n;
   switch (type) {
     case 0: n.i = p[0]; break;
-    case 1: n.i = static_cast<std::int8_t>(p[0]); n.is_signed = true; break;
-    case 2: { std::uint16_t v; std::memcpy(&v, p, 2); n.i = v; break; }
-    case 3: { std::int16_t v; std::memcpy(&v, p, 2); n.i = v; n.is_signed = true; break; }
-    case 4: { std::uint32_t v; std::memcpy(&v, p, 4); n.i = v; break; }
-    case 5: { std::int32_t v; std::memcpy(&v, p, 4); n.i = v; n.is_signed = true; break; }
-    case 6: { std::uint64_t v; std::memcpy(&v, p, 8); n.i = static_cast<std::int64_t>(v); break; }
-    case 7: { std::memcpy(&n.i, p, 8); n.is_signed = true; break; }
-    default: { float v; std::memcpy(&v, p, 4); n.f = v; n.is_float = true; break; }
+    case 1:
+      n.i = static_cast<std::int8_t>(p[0]);
+      n.is_signed = true;
+      break;
+    case 2: {
+      std::uint16_t v;
+      std::memcpy(&v, p, 2);
+      n.i = v;
+      break;
+    }
+    case 3: {
+      std::int16_t v;
+      std::memcpy(&v, p, 2);
+      n.i = v;
+      n.is_signed = true;
+      break;
+    }
+    case 4: {
+      std::uint32_t v;
+      std::memcpy(&v, p, 4);
+      n.i = v;
+      break;
+    }
+    case 5: {
+      std::int32_t v;
+      std::memcpy(&v, p, 4);
+      n.i = v;
+      n.is_signed = true;
+      break;
+    }
+    case 6: {
+      std::uint64_t v;
+      std::memcpy(&v, p, 8);
+      n.i = static_cast<std::int64_t>(v);
+      break;
+    }
+    case 7: {
+      std::memcpy(&n.i, p, 8);
+      n.is_signed = true;
+      break;
+    }
+    default: {
+      float v;
+      std::memcpy(&v, p, 4);
+      n.f = v;
+      n.is_float = true;
+      break;
+    }
   }
   return n;
 }
@@ -306,7 +361,7 @@ std::string Strip(const std::string& s) {
 bool Lower(char c) { return c >= 'a' && c <= 'z'; }
 
 const char* LevelName(int level) {
-  static const char* const kNames[] = {"EMERGENCY", "ALERT", "CRITICAL", "ERROR", "WARNING",
+  static const char* const kNames[] = {"EMERGENCY", "ALERT", "CRITICAL", "ERROR",    "WARNING",
                                        "NOTICE",    "INFO",  "DEBUG",    "PROTOCOL", "DISABLED"};
   return level >= 0 && level < 10 ? kNames[level] : "UNKNOWN";
 }
@@ -338,7 +393,8 @@ UlogEventDefinitions UlogEventDefinitions::FromJson(std::string_view json, const
       const Json* bf = e.Get("is_bitfield");
       en.is_bitfield = bf && bf->kind == Json::kBool && bf->boolean;
       ForEachKeyed(e.Get("entries"), "value", [&](std::string_view value, const Json& entry) {
-        if (const auto iv = JsonInt(value)) en.entries.emplace_back(static_cast<std::uint64_t>(*iv), std::string(entry.Str("description")));
+        if (const auto iv = JsonInt(value))
+          en.entries.emplace_back(static_cast<std::uint64_t>(*iv), std::string(entry.Str("description")));
       });
       enum_index.emplace_back(ns + "::" + std::string(name), static_cast<int>(d.enums_.size()));
       d.enums_.push_back(std::move(en));
@@ -370,8 +426,10 @@ UlogEventDefinitions UlogEventDefinitions::FromJson(std::string_view json, const
             arg.type = BaseType(type);
             if (arg.type < 0) {
               arg.enum_index = find_enum(type.find("::") != std::string::npos ? type : ns + "::" + type);
-              if (arg.enum_index < 0) ev.valid = false;
-              else arg.type = d.enums_[arg.enum_index].type;
+              if (arg.enum_index < 0)
+                ev.valid = false;
+              else
+                arg.type = d.enums_[arg.enum_index].type;
             }
             ev.arguments.push_back(arg);
           }
@@ -427,7 +485,9 @@ std::optional<UlogEventDefinitions> UlogEventDefinitions::FromLog(const Ulog& lo
 std::string UlogEventDefinitions::DisplayValue(const Argument& a, const std::uint8_t* p, int decimals) const {
   const Number n = LoadNumber(a.type, p);
   if (a.enum_index < 0 || n.is_float) {
-    const double v = n.is_float ? n.f : n.is_signed ? static_cast<double>(n.i) : static_cast<double>(static_cast<std::uint64_t>(n.i));
+    const double v = n.is_float    ? n.f
+                     : n.is_signed ? static_cast<double>(n.i)
+                                   : static_cast<double>(static_cast<std::uint64_t>(n.i));
     if (decimals >= 0) return Fixed(v, decimals);
     return n.is_float ? PyFloatRepr(n.f) : IntText(n);
   }
@@ -451,7 +511,8 @@ std::string UlogEventDefinitions::DisplayValue(const Argument& a, const std::uin
 
 std::optional<std::string> UlogEventDefinitions::Format(std::uint32_t id, const std::uint8_t* args, size_t args_size,
                                                         std::string* group) const {
-  const auto it = std::lower_bound(events_.begin(), events_.end(), id, [](const Event& e, std::uint32_t v) { return e.id < v; });
+  const auto it =
+      std::lower_bound(events_.begin(), events_.end(), id, [](const Event& e, std::uint32_t v) { return e.id < v; });
   if (it == events_.end() || it->id != id || !it->valid) return std::nullopt;
   const Event& ev = *it;
   if (group) *group = ev.group;
@@ -490,11 +551,17 @@ std::optional<std::string> UlogEventDefinitions::Format(std::uint32_t id, const 
           }
         }
       }
-      if (tag.empty() || k >= msg.size() || msg[k] != '>' || k + 1 >= msg.size()) { ++i; continue; }
+      if (tag.empty() || k >= msg.size() || msg[k] != '>' || k + 1 >= msg.size()) {
+        ++i;
+        continue;
+      }
       const size_t content_start = k + 1;
       const std::string end_tag = "</" + tag + ">";
       const size_t end = msg.find(end_tag, content_start);
-      if (end == std::string::npos) { ++i; continue; }
+      if (end == std::string::npos) {
+        ++i;
+        continue;
+      }
       std::string content = msg.substr(content_start, end - content_start);
       size_t skip = 0;
       if (tag == "profile") {
@@ -515,7 +582,10 @@ std::optional<std::string> UlogEventDefinitions::Format(std::uint32_t id, const 
     }
     if (c == '{') {
       const size_t close = msg.find('}', i);
-      if (close == std::string::npos) { ++i; continue; }
+      if (close == std::string::npos) {
+        ++i;
+        continue;
+      }
       // {INDEX[:[.DECIMALS]][UNIT]}, INDEX from 1.
       const std::string spec = msg.substr(i + 1, close - i - 1);
       size_t k = 0;
@@ -532,9 +602,13 @@ std::optional<std::string> UlogEventDefinitions::Format(std::uint32_t id, const 
         }
       }
       const std::string unit = spec.substr(k);
-      const bool unit_ok = unit.empty() || unit == "m" || unit == "m_v" || unit == "m/s" || unit == "m^2" || unit == "C";
+      const bool unit_ok =
+          unit.empty() || unit == "m" || unit == "m_v" || unit == "m/s" || unit == "m^2" || unit == "C";
       const size_t index = digits_end == 0 || digits_end > 6 ? 0 : std::stoul(spec.substr(0, digits_end));
-      if (!unit_ok || index < 1 || index > ev.arguments.size() || decimals > 200) { ++i; continue; }
+      if (!unit_ok || index < 1 || index > ev.arguments.size() || decimals > 200) {
+        ++i;
+        continue;
+      }
       std::string value = DisplayValue(ev.arguments[index - 1], args + at[index - 1], decimals);
       if (!unit.empty()) value += " " + (unit == "m_v" ? std::string("m") : unit);
       msg.replace(i, close + 1 - i, value);
@@ -596,9 +670,12 @@ std::vector<UlogMessage> UlogMessages(const Ulog& log, const UlogEventDefinition
   for (const UlogLogged& m : log.logged) {
     if (m.tag) continue;
     if (px4 && !m.message.empty() && m.message.back() == '\t') continue;
-    out.push_back({m.timestamp, m.level >= '0' && m.level <= '7' ? LevelName(m.level - '0') : "UNKNOWN", m.message, false});
+    out.push_back(
+        {m.timestamp, m.level >= '0' && m.level <= '7' ? LevelName(m.level - '0') : "UNKNOWN", m.message, false});
   }
-  if (px4) std::stable_sort(out.begin(), out.end(), [](const UlogMessage& a, const UlogMessage& b) { return a.timestamp < b.timestamp; });
+  if (px4)
+    std::stable_sort(out.begin(), out.end(),
+                     [](const UlogMessage& a, const UlogMessage& b) { return a.timestamp < b.timestamp; });
   return out;
 }
 

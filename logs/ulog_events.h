@@ -36,33 +36,33 @@ class UlogEventDefinitions {
 
  private:
   struct Enum {
-    int type = 0;                   // index into the base types (uint8_t .. float)
+    int type = 0;  // index into the base types (uint8_t .. float)
     bool is_bitfield = false;
     std::vector<std::pair<std::uint64_t, std::string>> entries;  // value, description (JSON order)
   };
   struct Argument {
-    int type = 0;                   // base type index
-    int enum_index = -1;            // into enums_, -1: a plain number
+    int type = 0;         // base type index
+    int enum_index = -1;  // into enums_, -1: a plain number
   };
   struct Event {
-    std::uint32_t id = 0;           // component id << 24 | sub id
+    std::uint32_t id = 0;  // component id << 24 | sub id
     std::string group, name, message;
     std::vector<Argument> arguments;
-    bool valid = true;              // false when an argument's type is unknown (formatting fails)
+    bool valid = true;  // false when an argument's type is unknown (formatting fails)
   };
 
   std::string DisplayValue(const Argument& a, const std::uint8_t* p, int decimals) const;
-  std::vector<Event> events_;       // sorted by id
+  std::vector<Event> events_;  // sorted by id
   std::vector<Enum> enums_;
 };
 
 /// One decoded sample of the `event` topic.
 struct UlogEvent {
-  std::uint64_t timestamp = 0;      ///< [us]
+  std::uint64_t timestamp = 0;  ///< [us]
   std::uint32_t id = 0;
-  int log_level = 0;                ///< the internal level (log_levels >> 4): 0 emergency .. 7 debug, 8 protocol, 9 disabled
-  std::string group;                ///< the definition's group ("" when unknown)
-  std::string message;              ///< formatted, or "[Unknown event with ID N]"
+  int log_level = 0;    ///< the internal level (log_levels >> 4): 0 emergency .. 7 debug, 8 protocol, 9 disabled
+  std::string group;    ///< the definition's group ("" when unknown)
+  std::string message;  ///< formatted, or "[Unknown event with ID N]"
 };
 
 /// The samples of topic `event` (multi id 0), decoded with `defs` (nullptr: every event unknown).
@@ -70,10 +70,10 @@ std::vector<UlogEvent> DecodeUlogEvents(const Ulog& log, const UlogEventDefiniti
 
 /// One line of a log's message listing.
 struct UlogMessage {
-  std::uint64_t timestamp = 0;      ///< [us]
-  std::string level;                ///< "EMERGENCY" .. "DEBUG" ("UNKNOWN" for a level byte out of range)
+  std::uint64_t timestamp = 0;  ///< [us]
+  std::string level;            ///< "EMERGENCY" .. "DEBUG" ("UNKNOWN" for a level byte out of range)
   std::string message;
-  bool event = false;               ///< from the `event` topic rather than a logged string
+  bool event = false;  ///< from the `event` topic rather than a logged string
 };
 
 /// The log's messages as pyulog's ulog_messages lists them: the untagged logged strings; for a PX4 log

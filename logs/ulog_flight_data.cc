@@ -99,7 +99,10 @@ std::vector<double> Resample(const Series& s, const std::vector<double>& base, d
       const double* q = s.at(j + 1);
       const Eigen::Quaterniond qa(p[0], p[1], p[2], p[3]), qb(q[0], q[1], q[2], q[3]);
       const Eigen::Quaterniond r = qa.slerp(a, qb);
-      o[0] = r.w(); o[1] = r.x(); o[2] = r.y(); o[3] = r.z();
+      o[0] = r.w();
+      o[1] = r.x();
+      o[2] = r.y();
+      o[3] = r.z();
     } else {
       for (int c = 0; c < s.dim; ++c) o[c] = s.at(j)[c] + a * (s.at(j + 1)[c] - s.at(j)[c]);
     }
@@ -151,7 +154,8 @@ const Series& TimeBase(const Ulog& log, std::initializer_list<const Series*> can
   for (const Series* s : candidates)
     if (s->t.size() >= 2 && (!base || s->t.size() > base->t.size())) base = s;
   if (!base)
-    throw common::InputError(log.source + ": no vehicle_angular_velocity, sensor_combined or vehicle_attitude "
+    throw common::InputError(log.source +
+                             ": no vehicle_angular_velocity, sensor_combined or vehicle_attitude "
                              "samples: nothing to put flight data on");
   return *base;
 }
@@ -247,7 +251,10 @@ int UsedChannels(const Series& cmd, bool pwm) {
     double lo = INFINITY, hi = -INFINITY;
     for (size_t i = 0; i < cmd.t.size(); ++i) {
       const double v = cmd.at(i)[c];
-      if (std::isfinite(v)) { lo = std::min(lo, v); hi = std::max(hi, v); }
+      if (std::isfinite(v)) {
+        lo = std::min(lo, v);
+        hi = std::max(hi, v);
+      }
     }
     if (!(pwm ? hi - lo > 50 : hi >= lo)) break;
     used = c + 1;
@@ -276,14 +283,21 @@ std::string MapPwm(const Ulog& log, int rotors, Series* cmd) {
   for (int c = 0; c < rotors; ++c) {
     const auto l = log.Parameter("PWM_MAIN_MIN" + std::to_string(c + 1));
     const auto h = log.Parameter("PWM_MAIN_MAX" + std::to_string(c + 1));
-    if (l && h) { lo[c] = *l; hi[c] = *h; range = "PWM_MAIN_MINn..PWM_MAIN_MAXn per channel"; }
-    else if (global_lo && global_hi) {
-      lo[c] = *global_lo; hi[c] = *global_hi;
+    if (l && h) {
+      lo[c] = *l;
+      hi[c] = *h;
+      range = "PWM_MAIN_MINn..PWM_MAIN_MAXn per channel";
+    } else if (global_lo && global_hi) {
+      lo[c] = *global_lo;
+      hi[c] = *global_hi;
       char text[64];
       std::snprintf(text, sizeof text, "%g..%g us", *global_lo, *global_hi);
       range = text + std::string(log.Parameter("PWM_MAIN_MIN") ? " (PWM_MAIN_MIN/MAX)" : " (PWM_MIN/MAX)");
     }
-    if (!(hi[c] > lo[c])) { lo[c] = 1000.0; hi[c] = 2000.0; }
+    if (!(hi[c] > lo[c])) {
+      lo[c] = 1000.0;
+      hi[c] = 2000.0;
+    }
   }
   for (size_t i = 0; i < cmd->t.size(); ++i)
     for (int c = 0; c < rotors; ++c) {
@@ -294,8 +308,7 @@ std::string MapPwm(const Ulog& log, int rotors, Series* cmd) {
 }
 
 // The motor commands in [0, 1] and the rotor count.
-void AddCommands(const Ulog& log, const UlogConversionOptions& options, FlightData* d,
-                 std::vector<std::string>* note) {
+void AddCommands(const Ulog& log, const UlogConversionOptions& options, FlightData* d, std::vector<std::string>* note) {
   bool pwm = false;
   Series cmd = MotorCommands(log, &pwm);
   std::string why;
@@ -382,8 +395,7 @@ Eigen::Quaterniond NedFrdToWB(const Eigen::Quaterniond& q_ned_frd) {
   return q;
 }
 
-FlightData FlightDataFromUlog(const Ulog& log, const UlogConversionOptions& options,
-                              std::vector<std::string>* notes) {
+FlightData FlightDataFromUlog(const Ulog& log, const UlogConversionOptions& options, std::vector<std::string>* notes) {
   std::vector<std::string> local_notes;
   std::vector<std::string>& note = notes ? *notes : local_notes;
   FlightData d;

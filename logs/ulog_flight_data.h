@@ -15,10 +15,10 @@ namespace alight::logs {
 
 /// How FlightDataFromUlog resamples and counts motors.
 struct UlogConversionOptions {
-  int rotors = 0;                  ///< motor count; 0: CA_ROTOR_COUNT, else MAV_TYPE, else the outputs that move
-  double max_gap_s = 0.1;          ///< [s] attitude, rates, acceleration: interpolate across gaps up to this, else NaN
-  double slow_max_gap_s = 1.0;     ///< [s] position, velocity, motor commands, rpm
-  double battery_max_gap_s = 10.0; ///< [s] battery voltage
+  int rotors = 0;                   ///< motor count; 0: CA_ROTOR_COUNT, else MAV_TYPE, else the outputs that move
+  double max_gap_s = 0.1;           ///< [s] attitude, rates, acceleration: interpolate across gaps up to this, else NaN
+  double slow_max_gap_s = 1.0;      ///< [s] position, velocity, motor commands, rpm
+  double battery_max_gap_s = 10.0;  ///< [s] battery voltage
 };
 
 /// [m] or [m/s] a NED vector (x north, y east, z down) in W (X east, Y north, Z up).

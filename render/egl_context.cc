@@ -91,15 +91,16 @@ struct EglContext::Impl {
   std::string TryContext() {
     if (!eglBindAPI(EGL_OPENGL_API)) return EglError("eglBindAPI(EGL_OPENGL_API)");
     // Surface type 0: no window or pbuffer is needed, everything is drawn into an FBO.
-    const EGLint config_attribs[] = {EGL_SURFACE_TYPE, 0, EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT,
-                                     EGL_RED_SIZE, 8, EGL_GREEN_SIZE, 8, EGL_BLUE_SIZE, 8, EGL_NONE};
+    const EGLint config_attribs[] = {
+        EGL_SURFACE_TYPE, 0, EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT, EGL_RED_SIZE, 8, EGL_GREEN_SIZE, 8, EGL_BLUE_SIZE, 8,
+        EGL_NONE};
     EGLConfig config = nullptr;
     EGLint num_configs = 0;
     if (!eglChooseConfig(display, config_attribs, &config, 1, &num_configs)) return EglError("eglChooseConfig");
     if (num_configs < 1) return "eglChooseConfig: no config with EGL_OPENGL_BIT";
-    const EGLint context_attribs[] = {EGL_CONTEXT_MAJOR_VERSION, 3, EGL_CONTEXT_MINOR_VERSION, 3,
-                                      EGL_CONTEXT_OPENGL_PROFILE_MASK, EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT,
-                                      EGL_NONE};
+    const EGLint context_attribs[] = {
+        EGL_CONTEXT_MAJOR_VERSION,           3,       EGL_CONTEXT_MINOR_VERSION, 3, EGL_CONTEXT_OPENGL_PROFILE_MASK,
+        EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT, EGL_NONE};
     context = eglCreateContext(display, config, EGL_NO_CONTEXT, context_attribs);
     if (context == EGL_NO_CONTEXT) return EglError("eglCreateContext(OpenGL 3.3 core)");
     if (!eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, context)) return EglError("eglMakeCurrent");
@@ -109,8 +110,7 @@ struct EglContext::Impl {
   void Release() {
     if (display == EGL_NO_DISPLAY) return;
     if (context != EGL_NO_CONTEXT) {
-      if (eglGetCurrentContext() == context &&
-          !eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT))
+      if (eglGetCurrentContext() == context && !eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT))
         std::fprintf(stderr, "alight::render: %s\n", EglError("eglMakeCurrent(none)").c_str());
       if (!eglDestroyContext(display, context))
         std::fprintf(stderr, "alight::render: %s\n", EglError("eglDestroyContext").c_str());
@@ -132,8 +132,7 @@ struct EglContext::Impl {
       return out;
     }
     auto query_devices = reinterpret_cast<PFNEGLQUERYDEVICESEXTPROC>(eglGetProcAddress("eglQueryDevicesEXT"));
-    auto query_string =
-        reinterpret_cast<PFNEGLQUERYDEVICESTRINGEXTPROC>(eglGetProcAddress("eglQueryDeviceStringEXT"));
+    auto query_string = reinterpret_cast<PFNEGLQUERYDEVICESTRINGEXTPROC>(eglGetProcAddress("eglQueryDeviceStringEXT"));
     if (query_devices == nullptr || query_string == nullptr) {
       *why_none = "device platform: eglGetProcAddress(eglQueryDevicesEXT) failed";
       return out;
@@ -254,8 +253,7 @@ void CheckGl(const char* what) {
   const GLenum error = glGetError();
   if (error == GL_NO_ERROR) return;
   // Drain any further flags so the next check starts clean.
-  for (int i = 0; i < 16 && glGetError() != GL_NO_ERROR; ++i) {
-  }
+  for (int i = 0; i < 16 && glGetError() != GL_NO_ERROR; ++i) {}
   throw std::runtime_error(std::string(what) + ": GL error " + Hex(error));
 }
 

@@ -62,10 +62,13 @@ RenderBenchResult RunRenderBench(double seconds, int repeats) {
     for (int r = 0; r < std::max(1, repeats); ++r) {
       row.clear_read_fps = std::max(row.clear_read_fps, Fps([&](long long) { renderer.ClearAndRead(); }, seconds));
       row.render_fps = std::max(row.render_fps, Fps([&](long long k) { renderer.Render(SceneAt(k)); }, seconds));
-      row.render_track_fps = std::max(row.render_track_fps, Fps([&](long long k) {
-        found += tracker.Track(renderer.Render(SceneAt(k))).found;
-        ++tracked;
-      }, seconds));
+      row.render_track_fps = std::max(row.render_track_fps, Fps(
+                                                                [&](long long k) {
+                                                                  found +=
+                                                                      tracker.Track(renderer.Render(SceneAt(k))).found;
+                                                                  ++tracked;
+                                                                },
+                                                                seconds));
     }
     row.track_found = tracked ? double(found) / double(tracked) : 0.0;
     result.rows.push_back(row);

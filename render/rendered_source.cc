@@ -11,7 +11,8 @@ Appearance AppearanceFor(const engine::Scenario& s) {
   Appearance a;
   const auto& in = s.appearance;
   a.ground = in.ground == "asphalt" ? Appearance::Ground::kAsphalt
-           : in.ground == "water" ? Appearance::Ground::kWater : Appearance::Ground::kGrass;
+             : in.ground == "water" ? Appearance::Ground::kWater
+                                    : Appearance::Ground::kGrass;
   a.light_intensity = in.light;
   a.sun_direction_W = in.sun_direction;
   a.haze = in.haze;
@@ -67,8 +68,8 @@ cv::Mat DrawOverlay(const cv::Mat& image, const Detection& d, const engine::Came
   if (d.found) cv::rectangle(out, d.box, cv::Scalar(0, 255, 0), 2);
   // Body velocity in the image: forward (u) is up, left (v) is left.
   const double scale = 40.0 * camera.width / 640.0;
-  const cv::Point tip = c + cv::Point(static_cast<int>(std::lround(-v_B.y() * scale)),
-                                      static_cast<int>(std::lround(-v_B.x() * scale)));
+  const cv::Point tip =
+      c + cv::Point(static_cast<int>(std::lround(-v_B.y() * scale)), static_cast<int>(std::lround(-v_B.x() * scale)));
   if (tip != c) cv::arrowedLine(out, c, tip, cv::Scalar(0, 0, 255), 2, cv::LINE_AA, 0, 0.2);
   return out;
 }

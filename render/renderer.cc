@@ -24,14 +24,14 @@
 namespace alight::render {
 namespace {
 
-constexpr double kNear = 0.05;    // [m] near plane
-constexpr double kFar = 2000.0;   // [m] far plane
-constexpr double kGroundHalfSize = 1500.0;  // [m] the ground quad's half side, centred under the camera
-constexpr double kHazeDistance = 30.0;      // [m] at haze 1, 1 - 1/e of the fog colour at this distance
-constexpr double kAmbient = 0.35;           // [-] share of light that is ambient
-constexpr double kGroundTile = 16.0;        // [m] the ground texture's period
-constexpr int kGroundTexSize = 1024;        // [px] (1.6 cm a texel)
-constexpr int kNoiseTileMargin = 64;        // [px] the noise tile's extra rows/columns (per-frame offsets)
+constexpr double kNear = 0.05;                    // [m] near plane
+constexpr double kFar = 2000.0;                   // [m] far plane
+constexpr double kGroundHalfSize = 1500.0;        // [m] the ground quad's half side, centred under the camera
+constexpr double kHazeDistance = 30.0;            // [m] at haze 1, 1 - 1/e of the fog colour at this distance
+constexpr double kAmbient = 0.35;                 // [-] share of light that is ambient
+constexpr double kGroundTile = 16.0;              // [m] the ground texture's period
+constexpr int kGroundTexSize = 1024;              // [px] (1.6 cm a texel)
+constexpr int kNoiseTileMargin = 64;              // [px] the noise tile's extra rows/columns (per-frame offsets)
 const cv::Vec3f kFogColour(0.78f, 0.82f, 0.86f);  // RGB
 
 // --- Shaders ---------------------------------------------------------------------------------------
@@ -153,8 +153,8 @@ GLuint LinkProgram(const std::string& defines) {
 // A linked program and the uniforms that change per frame or per draw.
 struct Program {
   GLuint id = 0;
-  GLint u_model = -1, u_rotation = -1, u_view_proj = -1, u_colour = -1, u_tex_origin = -1, u_glare_px = -1,
-        u_lod = -1, u_margin = -1;
+  GLint u_model = -1, u_rotation = -1, u_view_proj = -1, u_colour = -1, u_tex_origin = -1, u_glare_px = -1, u_lod = -1,
+        u_margin = -1;
 };
 
 // --- Geometry --------------------------------------------------------------------------------------
@@ -189,8 +189,7 @@ Meshes BuildMeshes() {
       vx.uv[1] = v;
       return vx;
     };
-    const Vertex p00 = corner(0, 0, 0, 1), p10 = corner(1, 0, 1, 1), p11 = corner(1, 1, 1, 0),
-                 p01 = corner(0, 1, 0, 0);
+    const Vertex p00 = corner(0, 0, 0, 1), p10 = corner(1, 0, 1, 1), p11 = corner(1, 1, 1, 0), p01 = corner(0, 1, 0, 0);
     for (const Vertex& v : {p00, p10, p11, p00, p11, p01}) m.vertices.push_back(v);
   };
   m.ground_first = static_cast<GLint>(m.vertices.size());
@@ -263,7 +262,7 @@ cv::Mat1f PeriodicNoise(int n, int base, int max_grid, common::Random& rng) {
 cv::Mat BuildGroundTexture(Appearance::Ground ground, std::uint64_t seed) {
   common::Random rng(seed ^ 0x9E3779B97F4A7C15ull);
   const int n = kGroundTexSize;
-  const cv::Mat1f large = PeriodicNoise(n, 2, 8, rng);     // metres across
+  const cv::Mat1f large = PeriodicNoise(n, 2, 8, rng);      // metres across
   const cv::Mat1f coarse = PeriodicNoise(n, 16, 128, rng);  // decimetres
   const cv::Mat1f fine = PeriodicNoise(n, 256, 512, rng);   // centimetres
   cv::Mat rgba(n, n, CV_8UC4);
@@ -314,14 +313,22 @@ cv::Mat BuildGroundTexture(Appearance::Ground ground, std::uint64_t seed) {
 
 cv::Ptr<cv::aruco::Dictionary> Dictionary(const std::string& name) {
   static const std::pair<const char*, cv::aruco::PREDEFINED_DICTIONARY_NAME> kNames[] = {
-      {"DICT_4X4_50", cv::aruco::DICT_4X4_50},       {"DICT_4X4_100", cv::aruco::DICT_4X4_100},
-      {"DICT_4X4_250", cv::aruco::DICT_4X4_250},     {"DICT_4X4_1000", cv::aruco::DICT_4X4_1000},
-      {"DICT_5X5_50", cv::aruco::DICT_5X5_50},       {"DICT_5X5_100", cv::aruco::DICT_5X5_100},
-      {"DICT_5X5_250", cv::aruco::DICT_5X5_250},     {"DICT_5X5_1000", cv::aruco::DICT_5X5_1000},
-      {"DICT_6X6_50", cv::aruco::DICT_6X6_50},       {"DICT_6X6_100", cv::aruco::DICT_6X6_100},
-      {"DICT_6X6_250", cv::aruco::DICT_6X6_250},     {"DICT_6X6_1000", cv::aruco::DICT_6X6_1000},
-      {"DICT_7X7_50", cv::aruco::DICT_7X7_50},       {"DICT_7X7_100", cv::aruco::DICT_7X7_100},
-      {"DICT_7X7_250", cv::aruco::DICT_7X7_250},     {"DICT_7X7_1000", cv::aruco::DICT_7X7_1000},
+      {"DICT_4X4_50", cv::aruco::DICT_4X4_50},
+      {"DICT_4X4_100", cv::aruco::DICT_4X4_100},
+      {"DICT_4X4_250", cv::aruco::DICT_4X4_250},
+      {"DICT_4X4_1000", cv::aruco::DICT_4X4_1000},
+      {"DICT_5X5_50", cv::aruco::DICT_5X5_50},
+      {"DICT_5X5_100", cv::aruco::DICT_5X5_100},
+      {"DICT_5X5_250", cv::aruco::DICT_5X5_250},
+      {"DICT_5X5_1000", cv::aruco::DICT_5X5_1000},
+      {"DICT_6X6_50", cv::aruco::DICT_6X6_50},
+      {"DICT_6X6_100", cv::aruco::DICT_6X6_100},
+      {"DICT_6X6_250", cv::aruco::DICT_6X6_250},
+      {"DICT_6X6_1000", cv::aruco::DICT_6X6_1000},
+      {"DICT_7X7_50", cv::aruco::DICT_7X7_50},
+      {"DICT_7X7_100", cv::aruco::DICT_7X7_100},
+      {"DICT_7X7_250", cv::aruco::DICT_7X7_250},
+      {"DICT_7X7_1000", cv::aruco::DICT_7X7_1000},
       {"DICT_ARUCO_ORIGINAL", cv::aruco::DICT_ARUCO_ORIGINAL},
       {"DICT_APRILTAG_16h5", cv::aruco::DICT_APRILTAG_16h5},
       {"DICT_APRILTAG_25h9", cv::aruco::DICT_APRILTAG_25h9},
@@ -418,7 +425,7 @@ struct Renderer::Impl {
   // Frame buffers, reused (see Output()).
   cv::Mat read_rgba;  // glReadPixels' target
   cv::Mat read_buf;   // the undistorted render (BGR)
-  cv::Mat stage;     // before the blur
+  cv::Mat stage;      // before the blur
   cv::Mat output;
   // Gaussian noise, (h + margin) x (w + margin), drawn once: its positive and negative parts as
   // 8-bit images (two saturating 8-bit passes are ~8x faster than one 16-bit signed add).
@@ -428,8 +435,10 @@ struct Renderer::Impl {
     auto require = [](bool ok, const std::string& what) {
       if (!ok) throw std::invalid_argument("Renderer: camera." + what);
     };
-    require(camera.width > 0 && camera.width <= 8192, "width (" + std::to_string(camera.width) + ") must be in (0, 8192]");
-    require(camera.height > 0 && camera.height <= 8192, "height (" + std::to_string(camera.height) + ") must be in (0, 8192]");
+    require(camera.width > 0 && camera.width <= 8192,
+            "width (" + std::to_string(camera.width) + ") must be in (0, 8192]");
+    require(camera.height > 0 && camera.height <= 8192,
+            "height (" + std::to_string(camera.height) + ") must be in (0, 8192]");
     require(std::isfinite(camera.fx) && camera.fx > 0, "fx (" + std::to_string(camera.fx) + ") must be > 0");
     require(std::isfinite(camera.fy) && camera.fy > 0, "fy (" + std::to_string(camera.fy) + ") must be > 0");
     require(std::isfinite(camera.cx) && std::isfinite(camera.cy), "cx, cy must be finite");
@@ -557,8 +566,8 @@ struct Renderer::Impl {
 
     glActiveTexture(GL_TEXTURE0);
     // Ground: the nearest mip level, bilinear (GL_LINEAR_MIPMAP_NEAREST); the pad: trilinear.
-    ground_tex = UploadTexture(BuildGroundTexture(appearance.ground, appearance.seed), GL_REPEAT,
-                               GL_LINEAR_MIPMAP_NEAREST);
+    ground_tex =
+        UploadTexture(BuildGroundTexture(appearance.ground, appearance.seed), GL_REPEAT, GL_LINEAR_MIPMAP_NEAREST);
     solid = MakeProgram("MODE_SOLID");
     ground = MakeProgram("MODE_GROUND");
     pad = MakeProgram("MODE_PAD");
@@ -700,16 +709,14 @@ struct Renderer::Impl {
     }
 
     UseProgram(solid, view_proj, glare_px, tex_origin);
-  // The carrier, in the deck frame C (origin: deck top centre).
+    // The carrier, in the deck frame C (origin: deck top centre).
     const Eigen::Vector3d deck_rel = s.deck_W - s.camera_W;
     const Eigen::Matrix3d R_WC = s.q_WC.normalized().toRotationMatrix();
     const double L = s.deck_size.x(), B = s.deck_size.y(), t = std::max(1e-3, s.deck_thickness);
     const double height = std::max(0.0, s.deck_W.z());  // deck top above the ground or sea
     using Kind = engine::CarrierSpec::Kind;
     switch (s.carrier) {
-      case Kind::kPad:
-        DrawBox(deck_rel, R_WC, {0, 0, -t / 2}, {L, B, t}, {0.22f, 0.24f, 0.27f});
-        break;
+      case Kind::kPad: DrawBox(deck_rel, R_WC, {0, 0, -t / 2}, {L, B, t}, {0.22f, 0.24f, 0.27f}); break;
       case Kind::kTruck: {
         DrawBox(deck_rel, R_WC, {0, 0, -t / 2}, {L, B, t}, {0.40f, 0.38f, 0.35f});
         const double chassis = std::max(0.1, height - t - 0.45);

@@ -6,9 +6,9 @@
 
 #include <opencv2/core.hpp>
 
+#include "engine/scenario.h"
 #include "render/egl_context.h"
 #include "render/render_scene.h"
-#include "engine/scenario.h"
 
 namespace alight::render {
 

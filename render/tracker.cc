@@ -45,20 +45,20 @@ constexpr DictionaryName kDictionaries[] = {
 };
 
 // Marker search.
-constexpr double kMinMarkerSidePx = 12.0;   // [px] smallest marker side searched for
+constexpr double kMinMarkerSidePx = 12.0;  // [px] smallest marker side searched for
 // Corner refinement: a line fitted to each outer edge of the marker.
-constexpr double kEdgeSpanStart = 0.15;     // edge samples from 15 % to 85 % of each side (not the corners)
-constexpr double kEdgeSearchCells = 0.6;    // [cells] searched across the edge, each way
-constexpr double kEdgeSearchMinPx = 1.5;    // [px] its bounds
+constexpr double kEdgeSpanStart = 0.15;   // edge samples from 15 % to 85 % of each side (not the corners)
+constexpr double kEdgeSearchCells = 0.6;  // [cells] searched across the edge, each way
+constexpr double kEdgeSearchMinPx = 1.5;  // [px] its bounds
 constexpr double kEdgeSearchMaxPx = 16.0;
-constexpr double kEdgeStepPx = 0.25;        // [px] sampling step across the edge
-constexpr double kEdgeMinContrast = 12.0;   // [grey levels per px] weaker edge samples are dropped
-constexpr int kEdgeMinSamples = 5;          // per side, else cv::cornerSubPix ...
+constexpr double kEdgeStepPx = 0.25;         // [px] sampling step across the edge
+constexpr double kEdgeMinContrast = 12.0;    // [grey levels per px] weaker edge samples are dropped
+constexpr int kEdgeMinSamples = 5;           // per side, else cv::cornerSubPix ...
 constexpr double kCornerWindowCells = 0.25;  // ... with a half-window of this many cells (2-5 px)
 
 // Continuity: the search region around the previous box.
-constexpr double kRoiScale = 2.5;           // region side over the previous box side
-constexpr int kRoiMinMarginPx = 24;         // [px] at least this much around the previous box
+constexpr double kRoiScale = 2.5;             // region side over the previous box side
+constexpr int kRoiMinMarginPx = 24;           // [px] at least this much around the previous box
 constexpr double kRoiMinSideFraction = 0.25;  // markers smaller than this x the previous box are not sought
 constexpr int kRoiHalfResolutionBoxPx = 96;   // [px] previous box at least this big: search at half resolution
 
@@ -80,7 +80,7 @@ constexpr double kMarkerConfidenceMin = 0.7;
 constexpr double kMarkerFullConfidenceSidePx = 48.0;  // [px] size term saturates here
 constexpr double kColourConfidenceMax = 0.5;
 constexpr double kColourFullConfidenceSidePx = 40.0;  // [px] sqrt(hull area) where the size term saturates
-constexpr double kPartialFactor = 0.5;      // colour confidence factor when cut by the image border
+constexpr double kPartialFactor = 0.5;                // colour confidence factor when cut by the image border
 
 cv::Ptr<cv::aruco::Dictionary> LookUpDictionary(const std::string& name) {
   for (const auto& d : kDictionaries)
@@ -146,7 +146,8 @@ bool RefineCornersByEdges(const cv::Mat& grey, double cell, std::array<cv::Point
       int best = -1;
       for (int j = -steps; j <= steps; ++j) {
         const cv::Point2d q = base + n * (j * kEdgeStepPx);
-        diff[j + steps] = SampleGrey(grey, q.x + 0.5 * n.x, q.y + 0.5 * n.y) - SampleGrey(grey, q.x - 0.5 * n.x, q.y - 0.5 * n.y);
+        diff[j + steps] =
+            SampleGrey(grey, q.x + 0.5 * n.x, q.y + 0.5 * n.y) - SampleGrey(grey, q.x - 0.5 * n.x, q.y - 0.5 * n.y);
         if (best < 0 || diff[j + steps] > diff[best]) best = j + steps;
       }
       if (best <= 0 || best >= 2 * steps || diff[best] < kEdgeMinContrast) continue;  // no clear step inside
@@ -285,7 +286,8 @@ std::optional<Detection> PadTracker::Impl::FindMarker(const cv::Rect& roi, doubl
   // Ours are sorted smallest first: the white square around the marker (inside the darker ring) can
   // decode as the marker too (its grid, 10 % larger, still samples the right cells), concentric with
   // it; the marker's own black border is the innermost. Several thresholds also find the same border.
-  const cv::Point2f offset(static_cast<float>(roi.x) + 0.5f * (scale - 1.0f), static_cast<float>(roi.y) + 0.5f * (scale - 1.0f));
+  const cv::Point2f offset(static_cast<float>(roi.x) + 0.5f * (scale - 1.0f),
+                           static_cast<float>(roi.y) + 0.5f * (scale - 1.0f));
   std::vector<std::pair<double, int>> ours;  // (perimeter, index)
   for (size_t i = 0; i < ids.size(); ++i) {
     auto& c = corners[i];
@@ -338,7 +340,8 @@ std::optional<Detection> PadTracker::Impl::FindMarker(const cv::Rect& roi, doubl
     min_side = std::min(min_side, s);
     max_side = std::max(max_side, s);
   }
-  const double size_term = std::clamp((side - kMinMarkerSidePx) / (kMarkerFullConfidenceSidePx - kMinMarkerSidePx), 0.0, 1.0);
+  const double size_term =
+      std::clamp((side - kMinMarkerSidePx) / (kMarkerFullConfidenceSidePx - kMinMarkerSidePx), 0.0, 1.0);
   const double shape_term = max_side > 0.0 ? min_side / max_side : 0.0;
   d.confidence = kMarkerConfidenceMin + (1.0 - kMarkerConfidenceMin) * size_term * shape_term;
   return d;

@@ -14,11 +14,11 @@ namespace alight::render {
 /// What the tracker reports for one image.
 struct Detection {
   enum class Method { kNone, kMarker, kColour };
-  bool found = false;                             ///< false: "lost"
+  bool found = false;  ///< false: "lost"
   Method method = Method::kNone;
   Eigen::Vector2d center_px = Eigen::Vector2d::Zero();  ///< [px] pad centre (OpenCV pixel coordinates)
-  double confidence = 0.0;                        ///< [0, 1]
-  cv::Rect box;                                   ///< [px] bounding box of what was found
+  double confidence = 0.0;                              ///< [0, 1]
+  cv::Rect box;                                         ///< [px] bounding box of what was found
 };
 
 /// Finds the pad's marker (and, failing that, its orange border ring) in a camera image. Coordinates

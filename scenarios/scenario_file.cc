@@ -26,7 +26,9 @@ namespace fs = std::filesystem;
 using engine::Scenario;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-std::string Join(const std::string& prefix, const std::string& key) { return prefix.empty() ? key : prefix + "." + key; }
+std::string Join(const std::string& prefix, const std::string& key) {
+  return prefix.empty() ? key : prefix + "." + key;
+}
 
 // The node at a dotted path of the document ("carrier.truck.path.waypoints[1][0]"), if it is there.
 std::optional<YAML::Node> NodeAt(const YAML::Node& n, std::string_view path) {
@@ -69,9 +71,12 @@ class Fields {
     const YAML::Node n = map[key];
     if (!n) return;
     const std::string s = r_->String(n, Join(prefix, key));
-    if (s == "true") *v = true;
-    else if (s == "false") *v = false;
-    else r_->Fail(n, Join(prefix, key), s, "must be true or false");
+    if (s == "true")
+      *v = true;
+    else if (s == "false")
+      *v = false;
+    else
+      r_->Fail(n, Join(prefix, key), s, "must be true or false");
   }
   template <int N>
   void Vec(const YAML::Node& map, const std::string& prefix, const std::string& key, Eigen::Matrix<double, N, 1>* v,
@@ -147,7 +152,8 @@ void ParseUav(Fields& f, const YAML::Node& n, const std::string& path, const fs:
   std::error_code ec;  // a name the OS rejects (too long, say) is no file
   const std::string file = fs::is_regular_file(beside, ec) ? beside.string() : ResolveVehiclePath(u->vehicle);
   if (!fs::is_regular_file(file, ec))
-    f.r().Fail(v, Join(path, "vehicle"), u->vehicle, "is neither a vehicle file nor a shipped vehicle (paper-quad, t810-hexa)");
+    f.r().Fail(v, Join(path, "vehicle"), u->vehicle,
+               "is neither a vehicle file nor a shipped vehicle (paper-quad, t810-hexa)");
   auto& model = (*models)[file];
   if (!model) model = LoadVehicleModel(file);
   u->model = model;
@@ -239,7 +245,8 @@ bool SeaStateCode(int code, double* hs, double* tp) {
 }
 
 void ParseBoat(Fields& f, const YAML::Node& n, const std::string& path, vehicles::BoatParams* b) {
-  f.r().RequireMap(n, path, {"start", "heading_deg", "speed", "sea", "deck_height", "length", "beam", "roll_gain", "pitch_gain"});
+  f.r().RequireMap(
+      n, path, {"start", "heading_deg", "speed", "sea", "deck_height", "length", "beam", "roll_gain", "pitch_gain"});
   f.Vec<2>(n, path, "start", &b->start);
   f.Num(n, path, "heading_deg", &b->heading_deg);
   f.Num(n, path, "speed", &b->speed);
@@ -250,7 +257,8 @@ void ParseBoat(Fields& f, const YAML::Node& n, const std::string& path, vehicles
   f.Num(n, path, "pitch_gain", &b->pitch_gain);
   if (const YAML::Node s = n["sea"]) {
     const std::string sp = Join(path, "sea");
-    f.r().RequireMap(s, sp, {"state", "significant_wave_height", "peak_period", "gamma", "direction_deg", "components"});
+    f.r().RequireMap(s, sp,
+                     {"state", "significant_wave_height", "peak_period", "gamma", "direction_deg", "components"});
     if (const YAML::Node code = s["state"]) {
       const int c = f.r().Integer(code, Join(sp, "state"));
       if (!SeaStateCode(c, &b->sea.significant_wave_height, &b->sea.peak_period))
@@ -271,8 +279,9 @@ void ParseCarrier(Fields& f, const YAML::Node& n, engine::CarrierSpec* c) {
     f.r().Fail(n, "carrier.type", "missing", "is required (" + common::AllowedNames(kCarrierTypeNames) + ")");
   const CarrierType type = f.Choice(n, path, "type", kCarrierTypeNames, CarrierType::kPad);
   const bool truck = type == CarrierType::kTruck, boat = type == CarrierType::kBoat;
-  c->kind = truck ? engine::CarrierSpec::Kind::kTruck : boat ? engine::CarrierSpec::Kind::kBoat
-                                                             : engine::CarrierSpec::Kind::kPad;
+  c->kind = truck  ? engine::CarrierSpec::Kind::kTruck
+            : boat ? engine::CarrierSpec::Kind::kBoat
+                   : engine::CarrierSpec::Kind::kPad;
   auto only_for = [&](const char* key, bool allowed) {
     if (n[key] && !allowed)
       f.r().Fail(n[key], Join(path, key), common::Describe(n[key]),
@@ -307,7 +316,8 @@ void ParseCarrier(Fields& f, const YAML::Node& n, engine::CarrierSpec* c) {
 void ParseWind(Fields& f, const YAML::Node& n, engine::WindParams* w) {
   f.r().RequireMap(n, "wind", {"mean", "turbulence", "gusts", "random_gusts"});
   if (const YAML::Node m = n["mean"]) {
-    f.r().RequireMap(m, "wind.mean", {"speed", "direction_deg", "profile", "reference_height", "exponent", "roughness_length"});
+    f.r().RequireMap(m, "wind.mean",
+                     {"speed", "direction_deg", "profile", "reference_height", "exponent", "roughness_length"});
     f.Num(m, "wind.mean", "speed", &w->mean.speed);
     f.Num(m, "wind.mean", "direction_deg", &w->mean.direction_deg);
     w->mean.profile = f.Choice(m, "wind.mean", "profile", kWindProfileNames, engine::MeanWindParams::Profile::kUniform);
@@ -327,7 +337,8 @@ void ParseWind(Fields& f, const YAML::Node& n, engine::WindParams* w) {
     f.Num(t, "wind.turbulence", "airspeed_floor", &w->turbulence.airspeed_floor);
   }
   if (const YAML::Node g = n["gusts"]) {
-    if (!g.IsSequence()) f.r().Fail(g, "wind.gusts", common::Describe(g), "must be a list of {start, duration, amplitude}");
+    if (!g.IsSequence())
+      f.r().Fail(g, "wind.gusts", common::Describe(g), "must be a list of {start, duration, amplitude}");
     for (size_t i = 0; i < g.size(); ++i) {
       const std::string gp = "wind.gusts[" + std::to_string(i) + "]";
       f.r().RequireMap(g[i], gp, {"start", "duration", "amplitude"});
@@ -354,13 +365,16 @@ void ParseWind(Fields& f, const YAML::Node& n, engine::WindParams* w) {
 
 void ParseCamera(Fields& f, const YAML::Node& n, engine::CameraSpec* c) {
   const std::string cp = "camera";
-  f.r().RequireMap(n, cp, {"resolution", "fov_deg", "intrinsics", "distortion", "rate", "latency", "pixel_noise", "dropout", "offset"});
+  f.r().RequireMap(
+      n, cp,
+      {"resolution", "fov_deg", "intrinsics", "distortion", "rate", "latency", "pixel_noise", "dropout", "offset"});
   Eigen::Vector2d res(c->width, c->height);
   f.Vec<2>(n, cp, "resolution", &res);
   // Clamped into int range here; Validate rejects what is out of its range, then whole pixels are asked for.
   c->width = static_cast<int>(std::clamp(res[0], -1.0, 1e6));
   c->height = static_cast<int>(std::clamp(res[1], -1.0, 1e6));
-  if (n["fov_deg"] && n["intrinsics"]) f.r().Fail(n["intrinsics"], "camera.intrinsics", "a map", "conflicts with fov_deg: give one");
+  if (n["fov_deg"] && n["intrinsics"])
+    f.r().Fail(n["intrinsics"], "camera.intrinsics", "a map", "conflicts with fov_deg: give one");
   double fov = 78.0;  // the paper's Logitech C920: 78 deg diagonal; used here as the horizontal field
   f.Num(n, cp, "fov_deg", &fov, 10, 170);
   c->fx = c->fy = (c->width / 2.0) / std::tan(fov * std::numbers::pi / 360.0);
@@ -376,7 +390,8 @@ void ParseCamera(Fields& f, const YAML::Node& n, engine::CameraSpec* c) {
     f.Num(k, "camera.intrinsics", "cy", &c->cy);
   }
   if (const YAML::Node d = n["distortion"]) {
-    if (!d.IsSequence() || d.size() != 5) f.r().Fail(d, "camera.distortion", common::Describe(d), "must be [k1, k2, p1, p2, k3]");
+    if (!d.IsSequence() || d.size() != 5)
+      f.r().Fail(d, "camera.distortion", common::Describe(d), "must be [k1, k2, p1, p2, k3]");
     for (int i = 0; i < 5; ++i) c->distortion[i] = f.r().Number(d[i], "camera.distortion[" + std::to_string(i) + "]");
   }
   f.Num(n, cp, "rate", &c->rate);
@@ -417,8 +432,9 @@ void ParseSensors(Fields& f, const YAML::Node& n, engine::SensorSpec* s) {
 
 void ParseTask(Fields& f, const YAML::Node& n, engine::EpisodeSpec* e) {
   const std::string tp = "task";
-  f.r().RequireMap(n, tp, {"time_limit", "descent_rate", "pilot_rate", "max_tilt_deg", "end_on_target_lost", "blind_height",
-                           "observation", "success", "normalisation"});
+  f.r().RequireMap(n, tp,
+                   {"time_limit", "descent_rate", "pilot_rate", "max_tilt_deg", "end_on_target_lost", "blind_height",
+                    "observation", "success", "normalisation"});
   f.Num(n, tp, "time_limit", &e->time_limit);
   f.Num(n, tp, "descent_rate", &e->descent_rate);
   f.Num(n, tp, "pilot_rate", &e->pilot_rate);
@@ -451,7 +467,9 @@ engine::Scenario ParseScenario(const ConcreteScenario& c) {
   common::YamlReader reader(c.source, &c.origins);
   const YAML::Node& doc = c.tree;
   Fields f(&reader, doc);
-  reader.RequireMap(doc, "", {"name", "description", "seed", "episode", "uavs", "carrier", "wind", "camera", "appearance", "sensors", "task"});
+  reader.RequireMap(
+      doc, "",
+      {"name", "description", "seed", "episode", "uavs", "carrier", "wind", "camera", "appearance", "sensors", "task"});
   Scenario s;
   s.seed = c.seed;
   s.episode = c.episode;
@@ -470,8 +488,10 @@ engine::Scenario ParseScenario(const ConcreteScenario& c) {
   f.Check("", engine::ValidateUavs(s.uavs));  // each is valid: what is left is their spacing
   ParseCarrier(f, reader.Required(doc, "", "carrier"), &s.carrier);
   if (const YAML::Node w = doc["wind"]) ParseWind(f, w, &s.wind);
-  if (const YAML::Node cam = doc["camera"]) ParseCamera(f, cam, &s.camera);
-  else ParseCamera(f, YAML::Node(YAML::NodeType::Map), &s.camera);
+  if (const YAML::Node cam = doc["camera"])
+    ParseCamera(f, cam, &s.camera);
+  else
+    ParseCamera(f, YAML::Node(YAML::NodeType::Map), &s.camera);
   if (const YAML::Node app = doc["appearance"]) ParseAppearance(f, app, &s.appearance);
   if (const YAML::Node sen = doc["sensors"]) ParseSensors(f, sen, &s.sensors);
   if (const YAML::Node t = doc["task"]) ParseTask(f, t, &s.episode_spec);
@@ -483,7 +503,8 @@ std::uint64_t SpecEpisode(const ScenarioSpec& spec) {
   if (!e) return 0;
   double v = -1;
   if (!e.IsScalar() || !common::ParseDouble(e.Scalar(), &v) || v < 0 || v != std::floor(v) || v > 9.0e15)
-    throw common::InputError(spec.origins.at("episode").where + ": episode (" + common::Describe(e) + ") must be an integer >= 0");
+    throw common::InputError(spec.origins.at("episode").where + ": episode (" + common::Describe(e) +
+                             ") must be an integer >= 0");
   return static_cast<std::uint64_t>(v);
 }
 
@@ -515,7 +536,8 @@ CheckReport CheckScenario(const ScenarioSpec& spec, int random_draws) {
   ParseScenario(Sample(spec, spec.seed, 0, SampleMode::kLow));
   ParseScenario(Sample(spec, spec.seed, 0, SampleMode::kHigh));
   report.corners = 2;
-  for (int i = 0; i < max_options; ++i, ++report.corners) ParseScenario(Sample(spec, spec.seed, 0, SampleMode::kPick, i));
+  for (int i = 0; i < max_options; ++i, ++report.corners)
+    ParseScenario(Sample(spec, spec.seed, 0, SampleMode::kPick, i));
   for (int e = 0; e < random_draws; ++e, ++report.random) ParseScenario(Sample(spec, spec.seed, e));
   return report;
 }

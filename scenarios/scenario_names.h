@@ -14,14 +14,17 @@ namespace alight::scenarios {
 /// carrier.type: a pad and a moving pad are both engine::CarrierSpec::Kind::kPad (the moving one has a
 /// velocity); the file tells them apart to say which keys each takes.
 enum class CarrierType { kPad, kMovingPad, kTruck, kBoat };
-inline constexpr auto kCarrierTypeNames = std::to_array<common::EnumName<CarrierType>>(
-    {{CarrierType::kPad, "pad"}, {CarrierType::kMovingPad, "moving_pad"}, {CarrierType::kTruck, "truck"},
-     {CarrierType::kBoat, "boat"}});
+inline constexpr auto kCarrierTypeNames =
+    std::to_array<common::EnumName<CarrierType>>({{CarrierType::kPad, "pad"},
+                                                  {CarrierType::kMovingPad, "moving_pad"},
+                                                  {CarrierType::kTruck, "truck"},
+                                                  {CarrierType::kBoat, "boat"}});
 
 /// carrier.truck.path.type
-inline constexpr auto kPathKindNames = std::to_array<common::EnumName<vehicles::PathParams::Kind>>(
-    {{vehicles::PathParams::Kind::kStraight, "straight"}, {vehicles::PathParams::Kind::kArc, "arc"},
-     {vehicles::PathParams::Kind::kPolyline, "polyline"}});
+inline constexpr auto kPathKindNames =
+    std::to_array<common::EnumName<vehicles::PathParams::Kind>>({{vehicles::PathParams::Kind::kStraight, "straight"},
+                                                                 {vehicles::PathParams::Kind::kArc, "arc"},
+                                                                 {vehicles::PathParams::Kind::kPolyline, "polyline"}});
 
 /// carrier.truck.speed.profile
 inline constexpr auto kSpeedProfileNames = std::to_array<common::EnumName<vehicles::SpeedProfileParams::Kind>>(
@@ -37,9 +40,11 @@ inline constexpr auto kWindProfileNames = std::to_array<common::EnumName<engine:
      {engine::MeanWindParams::Profile::kLogarithmic, "log"}});
 
 /// wind.turbulence.severity
-inline constexpr auto kTurbulenceSeverityNames = std::to_array<common::EnumName<engine::TurbulenceSeverity>>(
-    {{engine::TurbulenceSeverity::kNone, "none"}, {engine::TurbulenceSeverity::kLight, "light"},
-     {engine::TurbulenceSeverity::kModerate, "moderate"}, {engine::TurbulenceSeverity::kSevere, "severe"},
-     {engine::TurbulenceSeverity::kCustom, "custom"}});
+inline constexpr auto kTurbulenceSeverityNames =
+    std::to_array<common::EnumName<engine::TurbulenceSeverity>>({{engine::TurbulenceSeverity::kNone, "none"},
+                                                                 {engine::TurbulenceSeverity::kLight, "light"},
+                                                                 {engine::TurbulenceSeverity::kModerate, "moderate"},
+                                                                 {engine::TurbulenceSeverity::kSevere, "severe"},
+                                                                 {engine::TurbulenceSeverity::kCustom, "custom"}});
 
 }  // namespace alight::scenarios

@@ -7,9 +7,9 @@
 #include <set>
 
 #include "common/csv.h"
-#include "engine/flight_log.h"
 #include "common/input_error.h"
 #include "common/seeds.h"
+#include "engine/flight_log.h"
 
 namespace alight::scenarios {
 namespace {
@@ -33,7 +33,8 @@ void RecordOrigins(const YAML::Node& n, const std::string& path, const std::stri
   int count = 0;
   if (visited == nullptr) visited = &count;
   const std::string name = path.empty() ? "document" : path;
-  if (depth > kMaxNesting) throw common::InputError(Where(file, n) + ": " + name + " (nested deeper than 64) is too deep");
+  if (depth > kMaxNesting)
+    throw common::InputError(Where(file, n) + ": " + name + " (nested deeper than 64) is too deep");
   if (++*visited > common::kMaxYamlNodes)
     throw common::InputError(Where(file, n) + ": " + name + " (more than " + std::to_string(common::kMaxYamlNodes) +
                              " nodes, aliases expanded) is too large");
@@ -46,7 +47,8 @@ void RecordOrigins(const YAML::Node& n, const std::string& path, const std::stri
       // yaml-cpp keeps both of a repeated key, and readers would see one or the other.
       const std::string child = Child(path, kv.first.Scalar());
       if (!keys.insert(kv.first.Scalar()).second)
-        throw common::InputError(Where(file, kv.first) + ": " + child + " (" + common::Describe(kv.second) + ") is given twice");
+        throw common::InputError(Where(file, kv.first) + ": " + child + " (" + common::Describe(kv.second) +
+                                 ") is given twice");
       RecordOrigins(kv.second, child, file, out, depth + 1, visited);
     }
   } else if (n.IsSequence()) {
@@ -90,7 +92,8 @@ Loaded LoadWithExtends(const std::string& text, const std::string& source, const
   if (chain->count(parent) || chain->size() >= kMaxExtendsDepth)
     reader.Fail(ext, "extends", ext.Scalar(), "makes a cycle of extends (or more than 16 levels)");
   std::string text_of_parent, why;
-  if (!common::ReadYamlFile(parent, &text_of_parent, &why)) reader.Fail(ext, "extends", ext.Scalar(), "cannot be opened (" + parent + " " + why + ")");
+  if (!common::ReadYamlFile(parent, &text_of_parent, &why))
+    reader.Fail(ext, "extends", ext.Scalar(), "cannot be opened (" + parent + " " + why + ")");
   chain->insert(parent);
   Loaded base = LoadWithExtends(text_of_parent, parent, parent_path.parent_path().string(), chain);
   YAML::Node child = YAML::Clone(doc);
@@ -103,7 +106,8 @@ Loaded LoadWithExtends(const std::string& text, const std::string& source, const
     const std::string key = kv.first.Scalar();
     if (!kv.second.IsMap() || IsDistribution(kv.second)) {
       for (auto it = merged.origins.begin(); it != merged.origins.end();)
-        it = (it->first.rfind(key + ".", 0) == 0 || it->first.rfind(key + "[", 0) == 0) ? merged.origins.erase(it) : ++it;
+        it = (it->first.rfind(key + ".", 0) == 0 || it->first.rfind(key + "[", 0) == 0) ? merged.origins.erase(it)
+                                                                                        : ++it;
     }
   }
   for (const auto& [path, origin] : mine.origins)
@@ -124,7 +128,8 @@ std::pair<double, double> Pair(const YAML::Node& n, const std::string& what, con
   if (!n.IsSequence() || n.size() != 2 || !n[0].IsScalar() || !n[1].IsScalar() ||
       !common::ParseDouble(n[0].Scalar(), &a) || !common::ParseDouble(n[1].Scalar(), &b) || !std::isfinite(a) ||
       !std::isfinite(b))
-    throw common::InputError(where + ": " + path + " (" + common::Describe(n) + ") " + what + " needs [a, b] of two finite numbers");
+    throw common::InputError(where + ": " + path + " (" + common::Describe(n) + ") " + what +
+                             " needs [a, b] of two finite numbers");
   return {a, b};
 }
 
@@ -189,8 +194,11 @@ class Sampler {
     for (const auto& kv : n) {
       const std::string k = kv.first.Scalar();
       const bool ok = k == kind || (kind == "normal" && k == "clip") || (kind == "choice" && k == "weights");
-      if (!ok) fail(k, "is not a key of a " + kind + " distribution" +
-                           (kind == "normal" ? " (known: normal, clip)" : kind == "choice" ? " (known: choice, weights)" : ""));
+      if (!ok)
+        fail(k, "is not a key of a " + kind + " distribution" +
+                    (kind == "normal"   ? " (known: normal, clip)"
+                     : kind == "choice" ? " (known: choice, weights)"
+                                        : ""));
     }
     std::uniform_real_distribution<double> unit(0.0, 1.0);
     if (kind == "uniform" || kind == "log_uniform") {
@@ -199,7 +207,10 @@ class Sampler {
       if (!(a < b)) fail(*from, "needs low < high");
       if (!std::isfinite(b - a)) fail(*from, "needs high - low to be a finite number");
       if (kind == "log_uniform" && !(a > 0)) fail(*from, "needs 0 < low");
-      const double u = mode_ == SampleMode::kLow ? 0.0 : mode_ == SampleMode::kHigh ? 1.0 : mode_ == SampleMode::kPick ? 0.5 : unit(rng_);
+      const double u = mode_ == SampleMode::kLow    ? 0.0
+                       : mode_ == SampleMode::kHigh ? 1.0
+                       : mode_ == SampleMode::kPick ? 0.5
+                                                    : unit(rng_);
       const double v = kind == "uniform" ? a + (b - a) * u : std::exp(std::log(a) + (std::log(b) - std::log(a)) * u);
       return YAML::Node(Text(std::clamp(v, a, b)));
     }
@@ -222,7 +233,8 @@ class Sampler {
     // choice
     const YAML::Node options = n["choice"];
     // `check` parses the scenario once per option, so their number is bounded.
-    if (!options.IsSequence() || options.size() == 0) fail(common::Describe(options), "choice needs a non-empty list of options");
+    if (!options.IsSequence() || options.size() == 0)
+      fail(common::Describe(options), "choice needs a non-empty list of options");
     if (options.size() > kMaxChoiceOptions)
       fail(common::Describe(options), "choice has more than " + std::to_string(kMaxChoiceOptions) + " options");
     std::vector<double> weights(options.size(), 1.0);
@@ -281,11 +293,13 @@ ScenarioSpec ParseScenarioSpec(const std::string& text, const std::string& sourc
 
 ScenarioSpec LoadScenarioSpec(const std::string& path) {
   std::string text, why;
-  if (!common::ReadYamlFile(path, &text, &why)) throw common::InputError(path + ": cannot open the scenario file (it " + why + ")");
+  if (!common::ReadYamlFile(path, &text, &why))
+    throw common::InputError(path + ": cannot open the scenario file (it " + why + ")");
   return ParseScenarioSpec(text, path, fs::path(path).parent_path().string());
 }
 
-ConcreteScenario Sample(const ScenarioSpec& spec, std::uint64_t seed, std::uint64_t episode, SampleMode mode, int pick) {
+ConcreteScenario Sample(const ScenarioSpec& spec, std::uint64_t seed, std::uint64_t episode, SampleMode mode,
+                        int pick) {
   ConcreteScenario c;
   c.source = spec.source;
   c.seed = seed;

@@ -17,7 +17,7 @@ struct ScenarioSpec {
   std::string source;  ///< the top file
   YAML::Node tree;
   std::map<std::string, common::YamlReader::Origin> origins;  ///< path -> "FILE:LINE" of the node that won
-  std::uint64_t seed = 0;                             ///< the file's `seed` (0 if absent)
+  std::uint64_t seed = 0;                                     ///< the file's `seed` (0 if absent)
 };
 
 /// Reads a spec; `extends: FILE` (relative to the including file) is merged under it, deeply for

@@ -5,9 +5,9 @@
 #include <filesystem>
 #include <system_error>
 
-#include "engine/flight_log.h"
 #include "common/input_error.h"
 #include "common/yaml_reader.h"
+#include "engine/flight_log.h"
 
 namespace alight::scenarios {
 namespace {

@@ -3,12 +3,25 @@ find_package(Catch2 2 REQUIRED)
 include(Catch)
 
 function(alight_test name)
-  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS;ENVIRONMENT" ${ARGN})
   add_executable(${name} catch_main.cc ${T_SOURCES})
   target_link_libraries(${name} PRIVATE Catch2::Catch2 ${T_LIBS})
   target_compile_definitions(${name} PRIVATE ALIGHT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  catch_discover_tests(${name} TEST_PREFIX "${name}: " WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
+  if(T_ENVIRONMENT)
+    catch_discover_tests(${name} TEST_PREFIX "${name}: " WORKING_DIRECTORY ${PROJECT_BINARY_DIR}
+                         PROPERTIES ENVIRONMENT "${T_ENVIRONMENT}")
+  else()
+    catch_discover_tests(${name} TEST_PREFIX "${name}: " WORKING_DIRECTORY ${PROJECT_BINARY_DIR})
+  endif()
 endfunction()
+
+# In the sanitizer build, LeakSanitizer is off for the renderer's tests only: Mesa's EGL driver leaks
+# two 56-byte blocks when it initialises and is unloaded before the leak report, so its frames carry
+# no names a suppression could match. ASan's other checks and UBSan stay on there (docs/testing.md).
+set(ALIGHT_RENDER_TEST_ENV "")
+if(ALIGHT_SANITIZE)
+  set(ALIGHT_RENDER_TEST_ENV "ASAN_OPTIONS=detect_leaks=0")
+endif()
 
 alight_test(test_vehicles
   SOURCES vehicles/test_multicopter.cc vehicles/test_rigid_body.cc vehicles/test_controller.cc
@@ -36,7 +49,8 @@ target_compile_definitions(test_apps PRIVATE ALIGHT_BINARY="$<TARGET_FILE:alight
 
 alight_test(test_render
   SOURCES render/test_renderer.cc render/test_tracker.cc render/test_rendered_pipeline.cc
-  LIBS alight::render)
+  LIBS alight::render
+  ENVIRONMENT ${ALIGHT_RENDER_TEST_ENV})
 
 # Flight-log readers: PX4 ULog against the shared golden files (skips when ../shared/data is absent),
 # and CSV logs with a column map.

@@ -17,12 +17,12 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 constexpr double kDegToRad = kPi / 180.0;
-constexpr double kMaxVibrationScale = 1.5;      // [-] vibration amplitude cap, as a speed ratio
-constexpr double kMinWaypointSpacing = 1e-3;    // [m]
-constexpr double kSplineTableStep = 0.25;       // [m] arc-length table spacing on splines
-constexpr int kMaxSplitsPerInterval = 256;      // halvings of one such interval where the road turns sharply
-constexpr double kMaxSplineLength = 1e5;        // [m] sum of the chords of a spline road
-constexpr double kMaxSplineTurnDeg = 179.0;     // [deg] sharpest turn at a spline's waypoint
+constexpr double kMaxVibrationScale = 1.5;    // [-] vibration amplitude cap, as a speed ratio
+constexpr double kMinWaypointSpacing = 1e-3;  // [m]
+constexpr double kSplineTableStep = 0.25;     // [m] arc-length table spacing on splines
+constexpr int kMaxSplitsPerInterval = 256;    // halvings of one such interval where the road turns sharply
+constexpr double kMaxSplineLength = 1e5;      // [m] sum of the chords of a spline road
+constexpr double kMaxSplineTurnDeg = 179.0;   // [deg] sharpest turn at a spline's waypoint
 constexpr int kMaxVibrationComponents = 256;
 constexpr int kMaxWaveComponents = 1024;
 constexpr double kBandLow = 0.5, kBandHigh = 3.0;  // [-] realised sea band, in units of omega_p
@@ -35,20 +35,22 @@ std::optional<common::FieldError> Finite(const std::string& field, double v) {
   return std::nullopt;
 }
 std::optional<common::FieldError> Finite(const std::string& field, const Eigen::Vector2d& v) {
-  if (!v.allFinite()) return common::FieldError{field, common::FormatValue(v.x()) + ", " + common::FormatValue(v.y()), "must be finite"};
+  if (!v.allFinite())
+    return common::FieldError{field, common::FormatValue(v.x()) + ", " + common::FormatValue(v.y()), "must be finite"};
   return std::nullopt;
 }
 std::optional<common::FieldError> Finite(const std::string& field, const Eigen::Vector3d& v) {
   if (!v.allFinite()) {
-    return common::FieldError{field, common::FormatValue(v.x()) + ", " + common::FormatValue(v.y()) + ", " + common::FormatValue(v.z()),
-                      "must be finite"};
+    return common::FieldError{
+        field, common::FormatValue(v.x()) + ", " + common::FormatValue(v.y()) + ", " + common::FormatValue(v.z()),
+        "must be finite"};
   }
   return std::nullopt;
 }
 std::optional<common::FieldError> IntInRange(const std::string& field, int v, int lo, int hi) {
   if (v < lo || v > hi) {
     return common::FieldError{field, std::to_string(v),
-                      "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]"};
+                              "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]"};
   }
   return std::nullopt;
 }
@@ -59,7 +61,6 @@ void ThrowIf(const std::optional<common::FieldError>& e) {
 
 // ---------------------------------------------------------------------------------------------
 // Small numerics.
-
 
 // sin(x) / x.
 double Sinc(double x) {
@@ -91,12 +92,10 @@ void SetAttitude(double yaw, double roll, double pitch, double yaw_dot, double r
   const double cz = std::cos(0.5 * yaw), sz = std::sin(0.5 * yaw);
   const double cx = std::cos(0.5 * roll), sx = std::sin(0.5 * roll);
   const double cy = std::cos(0.5 * pitch), sy = std::sin(0.5 * pitch);
-  pose->q_WC = Eigen::Quaterniond(cz, 0, 0, sz) * Eigen::Quaterniond(cx, sx, 0, 0) *
-               Eigen::Quaterniond(cy, 0, sy, 0);
+  pose->q_WC = Eigen::Quaterniond(cz, 0, 0, sz) * Eigen::Quaterniond(cx, sx, 0, 0) * Eigen::Quaterniond(cy, 0, sy, 0);
   const double cyaw = std::cos(yaw), syaw = std::sin(yaw);
   const double croll = std::cos(roll), sroll = std::sin(roll);
-  pose->w_W = Eigen::Vector3d(roll_dot * cyaw - pitch_dot * syaw * croll,
-                              roll_dot * syaw + pitch_dot * cyaw * croll,
+  pose->w_W = Eigen::Vector3d(roll_dot * cyaw - pitch_dot * syaw * croll, roll_dot * syaw + pitch_dot * cyaw * croll,
                               yaw_dot + pitch_dot * sroll);
 }
 
@@ -149,14 +148,12 @@ ProfileState EvaluateProfile(const SpeedProfileParams& p, double t) {
   t = std::max(t, 0.0);
   const double v0 = std::max(p.speed, 0.0);
   switch (p.kind) {
-    case SpeedProfileParams::Kind::kConstant:
-      return {v0 * t, v0, 0.0};
+    case SpeedProfileParams::Kind::kConstant: return {v0 * t, v0, 0.0};
     case SpeedProfileParams::Kind::kAccelerate:
       return Ramp(v0, std::max(p.target_speed, 0.0), p.accel, std::max(p.start_time, 0.0), t);
     case SpeedProfileParams::Kind::kBrake:
       return Ramp(v0, std::clamp(p.target_speed, 0.0, v0), p.accel, std::max(p.start_time, 0.0), t);
-    case SpeedProfileParams::Kind::kStopAndGo:
-      return StopAndGo(p, t);
+    case SpeedProfileParams::Kind::kStopAndGo: return StopAndGo(p, t);
   }
   return {};
 }
@@ -165,9 +162,9 @@ ProfileState EvaluateProfile(const SpeedProfileParams& p, double t) {
 // Paths, parameterised by arc length s [m].
 
 struct PathPoint {
-  Eigen::Vector2d p = Eigen::Vector2d::Zero();                  // [m]
-  Eigen::Vector2d tangent = Eigen::Vector2d::UnitX();           // unit direction of travel
-  double curvature = 0.0;                                       // [1/m], > 0 turning left
+  Eigen::Vector2d p = Eigen::Vector2d::Zero();         // [m]
+  Eigen::Vector2d tangent = Eigen::Vector2d::UnitX();  // unit direction of travel
+  double curvature = 0.0;                              // [1/m], > 0 turning left
 };
 
 class Path {
@@ -193,7 +190,8 @@ class StraightPath final : public Path {
 class ArcPath final : public Path {
  public:
   ArcPath(const Eigen::Vector2d& start, double heading, double radius)
-      : heading_(heading), radius_(radius),
+      : heading_(heading),
+        radius_(radius),
         centre_(start + radius * Eigen::Vector2d(-std::sin(heading), std::cos(heading))) {}
   PathPoint At(double s) const override {
     const double h = heading_ + s / radius_;
@@ -286,8 +284,8 @@ class PolylinePath final : public Path {
   static double SegmentLength(const Cubic& c, double u0, double u1) {
     static constexpr double kX[5] = {0.0, -0.5384693101056831, 0.5384693101056831, -0.9061798459386640,
                                      0.9061798459386640};
-    static constexpr double kW[5] = {0.5688888888888889, 0.4786286704993665, 0.4786286704993665,
-                                     0.2369268850561891, 0.2369268850561891};
+    static constexpr double kW[5] = {0.5688888888888889, 0.4786286704993665, 0.4786286704993665, 0.2369268850561891,
+                                     0.2369268850561891};
     const double mid = 0.5 * (u0 + u1), half = 0.5 * (u1 - u0);
     double sum = 0.0;
     for (int i = 0; i < 5; ++i) sum += kW[i] * c.Derivative(mid + half * kX[i]).norm();
@@ -354,12 +352,9 @@ class PolylinePath final : public Path {
 std::unique_ptr<Path> MakePath(const PathParams& p) {
   const double heading = p.heading_deg * kDegToRad;
   switch (p.kind) {
-    case PathParams::Kind::kStraight:
-      return std::make_unique<StraightPath>(p.start, heading);
-    case PathParams::Kind::kArc:
-      return std::make_unique<ArcPath>(p.start, heading, p.radius);
-    case PathParams::Kind::kPolyline:
-      return std::make_unique<PolylinePath>(p.waypoints, p.spline);
+    case PathParams::Kind::kStraight: return std::make_unique<StraightPath>(p.start, heading);
+    case PathParams::Kind::kArc: return std::make_unique<ArcPath>(p.start, heading, p.radius);
+    case PathParams::Kind::kPolyline: return std::make_unique<PolylinePath>(p.waypoints, p.spline);
   }
   return nullptr;
 }
@@ -394,7 +389,10 @@ class PadMotion final : public CarrierMotion {
 class TruckMotion final : public CarrierMotion {
  public:
   TruckMotion(const TruckParams& p, std::uint64_t seed)
-      : profile_(p.speed), path_(MakePath(p.path)), length_(path_->Length()), deck_height_(p.deck_height),
+      : profile_(p.speed),
+        path_(MakePath(p.path)),
+        length_(path_->Length()),
+        deck_height_(p.deck_height),
         inv_reference_speed_(1.0 / p.vibration.reference_speed) {
     // Vibration: the same frequencies on the three axes (one per equal-width bin of
     // [frequency_min, frequency_max], drawn uniformly inside it), independent phases per axis, equal
@@ -455,8 +453,8 @@ class TruckMotion final : public CarrierMotion {
 
  private:
   struct VibrationComponent {
-    double omega = 0.0;                                   // [rad/s]
-    Eigen::Vector3d sin_coef = Eigen::Vector3d::Zero();   // heave [m], roll, pitch [rad]
+    double omega = 0.0;                                  // [rad/s]
+    Eigen::Vector3d sin_coef = Eigen::Vector3d::Zero();  // heave [m], roll, pitch [rad]
     Eigen::Vector3d cos_coef = Eigen::Vector3d::Zero();
   };
 
@@ -592,7 +590,8 @@ std::optional<common::FieldError> ValidatePath(const PathParams& p) {
   switch (p.kind) {
     case PathParams::Kind::kArc:
       if (!std::isfinite(p.radius) || p.radius == 0.0) {
-        return common::FieldError{"path.radius", common::FormatValue(p.radius), "must be finite and nonzero (> 0 turns left)"};
+        return common::FieldError{"path.radius", common::FormatValue(p.radius),
+                                  "must be finite and nonzero (> 0 turns left)"};
       }
       [[fallthrough]];
     case PathParams::Kind::kStraight:
@@ -601,14 +600,15 @@ std::optional<common::FieldError> ValidatePath(const PathParams& p) {
       return std::nullopt;
     case PathParams::Kind::kPolyline: {
       const auto& w = p.waypoints;
-      if (w.size() < 2) return common::FieldError{"path.waypoints", std::to_string(w.size()) + " points", "needs at least 2"};
+      if (w.size() < 2)
+        return common::FieldError{"path.waypoints", std::to_string(w.size()) + " points", "needs at least 2"};
       for (std::size_t i = 0; i < w.size(); ++i) {
         const std::string field = "path.waypoints[" + std::to_string(i) + "]";
         if (auto e = Finite(field, w[i])) return e;
         if (i > 0 && (w[i] - w[i - 1]).norm() < kMinWaypointSpacing) {
           return common::FieldError{field, common::FormatValue(w[i].x()) + ", " + common::FormatValue(w[i].y()),
-                            "must be at least " + common::FormatValue(kMinWaypointSpacing) + " m from path.waypoints[" +
-                                std::to_string(i - 1) + "]"};
+                                    "must be at least " + common::FormatValue(kMinWaypointSpacing) +
+                                        " m from path.waypoints[" + std::to_string(i - 1) + "]"};
         }
       }
       if (!p.spline) return std::nullopt;
@@ -620,16 +620,17 @@ std::optional<common::FieldError> ValidatePath(const PathParams& p) {
         if (i + 1 < w.size()) {
           const Eigen::Vector2d a = (w[i] - w[i - 1]).normalized(), b = (w[i + 1] - w[i]).normalized();
           if (a.dot(b) < std::cos(kMaxSplineTurnDeg * kDegToRad)) {
-            return common::FieldError{"path.waypoints[" + std::to_string(i) + "]", common::FormatValue(w[i].x()) + ", " + common::FormatValue(w[i].y()),
-                              "turns the road back by more than " + common::FormatValue(kMaxSplineTurnDeg) +
-                                  " deg (a spline cannot turn on the spot)"};
+            return common::FieldError{"path.waypoints[" + std::to_string(i) + "]",
+                                      common::FormatValue(w[i].x()) + ", " + common::FormatValue(w[i].y()),
+                                      "turns the road back by more than " + common::FormatValue(kMaxSplineTurnDeg) +
+                                          " deg (a spline cannot turn on the spot)"};
           }
         }
       }
       // The arc-length table costs about 64 bytes per 0.25 m.
       if (!(chords <= kMaxSplineLength)) {
         return common::FieldError{"path.waypoints", common::FormatValue(chords) + " m",
-                          "is longer than " + common::FormatValue(kMaxSplineLength / 1000.0) + " km (splines)"};
+                                  "is longer than " + common::FormatValue(kMaxSplineLength / 1000.0) + " km (splines)"};
       }
       return std::nullopt;
     }
@@ -641,8 +642,7 @@ std::optional<common::FieldError> ValidateProfile(const SpeedProfileParams& p) {
   using Kind = SpeedProfileParams::Kind;
   if (auto e = common::NonNegative("speed.speed", p.speed)) return e;
   switch (p.kind) {
-    case Kind::kConstant:
-      return std::nullopt;
+    case Kind::kConstant: return std::nullopt;
     case Kind::kAccelerate:
     case Kind::kBrake:
       if (auto e = common::Positive("speed.accel", p.accel)) return e;
@@ -650,11 +650,11 @@ std::optional<common::FieldError> ValidateProfile(const SpeedProfileParams& p) {
       if (auto e = Finite("speed.target_speed", p.target_speed)) return e;
       if (p.kind == Kind::kAccelerate && p.target_speed < p.speed) {
         return common::FieldError{"speed.target_speed", common::FormatValue(p.target_speed),
-                          "must be >= speed.speed (" + common::FormatValue(p.speed) + ") to accelerate"};
+                                  "must be >= speed.speed (" + common::FormatValue(p.speed) + ") to accelerate"};
       }
       if (p.kind == Kind::kBrake && p.target_speed > p.speed) {
         return common::FieldError{"speed.target_speed", common::FormatValue(p.target_speed),
-                          "must be <= speed.speed (" + common::FormatValue(p.speed) + ") to brake"};
+                                  "must be <= speed.speed (" + common::FormatValue(p.speed) + ") to brake"};
       }
       return std::nullopt;
     case Kind::kStopAndGo:
@@ -672,8 +672,9 @@ std::optional<common::FieldError> ValidateVibration(const VibrationParams& v) {
   if (auto e = common::NonNegative("vibration.pitch_amplitude_deg", v.pitch_amplitude_deg)) return e;
   if (auto e = common::Positive("vibration.frequency_min", v.frequency_min)) return e;
   if (!std::isfinite(v.frequency_max) || v.frequency_max < v.frequency_min) {
-    return common::FieldError{"vibration.frequency_max", common::FormatValue(v.frequency_max),
-                      "must be finite and >= vibration.frequency_min (" + common::FormatValue(v.frequency_min) + ")"};
+    return common::FieldError{
+        "vibration.frequency_max", common::FormatValue(v.frequency_max),
+        "must be finite and >= vibration.frequency_min (" + common::FormatValue(v.frequency_min) + ")"};
   }
   if (auto e = IntInRange("vibration.components", v.components, 0, kMaxVibrationComponents)) return e;
   if (auto e = common::Positive("vibration.reference_speed", v.reference_speed)) return e;

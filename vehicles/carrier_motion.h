@@ -17,10 +17,10 @@ namespace alight::vehicles {
 
 /// The deck frame C: origin at the centre of the deck's top surface, X forward, Y left, Z up.
 struct CarrierPose {
-  Eigen::Vector3d p_W = Eigen::Vector3d::Zero();           ///< [m] deck centre, top surface
-  Eigen::Quaterniond q_WC = Eigen::Quaterniond::Identity(); ///< rotates C into W
-  Eigen::Vector3d v_W = Eigen::Vector3d::Zero();           ///< [m/s] velocity of the deck centre
-  Eigen::Vector3d w_W = Eigen::Vector3d::Zero();           ///< [rad/s] angular velocity, in W
+  Eigen::Vector3d p_W = Eigen::Vector3d::Zero();             ///< [m] deck centre, top surface
+  Eigen::Quaterniond q_WC = Eigen::Quaterniond::Identity();  ///< rotates C into W
+  Eigen::Vector3d v_W = Eigen::Vector3d::Zero();             ///< [m/s] velocity of the deck centre
+  Eigen::Vector3d w_W = Eigen::Vector3d::Zero();             ///< [rad/s] angular velocity, in W
 };
 
 /// A road: a straight line, a circular arc, or a polyline through waypoints (optionally smoothed into
@@ -29,10 +29,10 @@ struct PathParams {
   enum class Kind { kStraight, kArc, kPolyline };
   Kind kind = Kind::kStraight;
   Eigen::Vector2d start = Eigen::Vector2d::Zero();  ///< [m] kStraight, kArc
-  double heading_deg = 0.0;  ///< [deg] initial direction of travel, from +X_W toward +Y_W
-  double radius = 50.0;      ///< [m] kArc: > 0 turns left (counter-clockwise), < 0 right
-  std::vector<Eigen::Vector2d> waypoints;  ///< kPolyline: at least 2 [m]
-  bool spline = true;        ///< kPolyline: smooth through the waypoints; false: straight segments
+  double heading_deg = 0.0;                         ///< [deg] initial direction of travel, from +X_W toward +Y_W
+  double radius = 50.0;                             ///< [m] kArc: > 0 turns left (counter-clockwise), < 0 right
+  std::vector<Eigen::Vector2d> waypoints;           ///< kPolyline: at least 2 [m]
+  bool spline = true;  ///< kPolyline: smooth through the waypoints; false: straight segments
 };
 
 /// Speed along the path over time. The speed never goes below 0; past the end of a polyline the
@@ -40,25 +40,25 @@ struct PathParams {
 struct SpeedProfileParams {
   enum class Kind { kConstant, kAccelerate, kBrake, kStopAndGo };
   Kind kind = Kind::kConstant;
-  double speed = 5.0;         ///< [m/s] the (initial, for kAccelerate and kBrake) cruise speed
-  double target_speed = 10.0; ///< [m/s] kAccelerate: to this; kBrake: down to this (often 0)
-  double accel = 1.0;         ///< [m/s^2] > 0: rate of change for kAccelerate, kBrake, kStopAndGo
-  double start_time = 2.0;    ///< [s] kAccelerate, kBrake: when the change begins
-  double drive_time = 6.0;    ///< [s] kStopAndGo: time at cruise speed in each cycle
-  double stop_time = 3.0;     ///< [s] kStopAndGo: time standing in each cycle (ramps at `accel` between)
+  double speed = 5.0;          ///< [m/s] the (initial, for kAccelerate and kBrake) cruise speed
+  double target_speed = 10.0;  ///< [m/s] kAccelerate: to this; kBrake: down to this (often 0)
+  double accel = 1.0;          ///< [m/s^2] > 0: rate of change for kAccelerate, kBrake, kStopAndGo
+  double start_time = 2.0;     ///< [s] kAccelerate, kBrake: when the change begins
+  double drive_time = 6.0;     ///< [s] kStopAndGo: time at cruise speed in each cycle
+  double stop_time = 3.0;      ///< [s] kStopAndGo: time standing in each cycle (ramps at `accel` between)
 };
 
 /// Road-induced deck vibration: a sum of `components` sinusoids per axis, frequencies spread over
 /// [frequency_min, frequency_max], phases from the seed; amplitudes scale with speed / reference_speed
 /// (no vibration when standing).
 struct VibrationParams {
-  double heave_amplitude = 0.01;      ///< [m] RMS-ish amplitude at reference_speed
-  double roll_amplitude_deg = 0.3;    ///< [deg]
-  double pitch_amplitude_deg = 0.3;   ///< [deg]
-  double frequency_min = 1.5;         ///< [Hz]
-  double frequency_max = 8.0;         ///< [Hz]
+  double heave_amplitude = 0.01;     ///< [m] RMS-ish amplitude at reference_speed
+  double roll_amplitude_deg = 0.3;   ///< [deg]
+  double pitch_amplitude_deg = 0.3;  ///< [deg]
+  double frequency_min = 1.5;        ///< [Hz]
+  double frequency_max = 8.0;        ///< [Hz]
   int components = 6;
-  double reference_speed = 10.0;      ///< [m/s]
+  double reference_speed = 10.0;  ///< [m/s]
 };
 
 struct TruckParams {
@@ -82,14 +82,14 @@ struct SeaStateParams {
 /// frequency (deck motion of a hull of the given length and beam; see carrier_motion.cc).
 struct BoatParams {
   Eigen::Vector2d start = Eigen::Vector2d::Zero();  ///< [m]
-  double heading_deg = 0.0;   ///< [deg]
-  double speed = 3.0;         ///< [m/s] forward, >= 0
+  double heading_deg = 0.0;                         ///< [deg]
+  double speed = 3.0;                               ///< [m/s] forward, >= 0
   SeaStateParams sea;
-  double deck_height = 2.0;   ///< [m] deck top above the mean sea level
-  double length = 20.0;       ///< [m] hull length (filters short waves out of pitch and heave)
-  double beam = 6.0;          ///< [m] hull beam (filters short waves out of roll)
-  double roll_gain = 1.0;     ///< [-] roll angle per wave slope angle (1: the deck follows the slope)
-  double pitch_gain = 1.0;    ///< [-]
+  double deck_height = 2.0;  ///< [m] deck top above the mean sea level
+  double length = 20.0;      ///< [m] hull length (filters short waves out of pitch and heave)
+  double beam = 6.0;         ///< [m] hull beam (filters short waves out of roll)
+  double roll_gain = 1.0;    ///< [-] roll angle per wave slope angle (1: the deck follows the slope)
+  double pitch_gain = 1.0;   ///< [-]
 };
 
 /// A pad that stands still, or the paper's moving target (Fig. 14): a pad on the ground moving at a

@@ -56,8 +56,8 @@ MotorDeltas ControllerStep(const MulticopterModel& model, const AttitudeCommand&
   }
   // Tilt compensation: thrust ~ w^2, so w_h / sqrt(cos phi cos theta) keeps the vertical thrust.
   const double tilt_cos = std::max(0.5, std::cos(m.euler[0]) * std::cos(m.euler[1]));
-  d.force = model.hover_rpm * (1.0 / std::sqrt(tilt_cos) - 1.0) + c.climb_kp * vz_error +
-            c.climb_ki * s->climb_integral;
+  d.force =
+      model.hover_rpm * (1.0 / std::sqrt(tilt_cos) - 1.0) + c.climb_kp * vz_error + c.climb_ki * s->climb_integral;
   return d;
 }
 

@@ -67,9 +67,9 @@ std::optional<common::FieldError> Validate(const MulticopterParams& p) {
   for (int i = 0; i < 3; ++i) {
     const double others = p.inertia[(i + 1) % 3] + p.inertia[(i + 2) % 3];
     if (p.inertia[i] > others * (1.0 + 1e-9))
-      return common::FieldError{"inertia[" + std::to_string(i) + "]", common::FormatValue(p.inertia[i]),
-                        "must be <= the sum of the other two moments (" + common::FormatValue(others) +
-                            ") for a physical body"};
+      return common::FieldError{
+          "inertia[" + std::to_string(i) + "]", common::FormatValue(p.inertia[i]),
+          "must be <= the sum of the other two moments (" + common::FormatValue(others) + ") for a physical body"};
   }
   if (auto e = common::Positive("k_thrust", p.k_thrust)) return e;
   if (auto e = common::NonNegative("k_moment", p.k_moment)) return e;
@@ -77,34 +77,35 @@ std::optional<common::FieldError> Validate(const MulticopterParams& p) {
   if (auto e = common::NonNegative("rpm_min", p.rpm_min)) return e;
   if (auto e = common::Positive("rpm_max", p.rpm_max)) return e;
   if (p.rpm_min >= p.rpm_max)
-    return common::FieldError{"rpm_min", common::FormatValue(p.rpm_min), "must be < rpm_max (" + common::FormatValue(p.rpm_max) + ")"};
+    return common::FieldError{"rpm_min", common::FormatValue(p.rpm_min),
+                              "must be < rpm_max (" + common::FormatValue(p.rpm_max) + ")"};
   for (int i = 0; i < 3; ++i)
     if (auto e = common::NonNegative("drag.linear[" + std::to_string(i) + "]", p.drag_linear[i])) return e;
   if (p.frame == FrameType::kCustom) {
     if (p.rotors.size() < 3)
-      return common::FieldError{"rotors", std::to_string(p.rotors.size()) + " rotors", "a custom frame needs at least 3"};
+      return common::FieldError{"rotors", std::to_string(p.rotors.size()) + " rotors",
+                                "a custom frame needs at least 3"};
     for (size_t i = 0; i < p.rotors.size(); ++i) {
       const std::string f = "rotors[" + std::to_string(i) + "]";
-      if (!p.rotors[i].p_B.allFinite())
-        return common::FieldError{f + ".position", "non-finite", "must be finite"};
+      if (!p.rotors[i].p_B.allFinite()) return common::FieldError{f + ".position", "non-finite", "must be finite"};
       if (p.rotors[i].spin != 1 && p.rotors[i].spin != -1)
         return common::FieldError{f + ".spin", std::to_string(p.rotors[i].spin), "must be +1 or -1"};
     }
   } else if (!p.rotors.empty()) {
     return common::FieldError{"rotors", std::to_string(p.rotors.size()) + " rotors",
-                      "is only allowed with frame: custom (frame is " + FrameTypeName(p.frame) + ")"};
+                              "is only allowed with frame: custom (frame is " + FrameTypeName(p.frame) + ")"};
   }
   // The vehicle must be able to hover inside its motor range.
   const double n = static_cast<double>(RotorLayout(p).size());
   const double hover = std::sqrt(p.mass * kGravity / (n * p.k_thrust));
   if (hover >= p.rpm_max)
     return common::FieldError{"mass", common::FormatValue(p.mass),
-                      "needs a hover speed of " + common::FormatValue(std::round(hover)) + " rpm, not below rpm_max (" +
-                          common::FormatValue(p.rpm_max) + ")"};
+                              "needs a hover speed of " + common::FormatValue(std::round(hover)) +
+                                  " rpm, not below rpm_max (" + common::FormatValue(p.rpm_max) + ")"};
   if (hover <= p.rpm_min)
     return common::FieldError{"mass", common::FormatValue(p.mass),
-                      "needs a hover speed of " + common::FormatValue(std::round(hover)) + " rpm, not above rpm_min (" +
-                          common::FormatValue(p.rpm_min) + ")"};
+                              "needs a hover speed of " + common::FormatValue(std::round(hover)) +
+                                  " rpm, not above rpm_min (" + common::FormatValue(p.rpm_min) + ")"};
   return ValidateController(p.controller);
 }
 

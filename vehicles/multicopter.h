@@ -27,16 +27,16 @@ std::string FrameTypeName(FrameType frame);
 /// One rotor. `spin` is +1 where the rotor's reaction moment on the body is along +Z_B.
 struct Rotor {
   Eigen::Vector3d p_B = Eigen::Vector3d::Zero();  ///< [m] rotor hub in B, from the centre of mass
-  int spin = 1;                                    ///< +1 or -1
+  int spin = 1;                                   ///< +1 or -1
 };
 
 /// One PID channel of the attitude loop, acting on an angle error [rad] and giving [rpm].
 struct PidGains {
-  double kp = 0.0;       ///< [rpm/rad]
-  double ki = 0.0;       ///< [rpm/(rad s)]
-  double kd = 0.0;       ///< [rpm/(rad/s)], on the measured body rate
-  double i_limit = 0.0;  ///< [rpm] bound on |ki * integral|
-  double out_limit = 0.0; ///< [rpm] bound on the channel's output; 0: none
+  double kp = 0.0;         ///< [rpm/rad]
+  double ki = 0.0;         ///< [rpm/(rad s)]
+  double kd = 0.0;         ///< [rpm/(rad/s)], on the measured body rate
+  double i_limit = 0.0;    ///< [rpm] bound on |ki * integral|
+  double out_limit = 0.0;  ///< [rpm] bound on the channel's output; 0: none
 };
 
 /// Inner loop (paper Fig. 2) and the outer altitude/heading loop the paper keeps. The defaults are
@@ -45,27 +45,27 @@ struct ControllerParams {
   PidGains roll{160.0, 10.0, 36.0, 40.0, 0.0};
   PidGains pitch{160.0, 10.0, 36.0, 40.0, 0.0};
   PidGains yaw{1000.0, 20.0, 200.0, 200.0, 800.0};
-  double climb_kp = 800.0;      ///< [rpm/(m/s)] climb-rate error to delta omega_F
-  double climb_ki = 40.0;       ///< [rpm/m] integral of climb-rate error
-  double climb_i_limit = 300.0; ///< [rpm]
-  double altitude_kp = 1.0;     ///< [1/s] altitude error to climb-rate correction
-  double max_tilt_deg = 30.0;   ///< [deg] commanded roll and pitch are clipped to this
+  double climb_kp = 800.0;       ///< [rpm/(m/s)] climb-rate error to delta omega_F
+  double climb_ki = 40.0;        ///< [rpm/m] integral of climb-rate error
+  double climb_i_limit = 300.0;  ///< [rpm]
+  double altitude_kp = 1.0;      ///< [1/s] altitude error to climb-rate correction
+  double max_tilt_deg = 30.0;    ///< [deg] commanded roll and pitch are clipped to this
 };
 
 /// The vehicle file, in SI units (rotor speeds in rpm, as the paper's constants want).
 struct MulticopterParams {
   std::string name = "unnamed";
   FrameType frame = FrameType::kPlus;
-  double mass = 0.5;                                     ///< [kg]
-  double arm_length = 0.1;                               ///< [m] l, centre of mass to hub
-  Eigen::Vector3d inertia{3.0e-4, 3.0e-4, 6.0e-4};       ///< [kg m^2] Ixx, Iyy, Izz
-  double k_thrust = 6.11e-8;                             ///< [N/rpm^2] k_F
-  double k_moment = 1.5e-9;                              ///< [N m/rpm^2] k_M
-  double motor_gain = 20.0;                              ///< [1/s] k_m
-  double rpm_min = 1200.0;                               ///< [rpm] lowest speed in flight
-  double rpm_max = 7800.0;                               ///< [rpm]
-  Eigen::Vector3d drag_linear = Eigen::Vector3d::Zero(); ///< [N/(m/s)] per body axis, air-relative
-  std::vector<Rotor> rotors;  ///< only for FrameType::kCustom
+  double mass = 0.5;                                      ///< [kg]
+  double arm_length = 0.1;                                ///< [m] l, centre of mass to hub
+  Eigen::Vector3d inertia{3.0e-4, 3.0e-4, 6.0e-4};        ///< [kg m^2] Ixx, Iyy, Izz
+  double k_thrust = 6.11e-8;                              ///< [N/rpm^2] k_F
+  double k_moment = 1.5e-9;                               ///< [N m/rpm^2] k_M
+  double motor_gain = 20.0;                               ///< [1/s] k_m
+  double rpm_min = 1200.0;                                ///< [rpm] lowest speed in flight
+  double rpm_max = 7800.0;                                ///< [rpm]
+  Eigen::Vector3d drag_linear = Eigen::Vector3d::Zero();  ///< [N/(m/s)] per body axis, air-relative
+  std::vector<Rotor> rotors;                              ///< only for FrameType::kCustom
   ControllerParams controller;
 };
 

@@ -29,9 +29,8 @@ Mat3<T> RotationZXY(const Vec3<T>& euler) {
   const T ct = cos(euler[1]), st = sin(euler[1]);
   const T cp = cos(euler[2]), sp = sin(euler[2]);
   Mat3<T> R;
-  R << cp * ct - sf * sp * st, -cf * sp, cp * st + ct * sf * sp,
-       ct * sp + cp * sf * st,  cf * cp, sp * st - cp * ct * sf,
-      -cf * st,                 sf,      cf * ct;
+  R << cp * ct - sf * sp * st, -cf * sp, cp * st + ct * sf * sp, ct * sp + cp * sf * st, cf * cp,
+      sp * st - cp * ct * sf, -cf * st, sf, cf * ct;
   return R;
 }
 
@@ -141,8 +140,7 @@ struct StateIndex {
 /// Time derivative of the reference state: equations (1), (3), (4) inverted, and (7).
 /// `rpm_des` is held over the step; `wind_W` is the air velocity [m/s] at the vehicle.
 template <typename T>
-VecX<T> Derivative(const RigidBodyModel<T>& model, const VecX<T>& x, const VecX<T>& rpm_des,
-                   const Vec3<T>& wind_W) {
+VecX<T> Derivative(const RigidBodyModel<T>& model, const VecX<T>& x, const VecX<T>& rpm_des, const Vec3<T>& wind_W) {
   using I = StateIndex;
   const int n = static_cast<int>(rpm_des.size());
   const Vec3<T> v_W = x.template segment<3>(I::kV);

@@ -1,6 +1,8 @@
 // Runs the alight binary from tests and reads back what it printed and wrote.
 #pragma once
 
+#include <sys/wait.h>
+#include <unistd.h>
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -8,8 +10,6 @@
 #include <fstream>
 #include <sstream>
 #include <string>
-#include <sys/wait.h>
-#include <unistd.h>
 
 namespace alight_test {
 
@@ -53,6 +53,5 @@ inline fs::path Write(const std::string& name, const std::string& text) {
 inline int Lines(const std::string& s) { return static_cast<int>(std::count(s.begin(), s.end(), '\n')); }
 
 inline const std::string kSource = ALIGHT_SOURCE_DIR;
-
 
 }  // namespace alight_test

@@ -19,7 +19,8 @@ TEST_CASE("simulate flies the default demo and writes the log", "[apps]") {
 }
 
 TEST_CASE("the same script gives a bit-identical log", "[apps]") {
-  const std::string base = "simulate --vehicle t810-hexa --commands " + kSource + "/examples/paper-quad-demo.csv --quiet --log ";
+  const std::string base =
+      "simulate --vehicle t810-hexa --commands " + kSource + "/examples/paper-quad-demo.csv --quiet --log ";
   REQUIRE(Run(base + (Dir() / "a.csv").string()).code == 0);
   REQUIRE(Run(base + (Dir() / "b.csv").string()).code == 0);
   const std::string a = Slurp(Dir() / "a.csv");
@@ -29,19 +30,21 @@ TEST_CASE("the same script gives a bit-identical log", "[apps]") {
 
 TEST_CASE("a motor-speed script flies too, with --duration and --log-rate", "[apps]") {
   const fs::path cmds = Write("rpm.csv", "t,rpm_1,rpm_2,rpm_3,rpm_4\n0,4480,4480,4480,4480\n");
-  const Result r = Run("simulate --vehicle paper-quad --commands " + cmds.string() + " --duration 2 --log-rate 100 --log " +
-                       (Dir() / "rpm_log.csv").string());
+  const Result r = Run("simulate --vehicle paper-quad --commands " + cmds.string() +
+                       " --duration 2 --log-rate 100 --log " + (Dir() / "rpm_log.csv").string());
   INFO(r.err);
   REQUIRE(r.code == 0);
   CHECK(Lines(Slurp(Dir() / "rpm_log.csv")) == 1 + 201);
 }
 
 TEST_CASE("bad inputs give one line naming the file and the rule, and a non-zero exit", "[apps]") {
-  const fs::path vehicle = Write("bad.yaml", "name: bad\nframe: plus\nmass: 0.5\narm_length: 0.1\n"
-                                             "inertia: [3.0e-4, 3.0e-4, -0.001]\nk_thrust: 6.11e-8\n"
-                                             "k_moment: 1.5e-9\nmotor_gain: 20\nrpm_min: 1200\nrpm_max: 7800\n");
+  const fs::path vehicle = Write("bad.yaml",
+                                 "name: bad\nframe: plus\nmass: 0.5\narm_length: 0.1\n"
+                                 "inertia: [3.0e-4, 3.0e-4, -0.001]\nk_thrust: 6.11e-8\n"
+                                 "k_moment: 1.5e-9\nmotor_gain: 20\nrpm_min: 1200\nrpm_max: 7800\n");
   const std::string demo = kSource + "/examples/paper-quad-demo.csv";
-  Result r = Run("simulate --vehicle " + vehicle.string() + " --commands " + demo + " --log " + (Dir() / "x.csv").string());
+  Result r =
+      Run("simulate --vehicle " + vehicle.string() + " --commands " + demo + " --log " + (Dir() / "x.csv").string());
   CHECK(r.code == 2);
   CHECK(r.err == "alight simulate: " + vehicle.string() + ":5: inertia[2] (-0.001) must be a finite value > 0\n");
   CHECK_FALSE(fs::exists(Dir() / "x.csv"));
@@ -77,13 +80,15 @@ TEST_CASE("scenario check and sample", "[apps][scenario]") {
   r = Run("scenario sample " + kSource + "/scenarios/library/gusty_fixed_target.yaml --seed 9 --episode 2");
   REQUIRE(r.code == 0);
   CHECK_THAT(r.out, Catch::Contains("episode: 2") && Catch::Contains("seed: 9") && !Catch::Contains("uniform"));
-  const fs::path bad = Write("bad_scenario.yaml", "name: x\nuavs: [{vehicle: paper-quad}]\ncarrier: {type: pad}\ncamera: {rate: -5}\n");
+  const fs::path bad =
+      Write("bad_scenario.yaml", "name: x\nuavs: [{vehicle: paper-quad}]\ncarrier: {type: pad}\ncamera: {rate: -5}\n");
   r = Run("scenario check " + bad.string());
   CHECK(r.code == 2);
   CHECK(r.err == "alight scenario: " + bad.string() + ":4: camera.rate (-5) must be in [1, 1000]\n");
 }
 
-TEST_CASE("a scenario episode is logged beside its concrete scenario, which re-runs it bit for bit", "[apps][scenario]") {
+TEST_CASE("a scenario episode is logged beside its concrete scenario, which re-runs it bit for bit",
+          "[apps][scenario]") {
   const std::string scenario = kSource + "/scenarios/library/truck_severe_turbulence.yaml";
   const fs::path log = Dir() / "episode.csv";
   Result r = Run("simulate " + scenario + " --seed 4 --episode 1 --pilot hold --duration 3 --log " + log.string());
@@ -93,9 +98,10 @@ TEST_CASE("a scenario episode is logged beside its concrete scenario, which re-r
   const fs::path concrete = Dir() / "episode.scenario.yaml";
   REQUIRE(fs::exists(concrete));
   const std::string text = Slurp(log);
-  CHECK_THAT(text.substr(0, text.find('\n')),
-             Catch::EndsWith("rpm_cmd_4,wind_x,wind_y,wind_z,carrier_x,carrier_y,carrier_z,h_range,dx_px,dy_px,act_roll,"
-                             "act_pitch,reward,uav"));
+  CHECK_THAT(
+      text.substr(0, text.find('\n')),
+      Catch::EndsWith("rpm_cmd_4,wind_x,wind_y,wind_z,carrier_x,carrier_y,carrier_z,h_range,dx_px,dy_px,act_roll,"
+                      "act_pitch,reward,uav"));
   // The concrete file alone reproduces the episode exactly.
   const fs::path again = Dir() / "again.csv";
   r = Run("simulate " + concrete.string() + " --pilot hold --duration 3 --log " + again.string());
@@ -103,7 +109,8 @@ TEST_CASE("a scenario episode is logged beside its concrete scenario, which re-r
   CHECK(Slurp(again) == text);
   // A pilot script flies it too; a motor-speed script is refused as a pilot.
   const fs::path script = Write("pilot.csv", "t,roll_deg,pitch_deg,yaw_deg,climb_rate\n0,0,5,0,-0.5\n1,0,-5,0,-0.5\n");
-  r = Run("simulate " + scenario + " --pilot script:" + script.string() + " --duration 2 --quiet --log " + (Dir() / "s.csv").string());
+  r = Run("simulate " + scenario + " --pilot script:" + script.string() + " --duration 2 --quiet --log " +
+          (Dir() / "s.csv").string());
   CHECK(r.code == 0);
   const fs::path rpm = Write("rpm_pilot.csv", "t,rpm_1,rpm_2,rpm_3,rpm_4\n0,1,1,1,1\n");
   r = Run("simulate " + scenario + " --pilot script:" + rpm.string() + " --log " + (Dir() / "s.csv").string());

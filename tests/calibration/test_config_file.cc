@@ -1,8 +1,8 @@
 // The calibration config file (keys, messages) and the fitted vehicle writer's round trip.
 #include <catch2/catch.hpp>
 
-#include "common/input_error.h"
 #include "calibration/config_file.h"
+#include "common/input_error.h"
 #include "scenarios/vehicle_file.h"
 #include "tests/common/enum_round_trip.h"
 
@@ -37,7 +37,8 @@ motor_window: 0.2
 solver: {max_iterations: 30, threads: 2}
 identifiability: {max_relative_std: 0.2}
 report: {plots: false}
-)", "c.yaml");
+)",
+                                                     "c.yaml");
   CHECK(c.log.columns.t == "timestamp");
   CHECK_FALSE(c.log.columns.defaults);
   CHECK(c.log.columns.position[0].empty());
@@ -68,7 +69,8 @@ TEST_CASE("calibration config errors name file, line, key, value and rule", "[ca
                     Catch::Contains("log.columns (missing) is required with format: columns"));
   CHECK_THROWS_WITH(calibration::ParseCalibrationConfig("parameters:\n  command_a1: true\n", "c.yaml"),
                     Catch::Contains("needs log.command.kind normalised"));
-  CHECK_THROWS_WITH(calibration::ParseCalibrationConfig("colour: red\n", "c.yaml"), Catch::Contains("c.yaml:1: colour (red) is not a known key"));
+  CHECK_THROWS_WITH(calibration::ParseCalibrationConfig("colour: red\n", "c.yaml"),
+                    Catch::Contains("c.yaml:1: colour (red) is not a known key"));
 }
 
 TEST_CASE("an emitted vehicle parses back to the same parameters", "[calibration]") {
@@ -77,7 +79,8 @@ TEST_CASE("an emitted vehicle parses back to the same parameters", "[calibration
     p.k_thrust *= 1.0 + 1.0 / 3.0;  // a number with no short decimal form
     p.drag_linear = {0.01, 0.02, 0.1};
     p.name = "fitted \"" + p.name + "\"";
-    const vehicles::MulticopterParams q = scenarios::ParseVehicle(scenarios::EmitVehicle(p, "a comment\nover two lines"), "e.yaml");
+    const vehicles::MulticopterParams q =
+        scenarios::ParseVehicle(scenarios::EmitVehicle(p, "a comment\nover two lines"), "e.yaml");
     CHECK(q.name == p.name);
     CHECK(q.frame == p.frame);
     CHECK(q.mass == p.mass);

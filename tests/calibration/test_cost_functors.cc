@@ -46,8 +46,8 @@ TEST_CASE("the specific-force functor's derivatives check", "[calibration]") {
 TEST_CASE("the angular-acceleration functor's derivatives check", "[calibration]") {
   std::string why;
   const std::array<double, 5> scales = {6e-8, 1.5e-9, 3e-4, 3e-4, 6e-4};
-  auto* cost = AngularAccelerationResidual::Create({1e4, -2e4, 0.0}, {0.0, 0.0, 3e5}, {0.4, -0.3, 0.2}, {2.0, -3.0, 1.0},
-                                                   0.5, scales);
+  auto* cost = AngularAccelerationResidual::Create({1e4, -2e4, 0.0}, {0.0, 0.0, 3e5}, {0.4, -0.3, 0.2},
+                                                   {2.0, -3.0, 1.0}, 0.5, scales);
   const bool ok = Check(cost, {1.1, 0.9, 1.05, 0.95, 1.2}, &why);
   INFO(why);
   CHECK(ok);
@@ -55,7 +55,9 @@ TEST_CASE("the angular-acceleration functor's derivatives check", "[calibration]
 
 TEST_CASE("the motor-window functors' derivatives check, with the delay between samples", "[calibration]") {
   std::vector<Eigen::VectorXd> u, w;
-  for (int j = 0; j < 30; ++j) u.push_back(Eigen::Vector2d(0.6 + 0.05 * std::sin(0.3 * j), 0.3 + 0.03 * std::cos(0.2 * j)));  // no crossing of command and speed: one gain each
+  for (int j = 0; j < 30; ++j)
+    u.push_back(Eigen::Vector2d(0.6 + 0.05 * std::sin(0.3 * j),
+                                0.3 + 0.03 * std::cos(0.2 * j)));  // no crossing of command and speed: one gain each
   for (int j = 0; j < 21; ++j) w.push_back(Eigen::Vector2d(4000.0 + 10.0 * j, 3500.0 - 5.0 * j));
   const std::array<double, 6> scales = {20.0, 20.0, 0.01, 100.0, 8000.0, 500.0};
   std::string why;

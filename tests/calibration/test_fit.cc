@@ -44,12 +44,15 @@ TEST_CASE("the fit recovers a perturbed vehicle from a noisy excitation flight",
   const auto& t = truth->params;
   const double e_kf = RelError(r.vehicle.k_thrust, t.k_thrust), e_km = RelError(r.vehicle.k_moment, t.k_moment);
   const double e_ix = RelError(r.vehicle.inertia[0], t.inertia[0]), e_iy = RelError(r.vehicle.inertia[1], t.inertia[1]);
-  const double e_iz = RelError(r.vehicle.inertia[2], t.inertia[2]), e_km_gain = RelError(r.vehicle.motor_gain, t.motor_gain);
-  std::printf("known answer: k_thrust %.3f %%, k_moment %.3f %%, inertia %.3f %% %.3f %% %.3f %%, motor_gain %.3f %% "
-              "(%d iterations, %.3f s solve, %.3f s total)\n",
-              100 * e_kf, 100 * e_km, 100 * e_ix, 100 * e_iy, 100 * e_iz, 100 * e_km_gain, r.iterations, r.solve_seconds,
-              r.total_seconds);
-  for (const auto& s : r.residuals) std::printf("  rms %s: %.4g -> %.4g %s\n", s.name.c_str(), s.rms_before, s.rms_after, s.unit.c_str());
+  const double e_iz = RelError(r.vehicle.inertia[2], t.inertia[2]),
+               e_km_gain = RelError(r.vehicle.motor_gain, t.motor_gain);
+  std::printf(
+      "known answer: k_thrust %.3f %%, k_moment %.3f %%, inertia %.3f %% %.3f %% %.3f %%, motor_gain %.3f %% "
+      "(%d iterations, %.3f s solve, %.3f s total)\n",
+      100 * e_kf, 100 * e_km, 100 * e_ix, 100 * e_iy, 100 * e_iz, 100 * e_km_gain, r.iterations, r.solve_seconds,
+      r.total_seconds);
+  for (const auto& s : r.residuals)
+    std::printf("  rms %s: %.4g -> %.4g %s\n", s.name.c_str(), s.rms_before, s.rms_after, s.unit.c_str());
   for (const auto& w : r.warnings) std::printf("  warning: %s\n", w.c_str());
   CHECK(e_kf < 0.02);
   CHECK(e_km < 0.02);
@@ -62,14 +65,18 @@ TEST_CASE("the fit recovers a perturbed vehicle from a noisy excitation flight",
   for (const auto& s : r.residuals) CHECK(s.rms_after < s.rms_before);
 
   // Replay: the fitted vehicle predicts the log far better than the perturbed one.
-  const auto before = calibration::Replay(log, std::make_shared<const vehicles::MulticopterModel>(vehicles::Compile(start)));
-  const auto after = calibration::Replay(log, std::make_shared<const vehicles::MulticopterModel>(vehicles::Compile(r.vehicle)));
+  const auto before =
+      calibration::Replay(log, std::make_shared<const vehicles::MulticopterModel>(vehicles::Compile(start)));
+  const auto after =
+      calibration::Replay(log, std::make_shared<const vehicles::MulticopterModel>(vehicles::Compile(r.vehicle)));
   const auto exact = calibration::Replay(log, truth);
   for (size_t h = 0; h < before.horizons.size(); ++h) {
     const auto &b = before.horizons[h], &a = after.horizons[h], &e = exact.horizons[h];
-    std::printf("replay %.2f s: position rms %.4f -> %.4f m (truth %.4f), velocity %.4f -> %.4f m/s, attitude %.3f -> %.3f deg\n",
-                b.horizon, b.position_rms, a.position_rms, e.position_rms, b.velocity_rms, a.velocity_rms, b.attitude_rms_deg,
-                a.attitude_rms_deg);
+    std::printf(
+        "replay %.2f s: position rms %.4f -> %.4f m (truth %.4f), velocity %.4f -> %.4f m/s, attitude %.3f -> %.3f "
+        "deg\n",
+        b.horizon, b.position_rms, a.position_rms, e.position_rms, b.velocity_rms, a.velocity_rms, b.attitude_rms_deg,
+        a.attitude_rms_deg);
     // The gap to what the true vehicle achieves (sensor noise in the starting state) closes by 90 %.
     CHECK(a.position_rms - e.position_rms < 0.1 * (b.position_rms - e.position_rms) + 1e-4);
     CHECK(a.attitude_rms_deg - e.attitude_rms_deg < 0.1 * (b.attitude_rms_deg - e.attitude_rms_deg) + 1e-3);
@@ -79,7 +86,8 @@ TEST_CASE("the fit recovers a perturbed vehicle from a noisy excitation flight",
 TEST_CASE("a fitted vehicle file loads and flies", "[calibration]") {
   const auto truth = Truth();
   const logs::FlightData log = calibration::SimulateExcitationFlight(truth, Noisy(6.0));
-  const calibration::FitResult r = calibration::Fit(log, Perturbed(truth->params), calibration::DefaultCalibrationConfig());
+  const calibration::FitResult r =
+      calibration::Fit(log, Perturbed(truth->params), calibration::DefaultCalibrationConfig());
   REQUIRE(r.usable);
   const auto model = std::make_shared<const vehicles::MulticopterModel>(
       vehicles::Compile(scenarios::ParseVehicle(scenarios::EmitVehicle(r.vehicle), "fitted.yaml")));
@@ -98,7 +106,8 @@ TEST_CASE("bad logs get a clear error", "[calibration]") {
     calibration::ExcitationOptions o = Noisy(0.5);
     logs::FlightData s = calibration::SimulateExcitationFlight(truth, o);
     s.source = "short.csv";
-    CHECK_THROWS_WITH(calibration::Fit(s, truth->params, cfg), Catch::Contains("short.csv: usable flight") && Catch::Contains("must be at least 1 s"));
+    CHECK_THROWS_WITH(calibration::Fit(s, truth->params, cfg),
+                      Catch::Contains("short.csv: usable flight") && Catch::Contains("must be at least 1 s"));
   }
   SECTION("missing channels") {
     logs::FlightData a = log;
@@ -123,7 +132,8 @@ TEST_CASE("bad logs get a clear error", "[calibration]") {
     o.tilt_deg = 0.0;
     o.yaw_deg = 0.0;
     o.climb_rate = 0.0;
-    const calibration::FitResult r = calibration::Fit(calibration::SimulateExcitationFlight(truth, o), truth->params, cfg);
+    const calibration::FitResult r =
+        calibration::Fit(calibration::SimulateExcitationFlight(truth, o), truth->params, cfg);
     CHECK_FALSE(r.usable);
     CHECK_THAT(r.why, Catch::Contains("the log does not excite") && Catch::Contains("inertia_z"));
   }

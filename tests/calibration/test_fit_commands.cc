@@ -50,8 +50,8 @@ std::array<double, calibration::kParameterCount> Scales() {
 std::vector<CommandSpan> Spans(int count) {
   std::vector<CommandSpan> s;
   for (int q = 0; q < count; ++q)
-    s.push_back({Eigen::Vector3d(0.1, -0.2, 9.5 + 0.1 * q), Eigen::Vector3d(2.0, -3.0, 1.0 * q), Eigen::Vector3d(1.0, -0.5, 0.3),
-                 Eigen::Vector3d(0.4, -0.3, 0.2)});
+    s.push_back({Eigen::Vector3d(0.1, -0.2, 9.5 + 0.1 * q), Eigen::Vector3d(2.0, -3.0, 1.0 * q),
+                 Eigen::Vector3d(1.0, -0.5, 0.3), Eigen::Vector3d(0.4, -0.3, 0.2)});
   return s;
 }
 
@@ -62,17 +62,20 @@ TEST_CASE("the command-window functors' derivatives check, with the delay betwee
   // step, away from the kink where command and speed cross.
   const int lead = 9, warmup = 6, h = 2, spans = 2;
   std::vector<Eigen::VectorXd> u;
-  for (int j = 0; j < lead + warmup + 2 * h * spans; ++j) u.push_back(Eigen::Vector2d(0.5 + 0.004 * j, 0.6 - 0.003 * j));
+  for (int j = 0; j < lead + warmup + 2 * h * spans; ++j)
+    u.push_back(Eigen::Vector2d(0.5 + 0.004 * j, 0.6 - 0.003 * j));
   std::string why;
   // delay 3.4 ms at 1 ms samples: m = 3, f = 0.4 (away from the kinks at whole samples)
   std::vector<double> x = {1.02, 0.9, 1.0, 1.05, 0.95, 1.1, 0.3, 0.7, 1.1, 1.0, 0.7, 0.34, 1.0, 1.0, 0.5};
-  bool ok = Check(CommandWindowResidual::Create(u, Spans(spans), UnitF(), UnitM(), lead, warmup, h, 0.001, 0.05, 0.5, Scales()),
-                  x, &why);
+  bool ok = Check(
+      CommandWindowResidual::Create(u, Spans(spans), UnitF(), UnitM(), lead, warmup, h, 0.001, 0.05, 0.5, Scales()), x,
+      &why);
   INFO(why);
   CHECK(ok);
   x.erase(x.begin() + calibration::kMotorGainDown);
-  ok = Check(TiedCommandWindowResidual::Create(u, Spans(spans), UnitF(), UnitM(), lead, warmup, h, 0.001, 0.05, 0.5, Scales()),
-             x, &why);
+  ok = Check(
+      TiedCommandWindowResidual::Create(u, Spans(spans), UnitF(), UnitM(), lead, warmup, h, 0.001, 0.05, 0.5, Scales()),
+      x, &why);
   INFO(why);
   CHECK(ok);
 }
@@ -90,7 +93,9 @@ TEST_CASE("a command window under constant commands predicts the steady-state wr
   for (double& v : x) p.push_back(&v);
   double r[6];
   REQUIRE(cost->Evaluate(p.data(), r, nullptr));
-  auto map = [&](double v) { return sc[calibration::kCommandA0] + sc[calibration::kCommandA1] * v + sc[calibration::kCommandA2] * v * v; };
+  auto map = [&](double v) {
+    return sc[calibration::kCommandA0] + sc[calibration::kCommandA1] * v + sc[calibration::kCommandA2] * v * v;
+  };
   const double w1 = map(0.5), w2 = map(0.6);
   const CommandSpan sp = Spans(1)[0];
   const double fz = (sc[0] * (w1 * w1 + w2 * w2) - sc[8] * sp.v_B[2]) / sc[2];
@@ -126,12 +131,15 @@ void CheckRecovery(const calibration::FitResult& r, const vehicles::MulticopterP
   REQUIRE(r.usable);
   const double e_kf = RelError(r.vehicle.k_thrust, t.k_thrust), e_km = RelError(r.vehicle.k_moment, t.k_moment);
   const double e_ix = RelError(r.vehicle.inertia[0], t.inertia[0]), e_iy = RelError(r.vehicle.inertia[1], t.inertia[1]);
-  const double e_iz = RelError(r.vehicle.inertia[2], t.inertia[2]), e_gain = RelError(r.vehicle.motor_gain, t.motor_gain);
-  std::printf("commands only (%s): k_thrust %.3f %%, k_moment %.3f %%, inertia %.3f %% %.3f %% %.3f %%, motor_gain %.3f %% "
-              "(%d windows, %d iterations, %.3f s solve, %.3f s total)\n",
-              what, 100 * e_kf, 100 * e_km, 100 * e_ix, 100 * e_iy, 100 * e_iz, 100 * e_gain, r.samples.motor_windows,
-              r.iterations, r.solve_seconds, r.total_seconds);
-  for (const auto& s : r.residuals) std::printf("  rms %s: %.4g -> %.4g %s\n", s.name.c_str(), s.rms_before, s.rms_after, s.unit.c_str());
+  const double e_iz = RelError(r.vehicle.inertia[2], t.inertia[2]),
+               e_gain = RelError(r.vehicle.motor_gain, t.motor_gain);
+  std::printf(
+      "commands only (%s): k_thrust %.3f %%, k_moment %.3f %%, inertia %.3f %% %.3f %% %.3f %%, motor_gain %.3f %% "
+      "(%d windows, %d iterations, %.3f s solve, %.3f s total)\n",
+      what, 100 * e_kf, 100 * e_km, 100 * e_ix, 100 * e_iy, 100 * e_iz, 100 * e_gain, r.samples.motor_windows,
+      r.iterations, r.solve_seconds, r.total_seconds);
+  for (const auto& s : r.residuals)
+    std::printf("  rms %s: %.4g -> %.4g %s\n", s.name.c_str(), s.rms_before, s.rms_after, s.unit.c_str());
   for (const auto& w : r.warnings) std::printf("  warning: %s\n", w.c_str());
   CHECK(e_kf < 0.02);
   CHECK(e_km < 0.02);
@@ -153,7 +161,8 @@ void CheckRecovery(const calibration::FitResult& r, const vehicles::MulticopterP
 TEST_CASE("the fit recovers a perturbed vehicle from rpm commands alone", "[calibration]") {
   const auto truth = Truth();
   const logs::FlightData log = CommandsOnly(truth, 20.0);
-  const calibration::FitResult r = calibration::Fit(log, Perturbed(truth->params), calibration::DefaultCalibrationConfig());
+  const calibration::FitResult r =
+      calibration::Fit(log, Perturbed(truth->params), calibration::DefaultCalibrationConfig());
   CheckRecovery(r, truth->params, "rpm commands");
 }
 
@@ -173,7 +182,8 @@ TEST_CASE("the fit recovers a perturbed vehicle from normalised commands through
 
   SECTION("fitting the whole map with k_thrust is refused: they are confounded") {
     calibration::CalibrationConfig c2 = cfg;
-    for (int id : {calibration::kCommandA0, calibration::kCommandA1, calibration::kCommandA2}) c2.parameters[id].fit = true;
+    for (int id : {calibration::kCommandA0, calibration::kCommandA1, calibration::kCommandA2})
+      c2.parameters[id].fit = true;
     const calibration::FitResult bad = calibration::Fit(log, Perturbed(truth->params), c2);
     CHECK_FALSE(bad.usable);
     CHECK_THAT(bad.why, Catch::Contains("k_thrust and the command map are confounded"));
@@ -190,18 +200,21 @@ TEST_CASE("commands alone also give drag and a command delay", "[calibration]") 
   // The logged command at t_k is the one the motors see 15 ms later.
   const size_t lag = 15;
   for (size_t k = 0; k < log.command.size(); ++k)
-    log.command[k] = k + lag < log.command.size() ? log.command[k + lag] : Eigen::VectorXd::Constant(log.rotors, std::nan(""));
+    log.command[k] =
+        k + lag < log.command.size() ? log.command[k + lag] : Eigen::VectorXd::Constant(log.rotors, std::nan(""));
   vehicles::MulticopterParams start = Perturbed(tp);
   start.drag_linear = {0.03, 0.07, 0.06};
   calibration::CalibrationConfig c = calibration::DefaultCalibrationConfig();
-  for (int id : {calibration::kDragX, calibration::kDragY, calibration::kDragZ, calibration::kDelay}) c.parameters[id].fit = true;
+  for (int id : {calibration::kDragX, calibration::kDragY, calibration::kDragZ, calibration::kDelay})
+    c.parameters[id].fit = true;
   c.parameters[calibration::kDelay].initial = 0.005;
   c.parameters[calibration::kDelay].upper = 0.05;
   const calibration::FitResult r = calibration::Fit(log, start, c);
   CheckRecovery(r, tp, "drag and delay");
   const double e_delay = RelError(r.parameters[calibration::kDelay].value, 0.015);
   std::printf("  drag %.3f %% %.3f %% %.3f %%, delay %.3f %%\n", 100 * RelError(r.vehicle.drag_linear[0], 0.05),
-              100 * RelError(r.vehicle.drag_linear[1], 0.05), 100 * RelError(r.vehicle.drag_linear[2], 0.1), 100 * e_delay);
+              100 * RelError(r.vehicle.drag_linear[1], 0.05), 100 * RelError(r.vehicle.drag_linear[2], 0.1),
+              100 * e_delay);
   CHECK(e_delay < 0.05);
   for (int a = 0; a < 3; ++a) CHECK(RelError(r.vehicle.drag_linear[a], tp.drag_linear[a]) < 0.05);
 }

@@ -5,9 +5,9 @@
 #include <filesystem>
 #include <numbers>
 
-#include "logs/csv_log.h"
 #include "calibration/excitation.h"
 #include "common/input_error.h"
+#include "logs/csv_log.h"
 
 using namespace alight;
 namespace fs = std::filesystem;
@@ -39,4 +39,3 @@ TEST_CASE("an alight log reads back as the flight that wrote it", "[calibration]
   CHECK(std::isnan(read.command.back()[0]));
   fs::remove_all(dir);
 }
-

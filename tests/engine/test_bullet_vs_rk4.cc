@@ -14,16 +14,17 @@ using namespace alight;
 namespace {
 
 struct Agreement {
-  double max_position_error = 0.0;  // [m]
-  double max_attitude_error = 0.0;  // [deg] angle of R_bullet^T R_rk4
-  double max_rate_error = 0.0;      // [rad/s] of the angular velocity in W
-  Eigen::Vector3d final_euler_deg;  // of the reference, to show the manoeuvre happened
+  double max_position_error = 0.0;       // [m]
+  double max_attitude_error = 0.0;       // [deg] angle of R_bullet^T R_rk4
+  double max_rate_error = 0.0;           // [rad/s] of the angular velocity in W
+  Eigen::Vector3d final_euler_deg;       // of the reference, to show the manoeuvre happened
   std::vector<Eigen::Vector3d> w_W_ref;  // the reference's angular velocity in W, every step
 };
 
 // Flies `script(t) -> rpm` for `seconds` in both and compares them every step.
 Agreement Compare(const std::function<Eigen::VectorXd(double)>& script, double seconds) {
-  const auto model = std::make_shared<const vehicles::MulticopterModel>(vehicles::Compile(vehicles::MulticopterParams{}));
+  const auto model =
+      std::make_shared<const vehicles::MulticopterModel>(vehicles::Compile(vehicles::MulticopterParams{}));
   const Eigen::Vector3d p0(0, 0, 20);
   engine::World world(engine::WorldConfig{0.001, false});
   engine::UavInitialState init;

@@ -72,7 +72,8 @@ TEST_CASE("the gimbal keeps the optical axis down and the image top along the no
   CHECK_FALSE(cam.Project({0, 40, 0}, above, 0.0, &px));
 }
 
-TEST_CASE("the oracle delivers frames at the frame rate, after the latency, with noise and dropouts", "[engine][camera]") {
+TEST_CASE("the oracle delivers frames at the frame rate, after the latency, with noise and dropouts",
+          "[engine][camera]") {
   engine::CameraSpec spec = Spec();
   spec.distortion = {0, 0, 0, 0, 0};
   spec.rate = 25.0;

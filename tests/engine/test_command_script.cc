@@ -4,8 +4,8 @@
 #include <numbers>
 #include <sstream>
 
-#include "engine/command_script.h"
 #include "common/input_error.h"
+#include "engine/command_script.h"
 
 using namespace alight;
 
@@ -49,13 +49,13 @@ TEST_CASE("attitude scripts take degrees and any column order", "[engine]") {
 }
 
 TEST_CASE("bad command scripts get one line naming file, line, column, value and rule", "[engine]") {
-  CHECK(Error("t,rpm_1,rpm_2,rpm_3,rpm_4\n0,4000,abc,4000,4000\n") ==
-        "c.csv:2: rpm_2 (abc) must be a finite number");
+  CHECK(Error("t,rpm_1,rpm_2,rpm_3,rpm_4\n0,4000,abc,4000,4000\n") == "c.csv:2: rpm_2 (abc) must be a finite number");
   CHECK(Error("t,rpm_1,rpm_2,rpm_3,rpm_4\n0,4000,4000,9000,4000\n") ==
         "c.csv:2: rpm_3 (9000) must be in [0, rpm_max 7800] of vehicle 'unnamed'");
   CHECK(Error("t,rpm_1,rpm_2,rpm_3,rpm_4\n0,1,1,1,1\n0,1,1,1,1\n") ==
         "c.csv:3: t (0) must be greater than the previous row's (0)");
-  CHECK(Error("t,rpm_1,rpm_2,rpm_3,rpm_4,rpm_5\n") == "c.csv:1: column 'rpm_5' is beyond the 4 rotors of vehicle 'unnamed'");
+  CHECK(Error("t,rpm_1,rpm_2,rpm_3,rpm_4,rpm_5\n") ==
+        "c.csv:1: column 'rpm_5' is beyond the 4 rotors of vehicle 'unnamed'");
   CHECK(Error("t,rpm_1,rpm_2\n0,1,1\n") == "c.csv:1: header has 2 rpm_ columns, vehicle 'unnamed' has 4 rotors");
   CHECK(Error("t,roll_deg,pitch_deg,yaw_deg\n") ==
         "c.csv:1: header has no column 'climb_rate' (expected t with rpm_1..rpm_4, or t, roll_deg, pitch_deg, "

@@ -12,8 +12,8 @@ namespace fs = std::filesystem;
 
 TEST_CASE("the log has the columns docs/flight-log.md lists", "[engine]") {
   const auto c = engine::FlightLogColumns(4);
-  const std::vector<std::string> head = {"t", "x", "y", "z", "vx", "vy", "vz", "qw", "qx", "qy", "qz",
-                                         "roll", "pitch", "yaw", "p", "q", "r", "rpm_1"};
+  const std::vector<std::string> head = {"t",  "x",  "y",    "z",     "vx",  "vy", "vz", "qw", "qx",
+                                         "qy", "qz", "roll", "pitch", "yaw", "p",  "q",  "r",  "rpm_1"};
   CHECK(std::vector<std::string>(c.begin(), c.begin() + head.size()) == head);
   CHECK(c.back() == "rpm_cmd_4");
   CHECK(c.size() == 17 + 8);

@@ -179,7 +179,8 @@ TEST_CASE("Dryden PSDs integrate to sigma^2 and are |H(j omega)|^2 of the shapin
     const std::complex<double> s(0.0, omega);
     const double T = L / V;
     const std::complex<double> hu = sigma * std::sqrt(2.0 * T / kPi) / (1.0 + T * s);
-    const std::complex<double> hv = sigma * std::sqrt(T / kPi) * (1.0 + std::sqrt(3.0) * T * s) / ((1.0 + T * s) * (1.0 + T * s));
+    const std::complex<double> hv =
+        sigma * std::sqrt(T / kPi) * (1.0 + std::sqrt(3.0) * T * s) / ((1.0 + T * s) * (1.0 + T * s));
     CHECK(e::DrydenPsdLongitudinal(omega, sigma, L, V) == Approx(std::norm(hu)).epsilon(1e-12));
     CHECK(e::DrydenPsdLateral(omega, sigma, L, V) == Approx(std::norm(hv)).epsilon(1e-12));
   }
@@ -187,9 +188,10 @@ TEST_CASE("Dryden PSDs integrate to sigma^2 and are |H(j omega)|^2 of the shapin
   const double Omega = 0.02;
   CHECK(e::DrydenPsdLongitudinal(Omega * V, sigma, L, V) * V ==
         Approx(sigma * sigma * 2.0 * L / kPi / (1.0 + L * L * Omega * Omega)).epsilon(1e-12));
-  CHECK(e::DrydenPsdLateral(Omega * V, sigma, L, V) * V ==
-        Approx(sigma * sigma * L / kPi * (1.0 + 3.0 * L * L * Omega * Omega) /
-               std::pow(1.0 + L * L * Omega * Omega, 2.0)).epsilon(1e-12));
+  CHECK(
+      e::DrydenPsdLateral(Omega * V, sigma, L, V) * V ==
+      Approx(sigma * sigma * L / kPi * (1.0 + 3.0 * L * L * Omega * Omega) / std::pow(1.0 + L * L * Omega * Omega, 2.0))
+          .epsilon(1e-12));
 }
 
 TEST_CASE("Turbulence variance is sigma^2 at 50 m, 10 m/s, moderate", "[engine][wind]") {
@@ -260,12 +262,12 @@ TEST_CASE("Turbulence at 1 kHz: variance and Welch PSD against MIL-F-8785C Dryde
   const std::vector<double> pv = Welch(v, fs, seg, &segments);
   const std::vector<double> pw = Welch(w, fs, seg, &segments);
   CHECK(segments == 72);
-  const BandResult bu = CompareBands(pu, fs, seg, 3, 1639, 3.0, [&](double om) {
-    return e::DrydenPsdLongitudinal(om, s.sigma_u, s.L_u, V); }, "u");
-  const BandResult bv = CompareBands(pv, fs, seg, 3, 1639, 3.0, [&](double om) {
-    return e::DrydenPsdLateral(om, s.sigma_v, s.L_v, V); }, "v");
-  const BandResult bw = CompareBands(pw, fs, seg, 3, 1639, 3.0, [&](double om) {
-    return e::DrydenPsdLateral(om, s.sigma_w, s.L_w, V); }, "w");
+  const BandResult bu = CompareBands(
+      pu, fs, seg, 3, 1639, 3.0, [&](double om) { return e::DrydenPsdLongitudinal(om, s.sigma_u, s.L_u, V); }, "u");
+  const BandResult bv = CompareBands(
+      pv, fs, seg, 3, 1639, 3.0, [&](double om) { return e::DrydenPsdLateral(om, s.sigma_v, s.L_v, V); }, "v");
+  const BandResult bw = CompareBands(
+      pw, fs, seg, 3, 1639, 3.0, [&](double om) { return e::DrydenPsdLateral(om, s.sigma_w, s.L_w, V); }, "w");
   for (const BandResult& b : {bu, bv, bw}) {
     CHECK(b.worst_db < 1.5);
     CHECK(b.mean_abs_db < 0.3);
@@ -314,10 +316,10 @@ TEST_CASE("1 - cosine gusts: exact peak, duration and sum", "[engine][wind]") {
   g.start = 2.0;
   g.duration = 1.5;
   g.amplitude_W = Eigen::Vector3d(3.0, -2.0, 0.5);
-  CHECK((e::GustAt(g, 2.75) - g.amplitude_W).norm() < 1e-12);           // the middle
-  CHECK((e::GustAt(g, 2.375) - 0.5 * g.amplitude_W).norm() < 1e-12);    // a quarter
-  CHECK(e::GustAt(g, std::nextafter(2.0, 0.0)).isZero(0.0));            // just before
-  CHECK(e::GustAt(g, std::nextafter(3.5, 4.0)).isZero(0.0));            // just after
+  CHECK((e::GustAt(g, 2.75) - g.amplitude_W).norm() < 1e-12);         // the middle
+  CHECK((e::GustAt(g, 2.375) - 0.5 * g.amplitude_W).norm() < 1e-12);  // a quarter
+  CHECK(e::GustAt(g, std::nextafter(2.0, 0.0)).isZero(0.0));          // just before
+  CHECK(e::GustAt(g, std::nextafter(3.5, 4.0)).isZero(0.0));          // just after
   CHECK(e::GustAt(g, 2.0).norm() < 1e-15);
   CHECK(e::GustAt(g, 3.5).norm() < 1e-15);
   CHECK(e::GustAt(g, -10.0).isZero(0.0));

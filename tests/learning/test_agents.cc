@@ -130,7 +130,11 @@ TEST_CASE("TD3+BC with a vanishing Q weight clones the demonstrations in the buf
 TEST_CASE("n-step windows write discounted sums, flush at a terminal and drop at a truncation", "[learning][agents]") {
   ReplayBuffer buffer(16, 1, 1);
   NStepWindow w(3, 0.5f, 1, 1);
-  auto v = [](float x) { Eigen::VectorXf e(1); e << x; return e; };
+  auto v = [](float x) {
+    Eigen::VectorXf e(1);
+    e << x;
+    return e;
+  };
   // States 0, 1, 2, 3 with rewards 1, 2, 3, 4; the episode ends (terminal) on the fourth step.
   for (int t = 0; t < 4; ++t) w.Push(v(t), v(0), static_cast<float>(t + 1), v(t + 1), t == 3, false, &buffer);
   REQUIRE(buffer.size() == 4);

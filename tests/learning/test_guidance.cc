@@ -6,11 +6,11 @@
 #include <cmath>
 #include <filesystem>
 
-#include "learning/agent.h"
 #include "guidance/baselines.h"
+#include "guidance/pad_estimator.h"
+#include "learning/agent.h"
 #include "learning/env.h"
 #include "learning/evaluator.h"
-#include "guidance/pad_estimator.h"
 #include "learning/policy_file.h"
 #include "learning/train_config.h"
 #include "scenarios/scenario_file.h"
@@ -32,8 +32,8 @@ Eigen::Vector2d ToHeading(const Eigen::Vector3d& w, double yaw) {
 
 // Flies the true-state pilot through the environment, calling fn on every observation.
 template <class Fn>
-const engine::UavOutcome& FlyCheater(LandingEnv* env, const std::string& file, std::uint64_t seed, std::uint64_t episode,
-                                     Fn fn) {
+const engine::UavOutcome& FlyCheater(LandingEnv* env, const std::string& file, std::uint64_t seed,
+                                     std::uint64_t episode, Fn fn) {
   env->Reset(0, seed, episode);
   StateFeedbackPilot cheat(scenarios::LoadScenario(Library(file), seed, episode));
   while (!env->done()) {
@@ -133,7 +133,9 @@ TEST_CASE("A residual policy adds its output to the PID's command", "[learning][
   SavePolicy(zero, (dir / "zero.yaml").string());
   const auto loaded = std::make_shared<const Policy>(LoadPolicy((dir / "zero.yaml").string()));
   CHECK(loaded->base == BaseSpec{BasePilot::kPid, 0.25f});
-  const PilotFactory as_policy = [&](const engine::Scenario& sc, int) { return std::make_unique<PolicyPilot>(loaded, sc); };
+  const PilotFactory as_policy = [&](const engine::Scenario& sc, int) {
+    return std::make_unique<PolicyPilot>(loaded, sc);
+  };
   const PilotFactory as_pid = [](const engine::Scenario& sc, int) { return std::make_unique<PidGuidancePilot>(sc); };
   EvalOptions eo;
   eo.episodes = 3;
@@ -168,15 +170,55 @@ TEST_CASE("During the actor's burn-in only the critics learn", "[learning][agent
   agent.Act(probe, &after);
   CHECK(during(0, 0) == before(0, 0));
   CHECK(after(0, 0) != before(0, 0));
-  CHECK_THROWS_WITH(Validate([] { TrainConfig b; b.actor_burn_in = -1; return b; }()), Catch::Contains("actor_burn_in"));
-  CHECK_THROWS_WITH(Validate([] { TrainConfig b; b.lost_penalty = 5; return b; }()), Catch::Contains("lost_penalty"));
-  CHECK_THROWS_WITH(Validate([] { TrainConfig b; b.base_pilot = "lqr"; return b; }()), Catch::Contains("base_pilot"));
-  CHECK_THROWS_WITH(Validate([] { TrainConfig b; b.bc_alpha = -1; return b; }()), Catch::Contains("bc_alpha"));
-  CHECK_THROWS_WITH(Validate([] { TrainConfig b; b.n_step = 0; return b; }()), Catch::Contains("n_step"));
-  CHECK_THROWS_WITH(Validate([] { TrainConfig b; b.demo_episodes = -3; return b; }()), Catch::Contains("demo_episodes"));
-  CHECK_THROWS_WITH(Validate([] { TrainConfig b; b.demo_episodes = 4; b.base_pilot = "pid"; return b; }()),
+  CHECK_THROWS_WITH(Validate([] {
+                      TrainConfig b;
+                      b.actor_burn_in = -1;
+                      return b;
+                    }()),
+                    Catch::Contains("actor_burn_in"));
+  CHECK_THROWS_WITH(Validate([] {
+                      TrainConfig b;
+                      b.lost_penalty = 5;
+                      return b;
+                    }()),
+                    Catch::Contains("lost_penalty"));
+  CHECK_THROWS_WITH(Validate([] {
+                      TrainConfig b;
+                      b.base_pilot = "lqr";
+                      return b;
+                    }()),
+                    Catch::Contains("base_pilot"));
+  CHECK_THROWS_WITH(Validate([] {
+                      TrainConfig b;
+                      b.bc_alpha = -1;
+                      return b;
+                    }()),
+                    Catch::Contains("bc_alpha"));
+  CHECK_THROWS_WITH(Validate([] {
+                      TrainConfig b;
+                      b.n_step = 0;
+                      return b;
+                    }()),
+                    Catch::Contains("n_step"));
+  CHECK_THROWS_WITH(Validate([] {
+                      TrainConfig b;
+                      b.demo_episodes = -3;
+                      return b;
+                    }()),
+                    Catch::Contains("demo_episodes"));
+  CHECK_THROWS_WITH(Validate([] {
+                      TrainConfig b;
+                      b.demo_episodes = 4;
+                      b.base_pilot = "pid";
+                      return b;
+                    }()),
                     Catch::Contains("with a base pilot"));
-  CHECK_THROWS_WITH(Validate([] { TrainConfig b; b.residual_scale = 0; return b; }()), Catch::Contains("residual_scale"));
+  CHECK_THROWS_WITH(Validate([] {
+                      TrainConfig b;
+                      b.residual_scale = 0;
+                      return b;
+                    }()),
+                    Catch::Contains("residual_scale"));
   // The new keys survive the config's text form.
   TrainConfig k;
   k.base_pilot = "pid";
@@ -206,7 +248,9 @@ TEST_CASE("The evaluator counts which touchdown limit each failed landing broke"
   CHECK(s.missed == std::array<int, 4>{2, 0, 1, 1});
   // From real episodes: a success breaks no limit, a touchdown that is not a success (with the pad in
   // view throughout) breaks at least one.
-  const PilotFactory hold = [](const engine::Scenario& sc, int) { return std::make_unique<guidance::HoldPilot>(sc.episode_spec.max_tilt_deg); };
+  const PilotFactory hold = [](const engine::Scenario& sc, int) {
+    return std::make_unique<guidance::HoldPilot>(sc.episode_spec.max_tilt_deg);
+  };
   EvalOptions eo;
   eo.episodes = 4;
   for (const auto& r : Evaluate(Library("paper_moving_target.yaml"), hold, eo)) {

@@ -20,8 +20,8 @@
 
 namespace {
 
-using alight::learning::ActorExport;
 using alight::learning::Activation;
+using alight::learning::ActorExport;
 using alight::learning::DenseLayer;
 using alight::learning::LayerShape;
 using alight::learning::Mlp;
@@ -95,8 +95,8 @@ Eigen::MatrixXf Reference(const ActorExport& a, const Mlp& mlp, const Eigen::Mat
 
 // The same in double precision, for the report: how far each float implementation is from exact.
 Eigen::MatrixXd ReferenceDouble(const ActorExport& a, const Eigen::MatrixXf& x) {
-  Eigen::MatrixXd z = (x.cast<double>().colwise() - a.obs_mean.cast<double>()).array().colwise() /
-                      a.obs_scale.cast<double>().array();
+  Eigen::MatrixXd z =
+      (x.cast<double>().colwise() - a.obs_mean.cast<double>()).array().colwise() / a.obs_scale.cast<double>().array();
   if (a.obs_clip > 0.0f) z = z.cwiseMax(-a.obs_clip).cwiseMin(a.obs_clip);
   for (const DenseLayer& l : a.layers) {
     Eigen::MatrixXd next = l.w.cast<double>() * z;
@@ -109,7 +109,9 @@ Eigen::MatrixXd ReferenceDouble(const ActorExport& a, const Eigen::MatrixXf& x) 
   return z;
 }
 
-double MaxAbsDiff(const Eigen::MatrixXf& a, const Eigen::MatrixXd& b) { return (a.cast<double>() - b).cwiseAbs().maxCoeff(); }
+double MaxAbsDiff(const Eigen::MatrixXf& a, const Eigen::MatrixXd& b) {
+  return (a.cast<double>() - b).cwiseAbs().maxCoeff();
+}
 
 // Runs the ONNX file on x (inputs x n, i.e. n x inputs row-major) through OpenCV's dnn module.
 Eigen::MatrixXf RunOpenCv(cv::dnn::Net* net, const Eigen::MatrixXf& x) {
@@ -167,11 +169,13 @@ struct Case {
 TEST_CASE("ONNX actor export matches Mlp through OpenCV dnn", "[onnx]") {
   cv::setNumThreads(1);
   const std::vector<Case> cases = {
-      {"paper 9-300-300-2", 9,
-       {{300, Activation::kRelu}, {300, Activation::kRelu}, {2, Activation::kTanh}}, 5.0f, true},
+      {"paper 9-300-300-2",
+       9,
+       {{300, Activation::kRelu}, {300, Activation::kRelu}, {2, Activation::kTanh}},
+       5.0f,
+       true},
       {"13-64-64-2", 13, {{64, Activation::kTanh}, {64, Activation::kRelu}, {2, Activation::kTanh}}, 1.5f, true},
-      {"7-32-3 linear out, no clip, unit scale", 7, {{32, Activation::kRelu}, {3, Activation::kLinear}}, 0.0f,
-       false},
+      {"7-32-3 linear out, no clip, unit scale", 7, {{32, Activation::kRelu}, {3, Activation::kLinear}}, 0.0f, false},
       {"4-1 single linear layer", 4, {{1, Activation::kLinear}}, 2.0f, true},
   };
   TempDir dir;

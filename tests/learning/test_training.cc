@@ -209,8 +209,10 @@ TEST_CASE("Policy files round-trip exactly and bad ones are refused by file, lin
     std::ofstream(dir / "bad.yaml") << t;
     return (dir / "bad.yaml").string();
   };
-  CHECK_THROWS_WITH(LoadPolicy(write_bad("inputs: 13", "inputs: 9")), Catch::Contains("bad.yaml:") && Catch::Contains("inputs (9)"));
-  CHECK_THROWS_WITH(LoadPolicy(write_bad("activation: relu", "activation: gelu")), Catch::Contains("actor[0].activation (gelu)"));
+  CHECK_THROWS_WITH(LoadPolicy(write_bad("inputs: 13", "inputs: 9")),
+                    Catch::Contains("bad.yaml:") && Catch::Contains("inputs (9)"));
+  CHECK_THROWS_WITH(LoadPolicy(write_bad("activation: relu", "activation: gelu")),
+                    Catch::Contains("actor[0].activation (gelu)"));
   CHECK_THROWS_WITH(LoadPolicy(write_bad("format: alight-policy", "format: other")), Catch::Contains("format"));
   CHECK_THROWS_WITH(LoadPolicy((dir / "missing.yaml").string()), Catch::Contains("cannot read"));
 }

@@ -4,8 +4,8 @@
 #include <filesystem>
 #include <numbers>
 
-#include "logs/csv_log.h"
 #include "common/input_error.h"
+#include "logs/csv_log.h"
 
 using namespace alight;
 namespace fs = std::filesystem;
@@ -32,7 +32,7 @@ TEST_CASE("a PX4-style CSV loads through the column map: NED/FRD, ms, degrees, r
   const logs::FlightData d = logs::ParseCsvLog(text, "px4.csv", c);
   REQUIRE(d.size() == 2);
   CHECK(d.t[1] == Approx(0.01));
-  CHECK(d.p_W[0].isApprox(Eigen::Vector3d(2, 1, 10)));   // east, north, up
+  CHECK(d.p_W[0].isApprox(Eigen::Vector3d(2, 1, 10)));  // east, north, up
   CHECK(d.v_W[0].isApprox(Eigen::Vector3d(0, 0.5, 0)));
   CHECK(d.acc_B[0].isApprox(Eigen::Vector3d(0, 0, 9.81)));
   const double deg = std::numbers::pi / 180.0;

@@ -16,12 +16,12 @@
 
 #include <sys/wait.h>
 
+#include "common/input_error.h"
 #include "logs/log_info.h"
 #include "logs/ulog.h"
 #include "logs/ulog_bench.h"
 #include "logs/ulog_events.h"
 #include "logs/ulog_flight_data.h"
-#include "common/input_error.h"
 
 namespace c = alight::logs;
 namespace fs = std::filesystem;
@@ -33,10 +33,10 @@ const char* const kSamples[] = {"sample", "sample_appended_multiple", "sample_lo
                                 "sample_logging_tagged_and_default_params", "sample_px4_events"};
 
 bool HaveData() { return fs::exists(kDir + "/sample.ulg"); }
-#define REQUIRE_SHARED_DATA()                                                                       \
-  if (!HaveData()) {                                                                                \
-    WARN("shared data " << kDir << " is absent: ULog sample tests skipped");                        \
-    return;                                                                                         \
+#define REQUIRE_SHARED_DATA()                                                \
+  if (!HaveData()) {                                                         \
+    WARN("shared data " << kDir << " is absent: ULog sample tests skipped"); \
+    return;                                                                  \
   }
 
 std::vector<std::string> ReadLines(const std::string& path) {
@@ -62,12 +62,21 @@ std::string PyRepr(const std::string& s) {
   std::string out(1, q);
   for (const char ch : s) {
     const auto u = static_cast<unsigned char>(ch);
-    if (ch == q || ch == '\\') { out += '\\'; out += ch; }
-    else if (ch == '\n') out += "\\n";
-    else if (ch == '\r') out += "\\r";
-    else if (ch == '\t') out += "\\t";
-    else if (u < 0x20 || u == 0x7f) { char b[8]; std::snprintf(b, sizeof b, "\\x%02x", u); out += b; }
-    else out += ch;
+    if (ch == q || ch == '\\') {
+      out += '\\';
+      out += ch;
+    } else if (ch == '\n')
+      out += "\\n";
+    else if (ch == '\r')
+      out += "\\r";
+    else if (ch == '\t')
+      out += "\\t";
+    else if (u < 0x20 || u == 0x7f) {
+      char b[8];
+      std::snprintf(b, sizeof b, "\\x%02x", u);
+      out += b;
+    } else
+      out += ch;
   }
   return out + q;
 }
@@ -93,9 +102,13 @@ std::vector<std::string> PyulogInfo(const c::Ulog& u, bool verbose) {
     out.push_back("No Dropouts");
   } else {
     long sum = 0, max = 0;
-    for (const auto& d : u.dropouts) { sum += d.duration_ms; max = std::max<long>(max, d.duration_ms); }
+    for (const auto& d : u.dropouts) {
+      sum += d.duration_ms;
+      max = std::max<long>(max, d.duration_ms);
+    }
     std::snprintf(b, sizeof b, "Dropouts: count: %zu, total duration: %.1f s, max: %ld ms, mean: %ld ms",
-                  u.dropouts.size(), sum / 1000.0, max, static_cast<long>(sum / static_cast<double>(u.dropouts.size())));
+                  u.dropouts.size(), sum / 1000.0, max,
+                  static_cast<long>(sum / static_cast<double>(u.dropouts.size())));
     out.push_back(b);
   }
   out.push_back("Info Messages:");
@@ -125,14 +138,14 @@ std::vector<std::string> PyulogInfo(const c::Ulog& u, bool verbose) {
     }
   }
   out.push_back("");
-  std::snprintf(b, sizeof b, "%-41s %s, %s", "Name (multi id, message size in bytes)", "number of data points", "total bytes");
+  std::snprintf(b, sizeof b, "%-41s %s, %s", "Name (multi id, message size in bytes)", "number of data points",
+                "total bytes");
   out.push_back(b);
   std::vector<const c::UlogTopic*> topics;
   for (const auto& t : u.topics)
     if (t.size() > 0) topics.push_back(&t);
-  std::stable_sort(topics.begin(), topics.end(), [](auto* a, auto* b) {
-    return a->name != b->name ? a->name < b->name : a->multi_id < b->multi_id;
-  });
+  std::stable_sort(topics.begin(), topics.end(),
+                   [](auto* a, auto* b) { return a->name != b->name ? a->name < b->name : a->multi_id < b->multi_id; });
   std::stable_sort(topics.begin(), topics.end(), [](auto* a, auto* b) {
     return a->name + std::to_string(a->multi_id) < b->name + std::to_string(b->multi_id);
   });
@@ -218,17 +231,20 @@ TEST_CASE("ulog events: definitions, formatting and the pyulog listing", "[ulog]
   // Without definitions every event is unknown, as in pyulog.
   CHECK(c::DecodeUlogEvents(u, nullptr).at(0).message.rfind("[Unknown event with ID ", 0) == 0);
   // A log without embedded definitions has none of its own.
-  CHECK_FALSE(c::UlogEventDefinitions::FromLog(c::ReadUlogFile(kDir + "/sample_logging_tagged_and_default_params.ulg")));
+  CHECK_FALSE(
+      c::UlogEventDefinitions::FromLog(c::ReadUlogFile(kDir + "/sample_logging_tagged_and_default_params.ulg")));
 
   // libevents' formatting on crafted definitions (version 2 layout: ids as object keys).
   const std::string json = R"({"version": 2, "components": {"1": {"namespace": "px4",
     "enums": {"reason_t": {"type": "uint8_t", "entries": {"3": {"name": "x", "description": "internal command"}}},
               "bits_t": {"type": "uint16_t", "is_bitfield": true,
-                         "entries": {"1": {"name": "a", "description": "A"}, "4": {"name": "c", "description": "C\u00e9"}}}},
+                         "entries": {"1": {"name": "a", "description": "A"},
+                                     "4": {"name": "c", "description": "C\u00e9"}}}},
     "event_groups": {"default": {"events": {
       "10": {"name": "e1", "message": "Armed by {1}, alt {2:.2m}, h {3m_v}, {4} \\{5} <param>P_X</param>",
              "arguments": [{"type": "reason_t"}, {"type": "float"}, {"type": "int32_t"}, {"type": "px4::bits_t"}]},
-      "11": {"name": "e2", "message": " x <profile name=\"dev\">dev</profile><profile name=\"normal\">user</profile> {1} {2} ",
+      "11": {"name": "e2",
+             "message": " x <profile name=\"dev\">dev</profile><profile name=\"normal\">user</profile> {1} {2} ",
              "arguments": [{"type": "float"}, {"type": "uint8_t"}]}}}}}}})";
   const c::UlogEventDefinitions d = c::UlogEventDefinitions::FromJson(json, "crafted.json");
   CHECK(d.size() == 2);
@@ -257,7 +273,8 @@ TEST_CASE("ulog: info, topics and dropouts match pyulog's ulog_info", "[ulog]") 
 TEST_CASE("ulog: parameters, defaults and flags", "[ulog]") {
   REQUIRE_SHARED_DATA();
   // 'P' messages in each sample (initial + changed) and 'Q' messages, counted from the files.
-  const std::pair<const char*, size_t> kParams[] = {{"sample", 499}, {"sample_appended_multiple", 750},
+  const std::pair<const char*, size_t> kParams[] = {{"sample", 499},
+                                                    {"sample_appended_multiple", 750},
                                                     {"sample_log_small", 980},
                                                     {"sample_logging_tagged_and_default_params", 696},
                                                     {"sample_px4_events", 875}};
@@ -555,8 +572,8 @@ TEST_CASE("ulog flight data: every sample converts - PWM outputs map to [0, 1]",
   const c::Ulog u = c::ReadUlogFile(kDir + "/sample.ulg");
   std::vector<std::string> notes;
   c::FlightDataFromUlog(u, {}, &notes);
-  CHECK(std::find(notes.begin(), notes.end(), "command: actuator_outputs PWM mapped to [0, 1] with 1075..1950 us (PWM_MIN/MAX)") !=
-        notes.end());
+  CHECK(std::find(notes.begin(), notes.end(),
+                  "command: actuator_outputs PWM mapped to [0, 1] with 1075..1950 us (PWM_MIN/MAX)") != notes.end());
   c::UlogConversionOptions six;
   six.rotors = 6;
   CHECK(c::FlightDataFromUlog(u, six).rotors == 6);

@@ -2,10 +2,10 @@
 // (the oracle) says it is; from 10 m to 1 m; half out of frame; absent; and inside an episode.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <numbers>
-#include <algorithm>
 #include <random>
 
 #include "engine/camera.h"
@@ -101,7 +101,8 @@ TEST_CASE("a pad half out of frame is still tracked - an absent one is lost", "[
   CHECK_FALSE(none.found);
 }
 
-TEST_CASE("an episode sees through the renderer, deterministically with a fixed processing time", "[render][pipeline]") {
+TEST_CASE("an episode sees through the renderer, deterministically with a fixed processing time",
+          "[render][pipeline]") {
   auto run = [] {
     engine::Scenario s;
     s.name = "rendered";

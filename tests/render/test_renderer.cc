@@ -8,8 +8,8 @@
 #include <random>
 #include <vector>
 
-#include <catch2/catch.hpp>
 #include <GL/gl.h>
+#include <catch2/catch.hpp>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -168,8 +168,8 @@ std::vector<RenderScene> RandomPadScenes(int count, std::uint64_t seed, const Ca
   std::vector<RenderScene> out;
   while (int(out.size()) < count) {
     const double h = height(rng);
-    RenderScene s = PadScene({u(rng) * 0.4 * h, u(rng) * 0.3 * h, h + 0.02}, M_PI * u(rng),
-                             {0.0, 0.0, 0.02}, M_PI * u(rng));
+    RenderScene s =
+        PadScene({u(rng) * 0.4 * h, u(rng) * 0.3 * h, h + 0.02}, M_PI * u(rng), {0.0, 0.0, 0.02}, M_PI * u(rng));
     s.pad.offset = {0.3 * u(rng), 0.3 * u(rng)};
     bool inside = true;
     for (const auto& p : PadOutline(s, 4)) {
@@ -373,11 +373,12 @@ TEST_CASE("renderer example frames", "[.][render_dump]") {
     double deck_height, camera_height;
     bool effects;
   };
-  for (const Shot& shot : {Shot{"grass_pad_10m", Appearance::Ground::kGrass, CarrierSpec::Kind::kPad, 0.02, 10, false},
-                           Shot{"grass_pad_3m_effects", Appearance::Ground::kGrass, CarrierSpec::Kind::kPad, 0.02, 3, true},
-                           Shot{"asphalt_truck_12m", Appearance::Ground::kAsphalt, CarrierSpec::Kind::kTruck, 1.4, 12, false},
-                           Shot{"water_boat_15m_effects", Appearance::Ground::kWater, CarrierSpec::Kind::kBoat, 2.0, 15, true},
-                           Shot{"water_boat_30m", Appearance::Ground::kWater, CarrierSpec::Kind::kBoat, 2.0, 30, false}}) {
+  for (const Shot& shot :
+       {Shot{"grass_pad_10m", Appearance::Ground::kGrass, CarrierSpec::Kind::kPad, 0.02, 10, false},
+        Shot{"grass_pad_3m_effects", Appearance::Ground::kGrass, CarrierSpec::Kind::kPad, 0.02, 3, true},
+        Shot{"asphalt_truck_12m", Appearance::Ground::kAsphalt, CarrierSpec::Kind::kTruck, 1.4, 12, false},
+        Shot{"water_boat_15m_effects", Appearance::Ground::kWater, CarrierSpec::Kind::kBoat, 2.0, 15, true},
+        Shot{"water_boat_30m", Appearance::Ground::kWater, CarrierSpec::Kind::kBoat, 2.0, 30, false}}) {
     Appearance a;
     a.ground = shot.ground;
     if (shot.effects) {
@@ -438,10 +439,11 @@ TEST_CASE("renderer benchmark", "[.][render_bench]") {
           }
           clear_s = std::min(clear_s, std::chrono::duration<double>(Clock::now() - t0).count());
         }
-        std::printf("%dx%d distortion %-3s effects %-3s: Render %5.0f fps (%.2f ms, CPU %.2f ms), ClearAndRead %5.0f fps "
-                    "(%.2f ms), construction %.0f ms\n",
-                    w, h, distort ? "on" : "off", effects ? "on" : "off", n / render_s, 1e3 * render_s / n,
-                    1e3 * render_cpu / n, n / clear_s, 1e3 * clear_s / n, build_ms);
+        std::printf(
+            "%dx%d distortion %-3s effects %-3s: Render %5.0f fps (%.2f ms, CPU %.2f ms), ClearAndRead %5.0f fps "
+            "(%.2f ms), construction %.0f ms\n",
+            w, h, distort ? "on" : "off", effects ? "on" : "off", n / render_s, 1e3 * render_s / n,
+            1e3 * render_cpu / n, n / clear_s, 1e3 * clear_s / n, build_ms);
       }
     }
   }
@@ -462,9 +464,9 @@ TEST_CASE("renderer benchmark", "[.][render_bench]") {
       worst_area = std::max(worst_area, std::abs(c.area_ratio - 1));
       sum_centroid += c.centroid_error;
     }
-    std::printf("640x480 distortion %-3s, %d poses: centroid vs projected outline mean %.3f max %.3f px; vs "
-                "Project(centre) max %.3f px; corners max %.2f px; area max %.2f%%\n",
-                distort ? "on" : "off", n, sum_centroid / n, worst_centroid, worst_centre, worst_corner,
-                100 * worst_area);
+    std::printf(
+        "640x480 distortion %-3s, %d poses: centroid vs projected outline mean %.3f max %.3f px; vs "
+        "Project(centre) max %.3f px; corners max %.2f px; area max %.2f%%\n",
+        distort ? "on" : "off", n, sum_centroid / n, worst_centroid, worst_centre, worst_corner, 100 * worst_area);
   }
 }

@@ -59,7 +59,7 @@ struct Frame {
 };
 
 const cv::Scalar kOrange(0, 110, 255);  // BGR, the renderer's
-constexpr int kSuper = 2;  // the pad is drawn at kSuper x the resolution, then area-averaged down
+constexpr int kSuper = 2;               // the pad is drawn at kSuper x the resolution, then area-averaged down
 
 // A textured ground at kSuper x the image size, made once per size and ground.
 const cv::Mat& Background(cv::Size size, Look::Ground ground) {
@@ -73,9 +73,24 @@ const cv::Mat& Background(cv::Size size, Look::Ground ground) {
   cv::Scalar base, tint;
   double low = 0, fine = 0;
   switch (ground) {
-    case Look::Ground::kGrass: base = {40, 115, 50}; tint = {6, 10, 8}; low = 0.25; fine = 0.2; break;
-    case Look::Ground::kAsphalt: base = {95, 95, 100}; tint = {4, 4, 4}; low = 0.15; fine = 0.18; break;
-    case Look::Ground::kWater: base = {120, 80, 30}; tint = {8, 6, 4}; low = 0.15; fine = 0.06; break;
+    case Look::Ground::kGrass:
+      base = {40, 115, 50};
+      tint = {6, 10, 8};
+      low = 0.25;
+      fine = 0.2;
+      break;
+    case Look::Ground::kAsphalt:
+      base = {95, 95, 100};
+      tint = {4, 4, 4};
+      low = 0.15;
+      fine = 0.18;
+      break;
+    case Look::Ground::kWater:
+      base = {120, 80, 30};
+      tint = {8, 6, 4};
+      low = 0.15;
+      fine = 0.06;
+      break;
   }
   cv::Mat coarse(size.height / 16, size.width / 16, CV_32FC1), detail(hi, CV_32FC1), gain;
   rng.fill(coarse, cv::RNG::NORMAL, 0, low);
@@ -95,8 +110,8 @@ const cv::Mat& Background(cv::Size size, Look::Ground ground) {
 
 // The flat pad (DICT_4X4_50 or DICT_5X5_100): orange ring, white square, marker of marker_flat_px pixels.
 cv::Mat FlatPad(const PadLook& pad, int marker_flat_px) {
-  const auto dict = cv::aruco::getPredefinedDictionary(
-      pad.dictionary == "DICT_4X4_50" ? cv::aruco::DICT_4X4_50 : cv::aruco::DICT_5X5_100);
+  const auto dict = cv::aruco::getPredefinedDictionary(pad.dictionary == "DICT_4X4_50" ? cv::aruco::DICT_4X4_50
+                                                                                       : cv::aruco::DICT_5X5_100);
   const double outer = pad.ring ? pad.ring_outer : 1.0, white = pad.ring ? pad.ring_inner : outer;
   const int margin = static_cast<int>(std::lround((outer / 0.8 - 1.0) / 2.0 * marker_flat_px));
   const int n = marker_flat_px + 2 * margin;
@@ -152,7 +167,8 @@ Frame MakeFrame(const PadLook& pad, const Pose* pose, const Look& look, std::mt1
     for (int k = 0; k < 4; ++k) {
       src.emplace_back(static_cast<float>(sx[k] > 0 ? n - 0.5 : -0.5), static_cast<float>(sy[k] > 0 ? n - 0.5 : -0.5));
       const double x = sx[k] * half + jitter(rng) * 2 * half, y = sy[k] * half + jitter(rng) * 2 * half;
-      dst.emplace_back(static_cast<float>(pose->centre.x + c * x - s * y), static_cast<float>(pose->centre.y + s * x + c * y));
+      dst.emplace_back(static_cast<float>(pose->centre.x + c * x - s * y),
+                       static_cast<float>(pose->centre.y + s * x + c * y));
     }
     const cv::Matx33d h_out = cv::getPerspectiveTransform(src, dst);  // flat -> output pixels
     const cv::Vec3d m = h_out * cv::Vec3d(0.5 * (n - 1), 0.5 * (n - 1), 1);
@@ -276,15 +292,16 @@ TEST_CASE("the marker is found from 10 m down to 1 m, clean and with noise and b
   // A 0.8 m marker seen with f = 395 px from `altitude` metres.
   for (double altitude : {10.0, 8.0, 6.0, 4.0, 3.0, 2.0, 1.5, 1.0}) {
     const double width = 395.0 * 0.8 / altitude;
-    for (const Look look : {Look{}, Look{Look::Ground::kGrass, 1.0, 0.8, 4.0}, Look{Look::Ground::kAsphalt, 0.5, 1.0, 6.0},
-                            Look{Look::Ground::kWater, 1.4, 0.6, 3.0}, Look{Look::Ground::kGrass, 0.8, 0.7, 3.0, 0.5}}) {
+    for (const Look look :
+         {Look{}, Look{Look::Ground::kGrass, 1.0, 0.8, 4.0}, Look{Look::Ground::kAsphalt, 0.5, 1.0, 6.0},
+          Look{Look::Ground::kWater, 1.4, 0.6, 3.0}, Look{Look::Ground::kGrass, 0.8, 0.7, 3.0, 0.5}}) {
       for (int i = 0; i < 2; ++i) {
         const Pose pose = RandomPose(width, rng);
         const Frame f = MakeFrame({}, &pose, look, rng);
         tracker.Reset();
         const Detection d = tracker.Track(f.bgr);
-        INFO("altitude " << altitude << " m, marker " << width << " px, light " << look.light << ", blur "
-                         << look.blur << ", noise " << look.noise);
+        INFO("altitude " << altitude << " m, marker " << width << " px, light " << look.light << ", blur " << look.blur
+                         << ", noise " << look.noise);
         REQUIRE(d.found);
         CHECK(d.method == Method::kMarker);
         CHECK(Error(d, f) < 1.0);
@@ -468,8 +485,8 @@ TEST_CASE("lens distortion: the marker is found near the corners, its centre clo
   static const Lens lens;
   PadTracker tracker("DICT_4X4_50", 0);
   std::vector<double> errors;
-  for (const cv::Point2d at : {cv::Point2d(320, 240), cv::Point2d(110, 90), cv::Point2d(530, 100), cv::Point2d(520, 390),
-                               cv::Point2d(120, 380)}) {
+  for (const cv::Point2d at : {cv::Point2d(320, 240), cv::Point2d(110, 90), cv::Point2d(530, 100),
+                               cv::Point2d(520, 390), cv::Point2d(120, 380)}) {
     for (double width : {40.0, 90.0}) {
       Pose pose;
       pose.centre = at;
@@ -562,8 +579,8 @@ TEST_CASE("tracker accuracy", "[.][tracker_bench]") {
   }
 
   std::printf("colour fallback accuracy (marker path skipped: unreadable tiny or blurred markers)\n");
-  for (const auto& [width, blur] : {std::pair{10.0, 0.0}, std::pair{12.0, 1.0}, std::pair{24.0, 3.0}, std::pair{40.0, 3.0},
-                                    std::pair{80.0, 5.5}}) {
+  for (const auto& [width, blur] :
+       {std::pair{10.0, 0.0}, std::pair{12.0, 1.0}, std::pair{24.0, 3.0}, std::pair{40.0, 3.0}, std::pair{80.0, 5.5}}) {
     std::vector<double> e;
     int colour = 0;
     for (int i = 0; i < 100; ++i) {
@@ -576,10 +593,9 @@ TEST_CASE("tracker accuracy", "[.][tracker_bench]") {
         e.push_back(Error(d, f));
       }
     }
-    std::printf("  marker %3.0f px, blur %.1f px: %3d%% kColour, RMS %.3f px, p95 %.3f px\n", width, blur, colour, Rms(e),
-                Percentile(e, 0.95));
+    std::printf("  marker %3.0f px, blur %.1f px: %3d%% kColour, RMS %.3f px, p95 %.3f px\n", width, blur, colour,
+                Rms(e), Percentile(e, 0.95));
   }
-
 }
 
 // Measures time per frame (docs/tracker.md), beside OpenCV's detectMarkers with default parameters on the
@@ -613,7 +629,8 @@ TEST_CASE("tracker timing", "[.][tracker_bench]") {
       std::vector<Frame> frames;
       for (int i = 0; i < 20; ++i) {
         pose.centre += cv::Point2d(1.0, 0.5) * (i % 2 ? 1 : -1);
-        frames.push_back(MakeFrame({}, c.pad ? &pose : nullptr, {Look::Ground::kGrass, 1.0, c.blur * k, 3.0}, rng, size));
+        frames.push_back(
+            MakeFrame({}, c.pad ? &pose : nullptr, {Look::Ground::kGrass, 1.0, c.blur * k, 3.0}, rng, size));
       }
       std::vector<double> us, base_us;
       tracker.Reset();
@@ -633,9 +650,11 @@ TEST_CASE("tracker timing", "[.][tracker_bench]") {
         cv::aruco::detectMarkers(img, dict, corners, ids, defaults);
         base_us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
       }
-      std::printf("  %dx%d marker %3.0f px, %-40s %6.2f ms (p95 %5.2f), default detectMarkers %5.2f ms, found %3d/200 "
-                  "(marker %3d)\n", size.width, size.height, c.width * k, c.name, Percentile(us, 0.5) / 1000,
-                  Percentile(us, 0.95) / 1000, Percentile(base_us, 0.5) / 1000, found, marker);
+      std::printf(
+          "  %dx%d marker %3.0f px, %-40s %6.2f ms (p95 %5.2f), default detectMarkers %5.2f ms, found %3d/200 "
+          "(marker %3d)\n",
+          size.width, size.height, c.width * k, c.name, Percentile(us, 0.5) / 1000, Percentile(us, 0.95) / 1000,
+          Percentile(base_us, 0.5) / 1000, found, marker);
     }
   }
 }

@@ -14,11 +14,11 @@ using namespace alight;
 namespace {
 
 enum class Colour { kRed, kGreen, kBlue };
-constexpr auto kColourNames = std::to_array<common::EnumName<Colour>>(
-    {{Colour::kRed, "red", "warm"},
-     {Colour::kGreen, "green"},
-     {.value = Colour::kGreen, .name = "verde", .alias = true},
-     {Colour::kBlue, "blue"}});
+constexpr auto kColourNames =
+    std::to_array<common::EnumName<Colour>>({{Colour::kRed, "red", "warm"},
+                                             {Colour::kGreen, "green"},
+                                             {.value = Colour::kGreen, .name = "verde", .alias = true},
+                                             {Colour::kBlue, "blue"}});
 
 engine::Scenario Parse(const std::string& text) {
   const auto spec = scenarios::ParseScenarioSpec(text, "s.yaml", ".");

@@ -8,8 +8,8 @@
 #include <fstream>
 #include <string>
 
-#include "engine/episode.h"
 #include "common/input_error.h"
+#include "engine/episode.h"
 #include "scenarios/scenario_file.h"
 #include "scenarios/scenario_spec.h"
 #include "scenarios/vehicle_file.h"
@@ -112,7 +112,8 @@ carrier:
   const auto truck = vehicles::MakeTruckMotion(t, 1);
   CHECK(Seconds(start) < 2.0);
   bool finite = true;
-  for (double time = 0; time < 6; time += 0.001) finite = finite && truck->At(time).p_W.allFinite() && truck->At(time).q_WC.coeffs().allFinite();
+  for (double time = 0; time < 6; time += 0.001)
+    finite = finite && truck->At(time).p_W.allFinite() && truck->At(time).q_WC.coeffs().allFinite();
   CHECK(finite);
   // Long roads far from the origin: the table's test works in each interval's own coordinates.
   t.path.waypoints = {{-4e4, 0}, {4e4, 0}, {4e4, 100}};
@@ -163,8 +164,8 @@ TEST_CASE("fuzz: weights that overflow and uniform ranges too wide to draw from 
 
 TEST_CASE("fuzz: a carriage return in a string survives the concrete scenario's round trip", "[scenarios][fuzz]") {
   // Was: yaml-cpp wrote "a\r" as a plain scalar, which reads back as "a" and a line break.
-  const auto spec = scenarios::ParseScenarioSpec("name: \"a\\rb\"\ndescription: \"\\r\"\n" + kMinimal.substr(kMinimal.find('\n') + 1),
-                                                 "fz.yaml", kLibrary);
+  const auto spec = scenarios::ParseScenarioSpec(
+      "name: \"a\\rb\"\ndescription: \"\\r\"\n" + kMinimal.substr(kMinimal.find('\n') + 1), "fz.yaml", kLibrary);
   const auto concrete = scenarios::Sample(spec, 1, 0);
   const std::string emitted = scenarios::EmitConcrete(concrete);
   CHECK_THAT(emitted, Catch::Contains("name: \"a\\rb\""));
@@ -177,7 +178,8 @@ TEST_CASE("fuzz: keys and values with line breaks still give a one-line message"
   // Was: the quoted key or value carried its line break (or a CR, or a NUL) into what().
   CHECK(Error(kMinimal + "  yaw_deg: \"1\\n2\"\n") == "fz.yaml:6: carrier.yaw_deg (1\\n2) must be a finite number");
   CHECK(Error(kMinimal + "  \"a\\r\\x01b\": 1\n") ==
-        "fz.yaml:6: carrier.a\\r\\x01b (1) is not a known key (known: type, deck, pad, position, yaw_deg, velocity, truck, boat)");
+        "fz.yaml:6: carrier.a\\r\\x01b (1) is not a known key (known: type, deck, pad, position, yaw_deg, velocity, "
+        "truck, boat)");
   CHECK(Error("name: \"a\\0b\"\nuavs: [{vehicle: \"x\\ny\"}]\ncarrier: {type: pad}\n") ==
         "fz.yaml:2: uavs[0].vehicle (x\\ny) is neither a vehicle file nor a shipped vehicle (paper-quad, t810-hexa)");
 }
@@ -229,7 +231,8 @@ TEST_CASE("fuzz: huge lists and files fail fast", "[scenarios][fuzz]") {
   const std::string big = dir.Write("big.yaml", block);
   CHECK_THROWS_WITH(scenarios::LoadScenarioSpec(big),
                     big + ": cannot open the scenario file (it is larger than 1 MiB)");
-  CHECK_THROWS_WITH(scenarios::LoadVehicle(big), Catch::StartsWith(big + ": cannot open the vehicle file (it is larger than 1 MiB"));
+  CHECK_THROWS_WITH(scenarios::LoadVehicle(big),
+                    Catch::StartsWith(big + ": cannot open the vehicle file (it is larger than 1 MiB"));
 }
 
 TEST_CASE("fuzz: aliases that expand exponentially or contain themselves are bounded", "[scenarios][fuzz]") {
@@ -276,23 +279,30 @@ TEST_CASE("fuzz: extends cycles, devices and missing files end as InputError", "
                     self + ":1: extends (self.yaml) makes a cycle of extends (or more than 16 levels)");
   dir.Write("a.yaml", "extends: b.yaml\nname: a\n");
   dir.Write("b.yaml", "name: b\nextends: a.yaml\n");
-  CHECK_THROWS_WITH(scenarios::LoadScenarioSpec((dir.path / "a.yaml").string()), Catch::Contains("makes a cycle of extends"));
-  // The same file through another spelling of its path is still a cycle.
-  CHECK_THROWS_WITH(scenarios::ParseScenarioSpec("extends: ./self.yaml\n", (dir.path / "self.yaml").string(), dir.path.string()),
+  CHECK_THROWS_WITH(scenarios::LoadScenarioSpec((dir.path / "a.yaml").string()),
                     Catch::Contains("makes a cycle of extends"));
+  // The same file through another spelling of its path is still a cycle.
+  CHECK_THROWS_WITH(
+      scenarios::ParseScenarioSpec("extends: ./self.yaml\n", (dir.path / "self.yaml").string(), dir.path.string()),
+      Catch::Contains("makes a cycle of extends"));
   // 20 files in a chain: more than 16 levels.
   for (int i = 0; i < 20; ++i) {
     const std::string n = std::to_string(i), next = std::to_string(i + 1);
     dir.Write("c" + n + ".yaml", "extends: c" + next + ".yaml\n");
   }
-  CHECK_THROWS_WITH(scenarios::LoadScenarioSpec((dir.path / "c0.yaml").string()), Catch::Contains("or more than 16 levels"));
+  CHECK_THROWS_WITH(scenarios::LoadScenarioSpec((dir.path / "c0.yaml").string()),
+                    Catch::Contains("or more than 16 levels"));
   // Was: /dev/zero was read until memory ran out; a FIFO or /dev/stdin would block.
-  CHECK(Error("extends: /dev/zero\nname: x\n") == "fz.yaml:1: extends (/dev/zero) cannot be opened (/dev/zero is not a regular file)");
+  CHECK(Error("extends: /dev/zero\nname: x\n") ==
+        "fz.yaml:1: extends (/dev/zero) cannot be opened (/dev/zero is not a regular file)");
   CHECK_THAT(Error("extends: ''\nname: x\n"), Catch::Contains("is not a regular file"));
-  CHECK_THROWS_WITH(scenarios::LoadScenarioSpec("/dev/zero"), "/dev/zero: cannot open the scenario file (it is not a regular file)");
-  CHECK_THROWS_WITH(scenarios::LoadVehicle("/dev/zero"), Catch::StartsWith("/dev/zero: cannot open the vehicle file (it is not a regular file"));
-  CHECK(Error("name: x\nuavs: [{vehicle: /dev/zero}]\ncarrier: {type: pad}\n") ==
-        "fz.yaml:2: uavs[0].vehicle (/dev/zero) is neither a vehicle file nor a shipped vehicle (paper-quad, t810-hexa)");
+  CHECK_THROWS_WITH(scenarios::LoadScenarioSpec("/dev/zero"),
+                    "/dev/zero: cannot open the scenario file (it is not a regular file)");
+  CHECK_THROWS_WITH(scenarios::LoadVehicle("/dev/zero"),
+                    Catch::StartsWith("/dev/zero: cannot open the vehicle file (it is not a regular file"));
+  CHECK(
+      Error("name: x\nuavs: [{vehicle: /dev/zero}]\ncarrier: {type: pad}\n") ==
+      "fz.yaml:2: uavs[0].vehicle (/dev/zero) is neither a vehicle file nor a shipped vehicle (paper-quad, t810-hexa)");
   CHECK_THAT(Error("extends: " + std::string(5000, 'b') + "\n"), Catch::Contains("cannot be opened"));
 }
 
@@ -307,11 +317,16 @@ TEST_CASE("fuzz: keys that are lists or maps are rejected, in the file and in wh
 }
 
 TEST_CASE("fuzz: NaN and infinity are not numbers here", "[scenarios][fuzz]") {
-  CHECK(Error(kMinimal + "  position: [.nan, 0, 0]\n") == "fz.yaml:6: carrier.position[0] (.nan) must be a finite number");
-  CHECK(Error(kMinimal + "  position: [0, .inf, 0]\n") == "fz.yaml:6: carrier.position[1] (.inf) must be a finite number");
-  CHECK(Error(kMinimal + "  position: [0, 0, -inf]\n") == "fz.yaml:6: carrier.position[2] (-inf) must be a finite number");
-  CHECK(Error(kMinimal + "  position: [0, 0, nan]\n") == "fz.yaml:6: carrier.position[2] (nan) must be a finite number");
-  CHECK(Error(kMinimal + "  position: [0, 0, 1e999]\n") == "fz.yaml:6: carrier.position[2] (1e999) must be a finite number");
+  CHECK(Error(kMinimal + "  position: [.nan, 0, 0]\n") ==
+        "fz.yaml:6: carrier.position[0] (.nan) must be a finite number");
+  CHECK(Error(kMinimal + "  position: [0, .inf, 0]\n") ==
+        "fz.yaml:6: carrier.position[1] (.inf) must be a finite number");
+  CHECK(Error(kMinimal + "  position: [0, 0, -inf]\n") ==
+        "fz.yaml:6: carrier.position[2] (-inf) must be a finite number");
+  CHECK(Error(kMinimal + "  position: [0, 0, nan]\n") ==
+        "fz.yaml:6: carrier.position[2] (nan) must be a finite number");
+  CHECK(Error(kMinimal + "  position: [0, 0, 1e999]\n") ==
+        "fz.yaml:6: carrier.position[2] (1e999) must be a finite number");
   CHECK(Error("seed: .nan\n" + kMinimal) == "fz.yaml:1: seed (.nan) must be an integer in [0, 9e15]");
   CHECK(Error("episode: .inf\n" + kMinimal) == "fz.yaml:1: episode (.inf) must be an integer >= 0");
   CHECK(Error(kMinimal + "  position: [{uniform: [.nan, 1]}, 0, 0]\n") ==
@@ -326,23 +341,32 @@ TEST_CASE("fuzz: distributions with bad parameters name the key and the rule", "
   auto at = [](const std::string& d) { return Error(kMinimal + "  yaw_deg: " + d + "\n"); };
   CHECK(at("{uniform: [2, 1]}") == "fz.yaml:6: carrier.yaw_deg (uniform [2, 1]) needs low < high");
   CHECK(at("{uniform: [1, 1]}") == "fz.yaml:6: carrier.yaw_deg (uniform [1, 1]) needs low < high");
-  CHECK(at("{uniform: [1, 2, 3]}") == "fz.yaml:6: carrier.yaw_deg (a list of 3) uniform needs [a, b] of two finite numbers");
+  CHECK(at("{uniform: [1, 2, 3]}") ==
+        "fz.yaml:6: carrier.yaw_deg (a list of 3) uniform needs [a, b] of two finite numbers");
   CHECK(at("{uniform: 3}") == "fz.yaml:6: carrier.yaw_deg (3) uniform needs [a, b] of two finite numbers");
-  CHECK(at("{uniform: [[1], 2]}") == "fz.yaml:6: carrier.yaw_deg (a list of 2) uniform needs [a, b] of two finite numbers");
+  CHECK(at("{uniform: [[1], 2]}") ==
+        "fz.yaml:6: carrier.yaw_deg (a list of 2) uniform needs [a, b] of two finite numbers");
   CHECK(at("{log_uniform: [0, 1]}") == "fz.yaml:6: carrier.yaw_deg (log_uniform [0, 1]) needs 0 < low");
   CHECK(at("{normal: [0, -1]}") == "fz.yaml:6: carrier.yaw_deg (normal [0, -1]) needs std > 0");
-  CHECK(at("{normal: [0, 1], clip: [1, 0]}") == "fz.yaml:6: carrier.yaw_deg (normal [0, 1] clip [1, 0]) needs clip low < high");
+  CHECK(at("{normal: [0, 1], clip: [1, 0]}") ==
+        "fz.yaml:6: carrier.yaw_deg (normal [0, 1] clip [1, 0]) needs clip low < high");
   CHECK(at("{choice: []}") == "fz.yaml:6: carrier.yaw_deg (a list of 0) choice needs a non-empty list of options");
   CHECK(at("{choice: 5}") == "fz.yaml:6: carrier.yaw_deg (5) choice needs a non-empty list of options");
-  CHECK(at("{choice: [1, 2], weights: [1]}") == "fz.yaml:6: carrier.yaw_deg (a list of 1) weights needs one number per option (2)");
+  CHECK(at("{choice: [1, 2], weights: [1]}") ==
+        "fz.yaml:6: carrier.yaw_deg (a list of 1) weights needs one number per option (2)");
   CHECK(at("{choice: [1, 2], weights: [0, 0]}") == "fz.yaml:6: carrier.yaw_deg (all 0) weights need a positive sum");
-  CHECK(at("{choice: [1, 2], weights: [-1, 2]}") == "fz.yaml:6: carrier.yaw_deg (-1) weights must be finite numbers >= 0");
-  CHECK(at("{uniform: [0, 1], normal: [0, 1]}") == "fz.yaml:6: carrier.yaw_deg (uniform and normal) a distribution has one kind");
-  CHECK(at("{uniform: [0, 1], clip: [0, 1]}") == "fz.yaml:6: carrier.yaw_deg (clip) is not a key of a uniform distribution");
+  CHECK(at("{choice: [1, 2], weights: [-1, 2]}") ==
+        "fz.yaml:6: carrier.yaw_deg (-1) weights must be finite numbers >= 0");
+  CHECK(at("{uniform: [0, 1], normal: [0, 1]}") ==
+        "fz.yaml:6: carrier.yaw_deg (uniform and normal) a distribution has one kind");
+  CHECK(at("{uniform: [0, 1], clip: [0, 1]}") ==
+        "fz.yaml:6: carrier.yaw_deg (clip) is not a key of a uniform distribution");
   // A drawn value out of range names what it was drawn from.
-  CHECK(at("{uniform: [400, 500]}") == "fz.yaml:6: carrier.yaw_deg (400, drawn from uniform [400, 500]) must be in [-360, 360]");
+  CHECK(at("{uniform: [400, 500]}") ==
+        "fz.yaml:6: carrier.yaw_deg (400, drawn from uniform [400, 500]) must be in [-360, 360]");
   // Nested choices: the inner one is checked too.
-  CHECK(at("{choice: [1, {choice: []}]}") == "fz.yaml:6: carrier.yaw_deg (a list of 0) choice needs a non-empty list of options");
+  CHECK(at("{choice: [1, {choice: []}]}") ==
+        "fz.yaml:6: carrier.yaw_deg (a list of 0) choice needs a non-empty list of options");
 }
 
 TEST_CASE("fuzz: valid scenarios fly a few hundred steps with finite state", "[scenarios][fuzz]") {
@@ -372,13 +396,15 @@ TEST_CASE("fuzz: UAVs that would start inside each other are rejected", "[scenar
 uavs:
   - {vehicle: paper-quad, position: [0, 0, 10]}
   - {vehicle: t810-hexa, position: [0.5, 0, 10]}
-)") == "fz.yaml:4: uavs[1].position (0.5, 0, 10) is within 0.73225 m of uavs[0].position (the two would start inside each other)");
+)") == "fz.yaml:4: uavs[1].position (0.5, 0, 10) is within 0.73225 m of uavs[0].position (the two would start inside "
+       "each other)");
   CHECK(Error(R"(extends: base.yaml
 uavs:
   - {vehicle: paper-quad, position: [0, 0, 10]}
   - {vehicle: paper-quad, position: [1, 0, 10]}
   - {vehicle: paper-quad}
-)") == "fz.yaml:5: uavs[2].position (0, 0, 10) is within 0.29 m of uavs[0].position (the two would start inside each other)");
+)") == "fz.yaml:5: uavs[2].position (0, 0, 10) is within 0.29 m of uavs[0].position (the two would start inside each "
+       "other)");
   CHECK(Error(R"(extends: base.yaml
 uavs:
   - {vehicle: paper-quad, position: [0, 0, 10]}

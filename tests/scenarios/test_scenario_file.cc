@@ -106,22 +106,29 @@ task:
 
 TEST_CASE("scenario mistakes name file, line, key, value and rule", "[scenarios][file]") {
   CHECK(Error(kMinimal + "  colour: red\n") ==
-        "s.yaml:6: carrier.colour (red) is not a known key (known: type, deck, pad, position, yaw_deg, velocity, truck, boat)");
-  CHECK(Error(kMinimal + "  velocity: [1, 0]\n") == "s.yaml:6: carrier.velocity (a list of 2) is not used by carrier type pad");
-  CHECK(Error("name: x\nuavs: []\ncarrier: {type: pad}\n") == "s.yaml:2: uavs (a list of 0) must be a list of 1 to 64 UAVs");
+        "s.yaml:6: carrier.colour (red) is not a known key (known: type, deck, pad, position, yaw_deg, velocity, "
+        "truck, boat)");
+  CHECK(Error(kMinimal + "  velocity: [1, 0]\n") ==
+        "s.yaml:6: carrier.velocity (a list of 2) is not used by carrier type pad");
+  CHECK(Error("name: x\nuavs: []\ncarrier: {type: pad}\n") ==
+        "s.yaml:2: uavs (a list of 0) must be a list of 1 to 64 UAVs");
   CHECK(Error("name: x\nuavs:\n  - vehicle: nope-copter\ncarrier: {type: pad}\n") ==
-        "s.yaml:3: uavs[0].vehicle (nope-copter) is neither a vehicle file nor a shipped vehicle (paper-quad, t810-hexa)");
+        "s.yaml:3: uavs[0].vehicle (nope-copter) is neither a vehicle file nor a shipped vehicle (paper-quad, "
+        "t810-hexa)");
   CHECK(Error("name: x\nuavs:\n  - {vehicle: paper-quad, position: [0, 0, -1]}\ncarrier: {type: pad}\n") ==
         "s.yaml:3: uavs[0].position[2] (-1) must be > 0 (height above the pad)");
   CHECK(Error(kMinimal + "appearance: {ground: lava}\n") ==
         "s.yaml:6: appearance.ground (lava) must be one of grass, asphalt, water");
   CHECK(Error(kMinimal + "camera: {rate: fast}\n") == "s.yaml:6: camera.rate (fast) must be a finite number");
   CHECK(Error(kMinimal + "camera: {dropout: 1.5}\n") == "s.yaml:6: camera.dropout (1.5) must be in [0, 1]");
-  CHECK(Error(kMinimal + "task: {end_on_target_lost: maybe}\n") == "s.yaml:6: task.end_on_target_lost (maybe) must be true or false");
+  CHECK(Error(kMinimal + "task: {end_on_target_lost: maybe}\n") ==
+        "s.yaml:6: task.end_on_target_lost (maybe) must be true or false");
   CHECK(Error(kMinimal + "wind: {turbulence: {severity: hurricane}}\n") ==
         "s.yaml:6: wind.turbulence.severity (hurricane) must be one of none, light, moderate, severe, custom");
-  CHECK(Error(kMinimal + "wind: {turbulence: {severity: light, w20: 3}}\n") == "s.yaml:6: wind.turbulence.w20 (3) needs severity: custom");
-  CHECK(Error("name: x\nuavs: [{vehicle: paper-quad}]\ncarrier: {type: truck, truck: {path: {type: polyline, waypoints: [[0, 0]]}}}\n") ==
+  CHECK(Error(kMinimal + "wind: {turbulence: {severity: light, w20: 3}}\n") ==
+        "s.yaml:6: wind.turbulence.w20 (3) needs severity: custom");
+  CHECK(Error("name: x\nuavs: [{vehicle: paper-quad}]\ncarrier: {type: truck, truck: {path: {type: polyline, "
+              "waypoints: [[0, 0]]}}}\n") ==
         "s.yaml:3: carrier.truck.path.waypoints (1 points) a polyline needs at least 2");
   CHECK(Error("name: x\nuavs: [{vehicle: paper-quad}]\ncarrier: {type: boat, boat: {sea: {state: 9}}}\n") ==
         "s.yaml:3: carrier.boat.sea.state (9) must be a WMO sea state code in [1, 7]");
@@ -134,13 +141,14 @@ TEST_CASE("a drawn value that breaks a rule says what it was drawn from", "[scen
   CHECK(Error(kMinimal + "camera:\n  dropout: {uniform: [0.5, 1.5]}\n") ==
         "s.yaml:7: camera.dropout (1.5, drawn from uniform [0.5, 1.5]) must be in [0, 1]");
   // A choice that holds a bad option is found by the per-option corners.
-  CHECK_THAT(Error(kMinimal + "task:\n  observation: {choice: [paper, pixels]}\n"),
-             Catch::StartsWith("s.yaml:7: task.observation (pixels, drawn from choice of 2) must be one of paper, extended"));
+  CHECK_THAT(
+      Error(kMinimal + "task:\n  observation: {choice: [paper, pixels]}\n"),
+      Catch::StartsWith("s.yaml:7: task.observation (pixels, drawn from choice of 2) must be one of paper, extended"));
 }
 
 TEST_CASE("check reports its counts for a valid spec", "[scenarios][file]") {
-  const auto spec = scenarios::ParseScenarioSpec(kMinimal + "camera: {latency: {uniform: [0, 0.2]}, dropout: {choice: [0, 0.1, 0.2]}}\n",
-                                                 "s.yaml", ".");
+  const auto spec = scenarios::ParseScenarioSpec(
+      kMinimal + "camera: {latency: {uniform: [0, 0.2]}, dropout: {choice: [0, 0.1, 0.2]}}\n", "s.yaml", ".");
   const auto r = scenarios::CheckScenario(spec, 5);
   CHECK(r.distributions == 2);
   CHECK(r.corners == 2 + 3);

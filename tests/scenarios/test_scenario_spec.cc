@@ -74,7 +74,8 @@ TEST_CASE("the same seed and episode draw the same scenario - others differ", "[
 }
 
 TEST_CASE("a concrete scenario emitted as YAML loads back to the same values", "[scenarios][spec]") {
-  const auto spec = Spec("seed: 5\na: {uniform: [0, 1]}\nv: [{normal: [0, 3]}, 2]\nm: {choice: [{k: {log_uniform: [1, 9]}}]}\n");
+  const auto spec =
+      Spec("seed: 5\na: {uniform: [0, 1]}\nv: [{normal: [0, 3]}, 2]\nm: {choice: [{k: {log_uniform: [1, 9]}}]}\n");
   const auto c = scenarios::Sample(spec, 5, 11);
   const std::string text = scenarios::EmitConcrete(c);
   const auto again = Spec(text);
@@ -104,18 +105,23 @@ TEST_CASE("bad distributions are rejected with file, line, key and rule", "[scen
   CHECK(SampleError("x: 1\na: {uniform: [5, 2]}\n") == "s.yaml:2: a (uniform [5, 2]) needs low < high");
   CHECK(SampleError("a: {log_uniform: [0, 2]}\n") == "s.yaml:1: a (log_uniform [0, 2]) needs 0 < low");
   CHECK(SampleError("a: {normal: [0, -1]}\n") == "s.yaml:1: a (normal [0, -1]) needs std > 0");
-  CHECK(SampleError("a: {normal: [0, 1], clip: [3, 1]}\n") == "s.yaml:1: a (normal [0, 1] clip [3, 1]) needs clip low < high");
+  CHECK(SampleError("a: {normal: [0, 1], clip: [3, 1]}\n") ==
+        "s.yaml:1: a (normal [0, 1] clip [3, 1]) needs clip low < high");
   CHECK(SampleError("a: {uniform: [1]}\n") == "s.yaml:1: a (a list of 1) uniform needs [a, b] of two finite numbers");
   CHECK(SampleError("a: {choice: []}\n") == "s.yaml:1: a (a list of 0) choice needs a non-empty list of options");
-  CHECK(SampleError("a: {choice: [1, 2], weights: [1]}\n") == "s.yaml:1: a (a list of 1) weights needs one number per option (2)");
-  CHECK(SampleError("a: {uniform: [0, 1], spread: 2}\n") == "s.yaml:1: a (spread) is not a key of a uniform distribution");
-  CHECK(SampleError("a: {uniform: [0, 1], normal: [0, 1]}\n") == "s.yaml:1: a (uniform and normal) a distribution has one kind");
+  CHECK(SampleError("a: {choice: [1, 2], weights: [1]}\n") ==
+        "s.yaml:1: a (a list of 1) weights needs one number per option (2)");
+  CHECK(SampleError("a: {uniform: [0, 1], spread: 2}\n") ==
+        "s.yaml:1: a (spread) is not a key of a uniform distribution");
+  CHECK(SampleError("a: {uniform: [0, 1], normal: [0, 1]}\n") ==
+        "s.yaml:1: a (uniform and normal) a distribution has one kind");
 }
 
 TEST_CASE("extends merges maps deeply, replaces the rest, and names the file each key came from", "[scenarios][spec]") {
   const fs::path dir = fs::temp_directory_path() / "alight_test_extends";
   fs::create_directories(dir);
-  std::ofstream(dir / "base.yaml") << "seed: 3\nname: base\nwind:\n  mean: {speed: 4, direction_deg: 90}\nlist: [1, 2, 3]\n";
+  std::ofstream(dir / "base.yaml")
+      << "seed: 3\nname: base\nwind:\n  mean: {speed: 4, direction_deg: 90}\nlist: [1, 2, 3]\n";
   std::ofstream(dir / "mid.yaml") << "extends: base.yaml\nname: mid\nwind:\n  mean: {speed: {uniform: [1, 2]}}\n";
   std::ofstream(dir / "top.yaml") << "extends: mid.yaml\nlist: [9]\n";
   const auto spec = scenarios::LoadScenarioSpec((dir / "top.yaml").string());

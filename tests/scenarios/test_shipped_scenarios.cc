@@ -11,11 +11,13 @@ using namespace alight;
 namespace fs = std::filesystem;
 
 namespace {
-const std::vector<std::string> kShipped = {
-    "paper_fixed_target", "paper_moving_target", "truck_straight", "truck_curve", "truck_stop_and_go",
-    "boat_sea_state_3",   "boat_sea_state_5",    "gusty_fixed_target", "truck_severe_turbulence",
-    "two_uavs_one_ship",  "train_randomized"};
-std::string Path(const std::string& name) { return std::string(ALIGHT_SOURCE_DIR) + "/scenarios/library/" + name + ".yaml"; }
+const std::vector<std::string> kShipped = {"paper_fixed_target", "paper_moving_target", "truck_straight",
+                                           "truck_curve",        "truck_stop_and_go",   "boat_sea_state_3",
+                                           "boat_sea_state_5",   "gusty_fixed_target",  "truck_severe_turbulence",
+                                           "two_uavs_one_ship",  "train_randomized"};
+std::string Path(const std::string& name) {
+  return std::string(ALIGHT_SOURCE_DIR) + "/scenarios/library/" + name + ".yaml";
+}
 }  // namespace
 
 TEST_CASE("every shipped scenario passes check", "[scenarios][shipped]") {
@@ -54,6 +56,7 @@ TEST_CASE("every shipped scenario flies 3 s of an episode with finite states", "
 TEST_CASE("train_randomized draws every kind of carrier", "[scenarios][shipped]") {
   const auto spec = scenarios::LoadScenarioSpec(Path("train_randomized"));
   std::set<int> kinds;
-  for (int ep = 0; ep < 40; ++ep) kinds.insert(int(scenarios::ParseScenario(scenarios::Sample(spec, spec.seed, ep)).carrier.kind));
+  for (int ep = 0; ep < 40; ++ep)
+    kinds.insert(int(scenarios::ParseScenario(scenarios::Sample(spec, spec.seed, ep)).carrier.kind));
   CHECK(kinds.size() == 3);  // pad (fixed and moving), truck, boat
 }

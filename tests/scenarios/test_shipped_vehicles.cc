@@ -43,8 +43,9 @@ void CheckVehicle(const std::string& name, double settle_attitude, double settle
   const double deg = std::numbers::pi / 180.0;
   const StepResponse roll = Step(*m, 0, 10 * deg), pitch = Step(*m, 1, 10 * deg);
   const StepResponse yaw = Step(*m, 2, 10 * deg), climb = Step(*m, 3, -1.0);
-  for (const auto& [label, r, bound] : {std::tuple{"roll", roll, settle_attitude}, std::tuple{"pitch", pitch, settle_attitude},
-                                        std::tuple{"yaw", yaw, settle_yaw}, std::tuple{"climb", climb, settle_climb}}) {
+  for (const auto& [label, r, bound] :
+       {std::tuple{"roll", roll, settle_attitude}, std::tuple{"pitch", pitch, settle_attitude},
+        std::tuple{"yaw", yaw, settle_yaw}, std::tuple{"climb", climb, settle_climb}}) {
     INFO(name << " " << label << ": overshoot " << r.overshoot * 100 << " %, settles (5 %) in " << r.settle << " s");
     CHECK(r.overshoot < 0.05);
     CHECK(r.settle < bound);

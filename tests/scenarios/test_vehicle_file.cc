@@ -63,7 +63,8 @@ TEST_CASE("bad vehicle files name the file, the line, the key, the value and the
   CHECK(Error(Replace(kGood, "mass: 0.5", "mass: heavy")) == "v.yaml:3: mass (heavy) must be a finite number");
   CHECK(Error(Replace(kGood, "mass: 0.5", "mass: 20")) ==
         "v.yaml:3: mass (20) needs a hover speed of 28333 rpm, not below rpm_max (7800)");
-  CHECK(Error(Replace(kGood, "frame: plus", "frame: octo")) == "v.yaml:2: frame (octo) must be one of plus, x, hexa_x, custom");
+  CHECK(Error(Replace(kGood, "frame: plus", "frame: octo")) ==
+        "v.yaml:2: frame (octo) must be one of plus, x, hexa_x, custom");
   CHECK(Error(Replace(kGood, "inertia: [3.0e-4, 3.0e-4, 6.0e-4]", "inertia: [3.0e-4, 3.0e-4]")) ==
         "v.yaml:5: inertia (a list of 2) must be a list of 3 numbers");
   CHECK_THAT(Error(std::string(kGood) + "colour: red\n"),
@@ -75,7 +76,8 @@ TEST_CASE("bad vehicle files name the file, the line, the key, the value and the
         "v.yaml:12: controller.roll.kp (-3) must be a finite value >= 0");
   CHECK_THAT(Error("name: [unclosed\n"), Catch::StartsWith("v.yaml:") && Catch::Contains("YAML syntax error"));
   CHECK(Error("- just\n- a list\n") == "v.yaml:1: document (a list of 2) must be a map of keys");
-  CHECK(Error(Replace(kGood, "frame: plus", "frame: custom")) == "v.yaml:2: rotors (missing) is required with frame: custom");
+  CHECK(Error(Replace(kGood, "frame: plus", "frame: custom")) ==
+        "v.yaml:2: rotors (missing) is required with frame: custom");
 }
 
 TEST_CASE("a custom frame describes any rotor layout", "[scenarios]") {

@@ -151,8 +151,7 @@ double Correlation(const std::vector<double>& a, const std::vector<double>& b) {
 
 }  // namespace
 
-TEST_CASE("a fixed pad stands still - the moving target moves at constant ground velocity",
-          "[vehicles][carrier]") {
+TEST_CASE("a fixed pad stands still - the moving target moves at constant ground velocity", "[vehicles][carrier]") {
   PadMotionParams fixed;
   fixed.position = {3.0, -2.0, 0.1};
   fixed.yaw_deg = 30.0;
@@ -259,8 +258,7 @@ TEST_CASE("a truck on a straight road: position, heading and deck height", "[veh
   CHECK(truck->At(30.0).v_W.norm() == 0.0);
 }
 
-TEST_CASE("a truck on an arc keeps its radius, heads along the tangent and yaws at v / R",
-          "[vehicles][carrier]") {
+TEST_CASE("a truck on an arc keeps its radius, heads along the tangent and yaws at v / R", "[vehicles][carrier]") {
   for (double radius : {40.0, -25.0}) {
     TruckParams p = QuietTruck();
     p.path.kind = PathParams::Kind::kArc;
@@ -276,9 +274,9 @@ TEST_CASE("a truck on an arc keeps its radius, heads along the tangent and yaws 
       const Eigen::Vector2d r = pose.p_W.head<2>() - centre;
       CHECK(r.norm() == Approx(std::abs(radius)).epsilon(1e-12));
       const Eigen::Vector2d tangent(std::cos(Yaw(pose.q_WC)), std::sin(Yaw(pose.q_WC)));
-      CHECK(std::abs(r.dot(tangent)) < 1e-9 * std::abs(radius));                 // heading is tangent
+      CHECK(std::abs(r.dot(tangent)) < 1e-9 * std::abs(radius));  // heading is tangent
       CHECK((pose.v_W.head<2>() - 6.0 * tangent).norm() < 1e-12);
-      CHECK(pose.w_W.z() == Approx(6.0 / radius).epsilon(1e-14));               // yaw rate v / R
+      CHECK(pose.w_W.z() == Approx(6.0 / radius).epsilon(1e-14));  // yaw rate v / R
       CHECK(WrapAngle(Yaw(pose.q_WC) - (h0 + 6.0 * t / radius)) == Approx(0.0).margin(1e-9));
     }
   }
@@ -397,8 +395,10 @@ TEST_CASE("road vibration: RMS at the reference speed, scaled with speed, smooth
     return Eigen::Vector3d(Rms(heave), Rms(roll) / kDeg, Rms(pitch) / kDeg);
   };
   const Eigen::Vector3d at_ref = measure(10.0), half = measure(5.0), fast = measure(30.0);
-  std::printf("[carrier] vibration RMS heave %.4f m, roll %.3f deg, pitch %.3f deg at 10 m/s; "
-              "heave %.4f at 5 m/s, %.4f at 30 m/s\n", at_ref[0], at_ref[1], at_ref[2], half[0], fast[0]);
+  std::printf(
+      "[carrier] vibration RMS heave %.4f m, roll %.3f deg, pitch %.3f deg at 10 m/s; "
+      "heave %.4f at 5 m/s, %.4f at 30 m/s\n",
+      at_ref[0], at_ref[1], at_ref[2], half[0], fast[0]);
   CHECK(at_ref[0] == Approx(0.02).epsilon(0.05));
   CHECK(at_ref[1] == Approx(0.5).epsilon(0.05));
   CHECK(at_ref[2] == Approx(0.4).epsilon(0.05));
@@ -406,8 +406,7 @@ TEST_CASE("road vibration: RMS at the reference speed, scaled with speed, smooth
   CHECK(fast[0] == Approx(1.5 * at_ref[0]).epsilon(1e-9));  // clamped at 1.5 x
 }
 
-TEST_CASE("truck velocities and angular velocities match finite differences of the pose",
-          "[vehicles][carrier]") {
+TEST_CASE("truck velocities and angular velocities match finite differences of the pose", "[vehicles][carrier]") {
   // Tolerances: central differences with h = 1e-5 s; the 8 Hz vibration's third derivative bounds the
   // truncation error near 1e-8, rounding near 1e-9. Joints of spline segments (curvature steps) and the
   // kinks of the speed profile are avoided by the sample times.
@@ -492,10 +491,11 @@ TEST_CASE("a boat's heave has the sea's significant height and the encounter per
   const double w_follow = PeakFrequency(Decimate(sf.heave, 5), 5 * dt, 0.1 * wp, 3.5 * wp);
   const double w_head_expected = w0 + w0 * w0 * 5.0 / kG, w_follow_expected = w0 - w0 * w0 * 2.0 / kG;
 
-  std::printf("[carrier] boat: 4 std(heave) %.3f m (Hs %.2f); heave peak period %.2f s (Tp %.2f); "
-              "head seas 5 m/s %.3f s (expected %.3f); following 2 m/s %.3f s (expected %.3f)\n",
-              hs_measured, hs, 2 * kPi / w0, tp, 2 * kPi / w_head, 2 * kPi / w_head_expected,
-              2 * kPi / w_follow, 2 * kPi / w_follow_expected);
+  std::printf(
+      "[carrier] boat: 4 std(heave) %.3f m (Hs %.2f); heave peak period %.2f s (Tp %.2f); "
+      "head seas 5 m/s %.3f s (expected %.3f); following 2 m/s %.3f s (expected %.3f)\n",
+      hs_measured, hs, 2 * kPi / w0, tp, 2 * kPi / w_head, 2 * kPi / w_head_expected, 2 * kPi / w_follow,
+      2 * kPi / w_follow_expected);
   CHECK(hs_measured == Approx(hs).epsilon(0.10));
   CHECK(w0 == Approx(wp).epsilon(0.10));
   CHECK(w_head == Approx(w_head_expected).epsilon(0.005));
@@ -521,10 +521,11 @@ TEST_CASE("a boat rolls in beam seas, pitches in head seas, and its deck leans w
   const BoatSeries along = Sample(*MakeBoatMotion(boat, 8), 3600.0, dt, boat.deck_height);
   boat.sea.direction_deg = 90.0;  // waves toward +Y, across
   const BoatSeries beam = Sample(*MakeBoatMotion(boat, 8), 3600.0, dt, boat.deck_height);
-  std::printf("[carrier] boat 20 x 6 m, Hs 3.25 Tp 9.7: waves at 45 deg: roll RMS %.2f deg, pitch RMS %.2f deg, "
-              "4 std(heave) %.2f m; along: pitch %.2f deg roll %.1e; beam: roll %.2f deg pitch %.1e\n",
-              Rms(quarter.roll) / kDeg, Rms(quarter.pitch) / kDeg, 4 * Rms(quarter.heave), Rms(along.pitch) / kDeg,
-              Rms(along.roll) / kDeg, Rms(beam.roll) / kDeg, Rms(beam.pitch) / kDeg);
+  std::printf(
+      "[carrier] boat 20 x 6 m, Hs 3.25 Tp 9.7: waves at 45 deg: roll RMS %.2f deg, pitch RMS %.2f deg, "
+      "4 std(heave) %.2f m; along: pitch %.2f deg roll %.1e; beam: roll %.2f deg pitch %.1e\n",
+      Rms(quarter.roll) / kDeg, Rms(quarter.pitch) / kDeg, 4 * Rms(quarter.heave), Rms(along.pitch) / kDeg,
+      Rms(along.roll) / kDeg, Rms(beam.roll) / kDeg, Rms(beam.pitch) / kDeg);
   CHECK(Rms(quarter.roll) / kDeg > 0.5);
   CHECK(Rms(quarter.roll) / kDeg < 10.0);
   CHECK(Rms(quarter.pitch) / kDeg > 0.5);

@@ -27,10 +27,7 @@ TEST_CASE("hover speed is sqrt(m g / (n k_F))", "[vehicles]") {
 TEST_CASE("the plus mixer is exactly the paper's equation (8)", "[vehicles]") {
   const MulticopterModel m = Compile(MulticopterParams{});
   Eigen::Matrix4d eq8;
-  eq8 << 1, 0, -1, 1,
-         1, 1, 0, -1,
-         1, 0, 1, 1,
-         1, -1, 0, -1;
+  eq8 << 1, 0, -1, 1, 1, 1, 0, -1, 1, 0, 1, 1, 1, -1, 0, -1;
   CHECK(m.mixer == eq8);
 }
 

@@ -10,13 +10,13 @@
 using namespace alight::vehicles;
 
 TEST_CASE("equation (2) is Rz(psi) Rx(phi) Ry(theta) and inverts", "[vehicles]") {
-  for (const Eigen::Vector3d& e : {Eigen::Vector3d(0.3, -0.2, 1.1), Eigen::Vector3d(-0.7, 0.9, -2.5),
-                                  Eigen::Vector3d(0.0, 0.0, 3.0)}) {
+  for (const Eigen::Vector3d& e :
+       {Eigen::Vector3d(0.3, -0.2, 1.1), Eigen::Vector3d(-0.7, 0.9, -2.5), Eigen::Vector3d(0.0, 0.0, 3.0)}) {
     const Eigen::Matrix3d R = RotationZXY<double>(e);
-    const Eigen::Matrix3d expected = (Eigen::AngleAxisd(e[2], Eigen::Vector3d::UnitZ()) *
-                                      Eigen::AngleAxisd(e[0], Eigen::Vector3d::UnitX()) *
-                                      Eigen::AngleAxisd(e[1], Eigen::Vector3d::UnitY()))
-                                         .toRotationMatrix();
+    const Eigen::Matrix3d expected =
+        (Eigen::AngleAxisd(e[2], Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(e[0], Eigen::Vector3d::UnitX()) *
+         Eigen::AngleAxisd(e[1], Eigen::Vector3d::UnitY()))
+            .toRotationMatrix();
     CHECK((R - expected).norm() < 1e-14);
     CHECK((EulerZXYFromRotation(R) - e).norm() < 1e-12);
   }
@@ -25,13 +25,12 @@ TEST_CASE("equation (2) is Rz(psi) Rx(phi) Ry(theta) and inverts", "[vehicles]")
 TEST_CASE("equation (4) gives the body rates of R' = R [w]x, and its inverse undoes it", "[vehicles]") {
   // A smooth Euler-angle trajectory; w_B from finite differences of R against equation (4).
   auto euler_at = [](double t) { return Eigen::Vector3d(0.4 * std::sin(t), -0.3 * std::cos(1.3 * t), 0.8 * t); };
-  auto euler_dot_at = [](double t) {
-    return Eigen::Vector3d(0.4 * std::cos(t), 0.39 * std::sin(1.3 * t), 0.8);
-  };
+  auto euler_dot_at = [](double t) { return Eigen::Vector3d(0.4 * std::cos(t), 0.39 * std::sin(1.3 * t), 0.8); };
   for (double t : {0.1, 0.7, 1.9}) {
     const double h = 1e-6;
     const Eigen::Matrix3d R = RotationZXY<double>(euler_at(t));
-    const Eigen::Matrix3d R_dot = (RotationZXY<double>(euler_at(t + h)) - RotationZXY<double>(euler_at(t - h))) / (2 * h);
+    const Eigen::Matrix3d R_dot =
+        (RotationZXY<double>(euler_at(t + h)) - RotationZXY<double>(euler_at(t - h))) / (2 * h);
     const Eigen::Matrix3d W = R.transpose() * R_dot;  // [w_B]x
     const Eigen::Vector3d w_fd(W(2, 1), W(0, 2), W(1, 0));
     const Eigen::Vector3d w = BodyRatesFromEulerRates<double>(euler_at(t), euler_dot_at(t));
