@@ -23,6 +23,7 @@ if(ALIGHT_SANITIZE)
   set(ALIGHT_RENDER_TEST_ENV "ASAN_OPTIONS=detect_leaks=0")
 endif()
 
+alight_test(test_common SOURCES common/test_random.cc LIBS alight::common)
 alight_test(test_vehicles
   SOURCES vehicles/test_multicopter.cc vehicles/test_rigid_body.cc vehicles/test_controller.cc
           vehicles/test_carrier_motion.cc
