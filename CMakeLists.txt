@@ -28,6 +28,8 @@ if(ALIGHT_SANITIZE)
   # it, then free blocks our code allocated and back. glibc's malloc and ASan's are 16-byte aligned on
   # x86-64, which is all Eigen needs there, so keep the system allocator on both sides.
   add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
+  # -O1 -g1 (line tables only): half the compile time of -O2 -g, and the reports still name the lines.
+  set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O1 -g1 -DNDEBUG")
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()

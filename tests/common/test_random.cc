@@ -47,7 +47,7 @@ TEST_CASE("uniform and normal draws have the moments they should", "[common][ran
   }
   CHECK(lo >= 0.0);
   CHECK(hi < 1.0);
-  CHECK(su / n == Approx(0.5).margin(0.005));   // std of the mean: 0.29 / sqrt(n) = 0.0006
-  CHECK(sn / n == Approx(1.0).margin(0.02));    // 2 / sqrt(n) = 0.0045
+  CHECK(su / n == Approx(0.5).margin(0.005));  // std of the mean: 0.29 / sqrt(n) = 0.0006
+  CHECK(sn / n == Approx(1.0).margin(0.02));   // 2 / sqrt(n) = 0.0045
   CHECK(std::sqrt(sn2 / n) == Approx(2.0).margin(0.02));
 }
