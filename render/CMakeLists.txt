@@ -4,6 +4,7 @@ find_package(OpenGL REQUIRED COMPONENTS EGL OpenGL)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio calib3d aruco)
 add_library(alight_render
   egl_context.cc
+  aruco_dictionary.cc
   renderer.cc
   tracker.cc
   rendered_source.cc

@@ -12,37 +12,10 @@
 #include <opencv2/aruco.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "render/aruco_dictionary.h"
+
 namespace alight::render {
 namespace {
-
-struct DictionaryName {
-  const char* name;
-  cv::aruco::PREDEFINED_DICTIONARY_NAME id;
-};
-
-constexpr DictionaryName kDictionaries[] = {
-    {"DICT_4X4_50", cv::aruco::DICT_4X4_50},
-    {"DICT_4X4_100", cv::aruco::DICT_4X4_100},
-    {"DICT_4X4_250", cv::aruco::DICT_4X4_250},
-    {"DICT_4X4_1000", cv::aruco::DICT_4X4_1000},
-    {"DICT_5X5_50", cv::aruco::DICT_5X5_50},
-    {"DICT_5X5_100", cv::aruco::DICT_5X5_100},
-    {"DICT_5X5_250", cv::aruco::DICT_5X5_250},
-    {"DICT_5X5_1000", cv::aruco::DICT_5X5_1000},
-    {"DICT_6X6_50", cv::aruco::DICT_6X6_50},
-    {"DICT_6X6_100", cv::aruco::DICT_6X6_100},
-    {"DICT_6X6_250", cv::aruco::DICT_6X6_250},
-    {"DICT_6X6_1000", cv::aruco::DICT_6X6_1000},
-    {"DICT_7X7_50", cv::aruco::DICT_7X7_50},
-    {"DICT_7X7_100", cv::aruco::DICT_7X7_100},
-    {"DICT_7X7_250", cv::aruco::DICT_7X7_250},
-    {"DICT_7X7_1000", cv::aruco::DICT_7X7_1000},
-    {"DICT_ARUCO_ORIGINAL", cv::aruco::DICT_ARUCO_ORIGINAL},
-    {"DICT_APRILTAG_16h5", cv::aruco::DICT_APRILTAG_16h5},
-    {"DICT_APRILTAG_25h9", cv::aruco::DICT_APRILTAG_25h9},
-    {"DICT_APRILTAG_36h10", cv::aruco::DICT_APRILTAG_36h10},
-    {"DICT_APRILTAG_36h11", cv::aruco::DICT_APRILTAG_36h11},
-};
 
 // Marker search.
 constexpr double kMinMarkerSidePx = 12.0;  // [px] smallest marker side searched for
@@ -83,11 +56,9 @@ constexpr double kColourFullConfidenceSidePx = 40.0;  // [px] sqrt(hull area) wh
 constexpr double kPartialFactor = 0.5;                // colour confidence factor when cut by the image border
 
 cv::Ptr<cv::aruco::Dictionary> LookUpDictionary(const std::string& name) {
-  for (const auto& d : kDictionaries)
-    if (name == d.name) return cv::aruco::getPredefinedDictionary(d.id);
-  std::string known;
-  for (const auto& d : kDictionaries) known += std::string(known.empty() ? "" : ", ") + d.name;
-  throw std::invalid_argument("PadTracker: unknown ArUco dictionary \"" + name + "\" (known: " + known + ")");
+  if (cv::Ptr<cv::aruco::Dictionary> d = FindArucoDictionary(name)) return d;
+  throw std::invalid_argument("PadTracker: unknown ArUco dictionary \"" + name +
+                              "\" (known: " + ArucoDictionaryNames() + ")");
 }
 
 double Distance(const cv::Point2f& a, const cv::Point2f& b) { return std::hypot(a.x - b.x, a.y - b.y); }
