@@ -1,6 +1,8 @@
 // Camera projection through OpenCV and the oracle's timing.
 #include "engine/camera.h"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 
 namespace alight::engine {
@@ -37,11 +39,47 @@ bool CameraModel::Project(const Eigen::Vector3d& p_W, const Eigen::Vector3d& cam
   return px->x() >= -0.5 && px->x() <= spec_.width - 0.5 && px->y() >= -0.5 && px->y() <= spec_.height - 0.5;
 }
 
-OracleCamera::OracleCamera(const CameraSpec& spec, std::uint64_t seed) : model_(spec), rng_(seed) {
+PadVisibility VisiblePad(const CameraModel& camera, const PadSpec& pad, const Eigen::Vector3d& pad_W,
+                         const Eigen::Matrix3d& R_WP, const Eigen::Vector3d& cam_W, double yaw) {
+  const CameraSpec& c = camera.spec();
+  // The square's four corners (pad axes) in the image, whole with the margin; its shortest side [px].
+  auto whole = [&](const std::array<Eigen::Vector2d, 4>& corners, double* side) {
+    std::array<Eigen::Vector2d, 4> px;
+    for (int k = 0; k < 4; ++k) {
+      const Eigen::Vector3d p = pad_W + R_WP * Eigen::Vector3d(corners[k].x(), corners[k].y(), 0.0);
+      if (!camera.Project(p, cam_W, yaw, &px[k])) return false;
+      if (px[k].x() < kMarkerBorderPx || px[k].y() < kMarkerBorderPx || px[k].x() > c.width - 1 - kMarkerBorderPx ||
+          px[k].y() > c.height - 1 - kMarkerBorderPx)
+        return false;
+    }
+    *side = 1e30;
+    for (int k = 0; k < 4; ++k) *side = std::min(*side, (px[k] - px[(k + 1) % 4]).norm());
+    return true;
+  };
+  PadVisibility v;
+  for (int i = 0; i < static_cast<int>(pad.markers.size()); ++i) {
+    double side = 0.0;
+    if (!whole(pad.MarkerCorners(i), &side) || side < kMinMarkerSidePx) continue;
+    ++v.markers;
+    v.kind = FixKind::kMarker;
+    v.marker_side_px = std::max(v.marker_side_px, side);
+  }
+  if (v.kind == FixKind::kMarker) return v;
+  const double h = pad.size / 2;
+  double side = 0.0;
+  const std::array<Eigen::Vector2d, 4> outline{Eigen::Vector2d(-h, h), Eigen::Vector2d(h, h), Eigen::Vector2d(h, -h),
+                                               Eigen::Vector2d(-h, -h)};
+  if (whole(outline, &side) && side >= kMinOutlineSidePx) v.kind = FixKind::kColour;
+  return v;
+}
+
+OracleCamera::OracleCamera(const CameraSpec& spec, const PadSpec& pad, std::uint64_t seed)
+    : model_(spec), pad_(pad), rng_(seed) {
   queue_.resize(static_cast<size_t>(std::ceil(spec.latency * spec.rate)) + 2);
 }
 
-void OracleCamera::TakeFrame(double t, const Eigen::Vector3d& pad_W, const Eigen::Vector3d& cam_W, double yaw) {
+void OracleCamera::TakeFrame(double t, const Eigen::Vector3d& pad_W, const Eigen::Matrix3d& R_WP,
+                             const Eigen::Vector3d& cam_W, double yaw) {
   const CameraSpec& s = model_.spec();
   ++next_frame_;
   PadMeasurement m;
@@ -51,16 +89,35 @@ void OracleCamera::TakeFrame(double t, const Eigen::Vector3d& pad_W, const Eigen
   // Noise and dropouts are drawn every frame so the stream does not depend on visibility.
   const double n_x = rng_.Normal(), n_y = rng_.Normal();
   const Eigen::Vector2d n(n_x, n_y);
+  const double n_z = rng_.Normal();
   const bool dropped = rng_.Uniform() < s.dropout;
-  m.seen = in_view_ && !dropped;
-  if (m.seen) m.px = px + s.pixel_noise * n;
+  const PadVisibility seen = in_view_ ? VisiblePad(model_, pad_, pad_W, R_WP, cam_W, yaw) : PadVisibility{};
+  if (seen.kind != FixKind::kNone && !dropped) {
+    PadFix& f = m.fix;
+    f.kind = seen.kind;
+    const double base = seen.kind == FixKind::kColour ? kOutlineSigmaPx : 0.0;
+    f.px_sigma = std::hypot(base, s.pixel_noise);
+    f.px = px + f.px_sigma * n;
+    if (seen.kind == FixKind::kMarker) {
+      // The marker's pose: the pad centre in I with the pixel error carried to metres at its depth,
+      // and a depth error from the marker's apparent size (a side's two edges, each to the pixel noise).
+      const Eigen::Vector3d p_I = CameraModel::CameraToWorld(yaw).transpose() * (pad_W - cam_W);
+      const double z = p_I.z();
+      const double sigma_z = z * std::max(f.px_sigma, 0.05) * std::sqrt(2.0) / seen.marker_side_px;
+      f.has_pose = true;
+      f.pad_I = p_I + Eigen::Vector3d(f.px_sigma * n_x * z / s.fx, f.px_sigma * n_y * z / s.fy, sigma_z * n_z);
+      f.cov_I =
+          Eigen::Vector3d(std::pow(f.px_sigma * z / s.fx, 2), std::pow(f.px_sigma * z / s.fy, 2), sigma_z * sigma_z)
+              .asDiagonal();
+    }
+  }
   true_px_ = in_view_ ? px : Eigen::Vector2d(std::nan(""), std::nan(""));
   m.t_ready = t + s.latency;
   Push(m);
 }
 
 void OracleCamera::TakeProcessedFrame(double t, const Eigen::Vector3d& pad_W, const Eigen::Vector3d& cam_W, double yaw,
-                                      bool found, const Eigen::Vector2d& px, double processing_time) {
+                                      const PadFix& fix, double processing_time) {
   ++next_frame_;
   Eigen::Vector2d truth;
   in_view_ = model_.Project(pad_W, cam_W, yaw, &truth);
@@ -68,8 +125,7 @@ void OracleCamera::TakeProcessedFrame(double t, const Eigen::Vector3d& pad_W, co
   PadMeasurement m;
   m.t_frame = t;
   m.t_ready = t + model_.spec().latency + std::max(0.0, processing_time);
-  m.seen = found;
-  m.px = px;
+  m.fix = fix;
   Push(m);
 }
 

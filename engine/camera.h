@@ -9,6 +9,7 @@
 #include <Eigen/Core>
 
 #include "common/random.h"
+#include "engine/pad_fix.h"
 #include "engine/scenario.h"
 
 namespace alight::engine {
@@ -40,35 +41,59 @@ class CameraModel {
   CameraSpec spec_;
 };
 
+/// What a marker must be in the image to be read, for the tracker (render/tracker.cc) and the oracle's
+/// visibility rule alike: whole, its corners this far inside the border, and its sides this long.
+inline constexpr double kMarkerBorderPx = 2.0;    ///< [px]
+inline constexpr double kMinMarkerSidePx = 12.0;  ///< [px]
+/// The pad's outline (the colour fallback, far range) must be whole and at least this big (sqrt of its area).
+inline constexpr double kMinOutlineSidePx = 9.0;  ///< [px]
+/// [px] the oracle's error of a colour (outline) fix, per axis, before the configured pixel noise.
+inline constexpr double kOutlineSigmaPx = 1.0;
+
+/// What the camera can fix of the pad from where it is: the oracle's visibility rule. A marker fix
+/// needs one of the pad's markers whole in the image and at least kMinMarkerSidePx a side; failing
+/// that, an outline (colour) fix needs the whole pad in the image, small (no marker readable).
+struct PadVisibility {
+  FixKind kind = FixKind::kNone;
+  double marker_side_px = 0.0;  ///< the largest whole marker's shortest side [px] (kMarker)
+  int markers = 0;              ///< whole, large-enough markers
+};
+/// pad_W: the pad centre; R_WP: pad axes (the deck's) in W.
+PadVisibility VisiblePad(const CameraModel& camera, const PadSpec& pad, const Eigen::Vector3d& pad_W,
+                         const Eigen::Matrix3d& R_WP, const Eigen::Vector3d& cam_W, double yaw);
+
 /// One camera frame's result as the pilot receives it.
 struct PadMeasurement {
   double t_frame = 0.0;  ///< [s] exposure time
   double t_ready = 0.0;  ///< [s] when the pilot gets it: exposure + latency (+ processing time)
-  bool seen = false;
-  Eigen::Vector2d px = Eigen::Vector2d::Zero();  ///< [px] pad centre (noisy), when seen
+  PadFix fix;            ///< the fix (noisy), kind kNone when not seen
+  bool seen() const { return fix.found(); }
 };
 
-/// The `oracle` source for one UAV: takes a frame at each 1/rate, delivers it `latency` later.
+/// The `oracle` source for one UAV: takes a frame at each 1/rate, delivers it `latency` later. It fixes
+/// the pad only where the tracker could (VisiblePad), with the configured pixel noise.
 class OracleCamera {
  public:
-  OracleCamera(const CameraSpec& spec, std::uint64_t seed);
+  OracleCamera(const CameraSpec& spec, const PadSpec& pad, std::uint64_t seed);
 
   /// Whether a frame is due at time t [s] (one at each k / rate).
   bool FrameDue(double t) const { return t + 1e-9 >= double(next_frame_) / model_.spec().rate; }
-  /// Takes the due frame at t from the truth: the pad centre and the camera position, heading.
-  void TakeFrame(double t, const Eigen::Vector3d& pad_W, const Eigen::Vector3d& cam_W, double yaw);
+  /// Takes the due frame at t from the truth: the pad centre and axes (R_WP), the camera position, heading.
+  void TakeFrame(double t, const Eigen::Vector3d& pad_W, const Eigen::Matrix3d& R_WP, const Eigen::Vector3d& cam_W,
+                 double yaw);
   /// Records the due frame at t from a frame source's result instead of the oracle projection (the
   /// `rendered` source): the truth still decides InViewAtLastFrame(); processing_time [s] adds to the
   /// configured latency.
-  void TakeProcessedFrame(double t, const Eigen::Vector3d& pad_W, const Eigen::Vector3d& cam_W, double yaw, bool found,
-                          const Eigen::Vector2d& px, double processing_time);
+  void TakeProcessedFrame(double t, const Eigen::Vector3d& pad_W, const Eigen::Vector3d& cam_W, double yaw,
+                          const PadFix& fix, double processing_time);
   /// The true (noise-free) pixel of the pad centre at the newest frame, when in view.
   const Eigen::Vector2d& TruePixelAtLastFrame() const { return true_px_; }
   /// Delivers the frames whose latency has passed by t (call every physics step, after TakeFrame).
   void Deliver(double t);
   /// FrameDue, TakeFrame if so, then Deliver.
-  void Update(double t, const Eigen::Vector3d& pad_W, const Eigen::Vector3d& cam_W, double yaw) {
-    if (FrameDue(t)) TakeFrame(t, pad_W, cam_W, yaw);
+  void Update(double t, const Eigen::Vector3d& pad_W, const Eigen::Matrix3d& R_WP, const Eigen::Vector3d& cam_W,
+              double yaw) {
+    if (FrameDue(t)) TakeFrame(t, pad_W, R_WP, cam_W, yaw);
     Deliver(t);
   }
   /// The newest measurement whose latency has passed by time t (seen = false before the first).
@@ -81,6 +106,7 @@ class OracleCamera {
 
  private:
   CameraModel model_;
+  PadSpec pad_;
   common::Random rng_;
   std::vector<PadMeasurement> queue_;  // ring buffer of frames in flight
   size_t head_ = 0, size_ = 0;

@@ -126,7 +126,7 @@ Episode::Episode(const Scenario& s) : scenario_(s), outcomes_(s.uavs.size()) {
     m.world.SetExternalForce(static_cast<int>(i), u.external_force);
     m.uavs.push_back(Impl::Uav{
         WindModel(s.wind, common::StreamSeed(s.seed, s.episode, common::Stream::kWind, i), s.episode_spec.time_limit),
-        OracleCamera(s.camera, common::StreamSeed(s.seed, s.episode, common::Stream::kCamera, i)),
+        OracleCamera(s.camera, s.carrier.pad, common::StreamSeed(s.seed, s.episode, common::Stream::kCamera, i)),
         common::Random(common::StreamSeed(s.seed, s.episode, common::Stream::kSensors, i)), init.p_W, init.euler[2]});
     m.uavs.back().started = u.start_time <= 0.0;
   }
@@ -176,16 +176,21 @@ Observation Episode::Observe(int i) {
     m.world.SetKinematicAwake(m.deck, false);
   }
   const PadMeasurement& pm = u.camera.Latest();
-  o.target_seen = pm.seen;
+  o.target_seen = pm.seen();
   o.frame_age = o.t - pm.t_frame;
-  if (pm.seen) {
-    o.d_px = u.camera.model().Deviation(pm.px);
+  if (pm.seen()) {
+    o.fix = pm.fix.kind;
+    o.px_sigma = pm.fix.px_sigma;
+    o.has_pose = pm.fix.has_pose;
+    o.pad_I = pm.fix.pad_I;
+    o.pad_cov_I = pm.fix.cov_I;
+    o.d_px = u.camera.model().Deviation(pm.fix.px);
     o.d_norm = u.camera.model().Normalised(o.d_px);
   } else {
     o.d_px = Eigen::Vector2d(kNaN, kNaN);
     o.d_norm = Eigen::Vector2d::Zero();
   }
-  if (pm.seen && pm.t_frame != u.seen_t) {
+  if (pm.seen() && pm.t_frame != u.seen_t) {
     u.seen_t_before = u.seen_t;
     u.seen_d_before = u.seen_d;
     u.seen_t = pm.t_frame;
@@ -339,7 +344,7 @@ void Episode::TakeCameraFrame(int i, double t) {
     const Eigen::Vector3d cam = s.p_W + R * scenario_.camera.offset_B;
     const Eigen::Vector3d pad = m.PadAt(m.DeckAt(t), scenario_);
     if (u.frames == nullptr) {
-      u.camera.TakeFrame(t, pad, cam, yaw);
+      u.camera.TakeFrame(t, pad, m.DeckAt(t).q_WC.toRotationMatrix(), cam, yaw);
     } else {
       FrameRequest req;
       req.t = t;
@@ -349,7 +354,7 @@ void Episode::TakeCameraFrame(int i, double t) {
       req.deck = m.DeckAt(t);
       req.v_B = R.transpose() * s.v_W;
       const FrameResult r = u.frames->Process(req);
-      u.camera.TakeProcessedFrame(t, pad, cam, yaw, r.found, r.px, r.processing_time);
+      u.camera.TakeProcessedFrame(t, pad, cam, yaw, r.fix, r.processing_time);
     }
   }
   u.camera.Deliver(t);

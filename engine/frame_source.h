@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 
+#include "engine/pad_fix.h"
 #include "engine/scenario.h"
 #include "vehicles/carrier_motion.h"
 
@@ -21,8 +22,7 @@ struct FrameRequest {
 
 /// What processing the frame found.
 struct FrameResult {
-  bool found = false;
-  Eigen::Vector2d px = Eigen::Vector2d::Zero();  ///< [px] pad centre
+  PadFix fix;  ///< kind kNone: not found (or refused)
   double confidence = 0.0;
   double processing_time = 0.0;  ///< [s] added to the camera's configured latency
 };

@@ -13,9 +13,9 @@ namespace alight::engine {
 
 /// One UAV's observation at a pilot step.
 struct Observation {
-  double t = 0.0;                                  ///< [s]
-  double h = 0.0;                                  ///< [m] rangefinder: height above whatever is below (NaN: no return)
-  bool target_seen = false;                        ///< the newest camera result (after latency) found the pad
+  double t = 0.0;            ///< [s]
+  double h = 0.0;            ///< [m] rangefinder: height above whatever is below (NaN: no return)
+  bool target_seen = false;  ///< the newest camera result (after latency) found the pad
   /// What that result's fix came from (engine/pad_fix.h): kMarker (d_px and the metric pose below) or
   /// kColour (far range, d_px only); kNone when not seen.
   FixKind fix = FixKind::kNone;
@@ -27,7 +27,7 @@ struct Observation {
   /// [px] standard deviation of d_px per axis, as the source reports it (the tracker's or the oracle's
   /// error model); 0 when not seen.
   double px_sigma = 0.0;
-  Eigen::Vector2d d_px = Eigen::Vector2d::Zero();  ///< [px] pad centre minus image centre (NaN: not seen)
+  Eigen::Vector2d d_px = Eigen::Vector2d::Zero();    ///< [px] pad centre minus image centre (NaN: not seen)
   Eigen::Vector2d d_norm = Eigen::Vector2d::Zero();  ///< dX_I, dY_I: d_px over half the image size
   double frame_age = 0.0;                            ///< [s] since that frame was exposed
   Eigen::Vector2d uv_B = Eigen::Vector2d::Zero();    ///< [m/s] body velocity u, v (with sensor noise)

@@ -15,6 +15,7 @@ using common::InRange;
 using Error = std::optional<FieldError>;
 
 constexpr std::size_t kMaxUavs = 64;
+constexpr std::size_t kMaxMarkers = 16;
 constexpr double kMinArcRadius = 5.0;        // [m]
 constexpr double kMinWaypointSpacing = 0.1;  // [m]
 
@@ -93,18 +94,81 @@ Error ValidatePadMotion(const vehicles::PadMotionParams& p) {
   return vehicles::Validate(p);
 }
 
+// The rules of one marker (named "marker.*" for a single-marker pad, "markers[i].*" otherwise).
+Error ValidateMarker(const PadSpec& p, int i, int max_id) {
+  const MarkerSpec& m = p.markers[i];
+  const std::string name = p.markers.size() == 1 ? "marker" : "markers[" + std::to_string(i) + "]";
+  if (auto e = common::IntegerInRange(name + ".id", m.id, 0, max_id)) return e;
+  if (auto e = InRange(name + ".size", m.size, 0.01, p.size)) return e;
+  if (auto e = EachInRange(name + ".offset", m.offset, -p.size, p.size)) return e;
+  const double field = p.size / 2 - p.RingWidth();  // the white field inside the ring
+  if (std::abs(m.offset.x()) + m.size / 2 > field + 1e-9 || std::abs(m.offset.y()) + m.size / 2 > field + 1e-9)
+    return FieldError{
+        name,
+        "size " + FormatValue(m.size) + " at [" + FormatValue(m.offset.x()) + ", " + FormatValue(m.offset.y()) + "]",
+        "must lie inside the pad's white field (" + FormatValue(2 * field) + " m square inside the ring)"};
+  const double cells = MarkerBits(p.dictionary) + 2.0;
+  for (int j = 0; j < i; ++j) {
+    const MarkerSpec& o = p.markers[j];
+    if (o.id == m.id) return FieldError{name + ".id", std::to_string(m.id), "must differ from the other markers' ids"};
+    // Apart (quiet zones of one cell included), or the smaller with its quiet zone on the larger's cells.
+    const MarkerSpec& small = o.size < m.size ? o : m;
+    const MarkerSpec& big = o.size < m.size ? m : o;
+    const Eigen::Vector2d d = (m.offset - o.offset).cwiseAbs();
+    const double apart = (m.size + o.size) / 2 + big.size / cells;
+    const double reach = (small.offset - big.offset).cwiseAbs().maxCoeff() + small.size / 2 * (1 + 2 / cells);
+    if (d.maxCoeff() >= apart - 1e-9 || reach <= big.size / 2 * (1 - 2 / cells) + 1e-9) continue;
+    return FieldError{
+        name,
+        "size " + FormatValue(m.size) + " at [" + FormatValue(m.offset.x()) + ", " + FormatValue(m.offset.y()) + "]",
+        "overlaps marker " + std::to_string(o.id) +
+            ": markers must lie apart (with a one-cell quiet zone each) or nested, the smaller with "
+            "its quiet zone inside the larger's black border"};
+  }
+  return std::nullopt;
+}
+
 Error ValidatePad(const PadSpec& p) {
   if (auto e = InRange("size", p.size, 0.05, 50, true)) return e;
   if (auto e = EachInRange("offset", p.offset, -50, 50)) return e;
   const int max_id = MaxMarkerId(p.dictionary);
+  const std::string dictionary = p.markers.size() == 1 ? "marker.dictionary" : "dictionary";
   if (max_id < 0)
-    return FieldError{"marker.dictionary", p.dictionary, "must be one of " + common::ListedNames(kMarkerDictionaries),
-                      true};
-  if (auto e = common::IntegerInRange("marker.id", p.marker_id, 0, max_id)) return e;
-  return InRange("marker.size", p.marker_size, 0.01, p.size);
+    return FieldError{dictionary, p.dictionary, "must be one of " + common::ListedNames(kMarkerDictionaries), true};
+  if (p.markers.empty() || p.markers.size() > kMaxMarkers)
+    return FieldError{"markers", std::to_string(p.markers.size()) + " markers",
+                      "must list 1 to " + std::to_string(kMaxMarkers) + " markers"};
+  for (int i = 0; i < static_cast<int>(p.markers.size()); ++i)
+    if (auto e = ValidateMarker(p, i, max_id)) return e;
+  return std::nullopt;
 }
 
 }  // namespace
+
+double PadSpec::SmallestMarker() const {
+  double s = markers.empty() ? 0.0 : markers[0].size;
+  for (const MarkerSpec& m : markers) s = std::min(s, m.size);
+  return s;
+}
+
+double PadSpec::LargestMarker() const {
+  double s = 0.0;
+  for (const MarkerSpec& m : markers) s = std::max(s, m.size);
+  return s;
+}
+
+std::array<Eigen::Vector2d, 4> PadSpec::MarkerCorners(int i) const {
+  const MarkerSpec& m = markers.at(i);
+  const double h = m.size / 2;
+  return {m.offset + Eigen::Vector2d(-h, h), m.offset + Eigen::Vector2d(h, h), m.offset + Eigen::Vector2d(h, -h),
+          m.offset + Eigen::Vector2d(-h, -h)};
+}
+
+int MarkerBits(std::string_view dictionary) {
+  if (MaxMarkerId(dictionary) < 0) return -1;
+  if (dictionary == "DICT_ARUCO_ORIGINAL") return 5;
+  return dictionary[5] - '0';  // "DICT_4X4_50"
+}
 
 int MaxMarkerId(std::string_view dictionary) {
   if (std::find(kMarkerDictionaries.begin(), kMarkerDictionaries.end(), dictionary) == kMarkerDictionaries.end())

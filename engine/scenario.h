@@ -34,13 +34,31 @@ struct UavSpec {
   double start_time = 0.0;      ///< [s] the UAV holds its start position until then (e.g. to land one after another)
 };
 
-/// The landing pad on the deck: a square with an ArUco marker (drawn by the renderer).
+/// One ArUco marker of the pad: its id, its side and its centre from the pad centre (pad axes, those of
+/// the deck). Every marker is drawn with a white quiet zone of one cell around it.
+struct MarkerSpec {
+  int id = 0;
+  double size = 0.8;                                 ///< [m] side of the marker (its black border included)
+  Eigen::Vector2d offset = Eigen::Vector2d::Zero();  ///< [m] its centre from the pad centre
+};
+
+/// The landing pad on the deck: a square with an orange ring, a white field and one or more ArUco
+/// markers (drawn by the renderer; the tracker takes the pad's pose from every whole marker). A
+/// marker may lie beside the others or nested inside a larger one (on its cells: a small marker at the
+/// centre keeps the pad measurable down to touchdown, docs/scenario-format.md).
 struct PadSpec {
   double size = 1.0;                                 ///< [m] side of the pad
   Eigen::Vector2d offset = Eigen::Vector2d::Zero();  ///< [m] pad centre from the deck centre, deck axes
   std::string dictionary = "DICT_4X4_50";            ///< OpenCV ArUco dictionary, one of kMarkerDictionaries
-  int marker_id = 0;
-  double marker_size = 0.8;  ///< [m] side of the marker inside the pad
+  std::vector<MarkerSpec> markers = {MarkerSpec{}};  ///< at least one; the largest is drawn first
+  /// [m] the smallest and the largest marker's side.
+  double SmallestMarker() const;
+  double LargestMarker() const;
+  /// [m] width of the orange ring at the pad's edge: 0.3 x (size - the largest marker's side).
+  double RingWidth() const { return 0.3 * (size - LargestMarker()); }
+  /// [m] marker i's corners in pad axes, in ArUco's order: the marker image's top-left, top-right,
+  /// bottom-right, bottom-left (its top toward +Y of the pad, its left toward -X).
+  std::array<Eigen::Vector2d, 4> MarkerCorners(int i) const;
 };
 
 /// The ArUco dictionaries a pad's marker may use, by OpenCV name.
@@ -49,6 +67,9 @@ inline constexpr std::array<std::string_view, 9> kMarkerDictionaries{
     "DICT_6X6_50", "DICT_6X6_250", "DICT_7X7_50",  "DICT_ARUCO_ORIGINAL"};
 /// The largest marker id of a dictionary of kMarkerDictionaries (its size - 1), -1 for other names.
 int MaxMarkerId(std::string_view dictionary);
+/// Bits per side of a dictionary's markers (4 for DICT_4X4_*, 5 for DICT_ARUCO_ORIGINAL), -1 for other
+/// names. A marker is that many cells plus a one-cell black border on each side.
+int MarkerBits(std::string_view dictionary);
 
 /// What the UAVs land on.
 struct CarrierSpec {

@@ -22,7 +22,7 @@ RenderScene SceneAt(long long k) {
   s.carrier = engine::CarrierSpec::Kind::kPad;
   s.deck_size = {2.0, 2.0};
   s.pad.size = 1.0;
-  s.pad.marker_size = 0.8;
+  s.pad.markers = {engine::MarkerSpec{0, 0.8}};
   return s;
 }
 

@@ -39,7 +39,7 @@ RenderScene SceneFor(const engine::FrameRequest& r, const engine::CarrierSpec& c
 RenderedSource::RenderedSource(EglContext* context, const engine::Scenario& scenario, const Appearance& appearance,
                                std::optional<double> processing_time)
     : renderer_(context, scenario.camera, appearance),
-      tracker_(scenario.carrier.pad.dictionary, scenario.carrier.pad.marker_id),
+      tracker_(scenario.carrier.pad, scenario.camera),
       carrier_(scenario.carrier),
       processing_time_(processing_time) {}
 
@@ -51,8 +51,15 @@ engine::FrameResult RenderedSource::Process(const engine::FrameRequest& request)
   request_ = request;
   ++frames_;
   engine::FrameResult r;
-  r.found = detection_.found;
-  r.px = detection_.center_px;
+  if (detection_.found) {
+    engine::PadFix& f = r.fix;
+    f.kind = detection_.method == Detection::Method::kMarker ? engine::FixKind::kMarker : engine::FixKind::kColour;
+    f.px = detection_.center_px;
+    f.px_sigma = detection_.px_sigma;
+    f.has_pose = detection_.has_pose;
+    f.pad_I = detection_.pad_I;
+    f.cov_I = detection_.cov_I;
+  }
   r.confidence = detection_.confidence;
   r.processing_time = processing_time_.value_or(last_time_);
   return r;

@@ -318,35 +318,50 @@ cv::Ptr<cv::aruco::Dictionary> Dictionary(const std::string& name) {
   throw std::invalid_argument("Renderer: pad.dictionary (" + name + ") is not an OpenCV ArUco dictionary");
 }
 
-// The pad texture (RGBA8, row 0 toward +Y_C, columns along +X_C): a bright orange ring, inside it a
-// white square, centred in that the marker (marker_size of size). The marker's cells land on whole
-// texels.
+// The pad texture (RGBA8, row 0 toward +Y_C, columns along +X_C, spanning the pad's side exactly): a
+// bright orange ring, inside it a white field, on that the markers, largest first, each on a white quiet
+// zone one of its cells wide (clipped to the white field). Each texel takes the cell under its centre,
+// so every marker has its exact size and place (to half a texel). About 43 texels per cell of the
+// largest marker and at least 16 per cell of the smallest, at most 4096 texels across.
 cv::Mat BuildPadTexture(const engine::PadSpec& pad) {
-  if (!(pad.size > 0)) throw std::invalid_argument("Renderer: pad.size (" + std::to_string(pad.size) + ") must be > 0");
-  if (!(pad.marker_size > 0 && pad.marker_size < pad.size))
-    throw std::invalid_argument("Renderer: pad.marker_size (" + std::to_string(pad.marker_size) +
-                                ") must be > 0 and < pad.size (" + std::to_string(pad.size) + ")");
+  if (auto e = engine::Validate(engine::CarrierSpec{.deck_size = {pad.size, pad.size}, .pad = pad}))
+    throw std::invalid_argument("Renderer: " + e->field + " (" + e->value + ") " + e->rule);
   const cv::Ptr<cv::aruco::Dictionary> dict = Dictionary(pad.dictionary);
-  if (pad.marker_id < 0 || pad.marker_id >= dict->bytesList.rows)
-    throw std::invalid_argument("Renderer: pad.marker_id (" + std::to_string(pad.marker_id) + ") must be in [0, " +
-                                std::to_string(dict->bytesList.rows) + ") for " + pad.dictionary);
   const int cells = dict->markerSize + 2;  // with the one-cell black border
-  // About 256 texels across the marker, fewer when the pad around it would make the texture huge.
-  int per_cell = std::max(4, int(std::ceil(256.0 / cells)));
-  while (per_cell > 4 && cells * per_cell * pad.size / pad.marker_size > 2048) --per_cell;
-  const int marker_px = cells * per_cell;
-  const int gap_px = std::max(2, int(std::lround(0.5 * marker_px * (pad.size / pad.marker_size - 1.0))));
-  const int n = marker_px + 2 * gap_px;
-  const int ring_px = std::max(1, int(std::lround(0.6 * gap_px)));
+  const double texel_wanted = std::min(pad.LargestMarker() / cells / 43.0, pad.SmallestMarker() / cells / 16.0);
+  const int n = std::clamp(static_cast<int>(std::ceil(pad.size / texel_wanted)), 16, 4096);
+  const double texel = pad.size / n;
+  // Texel (col, row) of pad point (x, y), and the pad point of a texel's centre.
+  auto col_of = [&](double x) { return std::clamp(static_cast<int>(std::lround((x + pad.size / 2) / texel)), 0, n); };
+  auto row_of = [&](double y) { return std::clamp(static_cast<int>(std::lround((pad.size / 2 - y) / texel)), 0, n); };
+  auto square = [&](const Eigen::Vector2d& c, double side) {
+    return cv::Rect(cv::Point(col_of(c.x() - side / 2), row_of(c.y() + side / 2)),
+                    cv::Point(col_of(c.x() + side / 2), row_of(c.y() - side / 2)));
+  };
 
   cv::Mat rgb(n, n, CV_8UC3, cv::Scalar(255, 110, 0));  // orange (RGB)
-  cv::rectangle(rgb, cv::Rect(ring_px, ring_px, n - 2 * ring_px, n - 2 * ring_px), cv::Scalar(255, 255, 255),
-                cv::FILLED);
-  cv::Mat marker;
-  cv::aruco::drawMarker(dict, pad.marker_id, marker_px, marker, 1);
-  cv::Mat marker_rgb;
-  cv::cvtColor(marker, marker_rgb, cv::COLOR_GRAY2RGB);
-  marker_rgb.copyTo(rgb(cv::Rect(gap_px, gap_px, marker_px, marker_px)));
+  const cv::Rect field = square(Eigen::Vector2d::Zero(), pad.size - 2 * pad.RingWidth());
+  rgb(field).setTo(cv::Scalar(255, 255, 255));
+  std::vector<int> order(pad.markers.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return pad.markers[a].size > pad.markers[b].size; });
+  for (int i : order) {
+    const engine::MarkerSpec& m = pad.markers[i];
+    const double cell = m.size / cells;
+    rgb(square(m.offset, m.size + 2 * cell) & field).setTo(cv::Scalar(255, 255, 255));
+    cv::Mat bits;  // one pixel per cell, 0 black, 255 white
+    cv::aruco::drawMarker(dict, m.id, cells, bits, 1);
+    const cv::Rect r = square(m.offset, m.size);
+    const double left = m.offset.x() - m.size / 2, top = m.offset.y() + m.size / 2;
+    for (int row = r.y; row < r.y + r.height; ++row)
+      for (int col = r.x; col < r.x + r.width; ++col) {
+        const double x = (col + 0.5) * texel - pad.size / 2, y = pad.size / 2 - (row + 0.5) * texel;
+        const int cx = std::clamp(static_cast<int>(std::floor((x - left) / cell)), 0, cells - 1);
+        const int cy = std::clamp(static_cast<int>(std::floor((top - y) / cell)), 0, cells - 1);
+        const uchar v = bits.at<uchar>(cy, cx);
+        rgb.at<cv::Vec3b>(row, col) = cv::Vec3b(v, v, v);
+      }
+  }
   cv::Mat rgba;
   cv::cvtColor(rgb, rgba, cv::COLOR_RGB2RGBA);
   return rgba;
@@ -378,8 +393,11 @@ std::uint64_t Fnv1a(std::uint64_t h, const void* data, size_t n) {
 }
 
 std::string PadKey(const engine::PadSpec& pad) {
-  return pad.dictionary + "/" + std::to_string(pad.marker_id) + "/" + std::to_string(pad.size) + "/" +
-         std::to_string(pad.marker_size);
+  std::string key = pad.dictionary + "/" + std::to_string(pad.size);
+  for (const engine::MarkerSpec& m : pad.markers)
+    key += "/" + std::to_string(m.id) + ":" + std::to_string(m.size) + "@" + std::to_string(m.offset.x()) + "," +
+           std::to_string(m.offset.y());
+  return key;
 }
 
 }  // namespace

@@ -9,9 +9,12 @@
 #include <stdexcept>
 #include <vector>
 
+#include <Eigen/Dense>
 #include <opencv2/aruco.hpp>
+#include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "engine/camera.h"
 #include "render/aruco_dictionary.h"
 
 namespace alight::render {
@@ -53,7 +56,11 @@ constexpr double kMarkerConfidenceMin = 0.7;
 constexpr double kMarkerFullConfidenceSidePx = 48.0;  // [px] size term saturates here
 constexpr double kColourConfidenceMax = 0.5;
 constexpr double kColourFullConfidenceSidePx = 40.0;  // [px] sqrt(hull area) where the size term saturates
-constexpr double kPartialFactor = 0.5;                // colour confidence factor when cut by the image border
+
+// Pose: corners are this good at best (the edge fit's accuracy on clean images, docs/tracker.md).
+constexpr double kMinCornerSigmaPx = 0.1;   // [px]
+constexpr double kMaxReprojectionPx = 3.0;  // [px] RMS above this with several markers: use the largest alone
+constexpr double kColourSigmaPx = 1.0;      // [px] the ring's centre (quadrilateral fit), far range
 
 cv::Ptr<cv::aruco::Dictionary> LookUpDictionary(const std::string& name) {
   if (cv::Ptr<cv::aruco::Dictionary> d = FindArucoDictionary(name)) return d;
@@ -210,23 +217,49 @@ Detection ColourDetection(const RingCandidate& ring, const cv::Point2d& centre) 
   d.center_px = {centre.x, centre.y};
   d.box = cv::boundingRect(ring.hull);
   const double size_term = std::clamp(std::sqrt(ring.moments.m00) / kColourFullConfidenceSidePx, 0.2, 1.0);
-  d.confidence = kColourConfidenceMax * size_term * (ring.at_border ? kPartialFactor : 1.0);
+  d.confidence = kColourConfidenceMax * size_term;
+  d.px_sigma = kColourSigmaPx;
   return d;
 }
 
 }  // namespace
 
+// One marker of the pad's layout: its id, side [m] and corners in pad axes (ArUco's order).
+struct LayoutMarker {
+  int id = 0;
+  double size = 1.0;
+  std::array<cv::Point3d, 4> corners;
+};
+
+// A marker of the layout read in the image: its sub-pixel corners and side [px].
+struct MarkerHit {
+  int index = 0;  // into the layout
+  std::array<cv::Point2f, 4> p;
+  double side = 0.0;
+};
+
 struct PadTracker::Impl {
   cv::Ptr<cv::aruco::Dictionary> dictionary;
   cv::Ptr<cv::aruco::DetectorParameters> params;
-  int marker_id = 0;
+  std::vector<LayoutMarker> layout;
+  double smallest = 1.0;   // [m] the smallest marker's side
+  double pad_size = 1.25;  // [m]
+  bool has_camera = false;
+  cv::Matx33d K;
+  std::vector<double> distortion;
   int marker_cells = 6;               // marker bits per side plus the black border, one cell each side
   std::optional<Detection> previous;  // the previous frame's detection, when it found the pad
+  double previous_px_per_m = 0.0;     // its scale: pixels per metre on the pad
   // Scratch images, kept between frames to avoid reallocating.
   cv::Mat gray, half, smooth, hsv, mask, hull_mask, ring_in_hull, bright;
 
-  std::optional<Detection> FindMarker(const cv::Rect& roi, double min_side_px, bool half_resolution,
-                                      std::vector<cv::Point2f>* foreign);
+  void Configure(const cv::Ptr<cv::aruco::Dictionary>& dict);
+  std::vector<MarkerHit> FindMarkers(const cv::Rect& roi, double min_side_px, bool half_resolution,
+                                     std::vector<cv::Point2f>* foreign);
+  std::optional<MarkerHit> RefineHit(int index, const std::vector<std::vector<cv::Point2f>>& corners,
+                                     std::vector<std::pair<double, int>> candidates) const;
+  Detection MarkerDetection(const std::vector<MarkerHit>& hits) const;
+  bool SolvePose(const std::vector<MarkerHit>& hits, Detection* d) const;
   std::optional<Detection> FindColour(const cv::Mat& bgr, const std::vector<cv::Point2f>& foreign);
   // FindColour's steps.
   std::vector<std::vector<cv::Point>> RingContours(const cv::Mat& bgr);
@@ -236,10 +269,10 @@ struct PadTracker::Impl {
 };
 
 // ArUco detection in gray(roi) (at half resolution if asked: a big marker is found as well there, in a
-// quarter of the time), markers of at least min_side_px; the pad's marker is refined to sub-pixel corners
-// in the full-resolution image. Centres of other markers found go to *foreign (full-image pixels).
-std::optional<Detection> PadTracker::Impl::FindMarker(const cv::Rect& roi, double min_side_px, bool half_resolution,
-                                                      std::vector<cv::Point2f>* foreign) {
+// quarter of the time), markers of at least min_side_px; the layout's markers are refined to sub-pixel
+// corners in the full-resolution image. Centres of other markers found go to *foreign (full-image pixels).
+std::vector<MarkerHit> PadTracker::Impl::FindMarkers(const cv::Rect& roi, double min_side_px, bool half_resolution,
+                                                     std::vector<cv::Point2f>* foreign) {
   cv::Mat view = gray(roi);
   float scale = 1.0f;
   if (half_resolution) {
@@ -254,34 +287,53 @@ std::optional<Detection> PadTracker::Impl::FindMarker(const cv::Rect& roi, doubl
   cv::aruco::detectMarkers(view, dictionary, corners, ids, params);
 
   // Back to full-image pixels (half-resolution pixel x averages full-resolution pixels 2x and 2x + 1).
-  // Ours are sorted smallest first: the white square around the marker (inside the darker ring) can
-  // decode as the marker too (its grid, 10 % larger, still samples the right cells), concentric with
-  // it; the marker's own black border is the innermost. Several thresholds also find the same border.
+  // Each marker's detections are sorted smallest first: the white square around a marker (inside the
+  // darker ring) can decode as the marker too (its grid, 10 % larger, still samples the right cells),
+  // concentric with it; the marker's own black border is the innermost. Several thresholds also find
+  // the same border.
   const cv::Point2f offset(static_cast<float>(roi.x) + 0.5f * (scale - 1.0f),
                            static_cast<float>(roi.y) + 0.5f * (scale - 1.0f));
-  std::vector<std::pair<double, int>> ours;  // (perimeter, index)
+  std::vector<std::vector<std::pair<double, int>>> ours(layout.size());  // per layout marker: (perimeter, index)
   for (size_t i = 0; i < ids.size(); ++i) {
     auto& c = corners[i];
     for (auto& q : c) q = q * scale + offset;
     const double perimeter = Distance(c[0], c[1]) + Distance(c[1], c[2]) + Distance(c[2], c[3]) + Distance(c[3], c[0]);
-    if (ids[i] == marker_id) {
-      ours.emplace_back(perimeter, static_cast<int>(i));
+    const auto it = std::find_if(layout.begin(), layout.end(), [&](const LayoutMarker& m) { return m.id == ids[i]; });
+    if (it != layout.end()) {
+      ours[it - layout.begin()].emplace_back(perimeter, static_cast<int>(i));
     } else {
       foreign->push_back((c[0] + c[1] + c[2] + c[3]) * 0.25f);
     }
   }
-  if (ours.empty()) return std::nullopt;
-  std::sort(ours.begin(), ours.end());
+  std::vector<MarkerHit> hits;
+  const cv::Rect image(0, 0, gray.cols, gray.rows);
+  for (size_t k = 0; k < layout.size(); ++k) {
+    if (ours[k].empty()) continue;
+    std::optional<MarkerHit> hit = RefineHit(static_cast<int>(k), corners, std::move(ours[k]));
+    if (!hit) continue;
+    // Whole in the image: a marker whose corners touch the border is not trusted (it is cut).
+    bool inside = true;
+    for (const cv::Point2f& q : hit->p)
+      inside = inside && q.x >= kBorderTouchPx && q.y >= kBorderTouchPx && q.x <= image.width - 1 - kBorderTouchPx &&
+               q.y <= image.height - 1 - kBorderTouchPx;
+    if (inside) hits.push_back(*hit);
+  }
+  return hits;
+}
 
-  // Sub-pixel corners from the four edges (the detector's own are pixel contour points), from the
-  // first detection whose edges refine (the edge search reaches the marker's edge from any of them).
-  std::array<cv::Point2f, 4> p;
-  double side = 0.0;
+// Sub-pixel corners from the four edges (the detector's own are pixel contour points), from the first
+// detection whose edges refine (the edge search reaches the marker's edge from any of them).
+std::optional<MarkerHit> PadTracker::Impl::RefineHit(int index, const std::vector<std::vector<cv::Point2f>>& corners,
+                                                     std::vector<std::pair<double, int>> ours) const {
+  std::sort(ours.begin(), ours.end());
+  MarkerHit hit;
+  hit.index = index;
+  std::array<cv::Point2f, 4>& p = hit.p;
   bool refined = false;
   for (const auto& [perimeter, i] : ours) {
     for (int k = 0; k < 4; ++k) p[k] = corners[i][k];
-    side = perimeter / 4.0;
-    refined = RefineCornersByEdges(gray, side / marker_cells, &p);
+    hit.side = perimeter / 4.0;
+    refined = RefineCornersByEdges(gray, hit.side / marker_cells, &p);
     if (refined) break;
   }
   if (!refined) {
@@ -290,21 +342,32 @@ std::optional<Detection> PadTracker::Impl::FindMarker(const cv::Rect& roi, doubl
     // detector finds a square a few pixels inside it (a small threshold window marks only a band
     // along the black border) and the white square outside it, and all three decode.
     const int j = ours[ours.size() / 2].second;
-    side = ours[ours.size() / 2].first / 4.0;
-    const double cell = side / marker_cells;
+    hit.side = ours[ours.size() / 2].first / 4.0;
+    const double cell = hit.side / marker_cells;
     std::vector<cv::Point2f> q = corners[j];
     const int half = std::clamp(static_cast<int>(std::lround(kCornerWindowCells * cell)), 2, 5);
     cv::cornerSubPix(gray, q, cv::Size(half, half), cv::Size(-1, -1),
                      cv::TermCriteria(cv::TermCriteria::EPS | cv::TermCriteria::COUNT, 30, 0.01));
     for (int k = 0; k < 4; ++k) p[k] = Distance(q[k], corners[j][k]) <= 0.5 * cell + 1.0 ? q[k] : corners[j][k];
   }
+  return hit;
+}
 
+// The detection from the markers read: the pose from all of them (with a camera model), else the
+// centred marker's diagonal intersection. Confidence from the largest marker's size and shape.
+Detection PadTracker::Impl::MarkerDetection(const std::vector<MarkerHit>& hits) const {
   Detection d;
   d.found = true;
   d.method = Detection::Method::kMarker;
-  const cv::Point2d c = DiagonalIntersection(p);
-  d.center_px = {c.x, c.y};
-  d.box = cv::boundingRect(std::vector<cv::Point2f>(p.begin(), p.end()));
+  d.markers = static_cast<int>(hits.size());
+  std::vector<cv::Point2f> all;
+  const MarkerHit* largest = &hits[0];
+  for (const MarkerHit& h : hits) {
+    all.insert(all.end(), h.p.begin(), h.p.end());
+    if (h.side > largest->side) largest = &h;
+  }
+  d.box = cv::boundingRect(all);
+  const std::array<cv::Point2f, 4>& p = largest->p;
   double min_side = 1e30, max_side = 0.0;
   for (int k = 0; k < 4; ++k) {
     const double s = Distance(p[k], p[(k + 1) % 4]);
@@ -312,10 +375,82 @@ std::optional<Detection> PadTracker::Impl::FindMarker(const cv::Rect& roi, doubl
     max_side = std::max(max_side, s);
   }
   const double size_term =
-      std::clamp((side - kMinMarkerSidePx) / (kMarkerFullConfidenceSidePx - kMinMarkerSidePx), 0.0, 1.0);
+      std::clamp((largest->side - kMinMarkerSidePx) / (kMarkerFullConfidenceSidePx - kMinMarkerSidePx), 0.0, 1.0);
   const double shape_term = max_side > 0.0 ? min_side / max_side : 0.0;
   d.confidence = kMarkerConfidenceMin + (1.0 - kMarkerConfidenceMin) * size_term * shape_term;
+  if (has_camera && (SolvePose(hits, &d) || (hits.size() > 1 && SolvePose({*largest}, &d)))) return d;
+  // No camera model (or no pose): the single centred marker's centre, the corners' noise alone.
+  const cv::Point2d c = DiagonalIntersection(largest->p);
+  d.center_px = {c.x, c.y};
+  d.px_sigma = kMinCornerSigmaPx;
   return d;
+}
+
+// The pad's pose from the markers' corners (IPPE: the planar solutions, the one whose pad faces the
+// camera, as the gimbal and a near-level deck make it), its covariance from the reprojection Jacobian
+// scaled by the residual, and the pad centre projected into the image. False (d unchanged) when the
+// solve fails or its residual is implausible for several markers.
+bool PadTracker::Impl::SolvePose(const std::vector<MarkerHit>& hits, Detection* d) const {
+  std::vector<cv::Point3d> object;
+  std::vector<cv::Point2d> image;
+  for (const MarkerHit& h : hits)
+    for (int k = 0; k < 4; ++k) {
+      object.push_back(layout[h.index].corners[k]);
+      image.emplace_back(h.p[k].x, h.p[k].y);
+    }
+  std::vector<cv::Mat> rvecs, tvecs;
+  std::vector<double> errors;
+  int n = 0;
+  try {
+    n = cv::solvePnPGeneric(object, image, K, distortion, rvecs, tvecs, false, cv::SOLVEPNP_IPPE, cv::noArray(),
+                            cv::noArray(), errors);
+  } catch (const cv::Exception&) {
+    return false;
+  }
+  if (n == 0) return false;
+  // The pad's normal (+z of pad axes) points up, toward the camera, whose z looks down: R(2, 2) near -1.
+  int best = -1;
+  double best_score = 0.0;
+  for (int i = 0; i < n; ++i) {
+    cv::Matx33d R;
+    cv::Rodrigues(rvecs[i], R);
+    const double score = R(2, 2) + (errors[i] > 2.0 * errors[0] + 0.5 ? 10.0 : 0.0);
+    if (best < 0 || score < best_score) best = i, best_score = score;
+  }
+  const double rms = errors[best];
+  if (!std::isfinite(rms) || (hits.size() > 1 && rms > kMaxReprojectionPx)) return false;
+  cv::Mat projected, jacobian;
+  cv::projectPoints(object, rvecs[best], tvecs[best], K, distortion, projected, jacobian);
+  const int m = static_cast<int>(object.size());
+  // Corner noise: the residual with the 6 pose parameters' degrees of freedom taken out, floored.
+  const double sigma2 =
+      std::max(kMinCornerSigmaPx * kMinCornerSigmaPx, rms * rms * 2.0 * m / std::max(1.0, 2.0 * m - 6.0));
+  Eigen::MatrixXd J(2 * m, 6);
+  for (int r = 0; r < 2 * m; ++r)
+    for (int c = 0; c < 6; ++c) J(r, c) = jacobian.at<double>(r, c);
+  const Eigen::Matrix<double, 6, 6> info = J.transpose() * J;
+  const Eigen::Matrix<double, 6, 6> cov = sigma2 * info.inverse();
+  if (!cov.allFinite()) return false;
+  // The pad centre (the origin of pad axes) in the image, and its pixel covariance.
+  const std::vector<cv::Point3d> origin{cv::Point3d(0, 0, 0)};
+  cv::Mat centre, jc;
+  cv::projectPoints(origin, rvecs[best], tvecs[best], K, distortion, centre, jc);
+  Eigen::Matrix<double, 2, 6> Jc;
+  for (int r = 0; r < 2; ++r)
+    for (int c = 0; c < 6; ++c) Jc(r, c) = jc.at<double>(r, c);
+  const Eigen::Matrix2d cov_px = Jc * cov * Jc.transpose();
+  const cv::Point2d c = centre.at<cv::Point2d>(0);
+  cv::Matx33d R;
+  cv::Rodrigues(rvecs[best], R);
+  d->center_px = {c.x, c.y};
+  d->px_sigma = std::sqrt(std::max(0.0, 0.5 * cov_px.trace()));
+  d->has_pose = true;
+  d->pad_I = {tvecs[best].at<double>(0), tvecs[best].at<double>(1), tvecs[best].at<double>(2)};
+  d->cov_I = cov.block<3, 3>(3, 3);
+  for (int r = 0; r < 3; ++r)
+    for (int k = 0; k < 3; ++k) d->R_IP(r, k) = R(r, k);
+  d->reprojection_px = rms;
+  return true;
 }
 
 // The orange ring: a 3x3 box filter (against pixel noise), a hue/saturation threshold, a closing, then
@@ -330,6 +465,8 @@ std::optional<Detection> PadTracker::Impl::FindColour(const cv::Mat& bgr, const 
   RingCandidate ring;
   for (const auto& contour : contours) {
     if (!IsRingShaped(contour, image, &ring) || !HasWhiteInside(ring)) continue;
+    // Cut by the image border, its centre would be the visible part's, not the pad's: refused.
+    if (ring.at_border) continue;
     // A readable marker of another id inside: another pad, not ours.
     if (ContainsAny(ring.hull, foreign)) continue;
     const cv::Point2d centre = RingCentre(ring);
@@ -402,34 +539,69 @@ double PadTracker::Impl::ColourScore(const cv::Point2d& centre, double hull_area
   return 1.0 / (1.0 + dist);
 }
 
-PadTracker::PadTracker(const std::string& dictionary, int marker_id) : impl_(std::make_unique<Impl>()) {
-  impl_->dictionary = LookUpDictionary(dictionary);
-  const int count = impl_->dictionary->bytesList.rows;
-  if (marker_id < 0 || marker_id >= count)
-    throw std::invalid_argument("PadTracker: marker id (" + std::to_string(marker_id) + ") must be in [0, " +
-                                std::to_string(count) + ") for " + dictionary);
-  impl_->marker_id = marker_id;
-  auto params = cv::aruco::DetectorParameters::create();
-  params->markerBorderBits = 1;
-  impl_->marker_cells = impl_->dictionary->markerSize + 2 * params->markerBorderBits;
+void PadTracker::Impl::Configure(const cv::Ptr<cv::aruco::Dictionary>& dict) {
+  dictionary = dict;
+  auto p = cv::aruco::DetectorParameters::create();
+  p->markerBorderBits = 1;
+  marker_cells = dictionary->markerSize + 2 * p->markerBorderBits;
   // Adaptive threshold windows 7, 17, 27 px: from the small markers' 5 px cells to the large markers'
   // edges at 640x480 (the default 3 px window mostly finds noise).
-  params->adaptiveThreshWinSizeMin = 7;
-  params->adaptiveThreshWinSizeMax = 27;
-  params->adaptiveThreshWinSizeStep = 10;
+  p->adaptiveThreshWinSizeMin = 7;
+  p->adaptiveThreshWinSizeMax = 27;
+  p->adaptiveThreshWinSizeStep = 10;
   // The white square around the marker (darker orange outside it) is a square candidate too, its corners
   // only 0.07 marker sides from the marker's (the renderer's white margin is 0.05 of the marker side):
   // the default 0.05 (x the contour's ~4 sides) groups the two and keeps only the bigger, the white
-  // square, so the marker itself is never read. 0.01 keeps them apart (FindMarker takes the innermost).
-  params->minMarkerDistanceRate = 0.01;
+  // square, so the marker itself is never read. 0.01 keeps them apart (FindMarkers takes the innermost).
+  p->minMarkerDistanceRate = 0.01;
   // Read each cell from its central 2x2 of 4x4 samples (the default 0.13 margin rounds to none): a
   // blurred marker whose candidate corners sit a pixel inside is still read (a 32 px marker up to a blur
-  // sigma of ~2 px instead of ~1.5).
-  params->perspectiveRemovePixelPerCell = 4;
-  params->perspectiveRemoveIgnoredMarginPerCell = 0.25;
-  // Corners are refined here, with a window sized to the marker (FindMarker), not by detectMarkers.
-  params->cornerRefinementMethod = cv::aruco::CORNER_REFINE_NONE;
-  impl_->params = params;
+  // sigma of ~2 px instead of ~1.5). It also keeps a nested marker on an outer marker's central cells
+  // (a tenth of its side) out of the samples that read those cells.
+  p->perspectiveRemovePixelPerCell = 4;
+  p->perspectiveRemoveIgnoredMarginPerCell = 0.25;
+  // Corners are refined here, with a window sized to the marker (RefineHit), not by detectMarkers.
+  p->cornerRefinementMethod = cv::aruco::CORNER_REFINE_NONE;
+  params = p;
+}
+
+PadTracker::PadTracker(const engine::PadSpec& pad, const engine::CameraSpec& camera) : impl_(std::make_unique<Impl>()) {
+  if (auto e = engine::Validate(engine::CarrierSpec{.deck_size = {pad.size, pad.size}, .pad = pad}))
+    throw std::invalid_argument("PadTracker: " + e->field + " (" + e->value + ") " + e->rule);
+  Impl& m = *impl_;
+  m.Configure(LookUpDictionary(pad.dictionary));
+  for (int i = 0; i < static_cast<int>(pad.markers.size()); ++i) {
+    LayoutMarker lm;
+    lm.id = pad.markers[i].id;
+    lm.size = pad.markers[i].size;
+    const auto corners = pad.MarkerCorners(i);
+    for (int k = 0; k < 4; ++k) lm.corners[k] = cv::Point3d(corners[k].x(), corners[k].y(), 0.0);
+    m.layout.push_back(lm);
+  }
+  m.smallest = pad.SmallestMarker();
+  m.pad_size = pad.size;
+  const engine::CameraModel model(camera);
+  const engine::CameraSpec& c = model.spec();
+  m.has_camera = true;
+  m.K = cv::Matx33d(c.fx, 0, c.cx, 0, c.fy, c.cy, 0, 0, 1);
+  m.distortion.assign(c.distortion.begin(), c.distortion.end());
+}
+
+PadTracker::PadTracker(const std::string& dictionary, int marker_id) : impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  m.Configure(LookUpDictionary(dictionary));
+  const int count = m.dictionary->bytesList.rows;
+  if (marker_id < 0 || marker_id >= count)
+    throw std::invalid_argument("PadTracker: marker id (" + std::to_string(marker_id) + ") must be in [0, " +
+                                std::to_string(count) + ") for " + dictionary);
+  LayoutMarker lm;
+  lm.id = marker_id;
+  lm.size = 1.0;
+  lm.corners = {cv::Point3d(-0.5, 0.5, 0), cv::Point3d(0.5, 0.5, 0), cv::Point3d(0.5, -0.5, 0),
+                cv::Point3d(-0.5, -0.5, 0)};
+  m.layout.push_back(lm);
+  m.smallest = 1.0;
+  m.pad_size = 1.25;
 }
 
 PadTracker::~PadTracker() = default;
@@ -442,23 +614,32 @@ Detection PadTracker::Track(const cv::Mat& bgr) {
   const cv::Rect image(0, 0, bgr.cols, bgr.rows);
   std::vector<cv::Point2f> foreign;
 
-  // The marker near the previous detection, then anywhere, then the ring.
-  std::optional<Detection> d;
+  // The markers near the previous detection, then anywhere, then the ring.
+  std::vector<MarkerHit> hits;
   bool searched_whole = false;
   if (m.previous) {
-    const cv::Rect& box = m.previous->box;
-    const cv::Rect roi = SearchRegion(box, image);
-    const bool half_resolution = std::min(box.width, box.height) >= kRoiHalfResolutionBoxPx;
-    const double min_side = std::max(kMinMarkerSidePx, kRoiMinSideFraction * std::max(box.width, box.height));
-    if (roi.area() > 0) d = m.FindMarker(roi, min_side, half_resolution, &foreign);
+    const cv::Rect roi = SearchRegion(m.previous->box, image);
+    // The smallest marker's expected side: the region is searched for it (at half resolution when big).
+    const double smallest_px = m.previous_px_per_m * m.smallest;
+    const bool half_resolution = smallest_px >= kRoiHalfResolutionBoxPx;
+    const double min_side = std::max(kMinMarkerSidePx, kRoiMinSideFraction * smallest_px);
+    if (roi.area() > 0) hits = m.FindMarkers(roi, min_side, half_resolution, &foreign);
     searched_whole = roi == image && !half_resolution && min_side <= kMinMarkerSidePx;
   }
-  if (!d && !searched_whole) {
+  if (hits.empty() && !searched_whole) {
     foreign.clear();
-    d = m.FindMarker(image, kMinMarkerSidePx, false, &foreign);
+    hits = m.FindMarkers(image, kMinMarkerSidePx, false, &foreign);
   }
-  if (!d) d = m.FindColour(bgr, foreign);
-
+  std::optional<Detection> d;
+  if (!hits.empty()) {
+    d = m.MarkerDetection(hits);
+    double px_per_m = 0.0;
+    for (const MarkerHit& h : hits) px_per_m = std::max(px_per_m, h.side / m.layout[h.index].size);
+    m.previous_px_per_m = px_per_m;
+  } else {
+    d = m.FindColour(bgr, foreign);
+    if (d) m.previous_px_per_m = std::sqrt(static_cast<double>(d->box.area())) / m.pad_size;
+  }
   m.previous = d;
   return d.value_or(Detection{});
 }

@@ -1,6 +1,6 @@
-// The pad tracker: finds the landing pad in a camera image. ArUco detection of the pad's marker
-// (OpenCV 4.6's aruco module), with a colour/contour fallback for when the marker is too small, blurred
-// or partly out of the frame, and continuity from frame to frame (docs/tracker.md).
+// The pad tracker: finds the landing pad in a camera image. ArUco detection of the pad's markers
+// (OpenCV 4.6's aruco module) and the pad's pose from every whole one, a colour/contour fallback for
+// far range (markers too small or blurred to read), and continuity from frame to frame (docs/tracker.md).
 #pragma once
 
 #include <memory>
@@ -9,16 +9,29 @@
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
 
+#include "engine/scenario.h"
+
 namespace alight::render {
 
 /// What the tracker reports for one image.
 struct Detection {
   enum class Method { kNone, kMarker, kColour };
-  bool found = false;  ///< false: "lost"
+  bool found = false;  ///< false: "lost", or refused (no marker whole in the image, the ring cut by its border)
   Method method = Method::kNone;
   Eigen::Vector2d center_px = Eigen::Vector2d::Zero();  ///< [px] pad centre (OpenCV pixel coordinates)
   double confidence = 0.0;                              ///< [0, 1]
   cv::Rect box;                                         ///< [px] bounding box of what was found
+  double px_sigma = 0.0;                                ///< [px] standard deviation of center_px per axis
+  int markers = 0;                                      ///< kMarker: how many of the pad's markers were read
+  /// kMarker with a camera model (the PadSpec constructor): the pad's pose from every marker read
+  /// (cv::solvePnP, IPPE, with the camera's intrinsics and distortion): the pad centre in the camera
+  /// frame I [m], its covariance [m^2] (from the reprojection Jacobian and residual), the pad's
+  /// rotation (pad axes to I) and the RMS reprojection residual [px].
+  bool has_pose = false;
+  Eigen::Vector3d pad_I = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d cov_I = Eigen::Matrix3d::Zero();
+  Eigen::Matrix3d R_IP = Eigen::Matrix3d::Identity();
+  double reprojection_px = 0.0;
 };
 
 /// Finds the pad's marker (and, failing that, its orange border ring) in a camera image. Coordinates
@@ -28,15 +41,21 @@ struct Detection {
 /// camera and thread (it keeps the previous frame's detection).
 class PadTracker {
  public:
-  /// dictionary: an OpenCV ArUco dictionary name ("DICT_4X4_50", ...); marker_id: the pad's marker.
-  /// Throws std::invalid_argument for an unknown dictionary (or a marker id outside it).
+  /// The pad of a scenario seen by its camera: every marker of the layout is sought, and the pad's
+  /// pose and centre come from all those read whole. Throws std::invalid_argument for a pad that
+  /// fails engine::Validate.
+  PadTracker(const engine::PadSpec& pad, const engine::CameraSpec& camera);
+  /// One marker centred on the pad, no camera model (no pose: the centre is the marker's diagonal
+  /// intersection). dictionary: an OpenCV ArUco dictionary name ("DICT_4X4_50", ...). Throws
+  /// std::invalid_argument for an unknown dictionary (or a marker id outside it).
   PadTracker(const std::string& dictionary, int marker_id);
   ~PadTracker();
 
   /// Finds the pad in a BGR image. Uses the previous detection (continuity) to search near it first.
-  /// Marker detections have confidence in [0.7, 1], colour (ring) detections in (0, 0.5], and at most
-  /// 0.25 when the ring touches the image border (the pad partly out of view: the centre is then that of
-  /// the visible part). Throws std::invalid_argument unless bgr is a non-empty CV_8UC3 image.
+  /// Marker detections have confidence in [0.7, 1], colour (ring) detections in (0, 0.5]. A fix is
+  /// refused rather than guessed: a marker touching the image border is not used, and neither is a
+  /// ring cut by it (the centre of the visible part is not the pad's). Throws std::invalid_argument
+  /// unless bgr is a non-empty CV_8UC3 image.
   Detection Track(const cv::Mat& bgr);
   /// Forgets the previous detection (the next Track searches the whole image).
   void Reset();

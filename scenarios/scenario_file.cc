@@ -172,17 +172,37 @@ void ParseUav(Fields& f, const YAML::Node& n, const std::string& path, const fs:
   f.Check(path, engine::Validate(*u));
 }
 
+// A pad: one marker (`marker:`, the first format) or a layout of several (`dictionary:` and `markers:`).
 void ParsePad(Fields& f, const YAML::Node& n, const std::string& path, engine::PadSpec* p) {
-  f.r().RequireMap(n, path, {"size", "offset", "marker"});
+  f.r().RequireMap(n, path, {"size", "offset", "marker", "dictionary", "markers"});
   f.Num(n, path, "size", &p->size);
   f.Vec<2>(n, path, "offset", &p->offset);
-  p->marker_size = 0.8 * p->size;
+  p->markers = {engine::MarkerSpec{0, 0.8 * p->size}};
+  if (n["marker"] && (n["markers"] || n["dictionary"]))
+    f.r().Fail(n["marker"], Join(path, "marker"), "a marker",
+               "give either marker (one) or dictionary and markers (a layout), not both");
   if (const YAML::Node m = n["marker"]) {
     const std::string mp = Join(path, "marker");
     f.r().RequireMap(m, mp, {"dictionary", "id", "size"});
     p->dictionary = f.OneOf(m, mp, "dictionary", engine::kMarkerDictionaries, p->dictionary);
-    f.Int(m, mp, "id", &p->marker_id);
-    f.Num(m, mp, "size", &p->marker_size);
+    f.Int(m, mp, "id", &p->markers[0].id);
+    f.Num(m, mp, "size", &p->markers[0].size);
+  }
+  p->dictionary = f.OneOf(n, path, "dictionary", engine::kMarkerDictionaries, p->dictionary);
+  if (const YAML::Node list = n["markers"]) {
+    const std::string lp = Join(path, "markers");
+    if (!list.IsSequence() || list.size() == 0)
+      f.r().Fail(list, lp, common::Describe(list), "must be a list of markers ({id, size, offset})");
+    p->markers.assign(list.size(), engine::MarkerSpec{});
+    for (size_t i = 0; i < list.size(); ++i) {
+      const std::string mp = lp + "[" + std::to_string(i) + "]";
+      f.r().RequireMap(list[i], mp, {"id", "size", "offset"});
+      if (!list[i]["id"]) f.r().Fail(list[i], mp + ".id", "missing", "every marker needs its id");
+      if (!list[i]["size"]) f.r().Fail(list[i], mp + ".size", "missing", "every marker needs its size [m]");
+      f.Int(list[i], mp, "id", &p->markers[i].id);
+      f.Num(list[i], mp, "size", &p->markers[i].size);
+      f.Vec<2>(list[i], mp, "offset", &p->markers[i].offset);
+    }
   }
 }
 
@@ -301,7 +321,7 @@ void ParseCarrier(Fields& f, const YAML::Node& n, engine::CarrierSpec* c) {
     f.Num(d, "carrier.deck", "thickness", &c->deck_thickness);
   }
   c->pad.size = std::min(1.0, std::min(c->deck_size[0], c->deck_size[1]));
-  c->pad.marker_size = 0.8 * c->pad.size;
+  c->pad.markers = {engine::MarkerSpec{0, 0.8 * c->pad.size}};
   if (const YAML::Node p = n["pad"]) ParsePad(f, p, "carrier.pad", &c->pad);
   f.Vec<3>(n, path, "position", &c->pad_motion.position);
   f.Num(n, path, "yaw_deg", &c->pad_motion.yaw_deg);

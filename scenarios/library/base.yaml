@@ -10,7 +10,12 @@ uavs:
     drag: [0.1, 0.1, 0.15]        # [N/(m/s)] so that wind acts on the paper's drag-free quad
 carrier:
   type: pad
-  pad: {size: 1.0, marker: {dictionary: DICT_4X4_50, id: 0, size: 0.8}}
+  # A nested layout (docs/scenario-format.md): the large marker reads from 26 m down to ~1 m, the small
+  # one on its central cells from 2.6 m down to touchdown; the pad's pose comes from every whole one.
+  pad:
+    size: 1.0
+    dictionary: DICT_4X4_50
+    markers: [{id: 10, size: 0.8}, {id: 20, size: 0.08}]
 camera:
   resolution: [640, 480]
   fov_deg: 78

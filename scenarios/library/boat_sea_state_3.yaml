@@ -9,7 +9,7 @@ uavs:
 carrier:
   type: boat
   deck: {size: [8.0, 6.0], thickness: 0.2}
-  pad: {size: 2.0, marker: {dictionary: DICT_4X4_50, id: 2, size: 1.6}}
+  pad: {size: 2.0, dictionary: DICT_4X4_50, markers: [{id: 45, size: 1.6}, {id: 22, size: 0.16}]}
   boat:
     start: [0, 0]
     heading_deg: 0

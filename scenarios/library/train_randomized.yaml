@@ -23,7 +23,7 @@ carrier:
       velocity: [{uniform: [0.5, 2.0]}, {uniform: [-0.5, 0.5]}]
     - type: truck
       deck: {size: [6.0, 2.4], thickness: 0.1}
-      pad: {size: 1.5, marker: {dictionary: DICT_4X4_50, id: 1, size: 1.2}}
+      pad: {size: 1.5, dictionary: DICT_4X4_50, markers: [{id: 16, size: 1.2}, {id: 21, size: 0.12}]}
       truck:
         deck_height: 1.4
         path: {choice: [{type: straight, heading_deg: {uniform: [0, 360]}},
@@ -33,7 +33,7 @@ carrier:
                          {profile: brake, speed: {uniform: [4, 8]}, target_speed: 0, accel: 1.0, start_time: {uniform: [2, 10]}}]}
     - type: boat
       deck: {size: [8.0, 6.0], thickness: 0.2}
-      pad: {size: 2.0, marker: {dictionary: DICT_4X4_50, id: 2, size: 1.6}}
+      pad: {size: 2.0, dictionary: DICT_4X4_50, markers: [{id: 45, size: 1.6}, {id: 22, size: 0.16}]}
       boat:
         speed: {uniform: [0, 4]}
         heading_deg: {uniform: [0, 360]}

@@ -9,7 +9,7 @@ uavs:
 carrier:
   type: truck
   deck: {size: [6.0, 2.4], thickness: 0.1}
-  pad: {size: 1.5, marker: {dictionary: DICT_4X4_50, id: 1, size: 1.2}}
+  pad: {size: 1.5, dictionary: DICT_4X4_50, markers: [{id: 16, size: 1.2}, {id: 21, size: 0.12}]}
   truck:
     deck_height: 1.4
     path: {type: straight, start: [0, 0], heading_deg: 0}

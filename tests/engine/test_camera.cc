@@ -80,19 +80,19 @@ TEST_CASE("the oracle delivers frames at the frame rate, after the latency, with
   spec.latency = 0.1;
   spec.pixel_noise = 2.0;
   spec.dropout = 0.2;
-  engine::OracleCamera cam(spec, 9);
+  engine::OracleCamera cam(spec, engine::PadSpec{}, 9);
   int delivered = 0, seen = 0;
   double last_frame = -1, sum = 0, sum2 = 0;
   for (int k = 0; k <= 200000; ++k) {
     const double t = k * 0.001;
-    cam.Update(t, {0, 0, 0}, {0, 0, 10}, 0.0);
+    cam.Update(t, {0, 0, 0}, Eigen::Matrix3d::Identity(), {0, 0, 10}, 0.0);
     const auto& m = cam.Latest();
     if (m.t_frame != last_frame && t >= 0.1) {
       ++delivered;
       CHECK(t - m.t_frame == Approx(0.1).margin(1e-9));  // exactly the latency
-      if (m.seen) {
+      if (m.seen()) {
         ++seen;
-        const double e = m.px.x() - spec.cx;
+        const double e = m.fix.px.x() - spec.cx;
         sum += e;
         sum2 += e * e;
       }

@@ -42,7 +42,7 @@ render::RenderScene PadScene(const Eigen::Vector3d& camera, double yaw) {
   s.deck_thickness = 0.02;
   s.deck_W = {0, 0, 0.02};
   s.pad.size = 1.0;
-  s.pad.marker_size = 0.8;
+  s.pad.markers = {engine::MarkerSpec{0, 0.8}};
   return s;
 }
 

@@ -341,10 +341,10 @@ TEST_CASE("a pad half out of the frame and a camera right above it render", "[re
   // A pad spec the renderer cannot draw is refused with the field named.
   RenderScene bad = s;
   bad.pad.dictionary = "DICT_9X9_1";
-  REQUIRE_THROWS_WITH(r.Render(bad), Catch::Contains("pad.dictionary (DICT_9X9_1)"));
+  REQUIRE_THROWS_WITH(r.Render(bad), Catch::Contains("pad.marker.dictionary (DICT_9X9_1)"));
   bad = s;
-  bad.pad.marker_size = 1.5;
-  REQUIRE_THROWS_WITH(r.Render(bad), Catch::Contains("pad.marker_size"));
+  bad.pad.markers[0].size = 1.5;
+  REQUIRE_THROWS_WITH(r.Render(bad), Catch::Contains("pad.marker.size (1.5)"));
   CameraSpec no_focal = spec;
   no_focal.fx = 0;
   REQUIRE_THROWS_WITH(Renderer(&Context(), no_focal, Appearance{}), Catch::Contains("camera.fx (0"));

@@ -103,9 +103,9 @@ TEST_CASE("a scenario built in C++ is checked by the rules of the file", "[scena
   s.camera.cx = 1e4;
   CHECK(engine::Validate(s)->field == "camera.intrinsics.cx");
   s.camera.cx = 319.5;
-  s.carrier.pad.marker_id = 50;
+  s.carrier.pad.markers[0].id = 50;
   CHECK(engine::Validate(s)->Message() == "carrier.pad.marker.id (50) must be an integer in [0, 49]");
-  s.carrier.pad.marker_id = 0;
+  s.carrier.pad.markers[0].id = 0;
   s.uavs.push_back(s.uavs[0]);
   CHECK_THAT(engine::Validate(s)->Message(), Catch::StartsWith("uavs[1].position (0, 0, 10) is within"));
   s.uavs[1].position.x() = 5.0;

@@ -84,7 +84,7 @@ task:
   success: {radius: 0.3, max_vertical_speed: 0.8, max_horizontal_speed: 0.6, max_tilt_deg: 10}
 )");
   CHECK(s.carrier.deck_size == Eigen::Vector2d(3, 2));
-  CHECK(s.carrier.pad.marker_id == 42);
+  CHECK(s.carrier.pad.markers.at(0).id == 42);
   CHECK(s.carrier.pad.dictionary == "DICT_5X5_100");
   CHECK(s.carrier.pad_motion.yaw_deg == 30);
   CHECK(s.wind.mean.profile == engine::MeanWindParams::Profile::kPowerLaw);
