@@ -128,7 +128,9 @@ Error ValidateMarker(const PadSpec& p, int i, int max_id) {
   return std::nullopt;
 }
 
-Error ValidatePad(const PadSpec& p) {
+}  // namespace
+
+std::optional<FieldError> Validate(const PadSpec& p) {
   if (auto e = InRange("size", p.size, 0.05, 50, true)) return e;
   if (auto e = EachInRange("offset", p.offset, -50, 50)) return e;
   const int max_id = MaxMarkerId(p.dictionary);
@@ -142,8 +144,6 @@ Error ValidatePad(const PadSpec& p) {
     if (auto e = ValidateMarker(p, i, max_id)) return e;
   return std::nullopt;
 }
-
-}  // namespace
 
 double PadSpec::SmallestMarker() const {
   double s = markers.empty() ? 0.0 : markers[0].size;
@@ -210,7 +210,7 @@ std::optional<FieldError> ValidateUavs(const std::vector<UavSpec>& uavs) {
 std::optional<FieldError> Validate(const CarrierSpec& c) {
   if (auto e = EachInRange("deck.size", c.deck_size, 0.2, 500)) return e;
   if (auto e = InRange("deck.thickness", c.deck_thickness, 0.01, 5, true)) return e;
-  if (auto e = Under("pad", ValidatePad(c.pad))) return e;
+  if (auto e = Under("pad", Validate(c.pad))) return e;
   const double half_pad = c.pad.size / 2;
   if (std::abs(c.pad.offset[0]) + half_pad > c.deck_size[0] / 2 + 1e-9 ||
       std::abs(c.pad.offset[1]) + half_pad > c.deck_size[1] / 2 + 1e-9)

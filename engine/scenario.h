@@ -168,6 +168,7 @@ std::optional<common::FieldError> Validate(const UavSpec& uav);
 /// 1 to 64 UAVs, each valid, none starting inside another (1.45 arm lengths apart); fields "uavs[i]...".
 std::optional<common::FieldError> ValidateUavs(const std::vector<UavSpec>& uavs);
 /// The deck, the pad and its marker, and the motion of the carrier's kind (its model's rules included).
+std::optional<common::FieldError> Validate(const PadSpec& pad);
 std::optional<common::FieldError> Validate(const CarrierSpec& carrier);
 std::optional<common::FieldError> Validate(const CameraSpec& camera);
 std::optional<common::FieldError> Validate(const AppearanceSpec& appearance);

@@ -324,8 +324,8 @@ cv::Ptr<cv::aruco::Dictionary> Dictionary(const std::string& name) {
 // so every marker has its exact size and place (to half a texel). About 43 texels per cell of the
 // largest marker and at least 16 per cell of the smallest, at most 4096 texels across.
 cv::Mat BuildPadTexture(const engine::PadSpec& pad) {
-  if (auto e = engine::Validate(engine::CarrierSpec{.deck_size = {pad.size, pad.size}, .pad = pad}))
-    throw std::invalid_argument("Renderer: " + e->field + " (" + e->value + ") " + e->rule);
+  if (auto e = engine::Validate(pad))
+    throw std::invalid_argument("Renderer: pad." + e->field + " (" + e->value + ") " + e->rule);
   const cv::Ptr<cv::aruco::Dictionary> dict = Dictionary(pad.dictionary);
   const int cells = dict->markerSize + 2;  // with the one-cell black border
   const double texel_wanted = std::min(pad.LargestMarker() / cells / 43.0, pad.SmallestMarker() / cells / 16.0);

@@ -58,9 +58,12 @@ constexpr double kColourConfidenceMax = 0.5;
 constexpr double kColourFullConfidenceSidePx = 40.0;  // [px] sqrt(hull area) where the size term saturates
 
 // Pose: corners are this good at best (the edge fit's accuracy on clean images, docs/tracker.md).
-constexpr double kMinCornerSigmaPx = 0.1;   // [px]
-constexpr double kMaxReprojectionPx = 3.0;  // [px] RMS above this with several markers: use the largest alone
-constexpr double kColourSigmaPx = 1.0;      // [px] the ring's centre (quadrilateral fit), far range
+constexpr double kMinCornerSigmaPx = 0.1;  // [px]
+// [px] RMS reprojection residual above which a pose is not trusted: with several markers the largest is
+// then tried alone, and a single marker's corners that far from any square's image are refused (a
+// corner pulled by blur or a neighbour; measured residuals of good poses are 0.02-0.5 px).
+constexpr double kMaxReprojectionPx = 1.0;
+constexpr double kColourSigmaPx = 1.0;  // [px] the ring's centre (quadrilateral fit), far range
 
 cv::Ptr<cv::aruco::Dictionary> LookUpDictionary(const std::string& name) {
   if (cv::Ptr<cv::aruco::Dictionary> d = FindArucoDictionary(name)) return d;
@@ -236,6 +239,7 @@ struct MarkerHit {
   int index = 0;  // into the layout
   std::array<cv::Point2f, 4> p;
   double side = 0.0;
+  bool edge_refined = false;  // false: cv::cornerSubPix's fallback (no metric pose from it)
 };
 
 struct PadTracker::Impl {
@@ -336,6 +340,7 @@ std::optional<MarkerHit> PadTracker::Impl::RefineHit(int index, const std::vecto
     refined = RefineCornersByEdges(gray, hit.side / marker_cells, &p);
     if (refined) break;
   }
+  hit.edge_refined = refined;
   if (!refined) {
     // Edges too soft (a strong blur): cv::cornerSubPix, its window well under the 0.3 cell between the
     // marker's corner and the ring's. On the median detection: besides the marker's border, the
@@ -378,11 +383,27 @@ Detection PadTracker::Impl::MarkerDetection(const std::vector<MarkerHit>& hits) 
       std::clamp((largest->side - kMinMarkerSidePx) / (kMarkerFullConfidenceSidePx - kMinMarkerSidePx), 0.0, 1.0);
   const double shape_term = max_side > 0.0 ? min_side / max_side : 0.0;
   d.confidence = kMarkerConfidenceMin + (1.0 - kMarkerConfidenceMin) * size_term * shape_term;
-  if (has_camera && (SolvePose(hits, &d) || (hits.size() > 1 && SolvePose({*largest}, &d)))) return d;
-  // No camera model (or no pose): the single centred marker's centre, the corners' noise alone.
+  if (has_camera) {
+    // The pose from the markers whose edges refined (cv::cornerSubPix's corners can sit on a square a
+    // few pixels inside the marker: their centre is right, their size is not); failing all of them
+    // together, each alone, largest first.
+    std::vector<MarkerHit> refined;
+    for (const MarkerHit& h : hits)
+      if (h.edge_refined) refined.push_back(h);
+    std::sort(refined.begin(), refined.end(), [](const MarkerHit& a, const MarkerHit& b) { return a.side > b.side; });
+    if (!refined.empty() && SolvePose(refined, &d)) return d;
+    for (size_t i = 0; refined.size() > 1 && i < refined.size(); ++i)
+      if (SolvePose({refined[i]}, &d)) return d;
+    // No metric pose: the pixel centre of a marker at the pad centre still holds (by symmetry).
+    const LayoutMarker& lm = layout[largest->index];
+    const cv::Point3d mid = (lm.corners[0] + lm.corners[2]) * 0.5;
+    if (std::hypot(mid.x, mid.y) > 1e-9) return Detection{};  // an off-centre marker needs the pose: refused
+    d.box = cv::boundingRect(std::vector<cv::Point2f>(largest->p.begin(), largest->p.end()));
+  }
+  // No camera model: the single centred marker's centre, the corners' noise alone.
   const cv::Point2d c = DiagonalIntersection(largest->p);
   d.center_px = {c.x, c.y};
-  d.px_sigma = kMinCornerSigmaPx;
+  d.px_sigma = kMinCornerSigmaPx / 2;  // the diagonals' intersection averages four corners
   return d;
 }
 
@@ -418,7 +439,7 @@ bool PadTracker::Impl::SolvePose(const std::vector<MarkerHit>& hits, Detection* 
     if (best < 0 || score < best_score) best = i, best_score = score;
   }
   const double rms = errors[best];
-  if (!std::isfinite(rms) || (hits.size() > 1 && rms > kMaxReprojectionPx)) return false;
+  if (!std::isfinite(rms) || rms > kMaxReprojectionPx) return false;
   cv::Mat projected, jacobian;
   cv::projectPoints(object, rvecs[best], tvecs[best], K, distortion, projected, jacobian);
   const int m = static_cast<int>(object.size());
@@ -566,8 +587,8 @@ void PadTracker::Impl::Configure(const cv::Ptr<cv::aruco::Dictionary>& dict) {
 }
 
 PadTracker::PadTracker(const engine::PadSpec& pad, const engine::CameraSpec& camera) : impl_(std::make_unique<Impl>()) {
-  if (auto e = engine::Validate(engine::CarrierSpec{.deck_size = {pad.size, pad.size}, .pad = pad}))
-    throw std::invalid_argument("PadTracker: " + e->field + " (" + e->value + ") " + e->rule);
+  if (auto e = engine::Validate(pad))
+    throw std::invalid_argument("PadTracker: pad." + e->field + " (" + e->value + ") " + e->rule);
   Impl& m = *impl_;
   m.Configure(LookUpDictionary(pad.dictionary));
   for (int i = 0; i < static_cast<int>(pad.markers.size()); ++i) {

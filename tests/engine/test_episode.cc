@@ -31,6 +31,8 @@ engine::Scenario Base() {
   s.camera.cx = 319.5;
   s.camera.cy = 239.5;
   s.carrier.deck_thickness = 0.02;  // a pad mat on the ground, as scenario files default it
+  // The shipped nested layout: a marker stays whole in the image down to touchdown.
+  s.carrier.pad.markers = {engine::MarkerSpec{10, 0.8}, engine::MarkerSpec{20, 0.08}};
   s.episode_spec.descent_rate = 1.0;
   s.episode_spec.time_limit = 30.0;
   return s;

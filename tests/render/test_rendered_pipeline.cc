@@ -88,14 +88,14 @@ TEST_CASE("the marker is found from 10 m down to 1 m with the shipped camera", "
   }
 }
 
-TEST_CASE("a pad half out of frame is still tracked - an absent one is lost", "[render][pipeline]") {
+TEST_CASE("a pad half out of frame is refused - an absent one is lost", "[render][pipeline]") {
   const engine::CameraSpec cam = ShippedCamera(false);
   render::Renderer renderer(&Context(), cam, render::Appearance{});
   render::PadTracker tracker("DICT_4X4_50", 0);
   // At 4 m the image's half-width on the ground is 4 tan 39 deg = 3.24 m: a camera 3.24 m east (yaw
   // 90 deg, so east is the image's... left edge) puts the pad centre on the image border.
   const render::Detection half = tracker.Track(renderer.Render(PadScene({0.0, -3.24, 4.02}, 0.0)));
-  CHECK(half.found);
+  CHECK_FALSE(half.found);  // its marker is cut: a fix would be a guess
   tracker.Reset();
   const render::Detection none = tracker.Track(renderer.Render(PadScene({40.0, 40.0, 4.02}, 0.0)));
   CHECK_FALSE(none.found);

@@ -339,7 +339,7 @@ TEST_CASE("other pad layouts (a ring outside a wider white square, no ring) and 
   }
 }
 
-TEST_CASE("a pad half out of the frame is found by its ring, with the visible part's centre", "[tracker]") {
+TEST_CASE("a pad half out of the frame is refused, not guessed at the visible part's centre", "[tracker]") {
   cv::setNumThreads(1);
   std::mt19937_64 rng(4);
   PadTracker tracker("DICT_4X4_50", 0);
@@ -348,25 +348,15 @@ TEST_CASE("a pad half out of the frame is found by its ring, with the visible pa
   pose.centre = {640, 200};
   pose.marker_px = 120;
   const Frame f = MakeFrame({}, &pose, {Look::Ground::kGrass, 0.8, 0.7, 3.0}, rng);
-  const Detection d = tracker.Track(f.bgr);
-  REQUIRE(d.found);
-  CHECK(d.method == Method::kColour);
-  CHECK(d.confidence <= 0.25);
-  CHECK(d.center_px.x() == Approx(602.0).margin(3.0));
-  CHECK(d.center_px.y() == Approx(f.centre.y()).margin(2.0));
+  // The ring alone is whole in no frame: its visible part's centre would be 38 px off; no fix.
+  CHECK_FALSE(tracker.Track(f.bgr).found);
 
-  // Rotated, half out at the top at dusk: a centre on the visible part, below the true one.
+  // Rotated, half out at the top at dusk.
   tracker.Reset();
   pose.centre = {300, 0};
   pose.angle = 0.5;
   const Frame g = MakeFrame({}, &pose, {Look::Ground::kAsphalt, 0.35, 0.8, 4.0}, rng);
-  const Detection e = tracker.Track(g.bgr);
-  REQUIRE(e.found);
-  CHECK(e.method == Method::kColour);
-  CHECK(e.confidence <= 0.25);
-  CHECK(e.center_px.y() > 10);
-  CHECK(e.center_px.y() < 100);
-  CHECK(e.center_px.x() == Approx(300).margin(30));
+  CHECK_FALSE(tracker.Track(g.bgr).found);
 }
 
 TEST_CASE("the ring finds a pad whose marker is too small or too blurred to read", "[tracker]") {
