@@ -12,6 +12,7 @@ add_executable(alight
   plot.cc
   bench_train.cc
   eval.cc
+  rendered_cameras.cc
   pilots.cc
   revision.cc
   log.cc

@@ -10,6 +10,7 @@
 #include "apps/cli.h"
 #include "apps/commands.h"
 #include "apps/pilots.h"
+#include "apps/rendered_cameras.h"
 #include "apps/revision.h"
 #include "common/atomic_file.h"
 #include "common/input_error.h"
@@ -93,20 +94,8 @@ learning::EvalOptions MakeEvalOptions(const EvalArgs& a) {
   options.threads = a.threads;
   options.trajectories = a.plots_dir.empty() ? 0 : a.trajectories;
   if (a.camera == "rendered") {
-    // One EGL context per evaluating thread (a context is current on one thread), a renderer per
-    // episode (its appearance is the episode's); every UAV sees through it.
-    options.attach = [processing = a.processing](engine::Episode& ep,
-                                                 const engine::Scenario& s) -> std::shared_ptr<void> {
-      thread_local std::unique_ptr<render::EglContext> context;
-      if (!context) context = std::make_unique<render::EglContext>();
-      auto sources = std::make_shared<std::vector<std::unique_ptr<render::RenderedSource>>>();
-      for (int u = 0; u < ep.UavCount(); ++u) {
-        sources->push_back(
-            std::make_unique<render::RenderedSource>(context.get(), s, render::AppearanceFor(s), processing));
-        ep.SetFrameSource(u, sources->back().get());
-      }
-      return sources;
-    };
+    options.attach = RenderedCameras(a.processing);
+    options.processing_delay = a.processing;
   }
   return options;
 }

@@ -8,6 +8,7 @@
 
 #include "apps/cli.h"
 #include "apps/commands.h"
+#include "apps/rendered_cameras.h"
 #include "apps/revision.h"
 #include "common/input_error.h"
 #include "learning/plots.h"
@@ -44,6 +45,17 @@ int RunTrain(int argc, char** argv) {
   app.add_option("--set", sets, "KEY=VALUE: any training-config key (docs/training.md), repeatable");
   std::string init;
   app.add_option("--init", init, "start the actor from this policy file (fine-tuning; the critics start fresh)");
+  std::string camera = "oracle";
+  double processing = 0.01;
+  app.add_option("--camera", camera,
+                 "oracle (the camera model) or rendered (every episode, validation included, through the EGL "
+                 "renderer and the tracker: for fine-tuning, docs/benchmarks.md has its cost)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"oracle", "rendered"}));
+  app.add_option("--processing-latency", processing,
+                 "rendered: [s] render+track time added to the camera latency (fixed, so that runs are reproducible)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 2.0));
   app.add_flag("--resume", resume, "continue from --out/checkpoint.bin");
   app.add_flag("--quiet", quiet, "print only errors and the summary");
   if (int rc = ParseArgs(app, argc, argv); rc >= 0) return rc;
@@ -76,6 +88,9 @@ int RunTrain(int argc, char** argv) {
   options.threads = threads;
   options.revision = SourceRevision();
   options.max_wall_seconds = max_minutes * 60.0;
+  if (camera == "rendered") {
+    options.attach = RenderedCameras(processing);
+  }
   if (!quiet)
     options.progress = [](const std::string& line) { std::printf("%s\n", line.c_str()), std::fflush(stdout); };
   if (!quiet)

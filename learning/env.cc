@@ -46,7 +46,9 @@ void LandingEnv::Reset(int scenario, std::uint64_t seed, std::uint64_t episode) 
   handoff_ = std::make_unique<guidance::BlindHandoff>(s);
   input_ = std::make_unique<PolicyInput>(kind_, base_, s);
   demo_ = std::make_unique<guidance::PidGuidancePilot>(s);
+  attached_.reset();
   episode_ = std::make_unique<engine::Episode>(s);
+  if (attach_) attached_ = attach_(*episode_, s);
   done_ = false;
   // A learner that starts late waits (the episode holds it) until its start time.
   while (!episode_->Active(0) && !episode_->Done()) episode_->StepPhysics();

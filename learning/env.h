@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -27,6 +28,11 @@ struct EnvStep {
   bool truncated = false;  ///< ended by the time limit (not a terminal state: bootstrap through it)
   bool done() const { return terminal || truncated; }
 };
+
+/// Called after each episode is built, before it runs, on the thread that owns it (e.g. to switch its
+/// cameras to the rendered pipeline: apps/rendered_cameras.h); what it returns is kept alive until
+/// the next episode replaces it.
+using EpisodeAttach = std::function<std::shared_ptr<void>(engine::Episode&, const engine::Scenario&)>;
 
 /// One environment. Build and step it on one thread (its Bullet world belongs to that thread).
 class LandingEnv {
@@ -51,6 +57,9 @@ class LandingEnv {
   /// of an episode or at none (the PID keeps state from step to step).
   Eigen::Vector2f DemoAction();
 
+  /// The hook every later Reset calls on its new episode (empty: none, the oracle camera).
+  void SetAttach(EpisodeAttach attach) { attach_ = std::move(attach); }
+
   bool done() const { return done_; }
   const engine::Episode& episode() const { return *episode_; }
   const engine::UavOutcome& outcome() const { return episode_->outcome(0); }
@@ -63,6 +72,8 @@ class LandingEnv {
   ObservationKind kind_;
   int obs_size_ = 0;
   std::unique_ptr<engine::Episode> episode_;
+  EpisodeAttach attach_;
+  std::shared_ptr<void> attached_;                        // what attach_ returned for episode_
   std::vector<std::unique_ptr<guidance::Pilot>> others_;  // nullptr for UAV 0
   std::vector<guidance::Pilot*> other_pilots_;
   std::unique_ptr<guidance::BlindHandoff> handoff_;

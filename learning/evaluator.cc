@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <map>
 #include <sstream>
@@ -68,6 +69,8 @@ std::vector<TrialResult> Evaluate(const std::string& path, const PilotFactory& f
                         r.horizontal_speed > e.max_horizontal_speed, r.tilt_deg > e.max_tilt_at_touchdown_deg};
           }
           r.episode_return = out.total_reward;
+          r.delay = s.camera.latency + o.processing_delay;
+          r.appearance = AppearanceBin(s.appearance);
         }
         per_episode[k] = std::move(trials);
       }
@@ -95,8 +98,28 @@ Interval Wilson(int k, int n) {
   return {p, std::max(0.0, centre - half), std::min(1.0, centre + half)};
 }
 
+std::string DelayBin(double delay) {
+  const int ms = static_cast<int>(std::floor(delay * 1000.0 / 50.0)) * 50;
+  if (ms >= 200) return "200+ ms";
+  return std::to_string(ms) + "-" + std::to_string(ms + 50) + " ms";
+}
+
+std::string AppearanceBin(const engine::AppearanceSpec& a) {
+  return a.ground + "/" + (a.light < 0.6 ? "dusk" : a.light <= 1.1 ? "day" : "noon");
+}
+
 EvalSummary Summarise(const std::vector<TrialResult>& trials) {
   EvalSummary s;
+  std::map<std::string, std::pair<int, int>> by_delay, by_appearance;
+  for (const auto& r : trials) {
+    for (auto* m : {&by_delay, &by_appearance}) {
+      auto& bin = (*m)[m == &by_delay ? DelayBin(r.delay) : r.appearance];
+      bin.first += r.success;
+      ++bin.second;
+    }
+  }
+  s.by_delay.assign(by_delay.begin(), by_delay.end());
+  s.by_appearance.assign(by_appearance.begin(), by_appearance.end());
   s.trials = static_cast<int>(trials.size());
   std::vector<double> err;
   double vz = 0, vh = 0, t_land = 0, ret = 0;
@@ -198,8 +221,16 @@ std::string EvalReportJson(const std::vector<ScenarioEval>& scenarios, int episo
       for (size_t k = 0; k < s.ends.size(); ++k)
         o << (k ? ", " : "") << Str(s.ends[k].first) << ": " << s.ends[k].second;
       o << "}, \"touchdowns_missing\": {\"radius\": " << s.missed[0] << ", \"vertical_speed\": " << s.missed[1]
-        << ", \"horizontal_speed\": " << s.missed[2] << ", \"tilt\": " << s.missed[3];
-      o << "}}" << (j + 1 < sc.pilots.size() ? "," : "") << "\n";
+        << ", \"horizontal_speed\": " << s.missed[2] << ", \"tilt\": " << s.missed[3] << "}";
+      for (const auto& [key, bins] :
+           {std::pair{"by_delay", &s.by_delay}, std::pair{"by_appearance", &s.by_appearance}}) {
+        o << ", " << Str(key) << ": {";
+        for (size_t k = 0; k < bins->size(); ++k)
+          o << (k ? ", " : "") << Str((*bins)[k].first) << ": [" << (*bins)[k].second.first << ", "
+            << (*bins)[k].second.second << "]";
+        o << "}";
+      }
+      o << "}" << (j + 1 < sc.pilots.size() ? "," : "") << "\n";
     }
     o << "    ]}" << (i + 1 < scenarios.size() ? "," : "") << "\n";
   }
@@ -225,6 +256,38 @@ std::string EvalReportMarkdown(const std::vector<ScenarioEval>& scenarios, int e
       o << b;
     }
   o << "\n" << episodes << " episodes per scenario, the same seeds for every pilot.\n";
+  // The breakdowns, where some scenario spans more than one bin: successes / trials per bin.
+  for (const bool delay : {true, false}) {
+    std::vector<std::string> bins;
+    for (const auto& sc : scenarios)
+      for (const auto& [name, s] : sc.pilots)
+        for (const auto& [bin, counts] : delay ? s.by_delay : s.by_appearance)
+          if (std::find(bins.begin(), bins.end(), bin) == bins.end()) bins.push_back(bin);
+    std::sort(bins.begin(), bins.end(), [&](const std::string& x, const std::string& y) {
+      return delay ? std::atoi(x.c_str()) < std::atoi(y.c_str()) : x < y;
+    });
+    if (bins.size() < 2) continue;
+    o << "\nSuccess by " << (delay ? "camera delay (latency + processing)" : "appearance (ground/light)")
+      << ", successes / trials:\n\n| scenario | pilot |";
+    for (const auto& b : bins) o << " " << b << " |";
+    o << "\n|---|---|";
+    for (size_t k = 0; k < bins.size(); ++k) o << "---|";
+    o << "\n";
+    for (const auto& sc : scenarios)
+      for (const auto& [name, s] : sc.pilots) {
+        o << "| " << sc.scenario_name << " | " << name << " |";
+        const auto& have = delay ? s.by_delay : s.by_appearance;
+        for (const auto& b : bins) {
+          const auto it = std::find_if(have.begin(), have.end(), [&](const auto& p) { return p.first == b; });
+          if (it == have.end()) {
+            o << " - |";
+          } else {
+            o << " " << it->second.first << " / " << it->second.second << " |";
+          }
+        }
+        o << "\n";
+      }
+  }
   return o.str();
 }
 

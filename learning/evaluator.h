@@ -31,6 +31,8 @@ struct EvalOptions {
   /// Called on the evaluating thread after each episode is built, before it runs (e.g. to switch its
   /// cameras to the rendered pipeline); what it returns is kept alive until the episode is done.
   std::function<std::shared_ptr<void>(engine::Episode&, const engine::Scenario&)> attach;
+  /// [s] processing delay the attached sources add to the camera latency (reported with each trial's delay).
+  double processing_delay = 0.0;
 };
 
 /// One UAV's landing attempt.
@@ -50,6 +52,8 @@ struct TrialResult {
   /// radius, vertical speed, horizontal speed, tilt.
   std::array<bool, 4> missed = {false, false, false, false};
   double episode_return = 0.0;  ///< sum of eq. (11)
+  double delay = 0.0;           ///< [s] camera-to-pilot delay: the latency drawn plus the processing delay
+  std::string appearance;       ///< "GROUND/LIGHT" (AppearanceBin): what the rendered camera saw
   /// Pilot steps: t [s], then the UAV minus the pad centre [m] in W (x, y, z).
   std::vector<Eigen::Vector4d> trajectory;
 };
@@ -75,7 +79,14 @@ struct EvalSummary {
   /// Touchdowns that broke each limit (one may break several): radius, vertical speed,
   /// horizontal speed, tilt.
   std::array<int, 4> missed = {0, 0, 0, 0};
+  /// Successes and trials by bin: of the camera delay (DelayBin) and of the appearance (AppearanceBin).
+  std::vector<std::pair<std::string, std::pair<int, int>>> by_delay, by_appearance;
 };
+
+/// The bins of the breakdowns: delay [s] in 50 ms bins ("0-50 ms" ... "200+ ms"); appearance as
+/// ground and light ("water/dusk": light < 0.6, "day": to 1.1, "noon": above).
+std::string DelayBin(double delay);
+std::string AppearanceBin(const engine::AppearanceSpec& appearance);
 
 EvalSummary Summarise(const std::vector<TrialResult>& trials);
 /// Wilson score interval for k successes in n trials at 95 %.
@@ -90,7 +101,8 @@ struct ScenarioEval {
 
 /// The report as JSON.
 std::string EvalReportJson(const std::vector<ScenarioEval>& scenarios, int episodes, const std::string& revision);
-/// The report as a Markdown table (one row per scenario and pilot).
+/// The report as a Markdown table (one row per scenario and pilot), then success by delay and by
+/// appearance where the episodes span more than one bin.
 std::string EvalReportMarkdown(const std::vector<ScenarioEval>& scenarios, int episodes);
 
 }  // namespace alight::learning

@@ -49,6 +49,7 @@ std::pair<double, double> ValidatePolicy(const Policy& policy, const TrainConfig
   eo.episodes = c.validate_episodes;
   eo.seed = ValidationSeed(c.seed);
   eo.threads = o.threads;
+  eo.attach = o.attach;
   std::vector<TrialResult> all;
   for (const auto& path : o.scenarios) {
     auto t = Evaluate(path, factory, eo);
@@ -317,7 +318,9 @@ Trainer::Trainer(const TrainConfig& config, const TrainOptions& options)
       windows_(envs_, NStepWindow(config.n_step, config.gamma, obs_size_, kActSize)),
       returns_(envs_),
       pilot_steps_(envs_),
-      column_(envs_) {}
+      column_(envs_) {
+  for (int i = 0; i < pool_.size(); ++i) pool_.env(i).SetAttach(options.attach);
+}
 
 void Trainer::SetUp() {
   if (options_.resume) {

@@ -5,9 +5,11 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "engine/episode.h"
 #include "learning/train_config.h"
 
 namespace alight::learning {
@@ -23,6 +25,9 @@ struct TrainOptions {
   std::string revision = "unknown";  ///< the source revision, written in every metrics file
   /// Stop (with a checkpoint) after this much wall time [s] (0: no limit); the run can be resumed.
   double max_wall_seconds = 0.0;
+  /// Attached to every training episode (and the validation episodes), e.g. the rendered cameras
+  /// (`alight train --camera rendered`); empty: the oracle camera.
+  std::function<std::shared_ptr<void>(engine::Episode&, const engine::Scenario&)> attach;
   /// Progress lines (every few seconds); nullptr: silent.
   std::function<void(const std::string&)> progress;
 };

@@ -44,7 +44,7 @@ wind:
   turbulence: {severity: {choice: [none, light, moderate]}}
   random_gusts: {rate: {uniform: [0, 0.1]}, amplitude: [1, 2.5], duration: [0.5, 2], vertical_fraction: 0.2}
 camera:
-  latency: {uniform: [0.02, 0.12]}
+  latency: {uniform: [0.02, 0.2]}     # the paper measured up to 200 ms from camera to command
   pixel_noise: {log_uniform: [0.2, 3]}
   dropout: {uniform: [0, 0.1]}
 appearance:

@@ -122,8 +122,8 @@ TEST_CASE("the tracker's pad pose matches the truth from 12 m to 0.3 m, and refu
       CHECK(e < 6.0 * std::max(sigma, 0.002) + 0.01);
       err2_m += e * e;
     }
-    INFO("distortion " << distortion << ": " << found << " fixes (" << pixel_only << " without a pose), " << refused << " refused of " << total << ", RMS "
-                       << std::sqrt(err2_m / std::max(1, found)) << " m");
+    INFO("distortion " << distortion << ": " << found << " fixes (" << pixel_only << " without a pose), " << refused
+                       << " refused of " << total << ", RMS " << std::sqrt(err2_m / std::max(1, found)) << " m");
     CHECK(wrong == 0);
     CHECK(pixel_only < 0.1 * found);
     CHECK(found > 0.6 * total);  // most poses see a whole marker
