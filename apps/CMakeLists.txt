@@ -13,6 +13,7 @@ add_executable(alight
   bench_train.cc
   eval.cc
   rendered_cameras.cc
+  tracker.cc
   pilots.cc
   revision.cc
   log.cc

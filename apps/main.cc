@@ -23,6 +23,7 @@ void Usage(FILE* out) {
       "  export     a policy's actor as ONNX\n"
       "  plot       the learning curve of a training run (metrics.csv -> PNG)\n"
       "  render     a scenario episode through the renderer and tracker: video, frames, log\n"
+      "  tracker    tracker fit LOG.csv... --out FILE: the oracle's tracker error model from render logs\n"
       "  bench      benchmarks: bench physics|render [--json]\n"
       "  log        log info FILE: a flight log's topics, rates and what calibration can use\n"
       "  calibrate  fit a vehicle file to a flight log (--log, --vehicle, --out; writes a report beside it)\n"
@@ -59,6 +60,7 @@ int main(int argc, char** argv) {
     if (command == "log") return alight::apps::RunLog(argc - 1, argv + 1);
     if (command == "calibrate") return alight::apps::RunCalibrate(argc - 1, argv + 1);
     if (command == "replay") return alight::apps::RunReplay(argc - 1, argv + 1);
+    if (command == "tracker") return alight::apps::RunTracker(argc - 1, argv + 1);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "alight %s: %s\n", command.c_str(), e.what());
     return alight::apps::kExitBadInput;

@@ -19,6 +19,7 @@
 #include "common/atomic_file.h"
 #include "common/csv.h"
 #include "common/input_error.h"
+#include "engine/camera.h"
 #include "engine/episode.h"
 #include "guidance/pilot_loop.h"
 #include "render/rendered_source.h"
@@ -33,9 +34,18 @@ namespace {
 // the tracked pixel against the oracle's for the log and the summary.
 class FrameRecorder {
  public:
-  FrameRecorder(const std::string& out_dir, const engine::CameraSpec& camera, int png_every)
+  /// The per-frame columns after the pixels (FrameColumns): what the tracker fixed and what the oracle's
+  /// visibility rule says of the same frame, the view angle, and the pad centre in I, true and tracked.
+  static std::vector<std::string> FrameColumns() {
+    return {"track_fix", "track_markers", "oracle_fix", "marker_side_px", "view_angle_deg", "true_x_m",
+            "true_y_m",  "true_z_m",      "track_x_m",  "track_y_m",      "track_z_m"};
+  }
+
+  FrameRecorder(const std::string& out_dir, const engine::CameraSpec& camera, const engine::PadSpec& pad, int png_every)
       : out_dir_(out_dir),
         camera_(camera),
+        model_(camera),
+        pad_(pad),
         png_every_(png_every),
         video_path_((fs::path(out_dir) / "camera.avi").string()),
         video_tmp_(video_path_ + ".tmp.avi"),
@@ -52,6 +62,7 @@ class FrameRecorder {
     track_d_ = d.found ? Eigen::Vector2d(d.center_px.x() - camera_.cx, d.center_px.y() - camera_.cy)
                        : Eigen::Vector2d(NAN, NAN);
     track_conf_ = d.found ? d.confidence : 0.0;
+    RecordFrameColumns(source.last_request(), d);
     ++frames_seen_;
     time_sum_ += source.last_processing_time();
     if (!std::isnan(oracle.x())) {
@@ -68,6 +79,8 @@ class FrameRecorder {
       cv::imwrite((fs::path(out_dir_) / name).string(), source.last_image());
     }
   }
+  /// The newest frame's FrameColumns values.
+  const std::vector<double>& frame_values() const { return frame_values_; }
   /// [px] the newest tracked deviation (NaN: not found) and its confidence.
   const Eigen::Vector2d& track_d() const { return track_d_; }
   double track_confidence() const { return track_conf_; }
@@ -87,8 +100,32 @@ class FrameRecorder {
   }
 
  private:
+  void RecordFrameColumns(const engine::FrameRequest& r, const render::Detection& d) {
+    const Eigen::Matrix3d R_WP = r.deck.q_WC.toRotationMatrix();
+    const Eigen::Vector3d pad_W = r.deck.p_W + R_WP * Eigen::Vector3d(pad_.offset.x(), pad_.offset.y(), 0.0);
+    const engine::PadVisibility v = engine::VisiblePad(model_, pad_, pad_W, R_WP, r.camera_W, r.yaw);
+    const Eigen::Vector3d p_I = engine::CameraModel::CameraToWorld(r.yaw).transpose() * (pad_W - r.camera_W);
+    const double angle = std::atan2(p_I.head<2>().norm(), p_I.z()) * 180.0 / M_PI;
+    const double fix = !d.found ? 0.0 : d.method == render::Detection::Method::kMarker ? 1.0 : 2.0;
+    const Eigen::Vector3d t = d.has_pose ? d.pad_I : Eigen::Vector3d::Constant(NAN);
+    frame_values_ = {fix,
+                     double(d.markers),
+                     double(static_cast<int>(v.kind)),
+                     v.marker_side_px,
+                     angle,
+                     p_I.x(),
+                     p_I.y(),
+                     p_I.z(),
+                     t.x(),
+                     t.y(),
+                     t.z()};
+  }
+
   std::string out_dir_;
   engine::CameraSpec camera_;
+  engine::CameraModel model_;
+  engine::PadSpec pad_;
+  std::vector<double> frame_values_ = std::vector<double>(FrameColumns().size(), NAN);
   int png_every_;
   std::string video_path_, video_tmp_;
   cv::VideoWriter video_;
@@ -152,6 +189,9 @@ double RunRenderedEpisode(engine::Episode* ep, const EpisodePilots& pilots, cons
       const Eigen::Vector2d track = i == 0 ? frames->track_d() : Eigen::Vector2d(NAN, NAN);
       extra.insert(extra.end(),
                    {oracle.x(), oracle.y(), track.x(), track.y(), i == 0 ? frames->track_confidence() : NAN});
+      const std::vector<double> none(FrameRecorder::FrameColumns().size(), NAN);
+      const std::vector<double>& frame = i == 0 ? frames->frame_values() : none;
+      extra.insert(extra.end(), frame.begin(), frame.end());
       log->Append(ep->time(), ep->Snapshot(i), extra);
     }
   };
@@ -208,9 +248,10 @@ int RunRender(int argc, char** argv) {
   auto columns = engine::Episode::ExtraColumns();
   for (const char* c : {"oracle_dx_px", "oracle_dy_px", "track_dx_px", "track_dy_px", "track_confidence"})
     columns.push_back(c);
+  for (const std::string& c : FrameRecorder::FrameColumns()) columns.push_back(c);
   const std::string log_path = (fs::path(a.out_dir) / "log.csv").string();
   engine::FlightLogWriter log(log_path, ep.MaxRotors(), columns);
-  FrameRecorder frames(a.out_dir, scenario.camera, a.png_every);
+  FrameRecorder frames(a.out_dir, scenario.camera, scenario.carrier.pad, a.png_every);
   const double wall = RunRenderedEpisode(&ep, pilots, source, &frames, &log);
   frames.Finish();
   common::WriteFileAtomic((fs::path(a.out_dir) / "log.scenario.yaml").string(), scenarios::EmitConcrete(concrete));

@@ -91,11 +91,17 @@ void OracleCamera::TakeFrame(double t, const Eigen::Vector3d& pad_W, const Eigen
   const Eigen::Vector2d n(n_x, n_y);
   const double n_z = rng_.Normal();
   const bool dropped = rng_.Uniform() < s.dropout;
+  const double miss_draw = rng_.Uniform();
   const PadVisibility seen = in_view_ ? VisiblePad(model_, pad_, pad_W, R_WP, cam_W, yaw) : PadVisibility{};
-  if (seen.kind != FixKind::kNone && !dropped) {
+  // The tracker's own misses and error (the fitted model), beside the configured noise and dropouts.
+  const Eigen::Vector3d ray_I = CameraModel::CameraToWorld(yaw).transpose() * (pad_W - cam_W);
+  const double tan_view = ray_I.z() > 0 ? ray_I.head<2>().norm() / ray_I.z() : 0.0;
+  const bool missed = seen.kind == FixKind::kMarker && miss_draw < s.tracker_error.MissRate(seen.marker_side_px);
+  if (seen.kind != FixKind::kNone && !dropped && !missed) {
     PadFix& f = m.fix;
     f.kind = seen.kind;
-    const double base = seen.kind == FixKind::kColour ? kOutlineSigmaPx : 0.0;
+    const double base =
+        seen.kind == FixKind::kColour ? kOutlineSigmaPx : s.tracker_error.Sigma(seen.marker_side_px, tan_view);
     f.px_sigma = std::hypot(base, s.pixel_noise);
     f.px = px + f.px_sigma * n;
     if (seen.kind == FixKind::kMarker) {

@@ -16,8 +16,9 @@ using Error = std::optional<FieldError>;
 
 constexpr std::size_t kMaxUavs = 64;
 constexpr std::size_t kMaxMarkers = 16;
-constexpr double kMinArcRadius = 5.0;        // [m]
-constexpr double kMinWaypointSpacing = 0.1;  // [m]
+constexpr double kMinMarkerSidePxForModel = 12.0;  // [px] the model's size term is given at this side
+constexpr double kMinArcRadius = 5.0;              // [m]
+constexpr double kMinWaypointSpacing = 0.1;        // [m]
 
 // The error with its field put under `prefix` ("carrier", "pad.size" -> "carrier.pad.size").
 Error Under(const std::string& prefix, Error e) {
@@ -164,6 +165,17 @@ std::array<Eigen::Vector2d, 4> PadSpec::MarkerCorners(int i) const {
           m.offset + Eigen::Vector2d(-h, -h)};
 }
 
+TrackerErrorModel ShippedTrackerError() {
+  // models/tracker_error.yaml (alight tracker fit; how it was made: docs/tracker.md). Keep in step:
+  // tests/scenarios/test_tracker_error.cc compares the two.
+  TrackerErrorModel m;
+  m.base_px = 0.1359;
+  m.size_px = 0.0;
+  m.angle_px = 0.0;
+  m.miss_rate = {0.0, 0.0, 0.0, 0.0};
+  return m;
+}
+
 int MarkerBits(std::string_view dictionary) {
   if (MaxMarkerId(dictionary) < 0) return -1;
   if (dictionary == "DICT_ARUCO_ORIGINAL") return 5;
@@ -225,6 +237,28 @@ std::optional<FieldError> Validate(const CarrierSpec& c) {
   return FieldError{"kind", std::to_string(static_cast<int>(c.kind)), "is not a carrier kind"};
 }
 
+double TrackerErrorModel::Sigma(double side_px, double tan_view) const {
+  if (!enabled) return 0.0;
+  const double s = size_px * kMinMarkerSidePxForModel / std::max(side_px, 1.0), a = angle_px * tan_view;
+  return std::sqrt(base_px * base_px + s * s + a * a);
+}
+
+double TrackerErrorModel::MissRate(double side_px) const {
+  if (!enabled) return 0.0;
+  double rate = 0.0;
+  for (size_t k = 0; k < miss_side_px.size(); ++k)
+    if (side_px >= miss_side_px[k]) rate = miss_rate[k];
+  return rate;
+}
+
+std::optional<FieldError> Validate(const TrackerErrorModel& m) {
+  if (auto e = InRange("base_px", m.base_px, 0, 100)) return e;
+  if (auto e = InRange("size_px", m.size_px, 0, 100)) return e;
+  if (auto e = InRange("angle_px", m.angle_px, 0, 100)) return e;
+  if (auto e = EachInRange("miss_rate", m.miss_rate, 0, 1)) return e;
+  return std::nullopt;
+}
+
 std::optional<FieldError> Validate(const CameraSpec& c) {
   if (auto e = InRange("resolution[0]", c.width, 16, 8192)) return e;
   if (auto e = InRange("resolution[1]", c.height, 16, 8192)) return e;
@@ -237,6 +271,7 @@ std::optional<FieldError> Validate(const CameraSpec& c) {
   if (auto e = InRange("latency", c.latency, 0, 2)) return e;
   if (auto e = InRange("pixel_noise", c.pixel_noise, 0, 100)) return e;
   if (auto e = InRange("dropout", c.dropout, 0, 1)) return e;
+  if (auto e = Under("tracker_error", Validate(c.tracker_error))) return e;
   return EachInRange("offset", c.offset_B, -5, 5);
 }
 

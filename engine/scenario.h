@@ -83,17 +83,37 @@ struct CarrierSpec {
   PadSpec pad;
 };
 
+/// The oracle's model of the rendered tracker's error, fitted to rendered flights by `alight tracker
+/// fit` (docs/tracker.md; the shipped fit: models/tracker_error.yaml, whose numbers are these
+/// defaults). A marker fix's pixel error per axis has sigma^2 = base^2 + (size x 12 px / side)^2 +
+/// (angle x tan(view angle))^2, side the largest whole marker's shortest side [px], view the angle of
+/// the pad off the optical axis; the tracker misses a marker the visibility rule counts as readable
+/// in miss_rate[k] of the frames whose side is in [miss_side_px[k], miss_side_px[k + 1]).
+struct TrackerErrorModel {
+  bool enabled = true;    ///< false (`tracker_error: none`): the configured pixel noise only
+  double base_px = 0.0;   ///< [px]
+  double size_px = 0.0;   ///< [px] at a 12 px marker
+  double angle_px = 0.0;  ///< [px] per unit tan(view angle)
+  std::array<double, 4> miss_side_px = {12, 16, 24, 48};  ///< [px] lower edges of the side bins
+  std::array<double, 4> miss_rate = {0, 0, 0, 0};         ///< [-] per bin
+  double Sigma(double side_px, double tan_view) const;    ///< [px]
+  double MissRate(double side_px) const;
+};
+/// The shipped fit (models/tracker_error.yaml), the default of every camera.
+TrackerErrorModel ShippedTrackerError();
+
 /// The gimbaled down-looking camera (paper Figs. 3-4): Z of the camera stays along -Z_W, the top of
 /// the image points along the nose's heading. OpenCV pinhole with Brown-Conrady distortion.
 struct CameraSpec {
-  int width = 640, height = 480;                       ///< [px]
-  double fx = 0, fy = 0, cx = 0, cy = 0;               ///< [px] (from the field of view when not given)
-  std::array<double, 5> distortion = {0, 0, 0, 0, 0};  ///< k1, k2, p1, p2, k3
-  double rate = 30.0;                                  ///< [Hz] frames per second
-  double latency = 0.05;                               ///< [s] from exposure to the pilot
-  double pixel_noise = 0.0;                            ///< [px] Gaussian, per axis
-  double dropout = 0.0;                                ///< [-] probability that a frame yields no detection
-  Eigen::Vector3d offset_B = Eigen::Vector3d::Zero();  ///< [m] gimbal centre in B
+  int width = 640, height = 480;                            ///< [px]
+  double fx = 0, fy = 0, cx = 0, cy = 0;                    ///< [px] (from the field of view when not given)
+  std::array<double, 5> distortion = {0, 0, 0, 0, 0};       ///< k1, k2, p1, p2, k3
+  double rate = 30.0;                                       ///< [Hz] frames per second
+  double latency = 0.05;                                    ///< [s] from exposure to the pilot
+  double pixel_noise = 0.0;                                 ///< [px] Gaussian, per axis
+  double dropout = 0.0;                                     ///< [-] probability that a frame yields no detection
+  Eigen::Vector3d offset_B = Eigen::Vector3d::Zero();       ///< [m] gimbal centre in B
+  TrackerErrorModel tracker_error = ShippedTrackerError();  ///< the oracle's error beyond pixel_noise
 };
 
 /// How the rendered pipeline's images look (randomisable, for domain randomisation); the oracle
@@ -170,6 +190,7 @@ std::optional<common::FieldError> ValidateUavs(const std::vector<UavSpec>& uavs)
 /// The deck, the pad and its marker, and the motion of the carrier's kind (its model's rules included).
 std::optional<common::FieldError> Validate(const PadSpec& pad);
 std::optional<common::FieldError> Validate(const CarrierSpec& carrier);
+std::optional<common::FieldError> Validate(const TrackerErrorModel& model);
 std::optional<common::FieldError> Validate(const CameraSpec& camera);
 std::optional<common::FieldError> Validate(const AppearanceSpec& appearance);
 std::optional<common::FieldError> Validate(const SensorSpec& sensors);

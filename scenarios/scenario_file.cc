@@ -383,11 +383,34 @@ void ParseWind(Fields& f, const YAML::Node& n, engine::WindParams* w) {
   f.Check("wind", engine::Validate(*w));
 }
 
+void ParseTrackerError(Fields& f, const YAML::Node& n, const std::string& path, engine::TrackerErrorModel* m) {
+  if (n.IsScalar() && n.Scalar() == "none") {
+    *m = engine::TrackerErrorModel{};
+    m->enabled = false;
+    return;
+  }
+  if (!n.IsMap()) f.r().Fail(n, path, common::Describe(n), "must be none or {base_px, size_px, angle_px, miss_rate}");
+  f.r().RequireMap(n, path, {"base_px", "size_px", "angle_px", "miss_side_px", "miss_rate"});
+  *m = engine::TrackerErrorModel{};
+  f.Num(n, path, "base_px", &m->base_px);
+  f.Num(n, path, "size_px", &m->size_px);
+  f.Num(n, path, "angle_px", &m->angle_px);
+  for (const char* key : {"miss_side_px", "miss_rate"}) {
+    const YAML::Node v = n[key];
+    if (!v) continue;
+    const std::string vp = path + "." + key;
+    if (!v.IsSequence() || v.size() != 4) f.r().Fail(v, vp, common::Describe(v), "must be a list of 4 numbers");
+    auto& out = std::string(key) == "miss_rate" ? m->miss_rate : m->miss_side_px;
+    for (int i = 0; i < 4; ++i) out[i] = f.r().Number(v[i], vp + "[" + std::to_string(i) + "]");
+  }
+  f.Check(path, engine::Validate(*m));
+}
+
 void ParseCamera(Fields& f, const YAML::Node& n, engine::CameraSpec* c) {
   const std::string cp = "camera";
-  f.r().RequireMap(
-      n, cp,
-      {"resolution", "fov_deg", "intrinsics", "distortion", "rate", "latency", "pixel_noise", "dropout", "offset"});
+  f.r().RequireMap(n, cp,
+                   {"resolution", "fov_deg", "intrinsics", "distortion", "rate", "latency", "pixel_noise", "dropout",
+                    "offset", "tracker_error"});
   Eigen::Vector2d res(c->width, c->height);
   f.Vec<2>(n, cp, "resolution", &res);
   // Clamped into int range here; Validate rejects what is out of its range, then whole pixels are asked for.
@@ -419,6 +442,7 @@ void ParseCamera(Fields& f, const YAML::Node& n, engine::CameraSpec* c) {
   f.Num(n, cp, "pixel_noise", &c->pixel_noise);
   f.Num(n, cp, "dropout", &c->dropout);
   f.Vec<3>(n, cp, "offset", &c->offset_B);
+  if (const YAML::Node m = n["tracker_error"]) ParseTrackerError(f, m, "camera.tracker_error", &c->tracker_error);
   f.Check(cp, engine::Validate(*c));
   if (res[0] != c->width || res[1] != c->height)
     f.r().FailAt("camera.resolution", common::Describe(n["resolution"]), "must be whole pixels");
@@ -560,6 +584,18 @@ CheckReport CheckScenario(const ScenarioSpec& spec, int random_draws) {
     ParseScenario(Sample(spec, spec.seed, 0, SampleMode::kPick, i));
   for (int e = 0; e < random_draws; ++e, ++report.random) ParseScenario(Sample(spec, spec.seed, e));
   return report;
+}
+
+engine::TrackerErrorModel LoadTrackerError(const std::string& path) {
+  std::string text, why;
+  if (!common::ReadYamlFile(path, &text, &why)) throw common::InputError(path + ": " + why);
+  common::YamlReader reader(path);
+  const YAML::Node doc = reader.Parse(text);
+  reader.RequireMap(doc, "", {"made_by", "frames", "tracker_error"});
+  Fields f(&reader, doc);
+  engine::TrackerErrorModel m;
+  ParseTrackerError(f, reader.Required(doc, "", "tracker_error"), "tracker_error", &m);
+  return m;
 }
 
 }  // namespace alight::scenarios

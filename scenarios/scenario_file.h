@@ -35,4 +35,8 @@ CheckReport CheckScenario(const ScenarioSpec& spec, int random_draws = 16);
 /// The episode index a spec asks for (`episode:` in a concrete file), 0 if none.
 std::uint64_t SpecEpisode(const ScenarioSpec& spec);
 
+/// Reads a tracker error model file (`alight tracker fit`, models/tracker_error.yaml): its
+/// `tracker_error` map, the same keys as a scenario's camera.tracker_error.
+engine::TrackerErrorModel LoadTrackerError(const std::string& path);
+
 }  // namespace alight::scenarios

@@ -39,7 +39,7 @@ target_include_directories(test_engine SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 
 alight_test(test_scenarios
   SOURCES scenarios/test_vehicle_file.cc scenarios/test_shipped_vehicles.cc scenarios/test_scenario_spec.cc
-          scenarios/test_scenario_file.cc scenarios/test_shipped_scenarios.cc scenarios/test_fuzz_regressions.cc
+          scenarios/test_scenario_file.cc scenarios/test_tracker_error.cc scenarios/test_shipped_scenarios.cc scenarios/test_fuzz_regressions.cc
           scenarios/test_enum_names.cc
   LIBS alight::scenarios alight::guidance)
 alight_test(test_apps
@@ -49,7 +49,7 @@ add_dependencies(test_apps alight)
 target_compile_definitions(test_apps PRIVATE ALIGHT_BINARY="$<TARGET_FILE:alight>")
 
 alight_test(test_render
-  SOURCES render/test_renderer.cc render/test_tracker.cc render/test_rendered_pipeline.cc render/test_pad_pose.cc
+  SOURCES render/test_renderer.cc render/test_tracker.cc render/test_rendered_pipeline.cc render/test_pad_pose.cc render/test_tracker_model.cc
   LIBS alight::render
   ENVIRONMENT ${ALIGHT_RENDER_TEST_ENV})
 

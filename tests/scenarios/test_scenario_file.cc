@@ -136,6 +136,43 @@ TEST_CASE("scenario mistakes name file, line, key, value and rule", "[scenarios]
   CHECK(Error("uavs: [{vehicle: paper-quad}]\ncarrier: {type: pad}\n") == "s.yaml:1: name (missing) is required");
 }
 
+TEST_CASE("a pad of several markers: nested or apart, one line for a bad layout", "[scenarios][file]") {
+  const engine::Scenario s = Parse(kMinimal +
+                                   "  pad: {size: 1, dictionary: DICT_4X4_50, markers: [{id: 10, size: 0.8}, "
+                                   "{id: 20, size: 0.08, offset: [0, 0]}]}\n");
+  REQUIRE(s.carrier.pad.markers.size() == 2);
+  CHECK(s.carrier.pad.markers[1].id == 20);
+  CHECK(s.carrier.pad.SmallestMarker() == 0.08);
+  CHECK(s.carrier.pad.MarkerCorners(0)[0] == Eigen::Vector2d(-0.4, 0.4));
+  // A single `marker:` keeps loading as before: one centred marker.
+  const engine::Scenario one = Parse(kMinimal + "  pad: {size: 1, marker: {id: 3, size: 0.7}}\n");
+  REQUIRE(one.carrier.pad.markers.size() == 1);
+  CHECK(one.carrier.pad.markers[0].size == 0.7);
+  CHECK(Error(kMinimal + "  pad: {size: 1, markers: [{id: 1, size: 0.4, offset: [0.1, 0]}, {id: 2, size: 0.3, "
+                         "offset: [-0.1, 0]}]}\n") ==
+        "s.yaml:6: carrier.pad.markers[1] (size 0.3 at [-0.1, 0]) overlaps marker 1: markers must lie apart (with a "
+        "one-cell quiet zone each) or nested, the smaller with its quiet zone inside the larger's black border");
+  CHECK(Error(kMinimal + "  pad: {size: 1, markers: [{id: 1, size: 0.3}, {id: 1, size: 0.03}]}\n") ==
+        "s.yaml:6: carrier.pad.markers[1].id (1) must differ from the other markers' ids");
+  CHECK(Error(kMinimal + "  pad: {size: 1, markers: [{id: 1, size: 0.3, offset: [0.4, 0]}]}\n") ==
+        "s.yaml:6: carrier.pad.marker (size 0.3 at [0.4, 0]) must lie inside the pad's white field (0.58 m square "
+        "inside the ring)");
+  CHECK_THAT(Error(kMinimal + "  pad: {size: 1, marker: {id: 1}, markers: [{id: 2, size: 0.3}]}\n"),
+             Catch::Contains("give either marker (one) or dictionary and markers (a layout), not both"));
+  CHECK(Error(kMinimal + "  pad: {size: 1, markers: [{size: 0.3}]}\n") ==
+        "s.yaml:6: carrier.pad.markers[0].id (missing) every marker needs its id");
+}
+
+TEST_CASE("the camera's tracker error model: the shipped fit, none, or given", "[scenarios][file]") {
+  CHECK(Parse(kMinimal).camera.tracker_error.base_px == engine::ShippedTrackerError().base_px);
+  CHECK_FALSE(Parse(kMinimal + "camera: {tracker_error: none}\n").camera.tracker_error.enabled);
+  const engine::Scenario s = Parse(kMinimal + "camera: {tracker_error: {base_px: 0.3, miss_rate: [0.5, 0.1, 0, 0]}}\n");
+  CHECK(s.camera.tracker_error.base_px == 0.3);
+  CHECK(s.camera.tracker_error.MissRate(13) == 0.5);
+  CHECK(Error(kMinimal + "camera: {tracker_error: {miss_rate: [2, 0, 0, 0]}}\n") ==
+        "s.yaml:6: camera.tracker_error.miss_rate[0] (2) must be in [0, 1]");
+}
+
 TEST_CASE("a drawn value that breaks a rule says what it was drawn from", "[scenarios][file]") {
   // The high corner of the range breaks camera.dropout's [0, 1]: check finds it.
   CHECK(Error(kMinimal + "camera:\n  dropout: {uniform: [0.5, 1.5]}\n") ==

@@ -1,0 +1,56 @@
+// alight tracker fit LOG.csv... --out FILE: the oracle's tracker error model from rendered flights.
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "apps/cli.h"
+#include "apps/commands.h"
+#include "common/atomic_file.h"
+#include "common/input_error.h"
+#include "render/tracker_model.h"
+
+namespace alight::apps {
+
+int RunTracker(int argc, char** argv) {
+  CLI::App app(
+      "The tracker's error model (docs/tracker.md): `fit` reads the log.csv files of `alight render` (the tracked "
+      "fix beside the truth and the oracle's visibility rule, frame by frame) and writes the pixel error law "
+      "and the miss rates that the oracle camera uses (camera.tracker_error; the shipped fit is "
+      "models/tracker_error.yaml).",
+      "tracker");
+  std::string action, out;
+  std::vector<std::string> logs;
+  app.add_option("action", action, "fit")->required()->check(CLI::IsMember({"fit"}));
+  app.add_option("logs", logs, "log.csv files written by alight render")->required();
+  app.add_option("--out", out, "the model file to write (YAML, atomically)")->required();
+  std::string made_by;
+  app.add_option("--made-by", made_by, "what made the logs, recorded in the file (default: this command line)");
+  if (int rc = ParseArgs(app, argc, argv); rc >= 0) return rc;
+  std::vector<render::TrackerSample> samples;
+  for (const auto& path : logs) {
+    const auto s = render::ReadTrackerSamples(path);
+    samples.insert(samples.end(), s.begin(), s.end());
+  }
+  const render::TrackerFit fit = render::FitTrackerError(samples);
+  if (fit.error_frames < 10)
+    throw common::InputError("the logs hold " + std::to_string(fit.error_frames) +
+                             " frames with a readable and a read marker: at least 10 are needed to fit");
+  if (made_by.empty()) {
+    made_by = "alight tracker fit";
+    for (const auto& path : logs) made_by += " " + path;
+  }
+  common::WriteFileAtomic(out, render::TrackerErrorYaml(fit, made_by));
+  const engine::TrackerErrorModel& m = fit.model;
+  std::printf("frames       %d (%d with a readable and a read marker), RMS %.3f px per axis\n", fit.frames,
+              fit.error_frames, fit.rms_px);
+  std::printf("error law    sigma^2 = %.4f^2 + (%.4f x 12/side)^2 + (%.4f x tan view)^2 [px]\n", m.base_px,
+              m.size_px, m.angle_px);
+  std::printf("miss rate    %.4f %.4f %.4f %.4f for sides from %g, %g, %g, %g px (%d, %d, %d, %d frames)\n",
+              m.miss_rate[0], m.miss_rate[1], m.miss_rate[2], m.miss_rate[3], m.miss_side_px[0], m.miss_side_px[1],
+              m.miss_side_px[2], m.miss_side_px[3], fit.bin_frames[0], fit.bin_frames[1], fit.bin_frames[2],
+              fit.bin_frames[3]);
+  std::printf("wrote        %s\n", out.c_str());
+  return kExitOk;
+}
+
+}  // namespace alight::apps

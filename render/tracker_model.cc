@@ -1,0 +1,153 @@
+// The tracker error model's fit: the render logs' frames, a non-negative least-squares law, miss rates.
+#include "render/tracker_model.h"
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <limits>
+#include <map>
+
+#include <Eigen/Dense>
+
+#include "common/csv.h"
+#include "common/input_error.h"
+#include "engine/pad_fix.h"
+
+namespace alight::render {
+namespace {
+
+constexpr double kModelSidePx = 12.0;   // the size term is given at a 12 px marker (TrackerErrorModel)
+constexpr double kMaxErrorPx = 10.0;    // larger errors are mismatches, not noise: left out of the law
+const char* const kColumns[] = {"oracle_dx_px", "oracle_dy_px", "track_dx_px", "track_dy_px", "track_fix",
+                                "oracle_fix",   "marker_side_px", "view_angle_deg"};
+
+}  // namespace
+
+std::vector<TrackerSample> ReadTrackerSamples(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw common::InputError(path + ": cannot be opened");
+  std::string line;
+  if (!std::getline(in, line)) throw common::InputError(path + ": empty (no header)");
+  const std::vector<std::string> header = common::SplitCsvLine(line);
+  std::map<std::string, size_t> column;
+  for (size_t i = 0; i < header.size(); ++i) column[common::Trim(header[i])] = i;
+  std::vector<size_t> at;
+  for (const char* c : kColumns) {
+    if (!column.count(c))
+      throw common::InputError(path + ": column " + c + " is missing (a log.csv of `alight render` is expected)");
+    at.push_back(column[c]);
+  }
+  std::vector<TrackerSample> samples;
+  std::vector<double> v(at.size()), last;
+  for (int row = 2; std::getline(in, line); ++row) {
+    const std::vector<std::string> cells = common::SplitCsvLine(line);
+    for (size_t k = 0; k < at.size(); ++k) {
+      const std::string cell = at[k] < cells.size() ? common::Trim(cells[at[k]]) : "";
+      if (cell.empty() || cell == "nan") {
+        v[k] = std::numeric_limits<double>::quiet_NaN();
+      } else if (!common::ParseDouble(cell, &v[k])) {
+        throw common::InputError(path + ":" + std::to_string(row) + ": " + kColumns[k] + " (" + cell +
+                                 ") is not a number");
+      }
+    }
+    // A frame lasts several log rows: count it once (the first row with no frame yet has NaN fixes).
+    if (std::isnan(v[4]) || std::isnan(v[5])) continue;
+    bool same = last.size() == v.size();
+    for (size_t k = 0; same && k < v.size(); ++k) same = v[k] == last[k] || (std::isnan(v[k]) && std::isnan(last[k]));
+    last = v;
+    if (same) continue;
+    TrackerSample s;
+    s.oracle_marker = v[5] == static_cast<double>(engine::FixKind::kMarker);
+    s.tracked_marker = v[4] == 1.0;
+    s.side_px = std::isnan(v[6]) ? 0.0 : v[6];
+    s.tan_view = std::isnan(v[7]) ? 0.0 : std::tan(v[7] * M_PI / 180.0);
+    if (s.tracked_marker && !std::isnan(v[0]) && !std::isnan(v[2])) s.error_px = {v[2] - v[0], v[3] - v[1]};
+    samples.push_back(s);
+  }
+  return samples;
+}
+
+TrackerFit FitTrackerError(const std::vector<TrackerSample>& samples) {
+  TrackerFit fit;
+  fit.frames = static_cast<int>(samples.size());
+  engine::TrackerErrorModel& m = fit.model;
+  m = engine::TrackerErrorModel{};
+  // The law: rows (1, (12/side)^2, tan^2) against e^2, one row per axis.
+  std::vector<Eigen::Vector3d> rows;
+  std::vector<double> targets;
+  double sum2 = 0.0;
+  std::array<int, 4> misses{};
+  for (const TrackerSample& s : samples) {
+    if (!s.oracle_marker) continue;
+    int bin = -1;
+    for (int k = 0; k < 4; ++k)
+      if (s.side_px >= m.miss_side_px[k]) bin = k;
+    if (bin >= 0) {
+      ++fit.bin_frames[bin];
+      misses[bin] += !s.tracked_marker;
+    }
+    if (!s.tracked_marker || !(s.error_px.cwiseAbs().maxCoeff() <= kMaxErrorPx) || s.side_px <= 0) continue;
+    ++fit.error_frames;
+    fit.max_px = std::max(fit.max_px, s.error_px.cwiseAbs().maxCoeff());
+    const Eigen::Vector3d x(1.0, std::pow(kModelSidePx / s.side_px, 2), s.tan_view * s.tan_view);
+    for (int a = 0; a < 2; ++a) {
+      rows.push_back(x);
+      targets.push_back(s.error_px[a] * s.error_px[a]);
+      sum2 += s.error_px[a] * s.error_px[a];
+    }
+  }
+  for (int k = 0; k < 4; ++k) m.miss_rate[k] = fit.bin_frames[k] > 0 ? double(misses[k]) / fit.bin_frames[k] : 0.0;
+  if (rows.empty()) return fit;
+  fit.rms_px = std::sqrt(sum2 / rows.size());
+  // Non-negative least squares over three coefficients: the best of the subsets whose solution is
+  // non-negative (at most 8 small solves).
+  Eigen::MatrixXd X(rows.size(), 3);
+  Eigen::VectorXd y(rows.size());
+  for (size_t i = 0; i < rows.size(); ++i) X.row(i) = rows[i].transpose(), y[i] = targets[i];
+  Eigen::Vector3d best = Eigen::Vector3d::Zero();
+  double best_cost = y.squaredNorm();
+  for (int mask = 1; mask < 8; ++mask) {
+    std::vector<int> use;
+    for (int j = 0; j < 3; ++j)
+      if (mask & (1 << j)) use.push_back(j);
+    Eigen::MatrixXd A(X.rows(), use.size());
+    for (size_t j = 0; j < use.size(); ++j) A.col(j) = X.col(use[j]);
+    const Eigen::VectorXd c = A.colPivHouseholderQr().solve(y);
+    if ((c.array() < 0).any()) continue;
+    const double cost = (A * c - y).squaredNorm();
+    if (cost >= best_cost) continue;
+    best_cost = cost;
+    best.setZero();
+    for (size_t j = 0; j < use.size(); ++j) best[use[j]] = c[j];
+  }
+  m.base_px = std::sqrt(best[0]);
+  m.size_px = std::sqrt(best[1]);
+  m.angle_px = std::sqrt(best[2]);
+  return fit;
+}
+
+std::string TrackerErrorYaml(const TrackerFit& fit, const std::string& made_by) {
+  const engine::TrackerErrorModel& m = fit.model;
+  char b[1024];
+  std::snprintf(b, sizeof(b),
+                "# The oracle's model of the rendered tracker's error (docs/tracker.md): pixel sigma per axis\n"
+                "# sqrt(base^2 + (size x 12 px / side)^2 + (angle x tan(view))^2) and the share of frames whose\n"
+                "# readable marker (side in [miss_side_px[k], miss_side_px[k+1]) px) the tracker missed.\n"
+                "# %d frames, %d with both a readable and a read marker (RMS %.3f px per axis, largest %.2f px);\n"
+                "# frames per side bin: %d, %d, %d, %d.\n"
+                "made_by: \"%s\"\n"
+                "frames: %d\n"
+                "tracker_error:\n"
+                "  base_px: %.4f\n"
+                "  size_px: %.4f\n"
+                "  angle_px: %.4f\n"
+                "  miss_side_px: [%g, %g, %g, %g]\n"
+                "  miss_rate: [%.4f, %.4f, %.4f, %.4f]\n",
+                fit.frames, fit.error_frames, fit.rms_px, fit.max_px, fit.bin_frames[0], fit.bin_frames[1],
+                fit.bin_frames[2], fit.bin_frames[3], made_by.c_str(), fit.frames, m.base_px, m.size_px, m.angle_px,
+                m.miss_side_px[0], m.miss_side_px[1], m.miss_side_px[2], m.miss_side_px[3], m.miss_rate[0],
+                m.miss_rate[1], m.miss_rate[2], m.miss_rate[3]);
+  return b;
+}
+
+}  // namespace alight::render

@@ -1,0 +1,49 @@
+// The oracle's tracker error model fitted to rendered flights (`alight tracker fit`, docs/tracker.md):
+// the frames of `alight render` logs, where the tracker's fix is set beside the truth and the oracle's
+// visibility rule, become the pixel error law and the miss rates of engine::TrackerErrorModel.
+#pragma once
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "engine/scenario.h"
+
+namespace alight::render {
+
+/// One rendered frame: the largest whole marker's side by the visibility rule, the view angle's
+/// tangent, whether the rule counts a marker readable and whether the tracker read one, and the
+/// tracker's pixel error against the truth (when it read one).
+struct TrackerSample {
+  double side_px = 0.0;
+  double tan_view = 0.0;
+  bool oracle_marker = false;
+  bool tracked_marker = false;
+  Eigen::Vector2d error_px = Eigen::Vector2d::Zero();
+};
+
+/// The frames of an `alight render` log.csv (each frame once). Throws common::InputError naming the
+/// file and the missing column, or the line of a bad value.
+std::vector<TrackerSample> ReadTrackerSamples(const std::string& log_path);
+
+struct TrackerFit {
+  engine::TrackerErrorModel model;
+  int frames = 0;                     ///< samples read
+  int error_frames = 0;               ///< both the rule and the tracker saw a marker: the error law's data
+  std::array<int, 4> bin_frames{};    ///< frames the rule counted readable, per side bin (the miss rates' data)
+  double rms_px = 0.0;                ///< RMS pixel error per axis over error_frames
+  double max_px = 0.0;                ///< the largest error (either axis)
+};
+
+/// The least-squares fit of E[e^2] = base^2 + size^2 (12 / side)^2 + angle^2 tan^2(view) to the
+/// squared per-axis errors, the three squared coefficients kept non-negative (the best of the
+/// non-negative subsets), and the miss share per side bin. Errors beyond 10 px are left out of the
+/// law (the rule and the tracker disagreed on which marker is which, a handful of frames).
+TrackerFit FitTrackerError(const std::vector<TrackerSample>& samples);
+
+/// The model file: what made it, the frames, and the `tracker_error` map (scenarios::LoadTrackerError).
+std::string TrackerErrorYaml(const TrackerFit& fit, const std::string& made_by);
+
+}  // namespace alight::render
