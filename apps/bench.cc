@@ -7,6 +7,7 @@
 #include "common/input_error.h"
 #include "engine/physics_bench.h"
 #include "render/render_bench.h"
+#include "render/tracker_bench.h"
 #include "scenarios/vehicle_file.h"
 
 namespace alight::apps {
@@ -100,15 +101,47 @@ void PrintRender(const render::RenderBenchResult& r, bool json) {
 
 }  // namespace
 
+// The tracker's accuracy by height against the 2 cm target, beside the single-marker baseline.
+void PrintTracker(const render::TrackerBenchResult& r, bool json) {
+  constexpr double kTargetM = 0.02;
+  if (json) {
+    std::printf("{\n  \"benchmark\": \"tracker\",\n  \"platform\": \"%s\",\n  \"rows\": [\n", r.platform.c_str());
+    for (size_t i = 0; i < r.rows.size(); ++i) {
+      const auto& x = r.rows[i];
+      std::printf(
+          "    {\"height_m\": %g, \"views\": %d, \"fixes\": %d, \"poses\": %d, \"rms_m\": %.4f, \"p95_m\": %.4f, "
+          "\"rms_px\": %.3f, \"rms_depth_m\": %.4f, \"baseline_fixes\": %d, \"baseline_rms_px\": %.3f}%s\n",
+          x.height, x.views, x.fixes, x.poses, x.rms_m, x.p95_m, x.rms_px, x.rms_depth, x.baseline_fixes,
+          x.baseline_rms_px, i + 1 < r.rows.size() ? "," : "");
+    }
+    std::printf("  ]\n}\n");
+    return;
+  }
+  std::printf(
+      "tracker accuracy on EGL %s: the nested pad (base.yaml) against the truth; baseline: the single 0.8 m "
+      "marker on the same views\n",
+      r.platform.c_str());
+  std::printf("%8s %6s %6s %6s %10s %10s %9s %10s %10s %12s  %s\n", "height", "views", "fixes", "poses", "rms [m]",
+              "p95 [m]", "rms [px]", "depth [m]", "base fix", "base [px]", "target 2 cm RMS");
+  for (const auto& x : r.rows)
+    std::printf("%7.1fm %6d %6d %6d %10.4f %10.4f %9.3f %10.4f %10d %12.3f  %s\n", x.height, x.views, x.fixes, x.poses,
+                x.rms_m, x.p95_m, x.rms_px, x.rms_depth, x.baseline_fixes, x.baseline_rms_px,
+                x.poses > 0 && x.rms_m <= kTargetM ? "met" : "NOT met");
+}
+
 int RunBench(int argc, char** argv) {
   CLI::App app("Benchmarks (docs/benchmarks.md). Each prints its baseline, measured in the same run.", "bench");
   std::string which, vehicle = "paper-quad";
   bool json = false;
   double seconds = 0.4;
   int repeats = 3;
-  app.add_option("benchmark", which, "physics, render, train or calibrate")
+  app.add_option("benchmark", which, "physics, render, tracker, train or calibrate")
       ->required()
-      ->check(CLI::IsMember({"physics", "render", "train", "calibrate"}));
+      ->check(CLI::IsMember({"physics", "render", "tracker", "train", "calibrate"}));
+  int views = 40;
+  app.add_option("--views", views, "tracker: random views per height")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 10000));
   app.add_flag("--json", json, "print JSON instead of a table");
   app.add_option("--vehicle", vehicle, "vehicle file or shipped name")->capture_default_str();
   app.add_option("--seconds", seconds, "[s] stepping per measurement")
@@ -133,6 +166,10 @@ int RunBench(int argc, char** argv) {
   if (which == "calibrate") return RunCalibrateBench(json, data_dir);
   if (which == "train") return RunTrainBenchCommand(json, task, train_out, eval_episodes);
 
+  if (which == "tracker") {
+    PrintTracker(render::RunTrackerBench(views), json);
+    return kExitOk;
+  }
   if (which == "render") {
     if (!json) std::fprintf(stderr, "measuring (about %.0f s)...\n", 6.0 * seconds * repeats + 1.0);
     PrintRender(render::RunRenderBench(seconds, repeats), json);

@@ -9,6 +9,7 @@ add_library(alight_render
   tracker.cc
   rendered_source.cc
   tracker_model.cc
+  tracker_bench.cc
   render_bench.cc)
 add_library(alight::render ALIAS alight_render)
 target_link_libraries(alight_render PUBLIC alight::engine ${OpenCV_LIBS} PRIVATE OpenGL::EGL OpenGL::OpenGL)

@@ -321,15 +321,19 @@ cv::Ptr<cv::aruco::Dictionary> Dictionary(const std::string& name) {
 // The pad texture (RGBA8, row 0 toward +Y_C, columns along +X_C, spanning the pad's side exactly): a
 // bright orange ring, inside it a white field, on that the markers, largest first, each on a white quiet
 // zone one of its cells wide (clipped to the white field). Each texel takes the cell under its centre,
-// so every marker has its exact size and place (to half a texel). About 43 texels per cell of the
-// largest marker and at least 16 per cell of the smallest, at most 4096 texels across.
+// so every marker has its exact size and place (to half a texel). At least 43 texels per cell of the
+// largest marker and 16 per cell of the smallest, a power of two, at most 4096 texels across.
 cv::Mat BuildPadTexture(const engine::PadSpec& pad) {
   if (auto e = engine::Validate(pad))
     throw std::invalid_argument("Renderer: pad." + e->field + " (" + e->value + ") " + e->rule);
   const cv::Ptr<cv::aruco::Dictionary> dict = Dictionary(pad.dictionary);
   const int cells = dict->markerSize + 2;  // with the one-cell black border
   const double texel_wanted = std::min(pad.LargestMarker() / cells / 43.0, pad.SmallestMarker() / cells / 16.0);
-  const int n = std::clamp(static_cast<int>(std::ceil(pad.size / texel_wanted)), 16, 4096);
+  // A power of two: the mipmap levels of an odd-sized texture drop a texel row when they halve, which
+  // shrinks the pad by about a texel of that level (1.3 % at level 5, a 12 m view: the marker's depth
+  // read 1.5 % long).
+  int n = 16;
+  while (n < 4096 && n < pad.size / texel_wanted) n *= 2;
   const double texel = pad.size / n;
   // Texel (col, row) of pad point (x, y), and the pad point of a texel's centre.
   auto col_of = [&](double x) { return std::clamp(static_cast<int>(std::lround((x + pad.size / 2) / texel)), 0, n); };

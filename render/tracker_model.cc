@@ -16,10 +16,10 @@
 namespace alight::render {
 namespace {
 
-constexpr double kModelSidePx = 12.0;   // the size term is given at a 12 px marker (TrackerErrorModel)
-constexpr double kMaxErrorPx = 10.0;    // larger errors are mismatches, not noise: left out of the law
-const char* const kColumns[] = {"oracle_dx_px", "oracle_dy_px", "track_dx_px", "track_dy_px", "track_fix",
-                                "oracle_fix",   "marker_side_px", "view_angle_deg"};
+constexpr double kModelSidePx = 12.0;  // the size term is given at a 12 px marker (TrackerErrorModel)
+constexpr double kMaxErrorPx = 10.0;   // larger errors are mismatches, not noise: left out of the law
+const char* const kColumns[] = {"oracle_dx_px", "oracle_dy_px", "track_dx_px",    "track_dy_px",
+                                "track_fix",    "oracle_fix",   "marker_side_px", "view_angle_deg"};
 
 }  // namespace
 

@@ -30,11 +30,11 @@ std::vector<TrackerSample> ReadTrackerSamples(const std::string& log_path);
 
 struct TrackerFit {
   engine::TrackerErrorModel model;
-  int frames = 0;                     ///< samples read
-  int error_frames = 0;               ///< both the rule and the tracker saw a marker: the error law's data
-  std::array<int, 4> bin_frames{};    ///< frames the rule counted readable, per side bin (the miss rates' data)
-  double rms_px = 0.0;                ///< RMS pixel error per axis over error_frames
-  double max_px = 0.0;                ///< the largest error (either axis)
+  int frames = 0;                   ///< samples read
+  int error_frames = 0;             ///< both the rule and the tracker saw a marker: the error law's data
+  std::array<int, 4> bin_frames{};  ///< frames the rule counted readable, per side bin (the miss rates' data)
+  double rms_px = 0.0;              ///< RMS pixel error per axis over error_frames
+  double max_px = 0.0;              ///< the largest error (either axis)
 };
 
 /// The least-squares fit of E[e^2] = base^2 + size^2 (12 / side)^2 + angle^2 tan^2(view) to the

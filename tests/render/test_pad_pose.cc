@@ -9,6 +9,7 @@
 
 #include "engine/camera.h"
 #include "render/rendered_source.h"
+#include "render/tracker_bench.h"
 
 using namespace alight;
 
@@ -39,39 +40,6 @@ engine::PadSpec NestedPad() {  // scenarios/library/base.yaml
   return p;
 }
 
-struct Sample {
-  render::RenderScene scene;
-  Eigen::Vector3d pad_W, pad_I;
-  Eigen::Matrix3d R_WP;
-};
-
-// A camera at height h [m] over the pad, offset so that the pad centre lies up to `reach` of the
-// image's half-size from the centre (beyond 1: partly or wholly outside), random heading, deck
-// tilted by up to 3 deg (a deck in a light sea).
-Sample RandomSample(double h, double reach, const engine::CameraSpec& c, std::mt19937_64& rng) {
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  Sample s;
-  // A deck 1 m above the ground (so that its tilt never dips it under the ground plane).
-  s.scene.carrier = engine::CarrierSpec::Kind::kTruck;
-  s.scene.deck_size = {2.0, 2.0};
-  s.scene.deck_thickness = 0.1;
-  s.scene.deck_W = {0, 0, 1.0};
-  const double tilt = 3.0 * M_PI / 180.0;
-  s.scene.q_WC = Eigen::AngleAxisd(tilt * u(rng), Eigen::Vector3d::UnitX()) *
-                 Eigen::AngleAxisd(tilt * u(rng), Eigen::Vector3d::UnitY()) *
-                 Eigen::AngleAxisd(M_PI * u(rng), Eigen::Vector3d::UnitZ());
-  s.scene.pad = NestedPad();
-  s.scene.yaw = M_PI * u(rng);
-  // The pad centre at normalised image coordinates (a, b) x reach.
-  const double a = reach * u(rng) * (c.width / 2.0) / c.fx, b = reach * u(rng) * (c.height / 2.0) / c.fy;
-  const Eigen::Matrix3d R_WI = engine::CameraModel::CameraToWorld(s.scene.yaw);
-  s.pad_W = s.scene.deck_W;
-  s.scene.camera_W = s.pad_W - R_WI * Eigen::Vector3d(a * h, b * h, h);
-  s.R_WP = s.scene.q_WC.toRotationMatrix();
-  s.pad_I = R_WI.transpose() * (s.pad_W - s.scene.camera_W);
-  return s;
-}
-
 }  // namespace
 
 TEST_CASE("the tracker's pad pose matches the truth from 12 m to 0.3 m, and refuses rather than guesses",
@@ -88,7 +56,7 @@ TEST_CASE("the tracker's pad pose matches the truth from 12 m to 0.3 m, and refu
     for (int k = 0; k < 120; ++k) {
       const double h = 0.3 * std::pow(40.0, std::uniform_real_distribution<double>(0, 1)(rng));
       const double reach = k % 4 == 0 ? 1.3 : 0.7;
-      const Sample s = RandomSample(h, reach, camera, rng);
+      const render::PadView s = render::RandomPadView(h, reach, camera, NestedPad(), rng);
       tracker.Reset();
       const render::Detection d = tracker.Track(renderer.Render(s.scene));
       ++total;
@@ -110,16 +78,15 @@ TEST_CASE("the tracker's pad pose matches the truth from 12 m to 0.3 m, and refu
       const double e = (d.pad_I - s.pad_I).head<2>().norm();
       INFO("h " << h << " m, pad_I " << s.pad_I.transpose() << ", tracked " << d.pad_I.transpose() << ", markers "
                 << d.markers << ", reprojection " << d.reprojection_px << " px");
-      // Depth within 3 % (a single far marker's size is read to a few tenths of a pixel); horizontal
-      // error within 2 cm plus that depth error carried along the ray; a wrong answer is counted.
+      // Depth within 2 % (a single far marker's size is read to a tenth of a pixel); horizontal error
+      // within 2 cm plus that depth error carried along the ray; a wrong answer is counted.
       const double off_axis = s.pad_I.head<2>().norm();
-      const bool ok = e < 0.02 + 0.03 * off_axis && std::abs(d.pad_I.z() - s.pad_I.z()) < 0.03 * h;
+      const bool ok = e < 0.02 + 0.02 * off_axis && std::abs(d.pad_I.z() - s.pad_I.z()) < 0.02 * h;
       wrong += !ok;
       CHECK(ok);
-      // The covariance is roughly honest: the error within 6 sigma (floored at 2 mm); the far marker's
-      // size bias (up to 2 % of depth, along the ray) is what sits outside 4 sigma.
+      // The covariance is honest: the error within 4 sigma (floored at 2 mm).
       const double sigma = std::sqrt(d.cov_I(0, 0) + d.cov_I(1, 1));
-      CHECK(e < 6.0 * std::max(sigma, 0.002) + 0.01);
+      CHECK(e < 4.0 * std::max(sigma, 0.002));
       err2_m += e * e;
     }
     INFO("distortion " << distortion << ": " << found << " fixes (" << pixel_only << " without a pose), " << refused
@@ -140,7 +107,7 @@ TEST_CASE("the oracle's visibility rule agrees with what the tracker reads on th
   int agree = 0, total = 0;
   for (int k = 0; k < 150; ++k) {
     const double h = 0.3 * std::pow(40.0, std::uniform_real_distribution<double>(0, 1)(rng));
-    const Sample s = RandomSample(h, k % 2 == 0 ? 1.2 : 0.8, camera, rng);
+    const render::PadView s = render::RandomPadView(h, k % 2 == 0 ? 1.2 : 0.8, camera, NestedPad(), rng);
     tracker.Reset();
     const render::Detection d = tracker.Track(renderer.Render(s.scene));
     const engine::PadVisibility v =

@@ -23,7 +23,8 @@ TEST_CASE("the error model's fit recovers a known synthetic error law", "[render
     s.oracle_marker = true;
     const int bin = s.side_px < 16 ? 0 : s.side_px < 24 ? 1 : s.side_px < 48 ? 2 : 3;
     s.tracked_marker = u(rng) >= miss[bin];
-    const double sigma = std::sqrt(base * base + std::pow(size * 12.0 / s.side_px, 2) + std::pow(angle * s.tan_view, 2));
+    const double sigma =
+        std::sqrt(base * base + std::pow(size * 12.0 / s.side_px, 2) + std::pow(angle * s.tan_view, 2));
     if (s.tracked_marker) s.error_px = {sigma * n(rng), sigma * n(rng)};
     samples.push_back(s);
   }

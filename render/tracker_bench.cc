@@ -1,0 +1,99 @@
+// The tracker accuracy benchmark: random views by height, the pose against the truth.
+#include "render/tracker_bench.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <opencv2/core.hpp>
+
+#include "engine/camera.h"
+#include "render/egl_context.h"
+#include "render/renderer.h"
+#include "render/tracker.h"
+
+namespace alight::render {
+
+PadView RandomPadView(double h, double reach, const engine::CameraSpec& c, const engine::PadSpec& pad,
+                      std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  PadView v;
+  // A deck 1 m above the ground, so that its tilt never dips it under the ground plane.
+  v.scene.carrier = engine::CarrierSpec::Kind::kTruck;
+  v.scene.deck_size = {2.0 * pad.size, 2.0 * pad.size};
+  v.scene.deck_thickness = 0.1;
+  v.scene.deck_W = {0, 0, 1.0};
+  const double tilt = 3.0 * M_PI / 180.0;
+  v.scene.q_WC = Eigen::AngleAxisd(tilt * u(rng), Eigen::Vector3d::UnitX()) *
+                 Eigen::AngleAxisd(tilt * u(rng), Eigen::Vector3d::UnitY()) *
+                 Eigen::AngleAxisd(M_PI * u(rng), Eigen::Vector3d::UnitZ());
+  v.scene.pad = pad;
+  v.scene.yaw = M_PI * u(rng);
+  const double a = reach * u(rng) * (c.width / 2.0) / c.fx, b = reach * u(rng) * (c.height / 2.0) / c.fy;
+  const Eigen::Matrix3d R_WI = engine::CameraModel::CameraToWorld(v.scene.yaw);
+  v.pad_W = v.scene.deck_W;
+  v.scene.camera_W = v.pad_W - R_WI * Eigen::Vector3d(a * h, b * h, h);
+  v.R_WP = v.scene.q_WC.toRotationMatrix();
+  v.pad_I = R_WI.transpose() * (v.pad_W - v.scene.camera_W);
+  return v;
+}
+
+TrackerBenchResult RunTrackerBench(int views, std::uint64_t seed) {
+  cv::setNumThreads(1);
+  engine::CameraSpec camera;  // scenarios/library/base.yaml
+  camera.fx = camera.fy = 320.0 / std::tan(39.0 * M_PI / 180.0);
+  camera.cx = 319.5;
+  camera.cy = 239.5;
+  engine::PadSpec nested, single;
+  nested.markers = {engine::MarkerSpec{10, 0.8}, engine::MarkerSpec{20, 0.08}};
+  single.markers = {engine::MarkerSpec{10, 0.8}};
+  EglContext context;
+  Renderer renderer(&context, camera, Appearance{}), baseline_renderer(&context, camera, Appearance{});
+  PadTracker tracker(nested, camera), baseline(single, camera);
+  const engine::CameraModel model(camera);
+  TrackerBenchResult result;
+  result.platform = context.platform();
+  std::mt19937_64 rng(seed);
+  for (double h : {12.0, 8.0, 5.0, 3.0, 2.0, 1.5, 1.0, 0.6, 0.3}) {
+    TrackerBenchRow row;
+    row.height = h;
+    std::vector<double> err;
+    double px2 = 0.0, base_px2 = 0.0, depth2 = 0.0;
+    for (int k = 0; k < views; ++k) {
+      PadView v = RandomPadView(h, 0.5, camera, nested, rng);
+      ++row.views;
+      Eigen::Vector2d truth;
+      model.Project(v.pad_W, v.scene.camera_W, v.scene.yaw, &truth);
+      tracker.Reset();
+      const Detection d = tracker.Track(renderer.Render(v.scene));
+      if (d.found) {
+        ++row.fixes;
+        px2 += (d.center_px - truth).squaredNorm() / 2;
+      }
+      if (d.found && d.has_pose) {
+        ++row.poses;
+        err.push_back((d.pad_I - v.pad_I).head<2>().norm());
+        depth2 += std::pow(d.pad_I.z() - v.pad_I.z(), 2);
+      }
+      v.scene.pad = single;
+      baseline.Reset();
+      const Detection b = baseline.Track(baseline_renderer.Render(v.scene));
+      if (b.found) {
+        ++row.baseline_fixes;
+        base_px2 += (b.center_px - truth).squaredNorm() / 2;
+      }
+    }
+    auto rms = [](double sum2, int n) { return n > 0 ? std::sqrt(sum2 / n) : NAN; };
+    double e2 = 0.0;
+    for (double e : err) e2 += e * e;
+    row.rms_m = rms(e2, row.poses);
+    std::sort(err.begin(), err.end());
+    row.p95_m = err.empty() ? NAN : err[static_cast<size_t>(0.95 * (err.size() - 1))];
+    row.rms_px = rms(px2, row.fixes);
+    row.rms_depth = rms(depth2, row.poses);
+    row.baseline_rms_px = rms(base_px2, row.baseline_fixes);
+    result.rows.push_back(row);
+  }
+  return result;
+}
+
+}  // namespace alight::render
