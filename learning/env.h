@@ -59,6 +59,9 @@ class LandingEnv {
 
   /// The hook every later Reset calls on its new episode (empty: none, the oracle camera).
   void SetAttach(EpisodeAttach attach) { attach_ = std::move(attach); }
+  /// Drops what the hook attached to the current episode (call on the owning thread, when no more
+  /// steps follow: the episode's cameras point into it).
+  void ReleaseAttached() { attached_.reset(); }
 
   bool done() const { return done_; }
   const engine::Episode& episode() const { return *episode_; }

@@ -220,6 +220,15 @@ class Trainer {
  public:
   /// `config` validated and the out folder prepared (Train does both).
   Trainer(const TrainConfig& config, const TrainOptions& options);
+  /// Releases what the attach hook made (e.g. renderers) on the threads that own the environments,
+  /// while their EGL contexts are still there.
+  ~Trainer() {
+    try {
+      pool_.ForEach({}, [](int, LandingEnv& env) { env.ReleaseAttached(); });
+    } catch (...) {
+      // Destruction goes on; the contexts take their GL objects with them.
+    }
+  }
 
   /// Continues from the checkpoint (--resume) or starts the actor from --init's policy, if any.
   void SetUp();

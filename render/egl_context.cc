@@ -43,9 +43,14 @@ bool HasExtension(const char* list, const char* name) {
 std::mutex display_mutex;
 std::map<EGLDisplay, int> display_users;
 
-void AcquireDisplay(EGLDisplay dpy) {
+// Initialises the display and counts its user under one lock, so that another thread's last release
+// cannot terminate it between the two. False when eglInitialize fails (nothing counted).
+bool AcquireDisplay(EGLDisplay dpy) {
   std::lock_guard<std::mutex> lock(display_mutex);
+  EGLint major = 0, minor = 0;
+  if (!eglInitialize(dpy, &major, &minor)) return false;
   ++display_users[dpy];
+  return true;
 }
 
 void ReleaseDisplay(EGLDisplay dpy) {
@@ -78,10 +83,8 @@ struct EglContext::Impl {
   // error text (empty on success).
   std::string TryDisplay(EGLDisplay dpy) {
     if (dpy == EGL_NO_DISPLAY) return EglError("eglGetPlatformDisplay");
-    EGLint major = 0, minor = 0;
-    if (!eglInitialize(dpy, &major, &minor)) return EglError("eglInitialize");
+    if (!AcquireDisplay(dpy)) return EglError("eglInitialize");
     display = dpy;
-    AcquireDisplay(dpy);
     display_acquired = true;
     const std::string error = TryContext();
     if (!error.empty()) Release();

@@ -33,10 +33,10 @@ struct TrackerBenchRow {
   int views = 0;
   // The nested pad (scenarios/library/base.yaml) and the single-marker baseline on the same views.
   int fixes = 0, poses = 0, baseline_fixes = 0;
-  double rms_m = 0.0;       ///< [m] horizontal pad-centre error of the poses
-  double p95_m = 0.0;       ///< [m]
-  double rms_px = 0.0;      ///< [px] pad-centre pixel error of the fixes
-  double rms_depth = 0.0;   ///< [m]
+  double rms_m = 0.0;      ///< [m] horizontal pad-centre error of the poses
+  double p95_m = 0.0;      ///< [m]
+  double rms_px = 0.0;     ///< [px] pad-centre pixel error of the fixes
+  double rms_depth = 0.0;  ///< [m]
   double baseline_rms_px = 0.0;
 };
 
