@@ -10,28 +10,14 @@
 #include "engine/camera.h"
 #include "render/rendered_source.h"
 #include "render/tracker_bench.h"
+#include "tests/render/render_fixtures.h"
 
 using namespace alight;
 
 namespace {
 
-engine::CameraSpec Camera(bool distortion) {
-  engine::CameraSpec c;  // scenarios/library/base.yaml: 640x480, 78 deg
-  c.fx = c.fy = 320.0 / std::tan(39.0 * M_PI / 180.0);
-  c.cx = 319.5;
-  c.cy = 239.5;
-  if (distortion) c.distortion = {-0.12, 0.03, 0.0005, -0.0005, 0.0};
-  return c;
-}
-
-render::EglContext& Context() {
-  static render::EglContext* context = [] {
-    unsetenv("DISPLAY");
-    cv::setNumThreads(1);
-    return new render::EglContext();
-  }();
-  return *context;
-}
+using testing::Context;
+using testing::ShippedCamera;
 
 engine::PadSpec NestedPad() {  // scenarios/library/base.yaml
   engine::PadSpec p;
@@ -45,7 +31,7 @@ engine::PadSpec NestedPad() {  // scenarios/library/base.yaml
 TEST_CASE("the tracker's pad pose matches the truth from 12 m to 0.3 m, and refuses rather than guesses",
           "[render][pose]") {
   for (bool distortion : {false, true}) {
-    const engine::CameraSpec camera = Camera(distortion);
+    const engine::CameraSpec camera = ShippedCamera(distortion);
     const engine::CameraModel model(camera);
     render::Renderer renderer(&Context(), camera, render::Appearance{});
     render::PadTracker tracker(NestedPad(), camera);
@@ -99,7 +85,7 @@ TEST_CASE("the tracker's pad pose matches the truth from 12 m to 0.3 m, and refu
 }
 
 TEST_CASE("the oracle's visibility rule agrees with what the tracker reads on the same frames", "[render][pose]") {
-  const engine::CameraSpec camera = Camera(false);
+  const engine::CameraSpec camera = ShippedCamera(false);
   const engine::CameraModel model(camera);
   render::Renderer renderer(&Context(), camera, render::Appearance{});
   render::PadTracker tracker(NestedPad(), camera);

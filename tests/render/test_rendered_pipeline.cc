@@ -11,28 +11,14 @@
 #include "engine/camera.h"
 #include "engine/episode.h"
 #include "render/rendered_source.h"
+#include "tests/render/render_fixtures.h"
 
 using namespace alight;
 
 namespace {
 
-engine::CameraSpec ShippedCamera(bool distortion) {
-  engine::CameraSpec c;  // scenarios/library/base.yaml: 640x480, 78 deg
-  c.fx = c.fy = 320.0 / std::tan(39.0 * M_PI / 180.0);
-  c.cx = 319.5;
-  c.cy = 239.5;
-  if (distortion) c.distortion = {-0.12, 0.03, 0.0005, -0.0005, 0.0};
-  return c;
-}
-
-render::EglContext& Context() {
-  static render::EglContext* context = [] {
-    unsetenv("DISPLAY");
-    cv::setNumThreads(1);
-    return new render::EglContext();
-  }();
-  return *context;
-}
+using testing::Context;
+using testing::ShippedCamera;
 
 render::RenderScene PadScene(const Eigen::Vector3d& camera, double yaw) {
   render::RenderScene s;
