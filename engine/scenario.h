@@ -99,7 +99,7 @@ struct SensorSpec {
 
 /// Which observation vector the task's pilot sees: the paper's (eq. 9), `extended` for moving decks
 /// (adds the pad's image-plane rate and the previous action), or `estimated` (the extended vector with
-/// the pad estimator's deck velocity in place of the image-plane rate); docs/training.md.
+/// the pad filter's relative velocity of the deck in place of the image-plane rate); docs/training.md.
 enum class TaskObservation { kPaper, kExtended, kEstimated };
 inline constexpr auto kTaskObservationNames =
     std::to_array<common::EnumName<TaskObservation>>({{TaskObservation::kPaper, "paper"},

@@ -1,10 +1,10 @@
 # alight::guidance: classical guidance between the engine and the learner: the pilot interface and
-# the pilot loop, the simple pilots (hold, follow, script), the pad estimator, the terminal guidance
+# the pilot loop, the simple pilots (hold, follow, script), the pad filter, the terminal guidance
 # below the blind height and the baselines (the PID visual-servoing law, the true-state cheater).
 add_library(alight_guidance
   pilot.cc
   pilot_loop.cc
-  pad_estimator.cc
+  pad_filter.cc
   handoff.cc
   baselines.cc)
 add_library(alight::guidance ALIAS alight_guidance)

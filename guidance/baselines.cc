@@ -31,10 +31,10 @@ engine::PilotAction PidGuidancePilot::Act(const engine::Observation& o) {
   const double dt = last_t_ < 0 ? 0.0 : o.t - last_t_;
   last_t_ = o.t;
   if (handoff_.Engaged(o)) return handoff_.Act(o);
-  const PadEstimator& pad_ = handoff_.pad();
+  const PadFilter& pad_ = handoff_.pad();
   Eigen::Vector2d a = g_.kd * pad_.RelativeVelocity();
   if (pad_.HasFix()) {
-    // The pad now: the last fix carried forward by the relative velocity over its age.
+    // The pad now: the filter's estimate at this step (its fixes are a latency old).
     const Eigen::Vector2d rel_now = pad_.RelativePosition();
     integral_ += g_.ki * rel_now * dt;
     const double lim = g_.i_limit;

@@ -20,10 +20,11 @@ struct PidGuidanceGains {
   double i_limit = 2.0;  ///< [m/s^2] bound of the integral term
 };
 
-/// Visual servoing on (dX_I, dY_I): pixels become metres through the rangefinder height and the
-/// camera's focal lengths (the gain schedule by altitude: K_px(h) = K * h / f), the frame's age is
-/// compensated by prediction, the carrier's velocity is estimated from the image motion plus the
-/// UAV's own velocity, and a PID law gives the desired acceleration, hence roll and pitch.
+/// Visual servoing on (dX_I, dY_I) through the pad filter (guidance/pad_filter.h): pixels become
+/// metres through the rangefinder height and the camera's focal lengths (the gain schedule by altitude:
+/// K_px(h) = K * h / f), the frame's age is compensated by the filter's prediction, the carrier's
+/// velocity is the filter's, and a PID law on its relative position and velocity gives the desired
+/// acceleration, hence roll and pitch.
 class PidGuidancePilot : public guidance::Pilot {
  public:
   PidGuidancePilot(const engine::Scenario& scenario, PidGuidanceGains gains = {});
@@ -33,7 +34,7 @@ class PidGuidancePilot : public guidance::Pilot {
  private:
   PidGuidanceGains g_;
   double max_tilt_;
-  BlindHandoff handoff_;  // below the blind height, as for every camera pilot; its pad estimate above
+  BlindHandoff handoff_;  // below the blind height, as for every camera pilot; its pad filter above
   double last_t_ = -1.0;
   Eigen::Vector2d integral_ = Eigen::Vector2d::Zero();
 };

@@ -12,8 +12,7 @@ BlindHandoff::BlindHandoff(const engine::Scenario& s, HandoffGains gains)
     : blind_height_(s.episode_spec.blind_height),
       max_tilt_(s.episode_spec.max_tilt_deg * std::numbers::pi / 180.0),
       g_(gains),
-      // Dead reckoning carries the last fix over the whole blind descent.
-      pad_(s, gains.carrier_tau, gains.min_height, /*horizon=*/s.episode_spec.time_limit) {}
+      pad_(s, gains.filter) {}
 
 bool BlindHandoff::Engaged(const engine::Observation& o) {
   pad_.Update(o);

@@ -1,7 +1,7 @@
 // The hand-off below the blind height (the paper cut its AI pilot at 1.5 m): from there to touchdown
-// the pilot's place is taken by terminal guidance on the pad estimate (learning/pad_estimator.h):
-// a PD law on the pad's relative position (the camera's fixes while it still sees the pad, dead
-// reckoning once it does not) and on the deck's relative velocity, with the average tilt of the last
+// the pilot's place is taken by terminal guidance on the pad filter (guidance/pad_filter.h): a PD
+// law on the pad's relative position (corrected by the camera's fixes while it still sees the pad,
+// predicted once it does not) and on the deck's relative velocity, with the average tilt of the last
 // second before the hand-off as its feed-forward (the trim that held that speed against drag and
 // wind). Used by the training environment, by PolicyPilot and by the PID baseline alike, so that
 // every camera pilot is compared on the same final metre (docs/training.md).
@@ -13,7 +13,7 @@
 #include <Eigen/Core>
 
 #include "engine/scenario.h"
-#include "guidance/pad_estimator.h"
+#include "guidance/pad_filter.h"
 #include "guidance/pilot.h"
 
 namespace alight::guidance {
@@ -22,10 +22,11 @@ struct HandoffGains {
   // Stiffer than the PID's approach gains: the last metre takes about two seconds. Measured on 100
   // truck_moderate_turbulence episodes with policies/truck.yaml (docs/design.md): kp 1, kd 1.5 gave
   // 61 % success; 2, 2.5 90 %; 3, 3.5 94 %; 3, 4.5 95 %; 4, 5 93 %; 5, 5 89 % (more tilt at contact).
-  double kp = 3.0;           ///< [1/s^2] relative position -> desired acceleration
-  double kd = 4.5;           ///< [1/s] relative velocity -> desired acceleration
-  double carrier_tau = 0.8;  ///< [s] time constant of the deck-velocity estimate
-  double min_height = 0.3;   ///< [m] the height used for pixel scaling never drops below this
+  // Those were measured on the low-passed estimate that preceded the pad filter; with the filter the
+  // same gains landed 99 % there (docs/pilots.md).
+  double kp = 3.0;         ///< [1/s^2] relative position -> desired acceleration
+  double kd = 4.5;         ///< [1/s] relative velocity -> desired acceleration
+  PadFilterParams filter;  ///< the pad filter's (its min_height is the pixel scaling's floor)
 };
 
 class BlindHandoff {
@@ -37,13 +38,13 @@ class BlindHandoff {
   bool Engaged(const engine::Observation& o);
   /// The terminal guidance's command.
   engine::PilotAction Act(const engine::Observation& o) const;
-  const PadEstimator& pad() const { return pad_; }
+  const PadFilter& pad() const { return pad_; }
 
  private:
   static constexpr double kAverage = 1.0;  // [s] time constant of the tilt average
   double blind_height_, max_tilt_;
   HandoffGains g_;
-  PadEstimator pad_;
+  PadFilter pad_;
   bool engaged_ = false;
   double last_t_ = -1.0;
   Eigen::Vector2d trim_ = Eigen::Vector2d::Zero();  // [m/s^2] feed-forward

@@ -65,7 +65,7 @@ std::string BasePilotName(BasePilot base) { return std::string(common::NameOf(kB
 
 PolicyInput::PolicyInput(ObservationKind resolved, const BaseSpec& base, const engine::Scenario& scenario)
     : kind_(resolved), task_(scenario.episode_spec) {
-  if (kind_ == ObservationKind::kEstimated) pad_ = std::make_unique<guidance::PadEstimator>(scenario);
+  if (kind_ == ObservationKind::kEstimated) pad_ = std::make_unique<guidance::PadFilter>(scenario);
   if (base.pilot == BasePilot::kPid) {
     pid_ = std::make_unique<guidance::PidGuidancePilot>(scenario);
     scale_ = base.residual_scale;

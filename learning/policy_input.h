@@ -11,7 +11,7 @@
 
 #include "common/enum_names.h"
 #include "engine/scenario.h"
-#include "guidance/pad_estimator.h"
+#include "guidance/pad_filter.h"
 #include "guidance/pilot.h"
 
 namespace alight::learning {
@@ -58,9 +58,9 @@ struct BaseSpec {
 /// The actor's input size: the observation's, plus the base pilot's command (2) when there is one.
 int PolicyInputs(ObservationKind resolved, BasePilot base);
 
-/// What the actor sees and how its output becomes the command, kept per episode (the pad estimate
+/// What the actor sees and how its output becomes the command, kept per episode (the pad filter
 /// and the PID have state): the observation vector of its kind (`estimated`: eq. 9, then the pad
-/// estimate's relative velocity of the deck in heading axes over kRelativeVelocityScale (2 m/s), clipped
+/// filter's relative velocity of the deck in heading axes over kRelativeVelocityScale (2 m/s), clipped
 /// to [-1, 1], then the previous action), with the base pilot's command appended when there is one
 /// (the PID's integral and deck-velocity estimate are state the observation does not hold, and its
 /// command carries them). Used by the training environment and PolicyPilot alike.
@@ -78,7 +78,7 @@ class PolicyInput {
   ObservationKind kind_;
   engine::EpisodeSpec task_;                             // the normalisation scales of eq. 9
   static constexpr double kRelativeVelocityScale = 2.0;  // [m/s]: a matched deck moves within this
-  std::unique_ptr<guidance::PadEstimator> pad_;
+  std::unique_ptr<guidance::PadFilter> pad_;
   std::unique_ptr<guidance::Pilot> pid_;
   double scale_ = 1.0;
   Eigen::Vector2d base_ = Eigen::Vector2d::Zero();

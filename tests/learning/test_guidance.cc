@@ -1,4 +1,4 @@
-// The camera pilots' shared parts: the pad estimate against the truth, the terminal guidance on a
+// The camera pilots' shared parts: the pad filter against the truth, the terminal guidance on a
 // moving truck, residual policies over the PID baseline, the actor's burn-in, and the evaluator's
 // per-limit touchdown counts.
 #include <catch2/catch.hpp>
@@ -7,7 +7,7 @@
 #include <filesystem>
 
 #include "guidance/baselines.h"
-#include "guidance/pad_estimator.h"
+#include "guidance/pad_filter.h"
 #include "learning/agent.h"
 #include "learning/env.h"
 #include "learning/evaluator.h"
@@ -46,33 +46,35 @@ const engine::UavOutcome& FlyCheater(LandingEnv* env, const std::string& file, s
 
 }  // namespace
 
-TEST_CASE("The pad estimate follows the truth on a moving truck in turbulence", "[learning][guidance]") {
+TEST_CASE("The pad filter follows the truth on a moving truck in turbulence", "[learning][guidance]") {
   const std::string file = "truck_moderate_turbulence.yaml";
   LandingEnv env({Library(file)}, ObservationKind::kScenario);
-  PadEstimator pad(scenarios::LoadScenario(Library(file), 3, 1));
+  PadFilter pad(scenarios::LoadScenario(Library(file), 3, 1));
   double pos_sq = 0.0, vel_sq = 0.0;
   int n = 0;
   FlyCheater(&env, file, 3, 1, [&](const engine::Observation& o) {
     pad.Update(o);
-    if (o.t < 2.0 || !pad.HasFix()) return;  // the deck-velocity filter settles in about a second
+    if (o.t < 2.0 || !pad.HasFix()) return;  // the deck-velocity estimate settles in about a second
     const double yaw = o.euler[2];
     pos_sq += (pad.RelativePosition() - ToHeading(o.pad_W - o.p_W, yaw)).squaredNorm();
     vel_sq += (pad.RelativeVelocity() - ToHeading(o.pad_v_W - o.v_W, yaw)).squaredNorm();
     ++n;
   });
   REQUIRE(n > 100);
-  // Measured: about 2 cm and 4 cm/s (0.5 px noise, 50 ms latency, 5 m/s deck, 0.02 m/s velocity noise).
-  CHECK(std::sqrt(pos_sq / n) < 0.1);
-  CHECK(std::sqrt(vel_sq / n) < 0.15);
+  // Measured: 0.9 cm and 5.6 cm/s (0.5 px noise, 50 ms latency, 5 m/s deck, 0.02 m/s velocity noise),
+  // no fix gated out. (The low-passed estimate this filter replaced was noted at about 2 cm and 4 cm/s.)
+  CHECK(std::sqrt(pos_sq / n) < 0.03);
+  CHECK(std::sqrt(vel_sq / n) < 0.1);
+  CHECK(pad.FixesRejected() == 0);
 }
 
-TEST_CASE("The estimated observation carries the pad estimate's relative velocity", "[learning][guidance]") {
+TEST_CASE("The estimated observation carries the pad filter's relative velocity", "[learning][guidance]") {
   const std::string file = "truck_moderate_turbulence.yaml";
   const engine::Scenario s = scenarios::LoadScenario(Library(file), 3, 1);
   LandingEnv env({Library(file)}, ObservationKind::kEstimated);
   CHECK(env.observation_size() == 13);
   PolicyInput input(ObservationKind::kEstimated, {}, s);
-  PadEstimator pad(s);
+  PadFilter pad(s);
   int checked = 0;
   FlyCheater(&env, file, 3, 1, [&](const engine::Observation& o) {
     const Eigen::VectorXf x = input.Observe(o);
