@@ -11,6 +11,7 @@ add_executable(alight
   export.cc
   plot.cc
   bench_train.cc
+  bench_vision.cc
   eval.cc
   rendered_cameras.cc
   tracker.cc

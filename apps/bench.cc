@@ -135,9 +135,22 @@ int RunBench(int argc, char** argv) {
   bool json = false;
   double seconds = 0.4;
   int repeats = 3;
-  app.add_option("benchmark", which, "physics, render, tracker, train or calibrate")
+  app.add_option("benchmark", which, "physics, render, tracker, train, calibrate or vision")
       ->required()
-      ->check(CLI::IsMember({"physics", "render", "tracker", "train", "calibrate"}));
+      ->check(CLI::IsMember({"physics", "render", "tracker", "train", "calibrate", "vision"}));
+  VisionBenchArgs vision;
+  app.add_option("scenarios", vision.scenarios, "vision: scenario files (default: scenarios/library/truck_gusts.yaml)");
+  app.add_option("--pilot", vision.pilots,
+                 "vision: a camera pilot (repeatable; default: policies/randomized.yaml, pid)");
+  app.add_option("--episodes", vision.episodes, "vision: episodes per scenario and pilot")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000000));
+  app.add_option("--threads", vision.threads, "vision: threads")->capture_default_str()->check(CLI::Range(1, 256));
+  app.add_option("--processing-latency", vision.processing,
+                 "vision: [s] render+track time added to the rendered camera's latency (as alight eval)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 2.0));
+  app.add_option("--report", vision.report, "vision: JSON report, rewritten after every row");
   int views = 40;
   app.add_option("--views", views, "tracker: random views per height")
       ->capture_default_str()
@@ -163,6 +176,12 @@ int RunBench(int argc, char** argv) {
       ->capture_default_str()
       ->check(CLI::Range(1, 100000));
   if (int rc = ParseArgs(app, argc, argv); rc >= 0) return rc;
+  if (which != "vision" && !vision.scenarios.empty())
+    throw common::InputError("bench " + which + ": takes no scenario files (only bench vision does)");
+  if (which == "vision") {
+    vision.json = json;
+    return RunVisionBench(vision);
+  }
   if (which == "calibrate") return RunCalibrateBench(json, data_dir);
   if (which == "train") return RunTrainBenchCommand(json, task, train_out, eval_episodes);
 

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 namespace alight::apps {
 
@@ -24,6 +25,17 @@ int RunTracker(int argc, char** argv);
 int RunCalibrateBench(bool json, const std::string& data_dir);
 /// `bench train` (bench_train.cc).
 int RunTrainBenchCommand(bool json, const std::string& task, const std::string& out_dir, int eval_episodes);
+
+/// `bench vision` (bench_vision.cc): each pilot through the oracle and the rendered camera.
+struct VisionBenchArgs {
+  std::vector<std::string> scenarios;  ///< default: the demo's truck_gusts
+  std::vector<std::string> pilots;     ///< default: policies/randomized.yaml and pid
+  int episodes = 200, threads = 2;
+  double processing = 0.01;  ///< [s] the rendered run's fixed processing latency
+  std::string report;        ///< JSON rewritten after every row (atomically), if set
+  bool json = false;
+};
+int RunVisionBench(const VisionBenchArgs& args);
 
 /// Exit codes shared by every subcommand.
 inline constexpr int kExitOk = 0;

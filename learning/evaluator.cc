@@ -2,12 +2,14 @@
 #include "learning/evaluator.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
 #include <map>
 #include <sstream>
+#include <stdexcept>
 #include <thread>
 
 #include "engine/episode.h"
@@ -24,12 +26,13 @@ std::vector<TrialResult> Evaluate(const std::string& path, const PilotFactory& f
   std::vector<std::vector<TrialResult>> per_episode(n);
   const int threads = std::clamp(o.threads, 1, std::max(1, n));
   std::vector<std::exception_ptr> errors(threads);
+  std::atomic<int> next{0};
   auto work = [&](int t) {
     try {
       const scenarios::ScenarioSpec spec = t == 0 ? probe : scenarios::LoadScenarioSpec(path);
-      const int begin = static_cast<int>(static_cast<long long>(n) * t / threads);
-      const int end = static_cast<int>(static_cast<long long>(n) * (t + 1) / threads);
-      for (int k = begin; k < end; ++k) {
+      // Episodes are handed out one at a time (their lengths differ several-fold); each episode's
+      // result depends on its index only, so the split does not change the report.
+      for (int k = next.fetch_add(1); k < n; k = next.fetch_add(1)) {
         const std::uint64_t episode = o.first_episode + static_cast<std::uint64_t>(k);
         const engine::Scenario s = scenarios::ParseScenario(scenarios::Sample(spec, seed, episode));
         engine::Episode ep(s);
@@ -76,6 +79,7 @@ std::vector<TrialResult> Evaluate(const std::string& path, const PilotFactory& f
       }
     } catch (...) {
       errors[t] = std::current_exception();
+      next.store(n);  // the others stop after their current episode
     }
   };
   std::vector<std::thread> pool;
@@ -96,6 +100,32 @@ Interval Wilson(int k, int n) {
   const double centre = (p + z2 / (2 * n)) / (1 + z2 / n);
   const double half = z * std::sqrt(p * (1 - p) / n + z2 / (4.0 * n * n)) / (1 + z2 / n);
   return {p, std::max(0.0, centre - half), std::min(1.0, centre + half)};
+}
+
+PairedSuccess CompareSuccess(const std::vector<TrialResult>& first, const std::vector<TrialResult>& second) {
+  std::map<std::pair<std::uint64_t, int>, bool> by_trial;
+  for (const auto& r : first) by_trial[{r.episode, r.uav}] = r.success;
+  if (by_trial.size() != first.size() || second.size() != first.size())
+    throw std::invalid_argument("CompareSuccess: the runs must hold the same trials, each once");
+  PairedSuccess p;
+  for (const auto& r : second) {
+    const auto it = by_trial.find({r.episode, r.uav});
+    if (it == by_trial.end())
+      throw std::invalid_argument("CompareSuccess: episode " + std::to_string(r.episode) + " uav " +
+                                  std::to_string(r.uav) + " is in one run only");
+    p.both += it->second && r.success;
+    p.first_only += it->second && !r.success;
+    p.second_only += !it->second && r.success;
+  }
+  const int n = p.pairs = static_cast<int>(first.size());
+  p.first = Wilson(p.both + p.first_only, n);
+  p.second = Wilson(p.both + p.second_only, n);
+  if (n == 0) return p;
+  const double mean = static_cast<double>(p.second_only - p.first_only) / n;
+  const double square = static_cast<double>(p.second_only + p.first_only) / n;  // mean of d^2
+  const double half = n > 1 ? 1.959963984540054 * std::sqrt(std::max(0.0, square - mean * mean) / (n - 1)) : 0.0;
+  p.difference = {mean, mean - half, mean + half};
+  return p;
 }
 
 std::string DelayBin(double delay) {

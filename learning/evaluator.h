@@ -92,6 +92,19 @@ EvalSummary Summarise(const std::vector<TrialResult>& trials);
 /// Wilson score interval for k successes in n trials at 95 %.
 Interval Wilson(int k, int n);
 
+/// Two runs of one pilot on the same episodes (e.g. the oracle camera against the rendered one),
+/// trial by trial: how often each succeeded where the other did not, and the success difference.
+struct PairedSuccess {
+  int pairs = 0, both = 0, first_only = 0, second_only = 0;
+  Interval first, second;  ///< each run's success rate (Wilson)
+  /// second minus first success rate, with a 95 % normal-approximation interval of the mean of the
+  /// per-trial differences (in {-1, 0, 1}: the pairing removes the episodes' own spread).
+  Interval difference;
+};
+
+/// Pairs the trials by (episode, uav). Throws std::invalid_argument when the runs' trials differ.
+PairedSuccess CompareSuccess(const std::vector<TrialResult>& first, const std::vector<TrialResult>& second);
+
 /// One scenario's results for several pilots, for the report.
 struct ScenarioEval {
   std::string scenario_path, scenario_name;

@@ -45,6 +45,7 @@ RenderedSource::RenderedSource(EglContext* context, const engine::Scenario& scen
 
 engine::FrameResult RenderedSource::Process(const engine::FrameRequest& request) {
   const auto start = std::chrono::steady_clock::now();
+  image_.release();  // so that the renderer draws into its own buffer again (no allocation per frame)
   image_ = renderer_.Render(SceneFor(request, carrier_));
   detection_ = tracker_.Track(image_);
   last_time_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

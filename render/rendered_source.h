@@ -23,6 +23,7 @@ class RenderedSource : public engine::FrameSource {
   engine::FrameResult Process(const engine::FrameRequest& request) override;
 
   long long frames() const { return frames_; }
+  /// The last frame; the next Process draws over it (clone it to keep it).
   const cv::Mat& last_image() const { return image_; }
   const Detection& last_detection() const { return detection_; }
   const engine::FrameRequest& last_request() const { return request_; }

@@ -697,18 +697,6 @@ struct Renderer::Impl {
     const Eigen::Vector2f tex_origin(float(std::fmod(s.camera_W.x(), kGroundTile)),
                                      float(std::fmod(s.camera_W.y(), kGroundTile)));
 
-    // Ground (z = 0), centred under the camera.
-    UseProgram(ground, view_proj, glare_px, tex_origin);
-    glBindTexture(GL_TEXTURE_2D, ground_tex);
-    {
-      Eigen::Affine3d m = Eigen::Affine3d::Identity();
-      m.translate(Eigen::Vector3d(0, 0, -s.camera_W.z()));
-      m.scale(Eigen::Vector3d(kGroundHalfSize, kGroundHalfSize, 1.0));
-      SetModel(ground, m, Eigen::Matrix3d::Identity());
-      glUniform1f(ground.u_lod, float(MipLevel(s.camera_W.z(), kGroundTile / kGroundTexSize)));
-      glDrawArrays(GL_TRIANGLES, meshes.ground_first, meshes.ground_count);
-    }
-
     UseProgram(solid, view_proj, glare_px, tex_origin);
     // The carrier, in the deck frame C (origin: deck top centre).
     const Eigen::Vector3d deck_rel = s.deck_W - s.camera_W;
@@ -740,6 +728,20 @@ struct Renderer::Impl {
         DrawBox(deck_rel, R_WC, {0, 0, -t / 2}, {L, B, t}, {0.55f, 0.50f, 0.42f});
         break;
       }
+    }
+
+    // Ground (z = 0), centred under the camera: after the carrier, so that the depth test drops the
+    // ground hidden under it before shading (llvmpipe tests depth first; near touchdown the deck fills
+    // the view).
+    UseProgram(ground, view_proj, glare_px, tex_origin);
+    glBindTexture(GL_TEXTURE_2D, ground_tex);
+    {
+      Eigen::Affine3d m = Eigen::Affine3d::Identity();
+      m.translate(Eigen::Vector3d(0, 0, -s.camera_W.z()));
+      m.scale(Eigen::Vector3d(kGroundHalfSize, kGroundHalfSize, 1.0));
+      SetModel(ground, m, Eigen::Matrix3d::Identity());
+      glUniform1f(ground.u_lod, float(MipLevel(s.camera_W.z(), kGroundTile / kGroundTexSize)));
+      glDrawArrays(GL_TRIANGLES, meshes.ground_first, meshes.ground_count);
     }
 
     // The pad on the deck top, pulled toward the camera in depth so it never fights the deck, its

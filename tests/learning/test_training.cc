@@ -239,6 +239,37 @@ TEST_CASE("Wilson intervals and summaries", "[learning][eval]") {
   CHECK(s.touchdown_error_p95 == Approx(0.385));
 }
 
+TEST_CASE("Paired success: two runs on the same episodes, trial by trial", "[learning][eval]") {
+  // 10 trials: 6 succeed in both, 1 in the first only, 3 in the second only, 0 in neither.
+  std::vector<TrialResult> first(10), second(10);
+  for (int i = 0; i < 10; ++i) {
+    first[i].episode = second[9 - i].episode = static_cast<std::uint64_t>(i);  // any order
+    first[i].success = i < 7;
+    second[9 - i].success = i < 6 || i >= 7;
+  }
+  const PairedSuccess p = CompareSuccess(first, second);
+  CHECK(p.pairs == 10);
+  CHECK(p.both == 6);
+  CHECK(p.first_only == 1);
+  CHECK(p.second_only == 3);
+  CHECK(p.first.value == Approx(0.7));
+  CHECK(p.second.value == Approx(0.9));
+  CHECK(p.difference.value == Approx(0.2));
+  // d = +1 three times, -1 once, 0 six times: sample variance (4 - 10 * 0.04) / 9 = 0.4, so the half
+  // width is 1.96 * sqrt(0.4 / 10).
+  CHECK(p.difference.hi - p.difference.value == Approx(1.959964 * std::sqrt(0.04)).epsilon(1e-6));
+  // Identical runs: no difference, and no spread.
+  const PairedSuccess same = CompareSuccess(first, first);
+  CHECK(same.difference.value == 0.0);
+  CHECK(same.difference.lo == 0.0);
+  CHECK(same.difference.hi == 0.0);
+  second.pop_back();
+  CHECK_THROWS_AS(CompareSuccess(first, second), std::invalid_argument);
+  second.push_back(first[0]);
+  second.back().episode = 99;
+  CHECK_THROWS_WITH(CompareSuccess(first, second), Catch::Contains("episode 99"));
+}
+
 TEST_CASE("Evaluation flies the same episodes for any thread count - the PID baseline lands", "[learning][eval]") {
   const PilotFactory pid = [](const engine::Scenario& s, int) { return std::make_unique<PidGuidancePilot>(s); };
   EvalOptions o;

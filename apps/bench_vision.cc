@@ -1,0 +1,153 @@
+// alight bench vision: every camera pilot on the same episodes through the oracle camera (the
+// baseline) and through the renderer and tracker, trial by trial; the success gap and the rendered
+// run's cost against the oracle's, measured in the same run (docs/benchmarks.md, docs/eval.md).
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "apps/commands.h"
+#include "apps/pilots.h"
+#include "apps/rendered_cameras.h"
+#include "apps/revision.h"
+#include "common/atomic_file.h"
+#include "learning/evaluator.h"
+#include "render/egl_context.h"
+#include "scenarios/scenario_file.h"
+#include "scenarios/scenario_spec.h"
+
+namespace alight::apps {
+namespace {
+
+constexpr double kTargetGapPoints = 3.0;        // [percentage points] rendered within this of the oracle
+constexpr double kTargetMinutesPer200 = 10.0;   // [min] 200 rendered episodes, per scenario and pilot
+constexpr int kTargetEpisodes = 200;
+
+struct Row {
+  std::string scenario, pilot;
+  int episodes = 0;
+  learning::PairedSuccess paired;
+  double oracle_s = 0.0, rendered_s = 0.0;  // [s] wall time of each run
+};
+
+double Seconds(std::chrono::steady_clock::time_point since) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+}
+
+std::string GlRenderer(const std::string& info) {
+  const std::string key = "GL_RENDERER: ";
+  const size_t at = info.find(key);
+  if (at == std::string::npos) return "?";
+  const size_t end = info.find('\n', at);
+  return info.substr(at + key.size(), end == std::string::npos ? std::string::npos : end - at - key.size());
+}
+
+bool GapMet(const Row& r) { return std::abs(100.0 * r.paired.difference.value) <= kTargetGapPoints; }
+
+double MinutesPer200(const Row& r) { return r.rendered_s / r.episodes * kTargetEpisodes / 60.0; }
+
+void PrintRow(const Row& r) {
+  const auto& p = r.paired;
+  std::printf("%-26s %-22s %6.1f %% %6.1f %% %+6.1f [%+5.1f, %+5.1f]  %4d / %-4d %8.3f %9.3f %7.1fx %7.1f min  %s\n",
+              r.scenario.c_str(), r.pilot.c_str(), 100 * p.first.value, 100 * p.second.value,
+              100 * p.difference.value, 100 * p.difference.lo, 100 * p.difference.hi, p.first_only, p.second_only,
+              r.oracle_s / r.episodes, r.rendered_s / r.episodes, r.rendered_s / std::max(1e-9, r.oracle_s),
+              MinutesPer200(r), GapMet(r) ? "met" : "NOT met");
+  std::fflush(stdout);
+}
+
+std::string Json(const std::vector<Row>& rows, const std::string& platform, int threads) {
+  std::string out = "{\n  \"benchmark\": \"vision\",\n  \"revision\": \"" + SourceRevision() + "\",\n  \"platform\": \"" +
+                    platform + "\",\n  \"threads\": " + std::to_string(threads) + ",\n  \"rows\": [\n";
+  char buf[640];
+  for (size_t i = 0; i < rows.size(); ++i) {
+    const Row& r = rows[i];
+    const auto& p = r.paired;
+    std::snprintf(buf, sizeof buf,
+                  "    {\"scenario\": \"%s\", \"pilot\": \"%s\", \"trials\": %d, \"oracle_success\": %.4f, "
+                  "\"rendered_success\": %.4f, \"gap\": %.4f, \"gap_lo\": %.4f, \"gap_hi\": %.4f, "
+                  "\"oracle_only\": %d, \"rendered_only\": %d, \"oracle_s\": %.3f, \"rendered_s\": %.3f, "
+                  "\"gap_met\": %s}%s\n",
+                  r.scenario.c_str(), r.pilot.c_str(), p.pairs, p.first.value, p.second.value, p.difference.value,
+                  p.difference.lo, p.difference.hi, p.first_only, p.second_only, r.oracle_s, r.rendered_s,
+                  GapMet(r) ? "true" : "false", i + 1 < rows.size() ? "," : "");
+    out += buf;
+  }
+  return out + "  ]\n}\n";
+}
+
+}  // namespace
+
+int RunVisionBench(const VisionBenchArgs& a) {
+  const std::string source = ALIGHT_SOURCE_DIR;
+  std::vector<std::string> scenarios = a.scenarios, pilots = a.pilots;
+  if (scenarios.empty()) scenarios = {source + "/scenarios/library/truck_gusts.yaml"};
+  if (pilots.empty()) pilots = {source + "/policies/randomized.yaml", "pid"};
+  std::vector<learning::PilotFactory> factories;
+  for (const auto& p : pilots) factories.push_back(MakePilotFactory(p));
+  for (const auto& path : scenarios)  // every file checked before anything flies
+    scenarios::ParseScenario(scenarios::Sample(scenarios::LoadScenarioSpec(path), 0, 0));
+
+  std::string platform;
+  {
+    render::EglContext probe;
+    platform = probe.platform() + ", " + GlRenderer(probe.Info());
+  }
+  learning::EvalOptions oracle;
+  oracle.episodes = a.episodes;
+  oracle.threads = a.threads;
+  learning::EvalOptions rendered = oracle;
+  rendered.attach = RenderedCameras(a.processing);
+  rendered.processing_delay = a.processing;
+
+  if (!a.json) {
+    std::printf(
+        "vision parity on EGL %s: %d episodes per scenario, %d threads, processing latency %.3f s; baseline: the "
+        "oracle camera on the same episodes\n",
+        platform.c_str(), a.episodes, a.threads, a.processing);
+    std::printf("%-26s %-22s %8s %8s %-23s %-11s %8s %9s %8s %11s  target\n", "scenario", "pilot", "oracle",
+                "rendered", "gap [pp] (95 % CI)", "o-only/r-only", "oracle", "rendered", "x oracle", "200 rendered");
+    std::printf("%-26s %-22s %8s %8s %-23s %-11s %8s %9s %8s %11s  within %.0f pp\n", "", "", "", "", "", "",
+                "[s/ep]", "[s/ep]", "", "", kTargetGapPoints);
+  }
+  std::vector<Row> rows;
+  for (const auto& path : scenarios) {
+    for (size_t i = 0; i < pilots.size(); ++i) {
+      Row r;
+      r.scenario = std::filesystem::path(path).stem().string();
+      r.pilot = PilotDisplayName(pilots[i]);
+      r.episodes = a.episodes;
+      auto start = std::chrono::steady_clock::now();
+      const auto by_oracle = learning::Evaluate(path, factories[i], oracle);
+      r.oracle_s = Seconds(start);
+      start = std::chrono::steady_clock::now();
+      const auto by_render = learning::Evaluate(path, factories[i], rendered);
+      r.rendered_s = Seconds(start);
+      r.paired = learning::CompareSuccess(by_oracle, by_render);
+      if (!a.json) PrintRow(r);
+      rows.push_back(r);
+      if (!a.report.empty()) common::WriteFileAtomic(a.report, Json(rows, platform, a.threads));
+    }
+  }
+  if (a.json) {
+    std::printf("%s", Json(rows, platform, a.threads).c_str());
+    return kExitOk;
+  }
+  int gap_met = 0;
+  double worst_minutes = 0.0;
+  for (const Row& r : rows) {
+    gap_met += GapMet(r);
+    worst_minutes = std::max(worst_minutes, MinutesPer200(r));
+  }
+  std::printf("target: rendered success within %.0f points of the oracle's: %d of %zu rows (%s)\n", kTargetGapPoints,
+              gap_met, rows.size(), gap_met == static_cast<int>(rows.size()) ? "met" : "NOT met");
+  std::printf("target: %d rendered episodes in under %.0f min per scenario and pilot on %d threads: at most %.1f min "
+              "(%s)\n",
+              kTargetEpisodes, kTargetMinutesPer200, a.threads, worst_minutes,
+              worst_minutes < kTargetMinutesPer200 ? "met" : "NOT met");
+  return kExitOk;
+}
+
+}  // namespace alight::apps
