@@ -14,6 +14,7 @@ add_executable(alight
   bench_vision.cc
   eval.cc
   rendered_cameras.cc
+  eval_workers.cc
   tracker.cc
   pilots.cc
   revision.cc

@@ -9,8 +9,8 @@
 #include <vector>
 
 #include "apps/commands.h"
+#include "apps/eval_workers.h"
 #include "apps/pilots.h"
-#include "apps/rendered_cameras.h"
 #include "apps/revision.h"
 #include "common/atomic_file.h"
 #include "learning/evaluator.h"
@@ -21,8 +21,8 @@
 namespace alight::apps {
 namespace {
 
-constexpr double kTargetGapPoints = 3.0;        // [percentage points] rendered within this of the oracle
-constexpr double kTargetMinutesPer200 = 10.0;   // [min] 200 rendered episodes, per scenario and pilot
+constexpr double kTargetGapPoints = 3.0;       // [percentage points] rendered within this of the oracle
+constexpr double kTargetMinutesPer200 = 10.0;  // [min] 200 rendered episodes, per scenario and pilot
 constexpr int kTargetEpisodes = 200;
 
 struct Row {
@@ -51,16 +51,17 @@ double MinutesPer200(const Row& r) { return r.rendered_s / r.episodes * kTargetE
 void PrintRow(const Row& r) {
   const auto& p = r.paired;
   std::printf("%-26s %-22s %6.1f %% %6.1f %% %+6.1f [%+5.1f, %+5.1f]  %4d / %-4d %8.3f %9.3f %7.1fx %7.1f min  %s\n",
-              r.scenario.c_str(), r.pilot.c_str(), 100 * p.first.value, 100 * p.second.value,
-              100 * p.difference.value, 100 * p.difference.lo, 100 * p.difference.hi, p.first_only, p.second_only,
-              r.oracle_s / r.episodes, r.rendered_s / r.episodes, r.rendered_s / std::max(1e-9, r.oracle_s),
-              MinutesPer200(r), GapMet(r) ? "met" : "NOT met");
+              r.scenario.c_str(), r.pilot.c_str(), 100 * p.first.value, 100 * p.second.value, 100 * p.difference.value,
+              100 * p.difference.lo, 100 * p.difference.hi, p.first_only, p.second_only, r.oracle_s / r.episodes,
+              r.rendered_s / r.episodes, r.rendered_s / std::max(1e-9, r.oracle_s), MinutesPer200(r),
+              GapMet(r) ? "met" : "NOT met");
   std::fflush(stdout);
 }
 
 std::string Json(const std::vector<Row>& rows, const std::string& platform, int threads) {
-  std::string out = "{\n  \"benchmark\": \"vision\",\n  \"revision\": \"" + SourceRevision() + "\",\n  \"platform\": \"" +
-                    platform + "\",\n  \"threads\": " + std::to_string(threads) + ",\n  \"rows\": [\n";
+  std::string out = "{\n  \"benchmark\": \"vision\",\n  \"revision\": \"" + SourceRevision() +
+                    "\",\n  \"platform\": \"" + platform + "\",\n  \"threads\": " + std::to_string(threads) +
+                    ",\n  \"rows\": [\n";
   char buf[640];
   for (size_t i = 0; i < rows.size(); ++i) {
     const Row& r = rows[i];
@@ -98,19 +99,16 @@ int RunVisionBench(const VisionBenchArgs& a) {
   learning::EvalOptions oracle;
   oracle.episodes = a.episodes;
   oracle.threads = a.threads;
-  learning::EvalOptions rendered = oracle;
-  rendered.attach = RenderedCameras(a.processing);
-  rendered.processing_delay = a.processing;
 
   if (!a.json) {
     std::printf(
         "vision parity on EGL %s: %d episodes per scenario, %d threads, processing latency %.3f s; baseline: the "
         "oracle camera on the same episodes\n",
         platform.c_str(), a.episodes, a.threads, a.processing);
-    std::printf("%-26s %-22s %8s %8s %-23s %-11s %8s %9s %8s %11s  target\n", "scenario", "pilot", "oracle",
-                "rendered", "gap [pp] (95 % CI)", "o-only/r-only", "oracle", "rendered", "x oracle", "200 rendered");
-    std::printf("%-26s %-22s %8s %8s %-23s %-11s %8s %9s %8s %11s  within %.0f pp\n", "", "", "", "", "", "",
-                "[s/ep]", "[s/ep]", "", "", kTargetGapPoints);
+    std::printf("%-26s %-22s %8s %8s %-23s %-11s %8s %9s %8s %11s  target\n", "scenario", "pilot", "oracle", "rendered",
+                "gap [pp] (95 % CI)", "o-only/r-only", "oracle", "rendered", "x oracle", "200 rendered");
+    std::printf("%-26s %-22s %8s %8s %-23s %-11s %8s %9s %8s %11s  within %.0f pp\n", "", "", "", "", "", "", "[s/ep]",
+                "[s/ep]", "", "", kTargetGapPoints);
   }
   std::vector<Row> rows;
   for (const auto& path : scenarios) {
@@ -123,7 +121,7 @@ int RunVisionBench(const VisionBenchArgs& a) {
       const auto by_oracle = learning::Evaluate(path, factories[i], oracle);
       r.oracle_s = Seconds(start);
       start = std::chrono::steady_clock::now();
-      const auto by_render = learning::Evaluate(path, factories[i], rendered);
+      const auto by_render = EvaluateRendered(path, pilots[i], oracle, a.processing);
       r.rendered_s = Seconds(start);
       r.paired = learning::CompareSuccess(by_oracle, by_render);
       if (!a.json) PrintRow(r);
@@ -143,10 +141,11 @@ int RunVisionBench(const VisionBenchArgs& a) {
   }
   std::printf("target: rendered success within %.0f points of the oracle's: %d of %zu rows (%s)\n", kTargetGapPoints,
               gap_met, rows.size(), gap_met == static_cast<int>(rows.size()) ? "met" : "NOT met");
-  std::printf("target: %d rendered episodes in under %.0f min per scenario and pilot on %d threads: at most %.1f min "
-              "(%s)\n",
-              kTargetEpisodes, kTargetMinutesPer200, a.threads, worst_minutes,
-              worst_minutes < kTargetMinutesPer200 ? "met" : "NOT met");
+  std::printf(
+      "target: %d rendered episodes in under %.0f min per scenario and pilot on %d threads: at most %.1f min "
+      "(%s)\n",
+      kTargetEpisodes, kTargetMinutesPer200, a.threads, worst_minutes,
+      worst_minutes < kTargetMinutesPer200 ? "met" : "NOT met");
   return kExitOk;
 }
 

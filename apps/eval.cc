@@ -9,15 +9,13 @@
 
 #include "apps/cli.h"
 #include "apps/commands.h"
+#include "apps/eval_workers.h"
 #include "apps/pilots.h"
-#include "apps/rendered_cameras.h"
 #include "apps/revision.h"
 #include "common/atomic_file.h"
 #include "common/input_error.h"
 #include "learning/evaluator.h"
 #include "learning/plots.h"
-#include "render/egl_context.h"
-#include "render/rendered_source.h"
 #include "scenarios/scenario_file.h"
 #include "scenarios/scenario_spec.h"
 
@@ -93,10 +91,6 @@ learning::EvalOptions MakeEvalOptions(const EvalArgs& a) {
   options.first_episode = a.first_episode;
   options.threads = a.threads;
   options.trajectories = a.plots_dir.empty() ? 0 : a.trajectories;
-  if (a.camera == "rendered") {
-    options.attach = RenderedCameras(a.processing);
-    options.processing_delay = a.processing;
-  }
   return options;
 }
 
@@ -122,7 +116,9 @@ learning::ScenarioEval EvalScenario(const EvalArgs& a, const std::string& path, 
   se.scenario_name = std::filesystem::path(path).stem().string();
   se.seed = a.seed.value_or(spec.seed);
   for (size_t i = 0; i < pilots.size(); ++i) {
-    const auto trials = learning::Evaluate(path, factories[i], options);
+    // Rendered: worker processes (apps/eval_workers.h).
+    const auto trials = a.camera == "rendered" ? EvaluateRendered(path, pilots[i], options, a.processing)
+                                               : learning::Evaluate(path, factories[i], options);
     const learning::EvalSummary s = learning::Summarise(trials);
     const std::string name = PilotDisplayName(pilots[i]);
     if (!a.quiet)

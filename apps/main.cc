@@ -5,6 +5,7 @@
 #include <string>
 
 #include "apps/commands.h"
+#include "apps/eval_workers.h"
 
 namespace {
 
@@ -56,6 +57,7 @@ int main(int argc, char** argv) {
     if (command == "plot") return alight::apps::RunPlot(argc - 1, argv + 1);
     if (command == "export") return alight::apps::RunExport(argc - 1, argv + 1);
     if (command == "eval") return alight::apps::RunEval(argc - 1, argv + 1);
+    if (command == "eval-worker") return alight::apps::RunEvalWorker(argc - 1, argv + 1);
     if (command == "train") return alight::apps::RunTrain(argc - 1, argv + 1);
     if (command == "log") return alight::apps::RunLog(argc - 1, argv + 1);
     if (command == "calibrate") return alight::apps::RunCalibrate(argc - 1, argv + 1);

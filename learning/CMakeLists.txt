@@ -11,6 +11,7 @@ set(ALIGHT_LEARNING_SOURCES
   policy_file.cc
   trainer.cc
   evaluator.cc
+  trial_line.cc
   plots.cc
   train_bench.cc)
 # ONNX export of a policy's actor (libonnx's schema through protobuf).

@@ -22,7 +22,10 @@ namespace alight::learning {
 std::vector<TrialResult> Evaluate(const std::string& path, const PilotFactory& factory, const EvalOptions& o) {
   const scenarios::ScenarioSpec probe = scenarios::LoadScenarioSpec(path);
   const std::uint64_t seed = o.seed.value_or(probe.seed);
-  const int n = std::max(0, o.episodes);
+  std::vector<std::uint64_t> indices = o.episode_list;
+  if (indices.empty())
+    for (int k = 0; k < o.episodes; ++k) indices.push_back(o.first_episode + static_cast<std::uint64_t>(k));
+  const int n = static_cast<int>(indices.size());
   std::vector<std::vector<TrialResult>> per_episode(n);
   const int threads = std::clamp(o.threads, 1, std::max(1, n));
   std::vector<std::exception_ptr> errors(threads);
@@ -33,7 +36,7 @@ std::vector<TrialResult> Evaluate(const std::string& path, const PilotFactory& f
       // Episodes are handed out one at a time (their lengths differ several-fold); each episode's
       // result depends on its index only, so the split does not change the report.
       for (int k = next.fetch_add(1); k < n; k = next.fetch_add(1)) {
-        const std::uint64_t episode = o.first_episode + static_cast<std::uint64_t>(k);
+        const std::uint64_t episode = indices[k];
         const engine::Scenario s = scenarios::ParseScenario(scenarios::Sample(spec, seed, episode));
         engine::Episode ep(s);
         const std::shared_ptr<void> attached = o.attach ? o.attach(ep, s) : nullptr;
@@ -44,7 +47,8 @@ std::vector<TrialResult> Evaluate(const std::string& path, const PilotFactory& f
           raw.push_back(pilots.back().get());
         }
         std::vector<TrialResult> trials(ep.UavCount());
-        const bool keep = k < o.trajectories;
+        const bool keep = episode >= o.first_episode &&
+                          episode - o.first_episode < static_cast<std::uint64_t>(std::max(0, o.trajectories));
         guidance::RunEpisode(&ep, raw, nullptr, 1,
                              [&](int u, const engine::Observation& seen, const engine::PilotAction&) {
                                if (keep) {
@@ -75,6 +79,7 @@ std::vector<TrialResult> Evaluate(const std::string& path, const PilotFactory& f
           r.delay = s.camera.latency + o.processing_delay;
           r.appearance = AppearanceBin(s.appearance);
         }
+        if (o.on_episode) o.on_episode(trials);
         per_episode[k] = std::move(trials);
       }
     } catch (...) {

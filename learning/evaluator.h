@@ -22,6 +22,8 @@ namespace alight::learning {
 /// Makes the pilot of one UAV for one episode (called on the evaluating thread).
 using PilotFactory = std::function<std::unique_ptr<guidance::Pilot>(const engine::Scenario&, int uav)>;
 
+struct TrialResult;
+
 struct EvalOptions {
   int episodes = 200;
   std::optional<std::uint64_t> seed;  ///< default: the scenario file's seed (training never uses it)
@@ -33,6 +35,12 @@ struct EvalOptions {
   std::function<std::shared_ptr<void>(engine::Episode&, const engine::Scenario&)> attach;
   /// [s] processing delay the attached sources add to the camera latency (reported with each trial's delay).
   double processing_delay = 0.0;
+  /// When not empty, these episode indices are flown instead of first_episode + [0, episodes)
+  /// (trajectories are still kept for indices below first_episode + trajectories).
+  std::vector<std::uint64_t> episode_list;
+  /// Called with each episode's trials as soon as it is done, on the thread that flew it (so, with
+  /// threads > 1, from several threads at once).
+  std::function<void(const std::vector<TrialResult>&)> on_episode;
 };
 
 /// One UAV's landing attempt.

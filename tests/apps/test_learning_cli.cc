@@ -1,6 +1,10 @@
 // train, eval, export and simulate --pilot policy: end to end through the binary, and their one-line errors.
 #include <catch2/catch.hpp>
 
+#include <cstdlib>
+#include <sstream>
+#include <string>
+
 #include "tests/apps/cli_runner.h"
 
 using namespace alight_test;
@@ -62,4 +66,30 @@ TEST_CASE("train and eval refuse bad input in one line", "[apps][learning]") {
   CHECK(r.code == 2);
   CHECK_THAT(r.err, Catch::Contains("bad_policy.yaml:3: observation (sideways) must be paper, extended or estimated"));
   CHECK_FALSE(fs::exists(Dir() / "r.json"));
+}
+
+TEST_CASE("rendered eval in worker processes matches one thread and loses nothing when a worker dies",
+          "[apps][render]") {
+  const std::string scenario = kSource + "/scenarios/library/paper_fixed_target.yaml";
+  const std::string common = "eval pid " + scenario + " --episodes 3 --camera rendered --quiet --report ";
+  auto report = [](const std::string& name) {
+    std::string text = Slurp(Dir() / name), out;
+    std::istringstream in(text);
+    for (std::string line; std::getline(in, line);)
+      if (line.find("\"revision\"") == std::string::npos) out += line + "\n";
+    return out;
+  };
+  const Result one = Run(common + (Dir() / "rendered1.json").string() + " --threads 1");
+  REQUIRE(one.code == 0);
+  const Result two = Run(common + (Dir() / "rendered2.json").string() + " --threads 2");
+  REQUIRE(two.code == 0);
+  CHECK(report("rendered2.json") == report("rendered1.json"));
+  // Each first worker dies after its first episode; the one with two has its second flown again.
+  setenv("ALIGHT_TEST_WORKER_DIES_AFTER", "1", 1);
+  const Result dies = Run(common + (Dir() / "rendered3.json").string() + " --threads 2");
+  unsetenv("ALIGHT_TEST_WORKER_DIES_AFTER");
+  REQUIRE(dies.code == 0);
+  CHECK_THAT(dies.err, Catch::Contains("after 1 of 2 episodes; flying the other 1 again"));
+  CHECK(report("rendered3.json") == report("rendered1.json"));
+  CHECK(report("rendered1.json").find("\"trials\": 3") != std::string::npos);
 }

@@ -15,6 +15,7 @@
 #include "learning/policy_file.h"
 #include "learning/policy_input.h"
 #include "learning/trainer.h"
+#include "learning/trial_line.h"
 #include "scenarios/scenario_file.h"
 
 using namespace alight;
@@ -268,6 +269,56 @@ TEST_CASE("Paired success: two runs on the same episodes, trial by trial", "[lea
   second.push_back(first[0]);
   second.back().episode = 99;
   CHECK_THROWS_WITH(CompareSuccess(first, second), Catch::Contains("episode 99"));
+}
+
+TEST_CASE("A trial survives its line exactly - bad lines name the field", "[learning][eval]") {
+  TrialResult t;
+  t.episode = 12345678901ull;
+  t.uav = 1;
+  t.end = "touchdown";
+  t.success = true;
+  t.touched_down = true;
+  t.distance = 0.1 + 0.2;  // not a short decimal
+  t.vertical_speed = -1.0 / 3.0;
+  t.horizontal_speed = 1e-300;
+  t.tilt_deg = 7.25;
+  t.time = 19.951;
+  t.target_lost = true;
+  t.missed = {true, false, false, true};
+  t.episode_return = -123.456789;
+  t.delay = 0.06;
+  t.appearance = "water/dusk";
+  t.trajectory = {{0.05, 1.0 / 7.0, -2.5, 10.0}, {0.1, 0.0, -0.0, 9.95}};
+  const TrialResult u = ParseTrialLine(TrialLine(t));
+  CHECK(u.episode == t.episode);
+  CHECK(u.uav == 1);
+  CHECK(u.end == t.end);
+  CHECK(u.success);
+  CHECK(u.touched_down);
+  CHECK(u.distance == t.distance);
+  CHECK(u.vertical_speed == t.vertical_speed);
+  CHECK(u.horizontal_speed == t.horizontal_speed);
+  CHECK(u.tilt_deg == t.tilt_deg);
+  CHECK(u.time == t.time);
+  CHECK(u.target_lost);
+  CHECK(u.missed == t.missed);
+  CHECK(u.episode_return == t.episode_return);
+  CHECK(u.delay == t.delay);
+  CHECK(u.appearance == t.appearance);
+  REQUIRE(u.trajectory.size() == 2);
+  CHECK(u.trajectory[0] == t.trajectory[0]);
+  CHECK(u.trajectory[1] == t.trajectory[1]);
+  const TrialResult empty = ParseTrialLine(TrialLine(TrialResult{}));
+  CHECK(empty.trajectory.empty());
+  CHECK(empty.end.empty());
+
+  std::string bad = TrialLine(t);
+  bad.replace(bad.find("touchdown"), 9, "touchdown\tx");
+  CHECK_THROWS_WITH(ParseTrialLine(bad), Catch::Contains("fields"));
+  bad = TrialLine(t);
+  bad.replace(bad.find("7.25"), 4, "7.2x");
+  CHECK_THROWS_WITH(ParseTrialLine(bad), Catch::Contains("tilt_deg (7.2x)"));
+  CHECK_THROWS_AS(ParseTrialLine("trial-v0"), std::invalid_argument);
 }
 
 TEST_CASE("Evaluation flies the same episodes for any thread count - the PID baseline lands", "[learning][eval]") {

@@ -6,6 +6,8 @@
 #include <cstdlib>
 #include <ctime>
 #include <random>
+#include <string>
+#include <thread>
 #include <vector>
 
 #include <GL/gl.h>
@@ -468,5 +470,49 @@ TEST_CASE("renderer benchmark", "[.][render_bench]") {
         "640x480 distortion %-3s, %d poses: centroid vs projected outline mean %.3f max %.3f px; vs "
         "Project(centre) max %.3f px; corners max %.2f px; area max %.2f%%\n",
         distort ? "on" : "off", n, sum_centroid / n, worst_centroid, worst_centre, worst_corner, 100 * worst_area);
+  }
+}
+
+// Rendered evaluation runs one EGL context per thread, made and dropped as threads come and go; the
+// display is shared, and its last user terminates it (render/egl_context.cc: initialised and counted
+// under one lock). Also run by the sanitizer build (scripts/test --sanitize).
+TEST_CASE("contexts made and dropped on several threads at once render what one thread renders", "[render][threads]") {
+  Appearance a;
+  a.image_noise = 2.0;
+  a.haze = 0.2;
+  a.seed = 3;
+  const CameraSpec camera = Camera(160, 120, true);
+  const RenderScene scene = PadScene({0.3, -0.2, 5.0}, 0.4, {0, 0, 0.02}, 0.2);
+  cv::Mat reference;
+  // The reference on a thread of its own: its context is the display's only user, so dropping it
+  // terminates the display, and the threads below initialise it again, racing each other.
+  std::thread([&] {
+    EglContext context;
+    Renderer r(&context, camera, a);
+    reference = r.Render(scene).clone();
+  }).join();
+  REQUIRE(!reference.empty());
+
+  constexpr int kThreads = 4, kRounds = 3, kFrames = 2;
+  std::vector<int> mismatches(kThreads, 0);
+  std::vector<std::string> errors(kThreads);
+  std::vector<std::thread> pool;
+  for (int t = 0; t < kThreads; ++t)
+    pool.emplace_back([&, t] {
+      try {
+        for (int round = 0; round < kRounds; ++round) {
+          EglContext context;  // declared first: the renderer's GL objects go before their context
+          Renderer r(&context, camera, a);
+          for (int f = 0; f < kFrames; ++f) mismatches[t] += cv::norm(reference, r.Render(scene), cv::NORM_INF) != 0;
+        }
+      } catch (const std::exception& e) {
+        errors[t] = e.what();
+      }
+    });
+  for (auto& th : pool) th.join();
+  for (int t = 0; t < kThreads; ++t) {
+    INFO("thread " << t);
+    CHECK(errors[t].empty());
+    CHECK(mismatches[t] == 0);
   }
 }
