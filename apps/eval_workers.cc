@@ -92,7 +92,8 @@ pid_t Spawn(const std::vector<std::string>& args, const std::vector<std::string>
   envp.push_back(nullptr);
   pid_t pid = -1;
   const int rc = posix_spawn(&pid, args[0].c_str(), nullptr, nullptr, argv.data(), envp.data());
-  if (rc != 0) throw std::runtime_error("rendered evaluation: cannot start a worker: " + std::string(std::strerror(rc)));
+  if (rc != 0)
+    throw std::runtime_error("rendered evaluation: cannot start a worker: " + std::string(std::strerror(rc)));
   return pid;
 }
 
@@ -207,7 +208,8 @@ std::vector<learning::TrialResult> EvaluateInWorkers(const std::string& scenario
                   JoinIndices(missing) + (attempt == 1 ? ", twice" : "");
         continue;
       }
-      std::fprintf(stderr, "alight eval: a rendered worker ended (%s) after %zu of %zu episodes; flying the other %zu again\n",
+      std::fprintf(stderr,
+                   "alight eval: a rendered worker ended (%s) after %zu of %zu episodes; flying the other %zu again\n",
                    DescribeStatus(status).c_str(), w.share.size() - missing.size(), w.share.size(), missing.size());
       again.push_back(std::move(missing));
     }
@@ -282,7 +284,8 @@ int RunEvalWorker(int argc, char** argv) {
     while (left > 0) {
       const ssize_t n = write(fd, p, left);
       if (n < 0 && errno == EINTR) continue;
-      if (n <= 0) throw std::runtime_error("eval-worker: cannot write its trials (" + std::string(std::strerror(errno)) + ")");
+      if (n <= 0)
+        throw std::runtime_error("eval-worker: cannot write its trials (" + std::string(std::strerror(errno)) + ")");
       p += n;
       left -= static_cast<size_t>(n);
     }

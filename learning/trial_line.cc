@@ -44,7 +44,8 @@ std::uint64_t ParseIndex(const std::string& s, const char* what) {
 }
 
 bool ParseFlag(const std::string& s, const char* what) {
-  if (s != "0" && s != "1") throw std::invalid_argument(std::string("trial line: ") + what + " (" + s + ") is not 0 or 1");
+  if (s != "0" && s != "1")
+    throw std::invalid_argument(std::string("trial line: ") + what + " (" + s + ") is not 0 or 1");
   return s == "1";
 }
 

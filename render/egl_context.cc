@@ -16,6 +16,8 @@
 #include <EGL/eglext.h>
 #include <GL/gl.h>
 
+#include "render/gl_lock.h"
+
 namespace alight::render {
 namespace {
 
@@ -71,6 +73,11 @@ struct DeviceCandidate {
 };
 
 }  // namespace
+
+std::mutex& GlMutex() {
+  static std::mutex m;
+  return m;
+}
 
 struct EglContext::Impl {
   EGLDisplay display = EGL_NO_DISPLAY;
@@ -180,6 +187,7 @@ EglContext::EglContext() : impl_(std::make_unique<Impl>()) {
   if (choice != "auto" && choice != "device" && choice != "surfaceless")
     throw std::runtime_error("ALIGHT_EGL_PLATFORM (" + choice + ") must be auto, device or surfaceless");
 
+  const std::lock_guard<std::mutex> gl(GlMutex());
   std::vector<std::string> errors;
   bool ok = false;
   if (choice != "surfaceless") {
@@ -240,7 +248,10 @@ EglContext::EglContext() : impl_(std::make_unique<Impl>()) {
   CheckGl("EglContext: glGetString");
 }
 
-EglContext::~EglContext() { impl_->Release(); }
+EglContext::~EglContext() {
+  const std::lock_guard<std::mutex> gl(GlMutex());
+  impl_->Release();
+}
 
 const std::string& EglContext::platform() const { return impl_->platform; }
 

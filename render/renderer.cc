@@ -22,6 +22,7 @@
 #include "engine/camera.h"
 
 #include "render/aruco_dictionary.h"
+#include "render/gl_lock.h"
 
 namespace alight::render {
 namespace {
@@ -782,14 +783,18 @@ struct Renderer::Impl {
     cv::cvtColor(read_rgba, dst, cv::COLOR_RGBA2BGR);
   }
 
-  void PostProcess(const RenderScene& s, cv::Mat& out) {
+  // Reads the frame back, releases *gl (the GL lock: the rest is CPU work), then distorts, blurs and
+  // noises it into out.
+  void PostProcess(const RenderScene& s, cv::Mat& out, std::unique_lock<std::mutex>* gl) {
     const bool blur = appearance.blur > 0;
     // Distortion: each output pixel samples the undistorted render where it comes from.
     if (distorted) {
       Read(read_buf, render_w, render_h);
+      gl->unlock();
       cv::remap(read_buf, blur ? stage : out, map1, map2, cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar());
     } else {
       Read(blur ? stage : out, camera.width, camera.height);
+      gl->unlock();
     }
     if (blur) cv::GaussianBlur(stage, out, cv::Size(0, 0), appearance.blur, appearance.blur, cv::BORDER_REFLECT);
     // Sensor noise: a window of a fixed noise tile at an offset that the scene determines.
@@ -824,6 +829,7 @@ Renderer::Renderer(EglContext* context, const engine::CameraSpec& camera, const 
   impl_->appearance = appearance;
   impl_->Validate();
   impl_->BuildDistortionMaps();
+  const std::lock_guard<std::mutex> gl(GlMutex());
   context->MakeCurrent();
   try {
     impl_->InitGl();
@@ -834,6 +840,7 @@ Renderer::Renderer(EglContext* context, const engine::CameraSpec& camera, const 
 }
 
 Renderer::~Renderer() {
+  const std::lock_guard<std::mutex> gl(GlMutex());
   try {
     impl_->context->MakeCurrent();
     impl_->ReleaseGl();
@@ -843,14 +850,16 @@ Renderer::~Renderer() {
 }
 
 cv::Mat Renderer::Render(const RenderScene& scene) {
+  std::unique_lock<std::mutex> gl(GlMutex());
   impl_->context->MakeCurrent();
   impl_->DrawScene(scene);
   cv::Mat& out = impl_->Output();
-  impl_->PostProcess(scene, out);
+  impl_->PostProcess(scene, out, &gl);
   return out;
 }
 
 cv::Mat Renderer::ClearAndRead() {
+  const std::lock_guard<std::mutex> gl(GlMutex());
   impl_->context->MakeCurrent();
   glBindFramebuffer(GL_FRAMEBUFFER, impl_->fbo);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
