@@ -8,6 +8,7 @@ add_library(alight_calibration
   excitation.cc
   fit_samples.cc
   fit.cc
+  fit_uncertainty.cc
   fit_report.cc
   replay.cc
   calibration_bench.cc)

@@ -10,15 +10,16 @@ using common::FormatValue;
 
 const std::array<const char*, kParameterCount>& ParameterNames() {
   static const std::array<const char*, kParameterCount> names = {
-      "k_thrust",   "k_moment",        "mass",  "inertia_x",  "inertia_y",  "inertia_z", "drag_x", "drag_y", "drag_z",
-      "motor_gain", "motor_gain_down", "delay", "command_a0", "command_a1", "command_a2"};
+      "k_thrust",        "k_moment", "mass",       "inertia_x",  "inertia_y",  "inertia_z",
+      "drag_x",          "drag_y",   "drag_z",     "rotor_drag", "hub_height", "motor_gain",
+      "motor_gain_down", "delay",    "command_a0", "command_a1", "command_a2"};
   return names;
 }
 
 const std::array<const char*, kParameterCount>& ParameterUnits() {
-  static const std::array<const char*, kParameterCount> units = {"N/rpm^2", "N m/rpm^2", "kg",      "kg m^2",  "kg m^2",
-                                                                 "kg m^2",  "N/(m/s)",   "N/(m/s)", "N/(m/s)", "1/s",
-                                                                 "1/s",     "s",         "rpm",     "rpm",     "rpm"};
+  static const std::array<const char*, kParameterCount> units = {
+      "N/rpm^2",     "N m/rpm^2", "kg",  "kg m^2", "kg m^2", "kg m^2", "N/(m/s)", "N/(m/s)", "N/(m/s)",
+      "N/(rpm m/s)", "m",         "1/s", "1/s",    "s",      "rpm",    "rpm",     "rpm"};
   return units;
 }
 
@@ -27,7 +28,7 @@ std::array<ParameterSpec, kParameterCount> DefaultParameters() {
   for (int id : {kKThrust, kKMoment, kInertiaX, kInertiaY, kInertiaZ, kMotorGain}) p[id].fit = true;
   // Physical bounds: what no fit may cross.
   for (int id : {kKThrust, kMass, kInertiaX, kInertiaY, kInertiaZ, kMotorGain, kMotorGainDown}) p[id].lower = 0.0;
-  for (int id : {kDragX, kDragY, kDragZ, kKMoment, kDelay}) p[id].lower = 0.0;
+  for (int id : {kDragX, kDragY, kDragZ, kRotorDrag, kKMoment, kDelay}) p[id].lower = 0.0;
   p[kDelay].upper = 0.5;
   return p;
 }
@@ -85,6 +86,8 @@ std::optional<common::FieldError> Validate(const CalibrationConfig& c) {
     return common::FieldError{"solver.max_iterations", std::to_string(c.max_iterations), "must be >= 1"};
   if (c.threads < 1) return common::FieldError{"solver.threads", std::to_string(c.threads), "must be >= 1"};
   if (auto e = common::Positive("identifiability.max_relative_std", c.max_relative_std)) return e;
+  if (auto e = common::Positive("uncertainty.window", c.uncertainty_window)) return e;
+  if (auto e = common::Positive("uncertainty.model_error_sigmas", c.model_error_sigmas)) return e;
   return std::nullopt;
 }
 

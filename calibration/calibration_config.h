@@ -32,6 +32,8 @@ enum ParameterId {
   kDragX,
   kDragY,
   kDragZ,
+  kRotorDrag,
+  kHubHeight,
   kMotorGain,
   kMotorGainDown,
   kDelay,
@@ -73,7 +75,12 @@ struct CalibrationConfig {
   int max_iterations = 100;
   int threads = 1;
   double max_relative_std = 0.1;  ///< [-] a fitted parameter with std / |value| above this is "not excited"
-  bool plots = true;              ///< PNG plots through gnuplot
+  /// Honest uncertainty (fit_uncertainty.h): the robust covariance's time windows, and whether the two
+  /// halves of the log (slow against fast flight) are fitted apart and compared.
+  double uncertainty_window = 1.0;  ///< [s]
+  bool compare_halves = true;
+  double model_error_sigmas = 3.0;  ///< [std] halves further apart than this (and 2 % of the value) flag model error
+  bool plots = true;                ///< PNG plots through gnuplot
 };
 
 /// The fitted set by default: k_thrust, k_moment, inertia, motor_gain (mass held: see docs/calibration.md).

@@ -173,7 +173,7 @@ CalibrationConfig ParseCalibrationConfig(const std::string& text, const std::str
   if (doc.IsNull()) return cfg;  // an empty file: all defaults
   r.RequireMap(doc, "",
                {"log", "parameters", "weights", "loss", "segments", "derivative_half_span", "motor_window", "solver",
-                "identifiability", "report"});
+                "identifiability", "uncertainty", "report"});
   if (doc["log"]) ReadLog(r, doc["log"], &cfg.log);
   if (doc["parameters"]) ReadParameters(r, doc["parameters"], &cfg.parameters);
   if (const YAML::Node w = doc["weights"]) {
@@ -213,6 +213,12 @@ CalibrationConfig ParseCalibrationConfig(const std::string& text, const std::str
   if (const YAML::Node i = doc["identifiability"]) {
     r.RequireMap(i, "identifiability", {"max_relative_std"});
     r.OptionalNumber(i, "identifiability", "max_relative_std", &cfg.max_relative_std);
+  }
+  if (const YAML::Node u = doc["uncertainty"]) {
+    r.RequireMap(u, "uncertainty", {"window", "compare_halves", "model_error_sigmas"});
+    r.OptionalNumber(u, "uncertainty", "window", &cfg.uncertainty_window);
+    if (u["compare_halves"]) cfg.compare_halves = Bool(r, u["compare_halves"], "uncertainty.compare_halves");
+    r.OptionalNumber(u, "uncertainty", "model_error_sigmas", &cfg.model_error_sigmas);
   }
   if (const YAML::Node p = doc["report"]) {
     r.RequireMap(p, "report", {"plots"});

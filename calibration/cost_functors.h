@@ -13,6 +13,7 @@
 #include <Eigen/Core>
 
 #include "calibration/calibration_config.h"
+#include "calibration/rotor_drag_terms.h"
 #include "vehicles/motor.h"
 #include "vehicles/rigid_body.h"
 
@@ -25,81 +26,125 @@ double RealPart(const ceres::Jet<T, N>& x) {
   return x.a;
 }
 
+/// The residual guard every functor ends with: true when all `count` residuals (and, for Jets, all
+/// their derivatives) are finite. A false return makes Ceres reject the step quietly, so no
+/// non-finite value reaches the solver's linear algebra (or its log).
+inline bool FiniteValue(double x) { return std::isfinite(x); }
+template <typename T, int N>
+bool FiniteValue(const ceres::Jet<T, N>& x) {
+  return ceres::isfinite(x);
+}
+template <typename T>
+bool AllFinite(const T* r, int count) {
+  for (int i = 0; i < count; ++i)
+    if (!FiniteValue(r[i])) return false;
+  return true;
+}
+
 /// Specific force over a short span (equation 1 without gravity, as an accelerometer sees it):
-///   f_B = (k_F S - D (.) v_B) / m
+///   f_B = (k_F S - D (.) v_B + F_rd) / m,   F_rd = k_D (f0 + h f1)   (RotorDragTerms)
 ///   r   = (f_meas - f_B) / sigma                       [3 residuals, dimensionless]
 /// S the span mean of sum_i w_i^2 over the measured rotor speeds [rpm^2], v_B the span mean of
 /// R_WB^T v_W [m/s] (still air), f_meas [m/s^2] the span mean of the IMU's specific force or the
-/// velocity difference over the span. Blocks: k_thrust, mass, drag_x, drag_y, drag_z.
+/// velocity difference over the span, F_rd the rotor drag at k_D and hub height h from the span means
+/// of its terms. Blocks: k_thrust, mass, drag_x, drag_y, drag_z, rotor_drag, hub_height.
 class SpecificForceResidual {
  public:
-  /// scales: [N/rpm^2], [kg], [N/(m/s)] x3; sigma [m/s^2].
-  SpecificForceResidual(double sum_rpm2, const Eigen::Vector3d& v_B, const Eigen::Vector3d& f_meas, double sigma,
-                        const std::array<double, 5>& scales)
-      : sum_rpm2_(sum_rpm2), v_B_(v_B), f_meas_(f_meas), inv_sigma_(1.0 / sigma), scales_(scales) {}
+  /// scales: [N/rpm^2], [kg], [N/(m/s)] x3, [N/(rpm m/s)], [m]; sigma [m/s^2].
+  SpecificForceResidual(double sum_rpm2, const Eigen::Vector3d& v_B, const RotorDragTerms& rotor_drag,
+                        const Eigen::Vector3d& f_meas, double sigma, const std::array<double, 7>& scales)
+      : sum_rpm2_(sum_rpm2),
+        v_B_(v_B),
+        rotor_drag_(rotor_drag),
+        f_meas_(f_meas),
+        inv_sigma_(1.0 / sigma),
+        scales_(scales) {}
 
   template <typename T>
-  bool operator()(const T* k_thrust, const T* mass, const T* dx, const T* dy, const T* dz, T* r) const {
+  bool operator()(const T* k_thrust, const T* mass, const T* dx, const T* dy, const T* dz, const T* k_drag,
+                  const T* hub, T* r) const {
     const T m = mass[0] * scales_[1];
     const T d[3] = {dx[0] * scales_[2], dy[0] * scales_[3], dz[0] * scales_[4]};
+    T f[3], moment[3];
     for (int a = 0; a < 3; ++a) {
-      T f = -d[a] * v_B_[a];
-      if (a == 2) f += k_thrust[0] * scales_[0] * sum_rpm2_;
-      r[a] = (f_meas_[a] - f / m) * inv_sigma_;
+      f[a] = -d[a] * v_B_[a];
+      moment[a] = T(0.0);
     }
-    return true;
+    f[2] += k_thrust[0] * scales_[0] * sum_rpm2_;
+    AddRotorDrag(rotor_drag_, T(k_drag[0] * scales_[5]), T(hub[0] * scales_[6]), f, moment);
+    for (int a = 0; a < 3; ++a) r[a] = (f_meas_[a] - f[a] / m) * inv_sigma_;
+    return AllFinite(r, 3);
   }
 
-  static ceres::CostFunction* Create(double sum_rpm2, const Eigen::Vector3d& v_B, const Eigen::Vector3d& f_meas,
-                                     double sigma, const std::array<double, 5>& scales) {
-    return new ceres::AutoDiffCostFunction<SpecificForceResidual, 3, 1, 1, 1, 1, 1>(
-        new SpecificForceResidual(sum_rpm2, v_B, f_meas, sigma, scales));
+  static ceres::CostFunction* Create(double sum_rpm2, const Eigen::Vector3d& v_B, const RotorDragTerms& rotor_drag,
+                                     const Eigen::Vector3d& f_meas, double sigma, const std::array<double, 7>& scales) {
+    return new ceres::AutoDiffCostFunction<SpecificForceResidual, 3, 1, 1, 1, 1, 1, 1, 1>(
+        new SpecificForceResidual(sum_rpm2, v_B, rotor_drag, f_meas, sigma, scales));
   }
 
  private:
   double sum_rpm2_;      // [rpm^2] sum_i w_i^2
   Eigen::Vector3d v_B_;  // [m/s]
+  RotorDragTerms rotor_drag_;
   Eigen::Vector3d f_meas_;
   double inv_sigma_;
-  std::array<double, 5> scales_;
+  std::array<double, 7> scales_;
 };
 
 /// Angular acceleration over a short span (equations 3, 5, 6). The rotor moments are linear in k_F
 /// and k_M, so their span means m_F (per unit k_F) and m_M (per unit k_M) are taken once, through
 /// vehicles::RotorWrench, and the gyroscopic term needs only the span means of q r, p r and p q:
-///   w_dot = I^-1 (k_F m_F + k_M m_M - g),  g = ((Iz - Iy) qr, (Ix - Iz) pr, (Iy - Ix) pq)
+///   w_dot = I^-1 (k_F m_F + k_M m_M + M_rd - g),  g = ((Iz - Iy) qr, (Ix - Iz) pr, (Iy - Ix) pq)
+///   M_rd  = k_D (m0 + h m1 + h^2 m2)                  (rotor drag at the hubs, RotorDragTerms)
 ///   r     = (w_dot_meas - w_dot) / sigma               [3 residuals]
 /// w_dot_meas [rad/s^2] = (w(t + h) - w(t - h)) / 2h: for a step integrator exactly the span mean of
 /// w_dot, so measured and predicted average the same samples. Blocks: k_thrust, k_moment, inertia_x,
-/// inertia_y, inertia_z.
+/// inertia_y, inertia_z, rotor_drag, hub_height.
 class AngularAccelerationResidual {
  public:
   /// m_F [N m/(N/rpm^2)], m_M [N m/(N m/rpm^2)], products (qr, pr, pq) [rad^2/s^2]; scales: [N/rpm^2],
-  /// [N m/rpm^2], [kg m^2] x3; sigma [rad/s^2].
-  AngularAccelerationResidual(const Eigen::Vector3d& m_F, const Eigen::Vector3d& m_M, const Eigen::Vector3d& products,
-                              const Eigen::Vector3d& w_dot_meas, double sigma, const std::array<double, 5>& scales)
-      : m_F_(m_F), m_M_(m_M), products_(products), w_dot_meas_(w_dot_meas), inv_sigma_(1.0 / sigma), scales_(scales) {}
+  /// [N m/rpm^2], [kg m^2] x3, [N/(rpm m/s)], [m]; sigma [rad/s^2].
+  AngularAccelerationResidual(const Eigen::Vector3d& m_F, const Eigen::Vector3d& m_M, const RotorDragTerms& rotor_drag,
+                              const Eigen::Vector3d& products, const Eigen::Vector3d& w_dot_meas, double sigma,
+                              const std::array<double, 7>& scales)
+      : m_F_(m_F),
+        m_M_(m_M),
+        rotor_drag_(rotor_drag),
+        products_(products),
+        w_dot_meas_(w_dot_meas),
+        inv_sigma_(1.0 / sigma),
+        scales_(scales) {}
 
   template <typename T>
-  bool operator()(const T* k_thrust, const T* k_moment, const T* ix, const T* iy, const T* iz, T* r) const {
+  bool operator()(const T* k_thrust, const T* k_moment, const T* ix, const T* iy, const T* iz, const T* k_drag,
+                  const T* hub, T* r) const {
     const T kf = k_thrust[0] * scales_[0], km = k_moment[0] * scales_[1];
     const T I[3] = {ix[0] * scales_[2], iy[0] * scales_[3], iz[0] * scales_[4]};
     const T g[3] = {(I[2] - I[1]) * products_[0], (I[0] - I[2]) * products_[1], (I[1] - I[0]) * products_[2]};
-    for (int a = 0; a < 3; ++a) r[a] = (w_dot_meas_[a] - (kf * m_F_[a] + km * m_M_[a] - g[a]) / I[a]) * inv_sigma_;
-    return true;
+    T force[3], moment[3];
+    for (int a = 0; a < 3; ++a) {
+      force[a] = T(0.0);
+      moment[a] = kf * m_F_[a] + km * m_M_[a] - g[a];
+    }
+    AddRotorDrag(rotor_drag_, T(k_drag[0] * scales_[5]), T(hub[0] * scales_[6]), force, moment);
+    for (int a = 0; a < 3; ++a) r[a] = (w_dot_meas_[a] - moment[a] / I[a]) * inv_sigma_;
+    return AllFinite(r, 3);
   }
 
   static ceres::CostFunction* Create(const Eigen::Vector3d& m_F, const Eigen::Vector3d& m_M,
-                                     const Eigen::Vector3d& products, const Eigen::Vector3d& w_dot_meas, double sigma,
-                                     const std::array<double, 5>& scales) {
-    return new ceres::AutoDiffCostFunction<AngularAccelerationResidual, 3, 1, 1, 1, 1, 1>(
-        new AngularAccelerationResidual(m_F, m_M, products, w_dot_meas, sigma, scales));
+                                     const RotorDragTerms& rotor_drag, const Eigen::Vector3d& products,
+                                     const Eigen::Vector3d& w_dot_meas, double sigma,
+                                     const std::array<double, 7>& scales) {
+    return new ceres::AutoDiffCostFunction<AngularAccelerationResidual, 3, 1, 1, 1, 1, 1, 1, 1>(
+        new AngularAccelerationResidual(m_F, m_M, rotor_drag, products, w_dot_meas, sigma, scales));
   }
 
  private:
-  Eigen::Vector3d m_F_, m_M_, products_, w_dot_meas_;
+  Eigen::Vector3d m_F_, m_M_;
+  RotorDragTerms rotor_drag_;
+  Eigen::Vector3d products_, w_dot_meas_;
   double inv_sigma_;
-  std::array<double, 5> scales_;
+  std::array<double, 7> scales_;
 };
 
 /// Motor model over a short window (multiple shooting: what one step cannot see, lag and delay).
@@ -152,7 +197,7 @@ class MotorWindowResidual {
         r[j * Rotors() + i] = (w - rpm_meas_[j + 1][i]) * inv_sigma_;
       }
     }
-    return true;
+    return AllFinite(r, ResidualCount());
   }
 
   template <typename T>
@@ -207,6 +252,10 @@ struct CommandSpan {
   Eigen::Vector3d w_dot_meas;  ///< [rad/s^2] (w(t + h) - w(t - h)) / 2h
   Eigen::Vector3d v_B;         ///< [m/s] span mean of R_WB^T v_W (zero without velocity)
   Eigen::Vector3d products;    ///< [rad^2/s^2] span means of q r, p r, p q of the logged rates
+  /// Rotor drag terms per unit rotor speed [1/rpm] of each sample of the span (2h of them, the samples
+  /// whose step lies inside it) and rotor: [j * rotors + i], taken at that sample's v_B and w_B. Empty:
+  /// the model has no rotor drag (rotor_drag held at 0), and none is computed.
+  std::vector<RotorDragTerms> rotor_drag;
 };
 
 /// Body accelerations from the motor commands alone, for logs without measured rotor speeds
@@ -219,8 +268,10 @@ struct CommandSpan {
 /// k-h .. k+h, side by side, as the one-step residuals) with the predicted speeds w(t_j):
 ///   S     = mean_j sum_i w_i^2,   m_F = mean_j A_F w^2,   m_M = mean_j A_M w^2
 ///   f_B   = (k_F S - D (.) v_B) / m                          r[6q + a]     = (f_meas_a - f_B,a) / sigma_f
-///   w_dot = I^-1 (k_F m_F + k_M m_M - g),                    r[6q + 3 + a] = (w_dot_meas_a - w_dot_a) / sigma_w
+///   w_dot = I^-1 (k_F m_F + k_M m_M + M_rd - g),             r[6q + 3 + a] = (w_dot_meas_a - w_dot_a) / sigma_w
 ///   g     = ((Iz - Iy) qr, (Ix - Iz) pr, (Iy - Ix) pq)       (logged rates' span means)
+///   F_rd, M_rd = k_D (f0 + h f1), k_D (m0 + h m1 + h^2 m2)   with each term mean_j sum_i w_i t_ij
+/// (rotor drag: t_ij the RotorDragTerms per unit speed of rotor i at sample j; f_B gains F_rd / m).
 /// A_F, A_M [3 x rotors]: each rotor's moment per unit k_F and k_M per rpm^2 (vehicles::RotorWrench).
 /// k_F and the map's scale enter only as k_F c^2: scaling the map by s and k_F, k_M by 1/s^2 changes
 /// nothing, so one of them must be held. Blocks: every parameter, in ParameterId order (k_thrust ..
@@ -272,7 +323,7 @@ class CommandWindowResidual {
     std::vector<T> w(n), sum_w2(n);
     for (int i = 0; i < n; ++i) w[i] = c[(lead_ - m) * n + i];
     const T k_up = v[kMotorGain], k_down = v[kMotorGainDown];
-    const T kf = v[kKThrust], km = v[kKMoment], mass = v[kMass];
+    const T kf = v[kKThrust], km = v[kKMoment], mass = v[kMass], k_drag = v[kRotorDrag], hub = v[kHubHeight];
     const T I[3] = {v[kInertiaX], v[kInertiaY], v[kInertiaZ]};
     const T d[3] = {v[kDragX], v[kDragY], v[kDragZ]};
     const double inv = 1.0 / double(2 * h_);
@@ -289,10 +340,15 @@ class CommandWindowResidual {
       ++p;
     };
     while (p < warmup_) step();
+    // Rotor drag terms, summed over the span with the predicted speeds: f0 f1 m0 m1 m2 (3 each).
+    std::array<T, 15> drag_sum;
     for (int q = 0; q < Spans(); ++q) {
+      const std::vector<RotorDragTerms>& terms = spans_[q].rotor_drag;
       for (int i = 0; i < n; ++i) sum_w2[i] = T(0.0);
+      for (T& x : drag_sum) x = T(0.0);
       for (int j = 0; j < 2 * h_; ++j) {  // the samples whose step lies inside the span
         for (int i = 0; i < n; ++i) sum_w2[i] += w[i] * w[i];
+        if (!terms.empty()) AccumulateRotorDrag(terms, j, w, &drag_sum);
         if (q + 1 < Spans() || j + 1 < 2 * h_) step();  // the last sample's step is not needed
       }
       T S(0.0), m_F[3] = {T(0.0), T(0.0), T(0.0)}, m_M[3] = {T(0.0), T(0.0), T(0.0)};
@@ -306,21 +362,45 @@ class CommandWindowResidual {
       }
       const CommandSpan& sp = spans_[q];
       const T g[3] = {(I[2] - I[1]) * sp.products[0], (I[0] - I[2]) * sp.products[1], (I[1] - I[0]) * sp.products[2]};
+      T force[3], moment[3];
       for (int a = 0; a < 3; ++a) {
-        T force = -d[a] * sp.v_B[a];
-        if (a == 2) force += kf * S;
-        r[6 * q + a] = (sp.f_meas[a] - force / mass) * inv_sigma_f_;
-        r[6 * q + 3 + a] = (sp.w_dot_meas[a] - (kf * m_F[a] + km * m_M[a] - g[a]) / I[a]) * inv_sigma_w_;
+        force[a] = -d[a] * sp.v_B[a];
+        moment[a] = kf * m_F[a] + km * m_M[a] - g[a];
+      }
+      force[2] += kf * S;
+      if (!terms.empty()) {
+        // k_D (f0 + h f1) and k_D (m0 + h m1 + h^2 m2) of the span means.
+        for (int a = 0; a < 3; ++a) {
+          force[a] += k_drag * inv * (drag_sum[a] + hub * drag_sum[3 + a]);
+          moment[a] += k_drag * inv * (drag_sum[6 + a] + hub * (drag_sum[9 + a] + hub * drag_sum[12 + a]));
+        }
+      }
+      for (int a = 0; a < 3; ++a) {
+        r[6 * q + a] = (sp.f_meas[a] - force[a] / mass) * inv_sigma_f_;
+        r[6 * q + 3 + a] = (sp.w_dot_meas[a] - moment[a] / I[a]) * inv_sigma_w_;
       }
     }
-    return true;
+    return AllFinite(r, ResidualCount());
+  }
+
+  /// Adds sample j's rotor drag terms, weighted by the predicted speeds w, to sum (f0 f1 m0 m1 m2).
+  template <typename T>
+  void AccumulateRotorDrag(const std::vector<RotorDragTerms>& terms, int j, const std::vector<T>& w,
+                           std::array<T, 15>* sum) const {
+    for (int i = 0; i < Rotors(); ++i) {
+      const RotorDragTerms& t = terms[j * Rotors() + i];
+      const Eigen::Vector3d* parts[5] = {&t.f0, &t.f1, &t.m0, &t.m1, &t.m2};
+      for (int k = 0; k < 5; ++k)
+        for (int a = 0; a < 3; ++a) (*sum)[3 * k + a] += w[i] * (*parts[k])[a];
+    }
   }
 
   template <typename T>
   bool operator()(const T* k_thrust, const T* k_moment, const T* mass, const T* ix, const T* iy, const T* iz,
-                  const T* dx, const T* dy, const T* dz, const T* k_up, const T* k_down, const T* delay, const T* a0,
-                  const T* a1, const T* a2, T* r) const {
-    const T* x[kParameterCount] = {k_thrust, k_moment, mass, ix, iy, iz, dx, dy, dz, k_up, k_down, delay, a0, a1, a2};
+                  const T* dx, const T* dy, const T* dz, const T* k_drag, const T* hub, const T* k_up, const T* k_down,
+                  const T* delay, const T* a0, const T* a1, const T* a2, T* r) const {
+    const T* x[kParameterCount] = {k_thrust, k_moment, mass, ix,     iy,    iz, dx, dy, dz,
+                                   k_drag,   hub,      k_up, k_down, delay, a0, a1, a2};
     std::array<T, kParameterCount> v;
     for (int id = 0; id < kParameterCount; ++id) v[id] = x[id][0] * scales_[id];
     return Evaluate(v, r);
@@ -334,7 +414,7 @@ class CommandWindowResidual {
     auto* f = new CommandWindowResidual(std::move(u), std::move(spans), std::move(a_F), std::move(a_M), lead, warmup,
                                         half_span, dt, sigma_f, sigma_w, scales);
     return new ceres::AutoDiffCostFunction<CommandWindowResidual, ceres::DYNAMIC, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1,
-                                           1, 1>(f, f->ResidualCount());
+                                           1, 1, 1, 1>(f, f->ResidualCount());
   }
 
  private:
@@ -355,9 +435,9 @@ class TiedCommandWindowResidual {
 
   template <typename T>
   bool operator()(const T* k_thrust, const T* k_moment, const T* mass, const T* ix, const T* iy, const T* iz,
-                  const T* dx, const T* dy, const T* dz, const T* k, const T* delay, const T* a0, const T* a1,
-                  const T* a2, T* r) const {
-    return window_(k_thrust, k_moment, mass, ix, iy, iz, dx, dy, dz, k, k, delay, a0, a1, a2, r);
+                  const T* dx, const T* dy, const T* dz, const T* k_drag, const T* hub, const T* k, const T* delay,
+                  const T* a0, const T* a1, const T* a2, T* r) const {
+    return window_(k_thrust, k_moment, mass, ix, iy, iz, dx, dy, dz, k_drag, hub, k, k, delay, a0, a1, a2, r);
   }
 
   static ceres::CostFunction* Create(std::vector<Eigen::VectorXd> u, std::vector<CommandSpan> spans,
@@ -370,7 +450,7 @@ class TiedCommandWindowResidual {
                                                                   std::move(a_M), lead, warmup, half_span, dt, sigma_f,
                                                                   sigma_w, scales));
     return new ceres::AutoDiffCostFunction<TiedCommandWindowResidual, ceres::DYNAMIC, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1,
-                                           1, 1, 1>(f, f->window_.ResidualCount());
+                                           1, 1, 1, 1, 1>(f, f->window_.ResidualCount());
   }
 
  private:

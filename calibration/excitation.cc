@@ -92,6 +92,10 @@ logs::FlightData SimulateExcitationFlight(std::shared_ptr<const vehicles::Multic
     vehicles::AttitudeCommand a;
     a.roll = ramp * roll(t);
     a.pitch = ramp * pitch(t);
+    if (o.cruise_deg > 0.0) {  // the swings start at zero: sin(0)
+      a.pitch += o.cruise_deg * deg * std::sin(2.0 * kPi * o.cruise_hz * t);
+      a.roll += o.cruise_deg * deg * std::sin(2.0 * kPi * 0.7 * o.cruise_hz * t);
+    }
     a.yaw = ramp * yaw(t);
     a.climb_rate = ramp * climb(t);
     world.SetCommand(0, engine::UavCommand::Attitude(a));

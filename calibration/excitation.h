@@ -19,12 +19,16 @@ struct ExcitationOptions {
   double yaw_deg = 120.0;        ///< [deg] peak yaw command
   double climb_rate = 1.0;       ///< [m/s] peak climb-rate command
   double start_altitude = 50.0;  ///< [m]
-  double noise_gyro = 0.0;       ///< [rad/s]
-  double noise_acc = 0.0;        ///< [m/s^2] on the specific force
-  double noise_rpm = 0.0;        ///< [rpm] on the measured rotor speeds
-  double noise_position = 0.0;   ///< [m]
-  double noise_velocity = 0.0;   ///< [m/s]
-  bool specific_force = true;    ///< log acc_B (else leave it for the fit to derive from velocity)
+  /// [deg] peak of slow pitch and roll swings added to the multisine (at cruise_hz and 0.7 cruise_hz), so
+  /// that the flight reaches a few m/s of air speed (rotor drag grows with it); 0: none
+  double cruise_deg = 0.0;
+  double cruise_hz = 0.05;      ///< [Hz] of the pitch swing
+  double noise_gyro = 0.0;      ///< [rad/s]
+  double noise_acc = 0.0;       ///< [m/s^2] on the specific force
+  double noise_rpm = 0.0;       ///< [rpm] on the measured rotor speeds
+  double noise_position = 0.0;  ///< [m]
+  double noise_velocity = 0.0;  ///< [m/s]
+  bool specific_force = true;   ///< log acc_B (else leave it for the fit to derive from velocity)
   /// When set, the same samples are also written there as an alight flight log (CSV with acc columns).
   std::string csv_path;
 };

@@ -9,7 +9,9 @@
 #include <Eigen/Eigenvalues>
 
 #include "calibration/cost_functors.h"
+#include "calibration/fit_problem.h"
 #include "calibration/fit_samples.h"
+#include "calibration/fit_uncertainty.h"
 #include "common/input_error.h"
 
 namespace alight::calibration {
@@ -40,34 +42,15 @@ constexpr double kStrongCorrelation = 0.95;
 /// [std] a fitted inertia that exceeds the sum of the other two by at most this many of its stds is put
 /// back on the flat-body limit rather than rejected
 constexpr double kFlatBodyTolerance = 3.0;
+/// [1] mass and inertia are divisors of the residuals: bounded below by this fraction of their starting value
+/// (whatever the config's lower bound), so that no functor divides by 0
+constexpr double kMinDivisorOfInitial = 1e-3;
+/// [m/s] RMS in-plane air speed below which a fitted rotor drag is warned about (it looks like body drag)
+constexpr double kMinAirSpeedForRotorDrag = 2.0;
+/// [m/s] in-plane air speed above which a fit without rotor drag is warned about
+constexpr double kFastWithoutRotorDrag = 3.0;
 /// [s] the plots' traces cover this much of the log from the first used sample
 constexpr double kTraceSeconds = 5.0;
-
-enum class Kind { kSpecificForce, kAngular, kMotor, kCommand };
-
-// Residual families of the report: the kinds, with a command window's residuals split into its
-// specific-force and angular-acceleration parts (6 a span: 3 and 3).
-constexpr int kFamilies = 5;
-int Family(Kind kind, size_t residual) {
-  if (kind != Kind::kCommand) return int(kind);
-  return residual % 6 < 3 ? 3 : 4;
-}
-
-/// [unit of the family] the stated standard deviation of each family's residuals.
-using FamilySigmas = std::array<double, kFamilies>;
-
-FamilySigmas Sigmas(const CalibrationConfig& c) {
-  return {c.sigma_specific_force, c.sigma_angular_acceleration, c.sigma_rpm, c.sigma_specific_force,
-          c.sigma_angular_acceleration};
-}
-
-struct Block {
-  Kind kind;
-  int sample;                 // log index (one-step) or window start
-  int slot;                   // index into the FitSamples vectors (one-step), -1 for windows
-  ceres::CostFunction* cost;  // owned by the problem
-  std::vector<double*> params;
-};
 
 // Starting values: the config's `initial`, else the vehicle's.
 std::array<double, kParameterCount> InitialValues(const vehicles::MulticopterParams& v, const CalibrationConfig& c) {
@@ -77,6 +60,8 @@ std::array<double, kParameterCount> InitialValues(const vehicles::MulticopterPar
   p[kMass] = v.mass;
   for (int a = 0; a < 3; ++a) p[kInertiaX + a] = v.inertia[a];
   for (int a = 0; a < 3; ++a) p[kDragX + a] = v.drag_linear[a];
+  p[kRotorDrag] = v.rotor_drag;
+  p[kHubHeight] = v.hub_height;
   p[kMotorGain] = v.motor_gain;
   p[kMotorGainDown] = v.motor_gain;
   p[kDelay] = 0.0;
@@ -103,6 +88,11 @@ std::array<double, kParameterCount> Scales(const std::array<double, kParameterCo
     if (!(s[id] > 0.0)) s[id] = value;
   };
   for (int a = 0; a < 3; ++a) fallback(kDragX + a, 0.05 * p[kMass]);  // a 20 s velocity time constant
+  // Rotor drag as much as that body drag at the hover speed; hubs a tenth of the arm above the centre.
+  const double rotors = double(vehicles::RotorLayout(v).size());
+  const double hover = std::sqrt(p[kMass] * vehicles::kGravity / (rotors * std::abs(p[kKThrust])));
+  if (std::isfinite(hover) && hover > 0.0) fallback(kRotorDrag, 0.05 * p[kMass] / (rotors * hover));
+  fallback(kHubHeight, 0.1 * v.arm_length);
   fallback(kDelay, 0.01);
   fallback(kCommandA0, 0.1 * v.rpm_max);
   fallback(kCommandA1, v.rpm_max);
@@ -144,51 +134,68 @@ ceres::Problem::Options ProblemOptions() {
   return po;
 }
 
-// What the steps of Fit share: the inputs, the starting values and scales, the samples, and the Ceres
-// problem over the scaled values `x` (which it points into, so a FitProblem stays where it is built).
-struct FitProblem {
-  FitProblem(const logs::FlightData& d, const vehicles::MulticopterParams& v, const CalibrationConfig& c)
-      : data(d),
-        vehicle(v),
-        config(c),
-        specs(c.parameters),
-        tied(!c.parameters[kMotorGainDown].fit),
-        model(vehicles::Compile(v)),
-        n(model.RotorCount()),
-        initial(TiedInitialValues(v, c, tied)),
-        scale(Scales(initial, v)),
-        x(Scaled(initial, scale)),
-        s(PrepareSamples(d, model, c, initial)),
-        problem(ProblemOptions()),
-        loss(MakeLoss(c.loss)),
-        window_loss(MakeLoss(WindowLoss(c.loss, s))) {
-    blocks.reserve(2 * s.index.size() + s.window_start.size());
-  }
-  FitProblem(const FitProblem&) = delete;
-  FitProblem& operator=(const FitProblem&) = delete;
+}  // namespace
 
-  void Add(Kind kind, int sample, int slot, ceres::CostFunction* cost, std::vector<double*> params) {
-    problem.AddResidualBlock(cost, kind == Kind::kCommand ? window_loss.get() : loss.get(), params);
-    blocks.push_back({kind, sample, slot, cost, std::move(params)});
-  }
+FitProblem::FitProblem(const logs::FlightData& d, const vehicles::MulticopterParams& v, const CalibrationConfig& c)
+    : data(d),
+      vehicle(v),
+      config(c),
+      specs(c.parameters),
+      tied(!c.parameters[kMotorGainDown].fit),
+      model(vehicles::Compile(v)),
+      n(model.RotorCount()),
+      initial(TiedInitialValues(v, c, tied)),
+      scale(Scales(initial, v)),
+      x(Scaled(initial, scale)),
+      s(PrepareSamples(d, model, c, initial)),
+      problem(ProblemOptions()),
+      loss(MakeLoss(c.loss)),
+      window_loss(MakeLoss(WindowLoss(c.loss, s))) {
+  blocks.reserve(2 * s.index.size() + s.window_start.size());
+}
 
-  const logs::FlightData& data;
-  const vehicles::MulticopterParams& vehicle;
-  const CalibrationConfig& config;
-  const std::array<ParameterSpec, kParameterCount>& specs;
-  const bool tied;  ///< motor_gain_down held: one motor gain for both directions
-  const vehicles::MulticopterModel model;
-  const int n;                                        ///< rotors
-  const std::array<double, kParameterCount> initial;  ///< SI units
-  const std::array<double, kParameterCount> scale;    ///< SI units
-  std::array<double, kParameterCount> x;              ///< initial / scale, then what the solver made of it
-  const FitSamples s;
-  ceres::Problem problem;
-  const std::unique_ptr<ceres::LossFunction> loss;
-  const std::unique_ptr<ceres::LossFunction> window_loss;
-  std::vector<Block> blocks;
-  std::vector<double*> free_blocks;  ///< &x[id] of the fitted parameters, in FitResult::free order
-};
+ceres::Solver::Options SolverOptions(const CalibrationConfig& c) {
+  ceres::Solver::Options so;
+  so.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
+  so.max_num_iterations = c.max_iterations;
+  so.num_threads = c.threads;
+  so.function_tolerance = kFunctionTolerance;
+  so.parameter_tolerance = kParameterTolerance;
+  so.gradient_tolerance = kGradientTolerance;
+  so.logging_type = ceres::SILENT;
+  std::string why;
+  if (!so.IsValid(&why)) throw std::logic_error("ceres options: " + why);
+  return so;
+}
+
+bool ScaledCovariance(ceres::Problem* problem, const std::vector<double*>& blocks, const std::vector<int>& ids,
+                      const std::array<double, kParameterCount>& scale, const ceres::Solver::Summary& summary,
+                      int threads, Eigen::MatrixXd* cov) {
+  ceres::Covariance::Options co;
+  co.algorithm_type = ceres::DENSE_SVD;
+  co.min_reciprocal_condition_number = kMinReciprocalConditionNumber;
+  co.num_threads = threads;
+  ceres::Covariance covariance(co);
+  std::vector<std::pair<const double*, const double*>> pairs;
+  for (size_t a = 0; a < blocks.size(); ++a)
+    for (size_t b = a; b < blocks.size(); ++b) pairs.emplace_back(blocks[a], blocks[b]);
+  if (!covariance.Compute(pairs, problem)) return false;
+  // Ceres's cost is half the sum of squares.
+  const long long m = summary.num_residuals;
+  const long long n_free = static_cast<long long>(blocks.size());
+  const double chi2 = m > n_free ? 2.0 * summary.final_cost / double(m - n_free) : 1.0;
+  const int f = static_cast<int>(n_free);
+  cov->resize(f, f);
+  for (int a = 0; a < f; ++a)
+    for (int b = a; b < f; ++b) {
+      double c = 0.0;
+      covariance.GetCovarianceBlock(blocks[a], blocks[b], &c);
+      (*cov)(a, b) = (*cov)(b, a) = c * chi2 * scale[ids[a]] * scale[ids[b]];
+    }
+  return true;
+}
+
+namespace {
 
 // One specific-force and one angular-acceleration block per used sample (with measured rotor speeds).
 void AddOneStepBlocks(FitProblem* p) {
@@ -196,17 +203,22 @@ void AddOneStepBlocks(FitProblem* p) {
   const CalibrationConfig& c = p->config;
   const auto& scale = p->scale;
   auto& x = p->x;
+  // Without rotor drag in the model its terms are zero (and k_D held at 0 multiplies them).
+  const RotorDragTerms none;
+  auto drag = [&](size_t j) -> const RotorDragTerms& { return s.rotor_drag.empty() ? none : s.rotor_drag[j]; };
   for (size_t j = 0; j < s.index.size(); ++j) {
     const int k = s.index[j];
     p->Add(Kind::kSpecificForce, k, static_cast<int>(j),
-           SpecificForceResidual::Create(s.sum_rpm2[j], s.v_B[j], s.f_meas[j], c.sigma_specific_force,
-                                         {scale[kKThrust], scale[kMass], scale[kDragX], scale[kDragY], scale[kDragZ]}),
-           {&x[kKThrust], &x[kMass], &x[kDragX], &x[kDragY], &x[kDragZ]});
+           SpecificForceResidual::Create(s.sum_rpm2[j], s.v_B[j], drag(j), s.f_meas[j], c.sigma_specific_force,
+                                         {scale[kKThrust], scale[kMass], scale[kDragX], scale[kDragY], scale[kDragZ],
+                                          scale[kRotorDrag], scale[kHubHeight]}),
+           {&x[kKThrust], &x[kMass], &x[kDragX], &x[kDragY], &x[kDragZ], &x[kRotorDrag], &x[kHubHeight]});
     p->Add(Kind::kAngular, k, static_cast<int>(j),
-           AngularAccelerationResidual::Create(
-               s.m_F[j], s.m_M[j], s.products[j], s.w_dot_meas[j], c.sigma_angular_acceleration,
-               {scale[kKThrust], scale[kKMoment], scale[kInertiaX], scale[kInertiaY], scale[kInertiaZ]}),
-           {&x[kKThrust], &x[kKMoment], &x[kInertiaX], &x[kInertiaY], &x[kInertiaZ]});
+           AngularAccelerationResidual::Create(s.m_F[j], s.m_M[j], drag(j), s.products[j], s.w_dot_meas[j],
+                                               c.sigma_angular_acceleration,
+                                               {scale[kKThrust], scale[kKMoment], scale[kInertiaX], scale[kInertiaY],
+                                                scale[kInertiaZ], scale[kRotorDrag], scale[kHubHeight]}),
+           {&x[kKThrust], &x[kKMoment], &x[kInertiaX], &x[kInertiaY], &x[kInertiaZ], &x[kRotorDrag], &x[kHubHeight]});
   }
 }
 
@@ -239,7 +251,9 @@ void AddCommandWindowBlocks(FitProblem* p) {
     std::vector<Eigen::VectorXd> u(p->data.command.begin() + (start - before),
                                    p->data.command.begin() + (start + 2 * s.half_span * spans));
     std::vector<CommandSpan> sp;
-    for (int q = first; q < first + spans; ++q) sp.push_back({s.f_meas[q], s.w_dot_meas[q], s.v_B[q], s.products[q]});
+    for (int q = first; q < first + spans; ++q)
+      sp.push_back({s.f_meas[q], s.w_dot_meas[q], s.v_B[q], s.products[q],
+                    s.rotor_drag_per_sample.empty() ? std::vector<RotorDragTerms>{} : s.rotor_drag_per_sample[q]});
     std::vector<double*> params;
     for (int id = 0; id < kParameterCount; ++id)
       if (!(p->tied && id == kMotorGainDown)) params.push_back(&p->x[id]);
@@ -312,40 +326,16 @@ void ConfigureParameters(FitProblem* p, FitResult* res) {
       p->problem.SetParameterBlockConstant(x);
       continue;
     }
-    if (specs[id].lower) p->problem.SetParameterLowerBound(x, 0, *specs[id].lower / p->scale[id]);
+    std::optional<double> lower = specs[id].lower;
+    if (id == kMass || (id >= kInertiaX && id <= kInertiaZ))  // divisors: never 0, so every functor stays finite
+      lower = std::max(lower.value_or(0.0), kMinDivisorOfInitial * std::abs(p->initial[id]));
+    if (lower) p->problem.SetParameterLowerBound(x, 0, *lower / p->scale[id]);
     if (specs[id].upper) p->problem.SetParameterUpperBound(x, 0, *specs[id].upper / p->scale[id]);
     res->free.push_back(id);
     p->free_blocks.push_back(x);
     res->parameters[id].fitted = true;
   }
   if (res->free.empty()) throw common::InputError("calibration config: parameters (none fitted) must fit at least one");
-}
-
-std::vector<double> Residuals(const Block& b) {
-  std::vector<double> r(b.cost->num_residuals());
-  b.cost->Evaluate(b.params.data(), r.data(), nullptr);
-  return r;
-}
-
-struct Accumulator {
-  double sum2 = 0.0;
-  long long n = 0;
-  void Add(const std::vector<double>& r, double sigma) {
-    for (double x : r) sum2 += (x * sigma) * (x * sigma);
-    n += static_cast<long long>(r.size());
-  }
-  double Rms() const { return n > 0 ? std::sqrt(sum2 / double(n)) : 0.0; }
-};
-
-/// The residuals' RMS per family, in its physical unit.
-using FamilyRms = std::array<Accumulator, kFamilies>;
-
-// Adds a block's residuals (in units of sigma) to the RMS of their families.
-void Accumulate(const Block& b, const std::vector<double>& r, const FamilySigmas& sigma, FamilyRms* acc) {
-  for (size_t i = 0; i < r.size(); ++i) {
-    const int fam = Family(b.kind, i);
-    (*acc)[fam].Add({r[i]}, sigma[fam]);
-  }
 }
 
 // Residuals before: each block's at the starting values, and their RMS.
@@ -360,16 +350,7 @@ std::vector<std::vector<double>> ResidualsBefore(const FitProblem& p, const Fami
 
 // Solve: Levenberg-Marquardt, dense normal Cholesky; the solver's counts and times into res.
 ceres::Solver::Summary Solve(FitProblem* p, FitResult* res) {
-  ceres::Solver::Options so;
-  so.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;
-  so.max_num_iterations = p->config.max_iterations;
-  so.num_threads = p->config.threads;
-  so.function_tolerance = kFunctionTolerance;
-  so.parameter_tolerance = kParameterTolerance;
-  so.gradient_tolerance = kGradientTolerance;
-  so.logging_type = ceres::SILENT;
-  std::string why;
-  if (!so.IsValid(&why)) throw std::logic_error("ceres options: " + why);
+  const ceres::Solver::Options so = SolverOptions(p->config);
   ceres::Solver::Summary summary;
   const auto t_solve = Clock::now();
   ceres::Solve(so, &p->problem, &summary);
@@ -474,11 +455,9 @@ void ReportResiduals(const FitProblem& p, const FamilySigmas& sigma, const std::
       traces.AddOneStep(p, bl, r_before[b], r, sigma);
   }
   res->traces = {traces.fz, traces.wx, traces.wy, traces.wz, traces.rpm};
-  const char* names[kFamilies] = {"specific_force", "angular_acceleration", "rpm", "command_specific_force",
-                                  "command_angular_acceleration"};
-  const char* units[kFamilies] = {"m/s^2", "rad/s^2", "rpm", "m/s^2", "rad/s^2"};
   for (int k = 0; k < kFamilies; ++k)
-    if (before[k].n > 0) res->residuals.push_back({names[k], units[k], before[k].n, before[k].Rms(), after[k].Rms()});
+    if (before[k].n > 0)
+      res->residuals.push_back({kFamilyNames[k], kFamilyUnits[k], before[k].n, before[k].Rms(), after[k].Rms()});
 }
 
 // Names of the free parameters that the weakest direction of the normalised information matrix
@@ -527,29 +506,7 @@ std::string CommandMapConfounded(const FitProblem& p) {
 // chi-square of the residuals; false where the Jacobian is rank-deficient.
 bool ParameterCovariance(FitProblem* p, const ceres::Solver::Summary& summary, const std::vector<int>& free,
                          Eigen::MatrixXd* cov) {
-  ceres::Covariance::Options co;
-  co.algorithm_type = ceres::DENSE_SVD;
-  co.min_reciprocal_condition_number = kMinReciprocalConditionNumber;
-  co.num_threads = p->config.threads;
-  ceres::Covariance covariance(co);
-  const std::vector<double*>& blocks = p->free_blocks;
-  std::vector<std::pair<const double*, const double*>> pairs;
-  for (size_t a = 0; a < blocks.size(); ++a)
-    for (size_t b = a; b < blocks.size(); ++b) pairs.emplace_back(blocks[a], blocks[b]);
-  if (!covariance.Compute(pairs, &p->problem)) return false;
-  // Ceres's cost is half the sum of squares.
-  const long long m = summary.num_residuals;
-  const long long n_free = static_cast<long long>(blocks.size());
-  const double chi2 = m > n_free ? 2.0 * summary.final_cost / double(m - n_free) : 1.0;
-  const int f = static_cast<int>(n_free);
-  cov->resize(f, f);
-  for (int a = 0; a < f; ++a)
-    for (int b = a; b < f; ++b) {
-      double c = 0.0;
-      covariance.GetCovarianceBlock(blocks[a], blocks[b], &c);
-      (*cov)(a, b) = (*cov)(b, a) = c * chi2 * p->scale[free[a]] * p->scale[free[b]];
-    }
-  return true;
+  return ScaledCovariance(&p->problem, p->free_blocks, free, p->scale, summary, p->config.threads, cov);
 }
 
 // Each free parameter's std and correlations, whether the log excites it (std within max_relative_std
@@ -608,6 +565,49 @@ void WarnAssumptions(const FitProblem& p, const std::array<double, kParameterCou
                             "with it");
 }
 
+// Whether the log flies fast enough to tell rotor drag from body drag, and whether a fast log is fitted
+// without it (the H-force's moment then goes into the inertia).
+void WarnRotorDrag(const FitProblem& p, FitResult* res) {
+  const std::vector<double>& v = p.s.air_speed;
+  if (v.empty() || p.data.v_W.empty()) return;
+  double sum2 = 0.0, top = 0.0;
+  for (double x : v) {
+    sum2 += x * x;
+    top = std::max(top, x);
+  }
+  const double rms = std::sqrt(sum2 / double(v.size()));
+  const std::string speeds = "RMS " + common::FormatValue(std::round(100.0 * rms) / 100.0) + " m/s, at most " +
+                             common::FormatValue(std::round(100.0 * top) / 100.0) + " m/s";
+  const bool body_drag = p.specs[kDragX].fit || p.specs[kDragY].fit;
+  if (p.specs[kRotorDrag].fit && rms < kMinAirSpeedForRotorDrag)
+    res->warnings.push_back("rotor_drag: the log's in-plane air speed (" + speeds +
+                            ") is too low to separate the "
+                            "rotor drag" +
+                            std::string(body_drag ? " from the body drag (drag_x, drag_y)" : "") + " (below " +
+                            common::FormatValue(kMinAirSpeedForRotorDrag) +
+                            " m/s RMS): fly faster, or hold rotor_drag");
+  if (!RotorDragInModel(p.config, p.initial) && top > kFastWithoutRotorDrag)
+    res->warnings.push_back("the log flies at in-plane air speeds up to " +
+                            common::FormatValue(std::round(10.0 * top) / 10.0) +
+                            " m/s without rotor drag in the model: the H-force's moment at hubs above the centre of "
+                            "mass would go into the inertia (fit rotor_drag and hub_height)");
+}
+
+// Beside Ceres' covariance: the robust one, and the halves of the log fitted apart.
+void HonestUncertainty(FitProblem* p, FitResult* res) {
+  res->robust_window = p->config.uncertainty_window;
+  Eigen::MatrixXd robust;
+  if (SandwichCovariance(*p, p->blocks, p->free_blocks, res->free, p->config.uncertainty_window, &robust))
+    for (size_t a = 0; a < res->free.size(); ++a)
+      res->parameters[res->free[a]].robust_std = std::sqrt(std::max(0.0, robust(a, a)));
+  else
+    res->warnings.push_back("the robust covariance could not be computed (singular information matrix)");
+  if (p->config.compare_halves)
+    CompareHalves(p, res);
+  else
+    res->halves = "not compared (uncertainty.compare_halves: false)";
+}
+
 // A flat body sits on the triangle inequality Izz = Ixx + Iyy: a fit that crosses it by less than
 // its uncertainty is put back on it rather than rejected.
 void KeepFlatBodyLimit(FitResult* res) {
@@ -648,6 +648,8 @@ void Judge(FitProblem* p, const ceres::Solver::Summary& summary, const std::arra
   const std::string not_excited = JudgeParameters(*p, cov, res);
   WarnCorrelations(res);
   WarnAssumptions(*p, value, res);
+  WarnRotorDrag(*p, res);
+  HonestUncertainty(p, res);
   if (!not_excited.empty()) {
     res->why = "the log does not excite " + not_excited + " (limit " +
                common::FormatValue(100.0 * p->config.max_relative_std) +
@@ -664,6 +666,12 @@ void Judge(FitProblem* p, const ceres::Solver::Summary& summary, const std::arra
 
 }  // namespace
 
+double ParameterResult::StatedStd() const {
+  double s = std::max(std, robust_std);
+  if (halves_compared) s = std::max(s, 0.5 * std::abs(slow - fast));
+  return s;
+}
+
 vehicles::MulticopterParams ApplyParameters(const vehicles::MulticopterParams& vehicle,
                                             const std::array<double, kParameterCount>& p) {
   vehicles::MulticopterParams v = vehicle;
@@ -672,6 +680,8 @@ vehicles::MulticopterParams ApplyParameters(const vehicles::MulticopterParams& v
   v.mass = p[kMass];
   for (int a = 0; a < 3; ++a) v.inertia[a] = p[kInertiaX + a];
   for (int a = 0; a < 3; ++a) v.drag_linear[a] = p[kDragX + a];
+  v.rotor_drag = p[kRotorDrag];
+  v.hub_height = p[kHubHeight];
   v.motor_gain = p[kMotorGain];
   return v;
 }

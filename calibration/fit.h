@@ -21,6 +21,16 @@ struct ParameterResult {
   double value = 0.0;
   double std = 0.0;     ///< 1-sigma, scaled by the residuals' reduced chi-square; 0 when held
   bool excited = true;  ///< false: std / |value| above the config's max_relative_std
+  /// 1-sigma of the robust (sandwich) covariance over time windows (fit_uncertainty.h); 0 when held or
+  /// not computed. Unlike `std` it does not assume independent residuals of the stated weights.
+  double robust_std = 0.0;
+  // The two halves of the log fitted apart (FitResult::halves): value and its larger std in each.
+  double slow = 0.0, slow_std = 0.0, fast = 0.0, fast_std = 0.0;
+  bool halves_compared = false;
+  bool model_error = false;  ///< the halves disagree beyond their uncertainty: "model error suspected"
+  /// What the report states as the uncertainty: the largest of std, robust_std and, where the halves
+  /// were compared, half their difference.
+  double StatedStd() const;
 };
 
 /// RMS of one residual kind before and after the fit, in its physical unit.
@@ -66,8 +76,15 @@ struct FitResult {
   /// windows) with measured rotor speeds; "command_windows" (CommandWindowResidual) without.
   std::vector<std::string> residual_families;
   std::vector<std::string> warnings;  ///< identifiability and model warnings
-  std::vector<int> free;              ///< ParameterIds fitted, in correlation order
-  Eigen::MatrixXd correlation;        ///< of the free parameters
+  /// How the log was split for the halves' comparison ("air speed below 2.3 m/s / above", "first / second
+  /// half of the log"), or why it was not compared; `model_error` names the parameters flagged, and
+  /// `model_error_family` the residual family that grows most from the slow half to the fast one.
+  std::string halves;
+  std::vector<std::string> model_error;
+  std::string model_error_family;
+  double robust_window = 0.0;   ///< [s] the sandwich covariance's time windows
+  std::vector<int> free;        ///< ParameterIds fitted, in correlation order
+  Eigen::MatrixXd correlation;  ///< of the free parameters
   SampleStats samples;
   std::vector<FitTrace> traces;
   // Solver.

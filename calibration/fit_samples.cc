@@ -113,25 +113,38 @@ FitSamples PrepareSamples(const logs::FlightData& d, const vehicles::Multicopter
   unit_f.k_moment = 0.0;
   unit_m.k_thrust = 0.0;
   unit_m.k_moment = 1.0;
+  const bool rotor_drag = RotorDragInModel(c, p);
   // The span centred on k: its measurements, and (with measured speeds) the rotor terms.
   auto add_span = [&](long long k) {
     const double span_t = d.t[k + h] - d.t[k - h];
     Eigen::Vector3d acc = Eigen::Vector3d::Zero(), v_B = Eigen::Vector3d::Zero(), m_F = Eigen::Vector3d::Zero(),
                     m_M = Eigen::Vector3d::Zero(), prod = Eigen::Vector3d::Zero();
-    double sum2 = 0.0;
+    double sum2 = 0.0, air = 0.0;
+    RotorDragTerms drag_mean;
+    std::vector<RotorDragTerms> drag_per_sample;
     for (long long j = k - h; j < k + h; ++j) {  // the samples whose step lies inside the span
       const Eigen::Matrix3d Rj = d.q_WB[j].toRotationMatrix();
       if (!d.acc_B.empty()) acc += d.acc_B[j];
-      if (!d.v_W.empty()) v_B += Rj.transpose() * d.v_W[j];
+      const Eigen::Vector3d v_Bj =
+          d.v_W.empty() ? Eigen::Vector3d::Zero().eval() : Eigen::Vector3d(Rj.transpose() * d.v_W[j]);
+      v_B += v_Bj;
+      air += v_Bj.head<2>().norm();
       if (!commands_only) {
         sum2 += d.rpm[j].squaredNorm();
         m_F += vehicles::RotorWrench<double>(unit_f, d.rpm[j]).moment_B;
         m_M += vehicles::RotorWrench<double>(unit_m, d.rpm[j]).moment_B;
+        if (rotor_drag) drag_mean += RotorDragTermsOf(unit_f, d.rpm[j], v_Bj, d.w_B[j]);
+      } else if (rotor_drag) {
+        for (int i = 0; i < n; ++i)
+          drag_per_sample.push_back(RotorDragTermsOf(unit_f, Eigen::VectorXd::Unit(n, i), v_Bj, d.w_B[j]));
       }
       const Eigen::Vector3d& w = d.w_B[j];
       prod += Eigen::Vector3d(w[1] * w[2], w[0] * w[2], w[0] * w[1]);
     }
     const double inv = 1.0 / double(2 * h);
+    s.air_speed.push_back(air * inv);
+    if (rotor_drag && commands_only) s.rotor_drag_per_sample.push_back(std::move(drag_per_sample));
+    if (rotor_drag && !commands_only) s.rotor_drag.push_back(drag_mean *= inv);
     const Eigen::Matrix3d R = d.q_WB[k].toRotationMatrix();
     s.index.push_back(static_cast<int>(k));
     s.w_dot_meas.push_back((d.w_B[k + h] - d.w_B[k - h]) / span_t);

@@ -9,6 +9,7 @@
 
 #include "calibration/calibration_config.h"
 #include "calibration/fit.h"
+#include "calibration/rotor_drag_terms.h"
 #include "logs/flight_data.h"
 #include "vehicles/multicopter.h"
 
@@ -25,9 +26,15 @@ struct FitSamples {
   std::vector<Eigen::Vector3d> m_F;         ///< [N m per N/rpm^2] span mean rotor moment per unit k_F
   std::vector<Eigen::Vector3d> m_M;         ///< [N m per N m/rpm^2] span mean rotor moment per unit k_M
   std::vector<Eigen::Vector3d> products;    ///< [rad^2/s^2] span means of q r, p r, p q
-  int window_steps = 0;                     ///< [samples] per motor window
-  int window_lead = 0;                      ///< [samples] of command history before a window
-  std::vector<int> window_start;            ///< sample index where each motor window starts
+  /// Rotor drag (only when it is in the model, RotorDragInModel): with measured speeds the span means
+  /// of the terms at the measured speeds (one a span); commands only, per span the terms per unit
+  /// speed of each sample and rotor (CommandSpan::rotor_drag). Empty otherwise.
+  std::vector<RotorDragTerms> rotor_drag;
+  std::vector<std::vector<RotorDragTerms>> rotor_drag_per_sample;
+  std::vector<double> air_speed;  ///< [m/s] span mean of |v_B| in the rotor plane (0 without velocity)
+  int window_steps = 0;           ///< [samples] per motor window
+  int window_lead = 0;            ///< [samples] of command history before a window
+  std::vector<int> window_start;  ///< sample index where each motor window starts
   // Logs without measured rotor speeds (commands only): the one-step vectors above hold the spans of
   // the command windows (sum_rpm2, m_F, m_M stay empty), and each window is one residual block.
   bool commands_only = false;
@@ -43,6 +50,11 @@ struct FitSamples {
 /// fit needs or is too short.
 FitSamples PrepareSamples(const logs::FlightData& data, const vehicles::MulticopterModel& model,
                           const CalibrationConfig& config, const std::array<double, kParameterCount>& initial);
+
+/// Whether the fit's model has rotor drag: fitted, or held at a non-zero value.
+inline bool RotorDragInModel(const CalibrationConfig& c, const std::array<double, kParameterCount>& initial) {
+  return c.parameters[kRotorDrag].fit || initial[kRotorDrag] != 0.0;
+}
 
 /// The commanded rotor speed [rpm] of a raw command u through the map a0 + a1 u + a2 u^2.
 inline double MapCommand(const std::array<double, kParameterCount>& p, double u) {

@@ -240,10 +240,11 @@ bool World::Step() {
     const btTransform& pose = s.body->getWorldTransform();
     const Eigen::Matrix3d R = ToEigen(pose.getBasis());
     const Eigen::Vector3d v_W = ToEigen(s.body->getLinearVelocity());
+    const Eigen::Vector3d w_B = R.transpose() * ToEigen(s.body->getAngularVelocity());
     if (s.command.mode == UavCommand::Mode::kAttitude) {
       v::ControllerMeasurement m;
       m.euler = v::EulerZXYFromRotation(R);
-      m.w_B = R.transpose() * ToEigen(s.body->getAngularVelocity());
+      m.w_B = w_B;
       m.z = double(pose.getOrigin().z());
       m.vz = v_W.z();
       v::Mix(*s.model, v::ControllerStep(*s.model, s.command.attitude, m, dt, &s.controller), &s.rpm_cmd);
@@ -251,8 +252,8 @@ bool World::Step() {
       for (int k = 0; k < s.rpm_cmd.size(); ++k)
         s.rpm_cmd[k] = v::ClampMotorCommand(s.model->params, s.command.rpm_des[k]);
     }
-    v::BodyWrench<double> wrench = v::RotorWrench<double>(s.rigid, s.rpm);
-    wrench.force_B += v::DragForce<double>(s.rigid, R.transpose() * (v_W - s.wind_W));
+    const v::BodyWrench<double> wrench =
+        v::AirframeWrench<double>(s.rigid, s.rpm, Eigen::Vector3d(R.transpose() * (v_W - s.wind_W)), w_B);
     const Eigen::Vector3d f_W = R * wrench.force_B + s.external_W;
     const Eigen::Vector3d m_W = R * wrench.moment_B;
     if (!f_W.allFinite() || !m_W.allFinite() || !s.rpm_cmd.allFinite()) {
@@ -302,8 +303,8 @@ UavSnapshot World::Uav(int uav) const {
   snap.rpm = s.rpm;
   snap.rpm_cmd = s.rpm_cmd;
   if (!s.parked) {
-    v::BodyWrench<double> wrench = v::RotorWrench<double>(s.rigid, s.rpm);
-    wrench.force_B += v::DragForce<double>(s.rigid, R.transpose() * (snap.v_W - s.wind_W));
+    const v::BodyWrench<double> wrench =
+        v::AirframeWrench<double>(s.rigid, s.rpm, Eigen::Vector3d(R.transpose() * (snap.v_W - s.wind_W)), snap.w_B);
     snap.acc_B = (wrench.force_B + R.transpose() * s.external_W) / s.model->params.mass;
   }
   return snap;

@@ -109,7 +109,7 @@ class World {
   void SetCommand(int uav, const UavCommand& command);
   /// A constant external force [N] in W on the UAV's centre of mass (zero by default).
   void SetExternalForce(int uav, const Eigen::Vector3d& force_W);
-  /// Air velocity [m/s] in W at the UAV; acts through the linear drag. Zero by default.
+  /// Air velocity [m/s] in W at the UAV; acts through the linear drag and the rotor drag. Zero by default.
   void SetAirVelocity(int uav, const Eigen::Vector3d& wind_W);
 
   /// One fixed step of dt. Returns false (and steps nothing) once the run has ended.

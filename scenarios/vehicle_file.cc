@@ -43,7 +43,7 @@ v::MulticopterParams ParseVehicle(const std::string& text, const std::string& so
   const YAML::Node doc = r.Parse(text);
   r.RequireMap(doc, "",
                {"name", "frame", "mass", "arm_length", "inertia", "k_thrust", "k_moment", "motor_gain", "rpm_min",
-                "rpm_max", "drag", "rotors", "controller"});
+                "rpm_max", "drag", "rotor_drag", "hub_height", "rotors", "controller"});
   v::MulticopterParams p;
   p.name = r.String(r.Required(doc, "", "name"), "name");
   const YAML::Node frame = r.Required(doc, "", "frame");
@@ -62,6 +62,8 @@ v::MulticopterParams ParseVehicle(const std::string& text, const std::string& so
     r.RequireMap(drag, "drag", {"linear"});
     if (drag["linear"]) p.drag_linear = r.Vector3(drag["linear"], "drag.linear");
   }
+  r.OptionalNumber(doc, "", "rotor_drag", &p.rotor_drag);
+  r.OptionalNumber(doc, "", "hub_height", &p.hub_height);
   if (const YAML::Node rotors = doc["rotors"]) {
     if (!rotors.IsSequence()) r.Fail(rotors, "rotors", common::Describe(rotors), "must be a list of {position, spin}");
     for (size_t i = 0; i < rotors.size(); ++i) {
@@ -141,6 +143,10 @@ std::string EmitVehicle(const v::MulticopterParams& p, const std::string& commen
   y += "rpm_min: " + Num(p.rpm_min) + "\n";
   y += "rpm_max: " + Num(p.rpm_max) + "\n";
   y += "drag: {linear: " + Vec(p.drag_linear) + "}   # [N/(m/s)] along B\n";
+  if (p.rotor_drag != 0.0 || p.hub_height != 0.0) {
+    y += "rotor_drag: " + Num(p.rotor_drag) + "    # [N/(rpm m/s)] in-plane force per rotor speed and airspeed\n";
+    y += "hub_height: " + Num(p.hub_height) + "    # [m] hubs above the centre of mass\n";
+  }
   if (p.frame == v::FrameType::kCustom) {
     y += "rotors:\n";
     for (const auto& r : p.rotors) y += "  - {position: " + Vec(r.p_B) + ", spin: " + std::to_string(r.spin) + "}\n";

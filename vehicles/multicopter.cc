@@ -81,6 +81,10 @@ std::optional<common::FieldError> Validate(const MulticopterParams& p) {
                               "must be < rpm_max (" + common::FormatValue(p.rpm_max) + ")"};
   for (int i = 0; i < 3; ++i)
     if (auto e = common::NonNegative("drag.linear[" + std::to_string(i) + "]", p.drag_linear[i])) return e;
+  if (auto e = common::NonNegative("rotor_drag", p.rotor_drag)) return e;
+  if (!std::isfinite(p.hub_height) || std::abs(p.hub_height) > p.arm_length)
+    return common::FieldError{"hub_height", common::FormatValue(p.hub_height),
+                              "must be a finite value within +-arm_length (" + common::FormatValue(p.arm_length) + ")"};
   if (p.frame == FrameType::kCustom) {
     if (p.rotors.size() < 3)
       return common::FieldError{"rotors", std::to_string(p.rotors.size()) + " rotors",

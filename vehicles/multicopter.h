@@ -65,7 +65,11 @@ struct MulticopterParams {
   double rpm_min = 1200.0;                                ///< [rpm] lowest speed in flight
   double rpm_max = 7800.0;                                ///< [rpm]
   Eigen::Vector3d drag_linear = Eigen::Vector3d::Zero();  ///< [N/(m/s)] per body axis, air-relative
-  std::vector<Rotor> rotors;                              ///< only for FrameType::kCustom
+  /// [N/(rpm m/s)] k_D of the rotor drag (H-force): each rotor's in-plane force -k_D w_i v_perp at its hub
+  /// (RotorDragWrench in rigid_body.h); 0: none
+  double rotor_drag = 0.0;
+  double hub_height = 0.0;    ///< [m] rotor hubs above the centre of mass along Z_B (added to each rotor's z)
+  std::vector<Rotor> rotors;  ///< only for FrameType::kCustom
   ControllerParams controller;
 };
 

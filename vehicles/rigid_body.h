@@ -77,6 +77,8 @@ struct RigidBodyModel {
   T k_moment;                                ///< [N m/rpm^2]
   T motor_gain;                              ///< [1/s]
   Vec3<T> drag_linear;                       ///< [N/(m/s)]
+  T rotor_drag;                              ///< [N/(rpm m/s)] k_D (RotorDragWrench)
+  T hub_height;                              ///< [m] hubs above the centre of mass along Z_B
   Eigen::Matrix<T, 3, Eigen::Dynamic> p_B;   ///< [m] rotor hubs, one column a rotor
   Eigen::Matrix<T, 1, Eigen::Dynamic> spin;  ///< +1/-1 per rotor
   T gravity;                                 ///< [m/s^2]
@@ -90,6 +92,8 @@ struct RigidBodyModel {
     r.k_moment = T(p.k_moment);
     r.motor_gain = T(p.motor_gain);
     r.drag_linear = p.drag_linear.cast<T>();
+    r.rotor_drag = T(p.rotor_drag);
+    r.hub_height = T(p.hub_height);
     r.p_B.resize(3, m.RotorCount());
     r.spin.resize(m.RotorCount());
     for (int i = 0; i < m.RotorCount(); ++i) {
@@ -131,6 +135,45 @@ Vec3<T> DragForce(const RigidBodyModel<T>& model, const Vec3<T>& v_air_B) {
   return -model.drag_linear.cwiseProduct(v_air_B);
 }
 
+/// Rotor drag, the H-force (blade flapping and induced drag; Kai et al. 2017, "Nonlinear feedback control
+/// of quadrotors exploiting first-order drag effects", IFAC; Faessler et al. 2018, "Differential flatness
+/// of quadrotor dynamics subject to rotor drag", RA-L): each rotor i at the hub
+/// h_i = p_i + hub_height Z_B feels the force in its plane (normal Z_B)
+///   F_i = -k_D w_i P (v_air_B + w_B x h_i),   P = I - Z_B Z_B^T   [N, in B]
+/// w_i [rpm] its speed, v_air_B [m/s] the body's velocity relative to the air, w_B [rad/s] the body
+/// rates; the wrench is sum F_i at the centre of mass and sum h_i x F_i about it. The force is linear
+/// in k_D and w_i and in hub_height, the moment quadratic in hub_height.
+template <typename T>
+BodyWrench<T> RotorDragWrench(const RigidBodyModel<T>& model, const VecX<T>& rpm, const Vec3<T>& v_air_B,
+                              const Vec3<T>& w_B) {
+  BodyWrench<T> w{Vec3<T>::Zero(), Vec3<T>::Zero()};
+  for (int i = 0; i < rpm.size(); ++i) {
+    Vec3<T> hub = model.p_B.col(i);
+    hub[2] += model.hub_height;
+    Vec3<T> f = v_air_B + w_B.cross(hub);
+    f[2] = T(0.0);
+    f *= -model.rotor_drag * rpm[i];
+    w.force_B += f;
+    w.moment_B += hub.cross(f);
+  }
+  return w;
+}
+
+/// Everything the air and the rotors do to the body, in B: RotorWrench, DragForce against v_air_B and,
+/// with k_D != 0, RotorDragWrench (without it the same operations as before rotor drag existed).
+template <typename T>
+BodyWrench<T> AirframeWrench(const RigidBodyModel<T>& model, const VecX<T>& rpm, const Vec3<T>& v_air_B,
+                             const Vec3<T>& w_B) {
+  BodyWrench<T> wrench = RotorWrench<T>(model, rpm);
+  wrench.force_B += DragForce<T>(model, v_air_B);
+  if (model.rotor_drag != T(0.0)) {
+    const BodyWrench<T> rotor_drag = RotorDragWrench<T>(model, rpm, v_air_B, w_B);
+    wrench.force_B += rotor_drag.force_B;
+    wrench.moment_B += rotor_drag.moment_B;
+  }
+  return wrench;
+}
+
 /// Layout of the reference state vector: [p_W (3), v_W (3), euler (3), w_B (3), rpm (n)].
 struct StateIndex {
   static constexpr int kP = 0, kV = 3, kEuler = 6, kW = 9, kRpm = 12;
@@ -149,8 +192,7 @@ VecX<T> Derivative(const RigidBodyModel<T>& model, const VecX<T>& x, const VecX<
   const VecX<T> rpm = x.segment(I::kRpm, n);
 
   const Mat3<T> R = RotationZXY<T>(euler);
-  BodyWrench<T> wrench = RotorWrench<T>(model, rpm);
-  wrench.force_B += DragForce<T>(model, R.transpose() * (v_W - wind_W));
+  const BodyWrench<T> wrench = AirframeWrench<T>(model, rpm, Vec3<T>(R.transpose() * (v_W - wind_W)), w_B);
 
   VecX<T> dx(x.size());
   dx.template segment<3>(I::kP) = v_W;

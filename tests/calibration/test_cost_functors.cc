@@ -5,6 +5,7 @@
 #include <ceres/gradient_checker.h>
 
 #include "calibration/cost_functors.h"
+#include "calibration/rotor_drag_terms.h"
 #include "tests/calibration/gradient_check.h"
 
 // glog (through Ceres) defines CHECK too: Catch's must win in this file.
@@ -27,17 +28,46 @@ bool Check(ceres::CostFunction* cost, std::vector<double> x, std::string* why) {
 
 }  // namespace
 
+namespace {
+// Rotor drag terms of a plus quad at 4 m/s forward, 0.5 rad/s of roll (through the vehicle's equations).
+calibration::RotorDragTerms SomeRotorDrag() {
+  const auto rb = vehicles::RigidBodyModel<double>::FromModel(vehicles::Compile(vehicles::MulticopterParams{}));
+  Eigen::VectorXd rpm(4);
+  rpm << 4000, 4600, 4300, 4100;
+  return calibration::RotorDragTermsOf(rb, rpm, {4.0, -1.0, 0.3}, {0.5, -0.2, 0.1});
+}
+}  // namespace
+
+TEST_CASE("the rotor drag terms rebuild the vehicle's rotor drag at any k_D and hub height", "[calibration]") {
+  auto rb = vehicles::RigidBodyModel<double>::FromModel(vehicles::Compile(vehicles::MulticopterParams{}));
+  Eigen::VectorXd rpm(4);
+  rpm << 4000, 4600, 4300, 4100;
+  const Eigen::Vector3d v(4.0, -1.0, 0.3), w(0.5, -0.2, 0.1);
+  const calibration::RotorDragTerms t = calibration::RotorDragTermsOf(rb, rpm, v, w);
+  for (const auto& [k, h] : {std::pair{3e-6, 0.02}, std::pair{1e-5, -0.04}, std::pair{5e-7, 0.0}}) {
+    rb.rotor_drag = k;
+    rb.hub_height = h;
+    const vehicles::BodyWrench<double> direct = vehicles::RotorDragWrench<double>(rb, rpm, v, w);
+    double f[3] = {0, 0, 0}, m[3] = {0, 0, 0};
+    calibration::AddRotorDrag(t, k, h, f, m);
+    CHECK((Eigen::Vector3d(f[0], f[1], f[2]) - direct.force_B).norm() < 1e-12 * direct.force_B.norm());
+    CHECK((Eigen::Vector3d(m[0], m[1], m[2]) - direct.moment_B).norm() < 1e-12 * direct.moment_B.norm() + 1e-18);
+  }
+}
+
 TEST_CASE("the specific-force functor's derivatives check", "[calibration]") {
   std::string why;
-  const std::array<double, 5> scales = {6e-8, 0.5, 0.05, 0.05, 0.05};
-  auto* cost = SpecificForceResidual::Create(4 * 4500.0 * 4500.0, {1.0, -2.0, 0.5}, {0.1, 0.2, 9.9}, 0.05, scales);
+  const std::array<double, 7> scales = {6e-8, 0.5, 0.05, 0.05, 0.05, 3e-6, 0.02};
+  auto* cost = SpecificForceResidual::Create(4 * 4500.0 * 4500.0, {1.0, -2.0, 0.5}, SomeRotorDrag(), {0.1, 0.2, 9.9},
+                                             0.05, scales);
   double r[3];
-  std::vector<double> x = {1.02, 1.0, 0.3, 0.7, 1.1};
+  std::vector<double> x = {1.02, 1.0, 0.3, 0.7, 1.1, 0.0, 1.0};  // rotor drag 0: the residual of the hand formula
   std::vector<const double*> p;
   for (double& v : x) p.push_back(&v);
   cost->Evaluate(p.data(), r, nullptr);
   const double fz = (1.02 * 6e-8 * 4 * 4500.0 * 4500.0 - 1.1 * 0.05 * 0.5) / 0.5;
   CHECK(r[2] == Approx((9.9 - fz) / 0.05));
+  x[5] = 0.8;  // and with rotor drag, for the derivatives
   const bool ok = Check(cost, x, &why);
   INFO(why);
   CHECK(ok);
@@ -45,10 +75,10 @@ TEST_CASE("the specific-force functor's derivatives check", "[calibration]") {
 
 TEST_CASE("the angular-acceleration functor's derivatives check", "[calibration]") {
   std::string why;
-  const std::array<double, 5> scales = {6e-8, 1.5e-9, 3e-4, 3e-4, 6e-4};
-  auto* cost = AngularAccelerationResidual::Create({1e4, -2e4, 0.0}, {0.0, 0.0, 3e5}, {0.4, -0.3, 0.2},
+  const std::array<double, 7> scales = {6e-8, 1.5e-9, 3e-4, 3e-4, 6e-4, 3e-6, 0.02};
+  auto* cost = AngularAccelerationResidual::Create({1e4, -2e4, 0.0}, {0.0, 0.0, 3e5}, SomeRotorDrag(), {0.4, -0.3, 0.2},
                                                    {2.0, -3.0, 1.0}, 0.5, scales);
-  const bool ok = Check(cost, {1.1, 0.9, 1.05, 0.95, 1.2}, &why);
+  const bool ok = Check(cost, {1.1, 0.9, 1.05, 0.95, 1.2, 0.8, 1.3}, &why);
   INFO(why);
   CHECK(ok);
 }
@@ -85,4 +115,20 @@ TEST_CASE("a motor window with no delay is the exact motor step", "[calibration]
   cost->Evaluate(p, r, nullptr);
   CHECK(r[0] == Approx(0.0).margin(1e-9));
   CHECK(r[1] == Approx(0.0).margin(1e-9));
+}
+
+TEST_CASE("a functor whose residual is not finite says so instead of handing it to Ceres", "[calibration]") {
+  const std::array<double, 7> scales = {6e-8, 1.5e-9, 3e-4, 3e-4, 6e-4, 3e-6, 0.02};
+  std::unique_ptr<ceres::CostFunction> cost(AngularAccelerationResidual::Create(
+      {1e4, -2e4, 0.0}, {0.0, 0.0, 3e5}, SomeRotorDrag(), {0.4, -0.3, 0.2}, {2.0, -3.0, 1.0}, 0.5, scales));
+  std::vector<double> x = {1.1, 0.9, 0.0, 0.95, 1.2, 0.8, 1.3};  // inertia_x 0: a division by zero
+  std::vector<const double*> p;
+  for (double& v : x) p.push_back(&v);
+  double r[3], j[3 * 7];
+  double* jac[7];
+  for (int b = 0; b < 7; ++b) jac[b] = j + 3 * b;
+  CHECK_FALSE(cost->Evaluate(p.data(), r, nullptr));
+  CHECK_FALSE(cost->Evaluate(p.data(), r, jac));
+  x[2] = 1.05;
+  CHECK(cost->Evaluate(p.data(), r, jac));
 }

@@ -43,15 +43,30 @@ Eigen::Matrix<double, 3, Eigen::Dynamic> UnitM() {
 }
 
 std::array<double, calibration::kParameterCount> Scales() {
-  // k_F, k_M, m, I x3, D x3, k_up, k_down, delay, a0, a1, a2
-  return {6e-8, 1.5e-9, 0.5, 3e-4, 3e-4, 6e-4, 0.05, 0.05, 0.05, 20.0, 20.0, 0.01, 100.0, 8000.0, 500.0};
+  // k_F, k_M, m, I x3, D x3, k_D, hub height, k_up, k_down, delay, a0, a1, a2
+  return {6e-8, 1.5e-9, 0.5, 3e-4, 3e-4, 6e-4, 0.05, 0.05, 0.05, 3e-6, 0.02, 20.0, 20.0, 0.01, 100.0, 8000.0, 500.0};
 }
 
-std::vector<CommandSpan> Spans(int count) {
+// `rotor_drag_samples`: with rotor drag terms for that many samples a span (2h), else none.
+std::vector<CommandSpan> Spans(int count, int rotor_drag_samples = 0) {
   std::vector<CommandSpan> s;
-  for (int q = 0; q < count; ++q)
-    s.push_back({Eigen::Vector3d(0.1, -0.2, 9.5 + 0.1 * q), Eigen::Vector3d(2.0, -3.0, 1.0 * q),
-                 Eigen::Vector3d(1.0, -0.5, 0.3), Eigen::Vector3d(0.4, -0.3, 0.2)});
+  for (int q = 0; q < count; ++q) {
+    s.push_back({Eigen::Vector3d(0.1, -0.2, 9.5 + 0.1 * q),
+                 Eigen::Vector3d(2.0, -3.0, 1.0 * q),
+                 Eigen::Vector3d(1.0, -0.5, 0.3),
+                 Eigen::Vector3d(0.4, -0.3, 0.2),
+                 {}});
+    for (int j = 0; j < rotor_drag_samples; ++j)
+      for (int i = 0; i < 2; ++i) {
+        calibration::RotorDragTerms t;
+        t.f0 = Eigen::Vector3d(-1.0 - 0.1 * j, 0.5 * i, 0.0);
+        t.f1 = Eigen::Vector3d(0.2, -0.3 + j * 0.01, 0.0);
+        t.m0 = Eigen::Vector3d(0.0, 0.0, 0.1 * (i ? 1 : -1));
+        t.m1 = Eigen::Vector3d(0.3, -1.0, 0.05);
+        t.m2 = Eigen::Vector3d(0.2, 0.1, 0.0);
+        s.back().rotor_drag.push_back(t);
+      }
+  }
   return s;
 }
 
@@ -66,18 +81,23 @@ TEST_CASE("the command-window functors' derivatives check, with the delay betwee
     u.push_back(Eigen::Vector2d(0.5 + 0.004 * j, 0.6 - 0.003 * j));
   std::string why;
   // delay 3.4 ms at 1 ms samples: m = 3, f = 0.4 (away from the kinks at whole samples)
-  std::vector<double> x = {1.02, 0.9, 1.0, 1.05, 0.95, 1.1, 0.3, 0.7, 1.1, 1.0, 0.7, 0.34, 1.0, 1.0, 0.5};
-  bool ok = Check(
-      CommandWindowResidual::Create(u, Spans(spans), UnitF(), UnitM(), lead, warmup, h, 0.001, 0.05, 0.5, Scales()), x,
-      &why);
-  INFO(why);
-  CHECK(ok);
-  x.erase(x.begin() + calibration::kMotorGainDown);
-  ok = Check(
-      TiedCommandWindowResidual::Create(u, Spans(spans), UnitF(), UnitM(), lead, warmup, h, 0.001, 0.05, 0.5, Scales()),
-      x, &why);
-  INFO(why);
-  CHECK(ok);
+  const std::vector<double> x0 = {1.02, 0.9, 1.0, 1.05, 0.95, 1.1, 0.3, 0.7, 1.1,
+                                  0.8,  1.3, 1.0, 0.7,  0.34, 1.0, 1.0, 0.5};
+  for (const int drag_samples : {0, 2 * h}) {  // without and with rotor drag terms
+    INFO("rotor drag terms for " << drag_samples << " samples a span");
+    std::vector<double> x = x0;
+    bool ok = Check(CommandWindowResidual::Create(u, Spans(spans, drag_samples), UnitF(), UnitM(), lead, warmup, h,
+                                                  0.001, 0.05, 0.5, Scales()),
+                    x, &why);
+    INFO(why);
+    CHECK(ok);
+    x.erase(x.begin() + calibration::kMotorGainDown);
+    ok = Check(TiedCommandWindowResidual::Create(u, Spans(spans, drag_samples), UnitF(), UnitM(), lead, warmup, h,
+                                                 0.001, 0.05, 0.5, Scales()),
+               x, &why);
+    INFO(why);
+    CHECK(ok);
+  }
 }
 
 TEST_CASE("a command window under constant commands predicts the steady-state wrench", "[calibration]") {

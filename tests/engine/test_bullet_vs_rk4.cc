@@ -21,24 +21,32 @@ struct Agreement {
   std::vector<Eigen::Vector3d> w_W_ref;  // the reference's angular velocity in W, every step
 };
 
+// A flight of the paper quad (by default still air, from rest; rotor drag off).
+struct Flight {
+  vehicles::MulticopterParams vehicle;
+  Eigen::Vector3d v0 = Eigen::Vector3d::Zero();    // [m/s] initial velocity in W
+  Eigen::Vector3d wind = Eigen::Vector3d::Zero();  // [m/s] in W
+};
+
 // Flies `script(t) -> rpm` for `seconds` in both and compares them every step.
-Agreement Compare(const std::function<Eigen::VectorXd(double)>& script, double seconds) {
-  const auto model =
-      std::make_shared<const vehicles::MulticopterModel>(vehicles::Compile(vehicles::MulticopterParams{}));
+Agreement Compare(const std::function<Eigen::VectorXd(double)>& script, double seconds, const Flight& flight = {}) {
+  const auto model = std::make_shared<const vehicles::MulticopterModel>(vehicles::Compile(flight.vehicle));
   const Eigen::Vector3d p0(0, 0, 20);
   engine::World world(engine::WorldConfig{0.001, false});
   engine::UavInitialState init;
   init.p_W = p0;
+  init.v_W = flight.v0;
   init.rpm = script(0.0);
   world.AddUav(model, init);
-  vehicles::ReferenceSimulator ref(*model, p0, {0, 0, 0}, {0, 0, 0}, {0, 0, 0}, init.rpm);
+  world.SetAirVelocity(0, flight.wind);
+  vehicles::ReferenceSimulator ref(*model, p0, flight.v0, {0, 0, 0}, {0, 0, 0}, init.rpm);
   Agreement a;
   const int steps = static_cast<int>(std::lround(seconds / 0.001));
   for (int k = 0; k < steps; ++k) {
     const Eigen::VectorXd rpm = script(k * 0.001);
     world.SetCommand(0, engine::UavCommand::MotorSpeeds(rpm));
     REQUIRE(world.Step());
-    ref.Step(rpm, 0.001);
+    ref.Step(rpm, 0.001, flight.wind);
     const auto s = world.Uav(0);
     a.max_position_error = std::max(a.max_position_error, (s.p_W - ref.p_W()).norm());
     const Eigen::AngleAxisd diff(s.q_WB.toRotationMatrix().transpose() * ref.R_WB());
@@ -106,4 +114,30 @@ TEST_CASE("gyroscopic term: a spinning, tilted-rate vehicle precesses as equatio
   CHECK(a.max_rate_error < 0.02 * w_end.norm());
   CHECK(a.max_position_error < 0.02);
   CHECK(a.max_attitude_error < 0.5);
+}
+
+TEST_CASE("Bullet matches RK4 with rotor drag at hubs above the centre of mass, in wind, over 3 s", "[engine][rk4]") {
+  // 4 m/s forward, a 2 m/s crosswind, a roll doublet and a yaw turn: the H-force at 1 cm above the
+  // centre of mass pitches and rolls the vehicle (open loop, it swings like a pendulum under its
+  // hubs), so both must apply it at the hub alike.
+  Flight flight;
+  flight.vehicle.rotor_drag = 1.0e-6;
+  flight.vehicle.hub_height = 0.01;
+  flight.vehicle.drag_linear = {0.02, 0.02, 0.05};
+  flight.v0 = {4.0, 0.0, 0.0};
+  flight.wind = {0.0, 2.0, 0.0};
+  auto script = [](double t) {
+    const double d = (t >= 0.5 && t < 0.7) ? 40.0 : (t >= 0.7 && t < 0.9) ? -40.0 : 0.0;
+    return Plus(0, d, 0, t < 1.5 ? 20.0 : 0.0);
+  };
+  const Agreement with = Compare(script, 3.0, flight);
+  Flight without = flight;
+  without.vehicle.rotor_drag = 0.0;
+  const Agreement none = Compare(script, 3.0, without);
+  INFO("final euler with rotor drag " << with.final_euler_deg.transpose() << " deg, without "
+                                      << none.final_euler_deg.transpose());
+  // The rotor drag really turned the vehicle (tens of degrees here), and both integrators agree on it.
+  CHECK((with.final_euler_deg - none.final_euler_deg).norm() > 5.0);
+  CHECK(with.max_position_error < 0.02);
+  CHECK(with.max_attitude_error < 0.5);
 }

@@ -80,6 +80,23 @@ TEST_CASE("bad vehicle files name the file, the line, the key, the value and the
         "v.yaml:2: rotors (missing) is required with frame: custom");
 }
 
+TEST_CASE("rotor drag and hub height are optional keys, written back only when set", "[scenarios]") {
+  const auto plain = scenarios::ParseVehicle(kGood, "v.yaml");
+  CHECK(plain.rotor_drag == 0.0);
+  CHECK(plain.hub_height == 0.0);
+  CHECK(scenarios::EmitVehicle(plain, "").find("rotor_drag") == std::string::npos);
+  const auto with = scenarios::ParseVehicle(std::string(kGood) + "rotor_drag: 3.5e-6\nhub_height: 0.015\n", "v.yaml");
+  CHECK(with.rotor_drag == 3.5e-6);
+  CHECK(with.hub_height == 0.015);
+  const auto again = scenarios::ParseVehicle(scenarios::EmitVehicle(with, ""), "again.yaml");
+  CHECK(again.rotor_drag == with.rotor_drag);
+  CHECK(again.hub_height == with.hub_height);
+  CHECK(Error(std::string(kGood) + "rotor_drag: -1e-6\n") ==
+        "v.yaml:11: rotor_drag (-1e-06) must be a finite value >= 0");
+  CHECK(Error(std::string(kGood) + "hub_height: 0.5\n") ==
+        "v.yaml:11: hub_height (0.5) must be a finite value within +-arm_length (0.1)");
+}
+
 TEST_CASE("a custom frame describes any rotor layout", "[scenarios]") {
   const std::string tri = Replace(kGood, "frame: plus", "frame: custom") +
                           "rotors:\n"

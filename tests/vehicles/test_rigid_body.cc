@@ -75,3 +75,67 @@ TEST_CASE("linear drag acts against the air-relative velocity", "[vehicles]") {
   CHECK(sim.v_W().x() == Approx(3.0 * (1 - std::exp(-10.0 / 2.5))).margin(1e-3));
   CHECK(std::abs(sim.v_W().z()) < 1e-6);
 }
+
+TEST_CASE("rotor drag: the in-plane H-force at each hub and its moment, by hand for the plus frame", "[vehicles]") {
+  MulticopterParams p;
+  p.rotor_drag = 2.0e-6;
+  p.hub_height = 0.03;
+  const MulticopterModel m = Compile(p);
+  const RigidBodyModel<double> rb = RigidBodyModel<double>::FromModel(m);
+  Eigen::VectorXd rpm(4);
+  rpm << 4000, 4500, 5000, 4200;
+  const double k = p.rotor_drag, h = p.hub_height, l = p.arm_length;
+  SECTION("translation along X_B: force against it, pitch moment h F_x, yaw moment from the rotor speeds") {
+    const double vx = 3.0;
+    const BodyWrench<double> w = RotorDragWrench<double>(rb, rpm, {vx, 0, 0}, {0, 0, 0});
+    const double fx = -k * rpm.sum() * vx;
+    CHECK(w.force_B.x() == Approx(fx));
+    CHECK(w.force_B.y() == 0.0);
+    CHECK(w.force_B.z() == 0.0);  // in the rotor plane
+    CHECK(w.moment_B.x() == Approx(0.0).margin(1e-15));
+    CHECK(w.moment_B.y() == Approx(h * fx));  // Z_B x F_x X_B = F_x Y_B, at height h
+    // Rotors 2 (+Y) and 4 (-Y): p x F = (0, 0, -y F_x).
+    CHECK(w.moment_B.z() == Approx(k * l * vx * (rpm[1] - rpm[3])));
+  }
+  SECTION("vertical air speed is along the rotor axis: no force") {
+    const BodyWrench<double> w = RotorDragWrench<double>(rb, rpm, {0, 0, -4.0}, {0, 0, 0});
+    CHECK(w.force_B.norm() == 0.0);
+    CHECK(w.moment_B.norm() == 0.0);
+  }
+  SECTION("roll rate: the hubs move by w x h, damping the roll") {
+    const double rate = 2.0;
+    const BodyWrench<double> w = RotorDragWrench<double>(rb, rpm, {0, 0, 0}, {rate, 0, 0});
+    // w x (x, y, h) = (0, -h p, y p): in plane (0, -h p, 0), so F_y = k w_i h p per rotor.
+    CHECK(w.force_B.y() == Approx(k * rpm.sum() * h * rate));
+    CHECK(w.moment_B.x() == Approx(-k * rpm.sum() * h * h * rate));  // (h Z_B) x F_y Y_B = -h F_y X_B
+  }
+  SECTION("without k_D the airframe wrench is exactly the rotor wrench plus linear drag") {
+    RigidBodyModel<double> none = rb;
+    none.rotor_drag = 0.0;
+    none.drag_linear = {0.1, 0.2, 0.3};
+    const Eigen::Vector3d v(1.0, -2.0, 0.5), w_B(0.3, -0.1, 0.7);
+    const BodyWrench<double> a = AirframeWrench<double>(none, rpm, v, w_B);
+    BodyWrench<double> b = RotorWrench<double>(none, rpm);
+    b.force_B += DragForce<double>(none, v);
+    CHECK(a.force_B == b.force_B);
+    CHECK(a.moment_B == b.moment_B);
+  }
+}
+
+TEST_CASE("rotor drag slows forward flight and pitches the vehicle up against it", "[vehicles]") {
+  MulticopterParams p;
+  p.rotor_drag = 5.0e-6;
+  p.hub_height = 0.02;
+  const MulticopterModel m = Compile(p);
+  // Hover speeds, starting at 5 m/s along +X: the H-force decelerates at k_D sum(w) v / m.
+  ReferenceSimulator sim(m, {0, 0, 10}, {5, 0, 0}, {0, 0, 0}, {0, 0, 0}, {});
+  sim.Step(Eigen::VectorXd::Constant(4, m.hover_rpm), 0.001);
+  const double decel = p.rotor_drag * 4 * m.hover_rpm * 5.0 / p.mass;
+  CHECK((5.0 - sim.v_W().x()) / 0.001 == Approx(decel).epsilon(1e-3));
+  for (int k = 0; k < 100; ++k) sim.Step(Eigen::VectorXd::Constant(4, m.hover_rpm), 0.001);
+  CHECK(sim.w_B().y() < 0.0);  // moment h F_x with F_x < 0: nose up (negative pitch rate)
+  // Wind equal to the flight velocity: no air speed, no rotor drag.
+  ReferenceSimulator still(m, {0, 0, 10}, {5, 0, 0}, {0, 0, 0}, {0, 0, 0}, {});
+  still.Step(Eigen::VectorXd::Constant(4, m.hover_rpm), 0.001, {5, 0, 0});
+  CHECK(still.v_W().x() == Approx(5.0).margin(1e-12));
+}
