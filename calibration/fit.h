@@ -78,7 +78,7 @@ struct FitResult {
   std::vector<std::string> warnings;  ///< identifiability and model warnings
   /// How the log was split for the halves' comparison ("air speed below 2.3 m/s / above", "first / second
   /// half of the log"), or why it was not compared; `model_error` names the parameters flagged, and
-  /// `model_error_family` the residual family that grows most from the slow half to the fast one.
+  /// `model_error_family` the residual family that shows it (CompareHalves).
   std::string halves;
   std::vector<std::string> model_error;
   std::string model_error_family;

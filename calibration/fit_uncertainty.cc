@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <map>
 
 #include <Eigen/Eigenvalues>
@@ -18,6 +19,13 @@ constexpr double kMinEigenvalueRatio = 1e-14;
 constexpr double kMinModelErrorFraction = 0.02;
 /// [1] the size a difference is compared with is at least this fraction of the parameter's scale
 constexpr double kMinSizeOfScale = 0.1;
+
+// A value to 4 significant digits, for the message.
+std::string Short(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.4g", v);
+  return buf;
+}
 
 // The robust loss's weight rho'(|r|^2) of a block (1 without a loss).
 double LossWeight(const FitProblem& p, const Block& b, const std::vector<double>& r) {
@@ -50,8 +58,18 @@ struct Half {
   bool ok = false;
   std::string why;
   Eigen::VectorXd value, std;  // SI, FitResult::free order
-  FamilyRms rms;               // at the full fit's values
 };
+
+// Each family's RMS over `h`'s blocks at the values `x` (the half's own, or the other half's).
+FamilyRms RmsAt(const Half& h, std::array<double, kParameterCount>& x, const FamilySigmas& sigma) {
+  FamilyRms rms;
+  for (const Block& b : h.blocks) {
+    Block at = b;
+    for (double*& ptr : at.params) ptr = &x[ptr - h.x.data()];
+    Accumulate(at, Residuals(at), sigma, &rms);
+  }
+  return rms;
+}
 
 void FitHalf(FitProblem* p, const FitResult& res, Half* h) {
   ceres::Problem::Options po;
@@ -141,7 +159,8 @@ bool SandwichCovariance(const FitProblem& p, const std::vector<Block>& blocks, c
   const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(H);
   const Eigen::VectorXd lambda = eig.eigenvalues();
   if (!(lambda.minCoeff() > kMinEigenvalueRatio * lambda.maxCoeff())) return false;
-  const Eigen::MatrixXd H_inv = eig.eigenvectors() * lambda.cwiseInverse().asDiagonal() * eig.eigenvectors().transpose();
+  const Eigen::MatrixXd H_inv =
+      eig.eigenvectors() * lambda.cwiseInverse().asDiagonal() * eig.eigenvectors().transpose();
   const Eigen::MatrixXd c = H_inv * B * H_inv;
   cov->resize(f, f);
   for (int a = 0; a < f; ++a)
@@ -159,19 +178,15 @@ void CompareHalves(FitProblem* p, FitResult* res) {
   const double median = sorted[sorted.size() / 2];
   Half slow, fast;
   const FamilySigmas sigma = Sigmas(p->config);
-  for (size_t b = 0; b < p->blocks.size(); ++b) {
-    Half& h = keys[b] < median ? slow : fast;
-    h.blocks.push_back(p->blocks[b]);
-    Accumulate(p->blocks[b], Residuals(p->blocks[b]), sigma, &h.rms);
-  }
+  for (size_t b = 0; b < p->blocks.size(); ++b) (keys[b] < median ? slow : fast).blocks.push_back(p->blocks[b]);
   const std::string at = common::FormatValue(std::round(100.0 * median) / 100.0);
   res->halves = by_speed ? "in-plane air speed below " + at + " m/s (slow half) against above (fast half)"
                          : "before t = " + at + " s (first half) against after (second half), the log has no velocity";
   FitHalf(p, *res, &slow);
   FitHalf(p, *res, &fast);
   if (!slow.ok || !fast.ok) {
-    res->halves += ": not compared, the " + std::string(slow.ok ? "fast" : "slow") + " half alone could not be fitted (" +
-                   (slow.ok ? fast.why : slow.why) + ")";
+    res->halves += ": not compared, the " + std::string(slow.ok ? "fast" : "slow") +
+                   " half alone could not be fitted (" + (slow.ok ? fast.why : slow.why) + ")";
     return;
   }
   for (size_t a = 0; a < res->free.size(); ++a) {
@@ -189,11 +204,12 @@ void CompareHalves(FitProblem* p, FitResult* res) {
     if (pr.model_error) res->model_error.push_back(ParameterNames()[id]);
   }
   if (res->model_error.empty()) return;
-  // The family whose residuals grow most with speed (or time) shows what the model lacks.
+  // The family that shows it: the one whose RMS over the fast half grows most at the slow half's values.
+  const FamilyRms own = RmsAt(fast, fast.x, sigma), cross = RmsAt(fast, slow.x, sigma);
   double worst = 0.0;
   for (int k = 0; k < kFamilies; ++k) {
-    if (slow.rms[k].n == 0 || fast.rms[k].n == 0 || !(slow.rms[k].Rms() > 0.0)) continue;
-    const double ratio = fast.rms[k].Rms() / slow.rms[k].Rms();
+    if (own[k].n == 0 || !(own[k].Rms() > 0.0)) continue;
+    const double ratio = cross[k].Rms() / own[k].Rms();
     if (ratio > worst) {
       worst = ratio;
       res->model_error_family = kFamilyNames[k];
@@ -205,8 +221,8 @@ void CompareHalves(FitProblem* p, FitResult* res) {
     const ParameterResult& pr = res->parameters[id];
     if (!pr.model_error) continue;
     const double size = std::max(std::abs(pr.value), kMinSizeOfScale * p->scale[id]);
-    list += std::string(list.empty() ? "" : "; ") + ParameterNames()[id] + " " + common::FormatValue(pr.slow) +
-            " against " + common::FormatValue(pr.fast) + " " + ParameterUnits()[id] + " (" +
+    list += std::string(list.empty() ? "" : "; ") + ParameterNames()[id] + " " + Short(pr.slow) + " against " +
+            Short(pr.fast) + " " + ParameterUnits()[id] + " (" +
             common::FormatValue(std::round(1000.0 * std::abs(pr.slow - pr.fast) / size) / 10.0) + " % apart, " +
             common::FormatValue(std::round(10.0 * std::abs(pr.slow - pr.fast) / std::hypot(pr.slow_std, pr.fast_std)) /
                                 10.0) +
@@ -214,9 +230,9 @@ void CompareHalves(FitProblem* p, FitResult* res) {
   }
   std::string family;
   if (!res->model_error_family.empty())
-    family = "; the " + res->model_error_family + " residuals grow " +
-             common::FormatValue(std::round(100.0 * worst) / 100.0) + "x from the " + (by_speed ? "slow" : "first") +
-             " half to the " + (by_speed ? "fast" : "second") + " one";
+    family = "; the " + res->model_error_family + " residuals show it: their RMS over the " +
+             (by_speed ? "fast" : "second") + " half grows " + common::FormatValue(std::round(100.0 * worst) / 100.0) +
+             "x at the " + (by_speed ? "slow" : "first") + " half's values";
   res->warnings.push_back("model error suspected: the halves of the log (" + res->halves + ") disagree beyond their " +
                           "uncertainty: " + list + family +
                           (by_speed ? " (a speed-dependent effect the model lacks, e.g. rotor drag at the hubs: fit "

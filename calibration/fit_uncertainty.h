@@ -25,8 +25,9 @@ bool SandwichCovariance(const FitProblem& p, const std::vector<Block>& blocks, c
 /// air speed of the log, or at the middle of the log without velocity), starting from the full fit,
 /// and compares each free parameter: halves further apart than config.model_error_sigmas of their
 /// combined std (the larger of Ceres' and the sandwich's in each half) and than 2 % of the value are
-/// flagged "model error suspected", with the residual family whose RMS grows most from the slow half
-/// to the fast one. Fills ParameterResult::slow.. and FitResult::halves, model_error, model_error_family.
+/// flagged "model error suspected", with the residual family that shows it: the one whose RMS over
+/// the fast half grows most at the slow half's values. Fills ParameterResult::slow.. and FitResult::halves,
+/// model_error, model_error_family.
 void CompareHalves(FitProblem* p, FitResult* res);
 
 }  // namespace alight::calibration

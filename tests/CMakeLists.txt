@@ -61,7 +61,8 @@ add_dependencies(test_logs alight)
 target_compile_definitions(test_logs PRIVATE ALIGHT_BINARY="$<TARGET_FILE:alight>")
 
 # Calibration: cost functors, the fit, replay, the config file.
-set(ALIGHT_TEST_CALIBRATION_SOURCES calibration/test_fit.cc calibration/test_fit_commands.cc calibration/test_cost_functors.cc
+set(ALIGHT_TEST_CALIBRATION_SOURCES calibration/test_fit.cc calibration/test_fit_commands.cc calibration/test_fit_rotor_drag.cc
+    calibration/test_cost_functors.cc
     calibration/test_config_file.cc calibration/test_log_roundtrip.cc)
 alight_test(test_calibration SOURCES ${ALIGHT_TEST_CALIBRATION_SOURCES} LIBS alight::calibration alight::scenarios)
 
