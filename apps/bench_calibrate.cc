@@ -15,7 +15,33 @@
 namespace alight::apps {
 namespace {
 
-constexpr double kTargetFitSeconds = 5.0;  // 60 s at 1 kHz, 10 free parameters, one core
+constexpr double kTargetFitSeconds = 5.0;  // 60 s at 1 kHz, 12 free parameters (rotor drag included), one core
+
+void PrintFitJson(const calibration::CalibrationBenchResult& r, const char* key) {
+  std::printf(
+      "  \"%s\": {\"log_seconds\": %.1f, \"samples\": %lld, \"rotor_drag\": %s, "
+      "\"free_parameters\": %d, \"usable\": %s, \"fit_seconds\": %.4f, \"solve_seconds\": %.4f, "
+      "\"iterations\": %d, \"residual_blocks\": %lld, \"residual_evaluations\": %lld, "
+      "\"jacobian_evaluations\": %lld, \"trivial_seconds\": %.4f, \"ratio\": %.3f, \"target_seconds\": %.1f},\n",
+      key, r.log_seconds, r.samples, r.rotor_drag ? "true" : "false", r.free_parameters, r.usable ? "true" : "false",
+      r.fit_seconds, r.solve_seconds, r.iterations, r.residual_blocks, r.residual_evaluations, r.jacobian_evaluations,
+      r.trivial_seconds, r.ratio, kTargetFitSeconds);
+}
+
+void PrintFit(const calibration::CalibrationBenchResult& r) {
+  std::printf("%s: %.0f s log at 1 kHz (%lld samples), %d free parameters, one thread\n",
+              r.rotor_drag ? "with rotor drag" : "without rotor drag (the previous bench)", r.log_seconds, r.samples,
+              r.free_parameters);
+  std::printf(
+      "  fit        %.3f s in all, %.3f s in ceres::Solve (%d iterations, %lld residual blocks, %lld + %lld "
+      "evaluations)\n",
+      r.fit_seconds, r.solve_seconds, r.iterations, r.residual_blocks, r.jacobian_evaluations, r.residual_evaluations);
+  std::printf("  baseline   %.3f s: Ceres evaluating as many trivial blocks as often; solve / baseline = %.2fx\n",
+              r.trivial_seconds, r.ratio);
+  if (!r.usable) std::printf("  fit NOT usable: %s\n", r.why.c_str());
+  for (const auto& [name, e] : r.errors) std::printf("    %-12s error %.3f %%\n", name.c_str(), 100.0 * e);
+  for (const auto& name : r.model_error) std::printf("    model error suspected: %s\n", name.c_str());
+}
 
 std::vector<std::string> UlogFiles(const std::string& dir) {
   std::vector<std::string> files;
@@ -47,8 +73,9 @@ double CatMbPerS(const std::string& path, size_t bytes) {
 }  // namespace
 
 int RunCalibrateBench(bool json, const std::string& data_dir) {
-  if (!json) std::fprintf(stderr, "simulating a 60 s log and fitting it (about 10 s)...\n");
-  const calibration::CalibrationBenchResult r = calibration::RunCalibrationBench(60.0);
+  if (!json) std::fprintf(stderr, "simulating two 60 s logs and fitting them (about 20 s)...\n");
+  const calibration::CalibrationBenchResult r = calibration::RunCalibrationBench(60.0, true);
+  const calibration::CalibrationBenchResult previous = calibration::RunCalibrationBench(60.0, false);
   const std::string ulog_dir =
       data_dir.empty() ? std::string(ALIGHT_SOURCE_DIR) + "/../shared/data/px4-ulog" : data_dir;
   const std::vector<std::string> files = UlogFiles(ulog_dir);
@@ -59,14 +86,9 @@ int RunCalibrateBench(bool json, const std::string& data_dir) {
     for (const auto& f : u.files) cat.push_back(CatMbPerS(f.path, f.bytes));
   }
   if (json) {
-    std::printf(
-        "{\n  \"benchmark\": \"calibrate\",\n  \"fit\": {\"log_seconds\": %.1f, \"samples\": %lld, "
-        "\"free_parameters\": %d, \"usable\": %s, \"fit_seconds\": %.4f, \"solve_seconds\": %.4f, "
-        "\"iterations\": %d, \"residual_blocks\": %lld, \"residual_evaluations\": %lld, "
-        "\"jacobian_evaluations\": %lld, \"trivial_seconds\": %.4f, \"ratio\": %.3f, \"target_seconds\": %.1f},\n",
-        r.log_seconds, r.samples, r.free_parameters, r.usable ? "true" : "false", r.fit_seconds, r.solve_seconds,
-        r.iterations, r.residual_blocks, r.residual_evaluations, r.jacobian_evaluations, r.trivial_seconds, r.ratio,
-        kTargetFitSeconds);
+    std::printf("{\n  \"benchmark\": \"calibrate\",\n");
+    PrintFitJson(r, "fit");
+    PrintFitJson(previous, "fit_without_rotor_drag");
     std::printf("  \"ulog\": [");
     for (size_t i = 0; i < u.files.size(); ++i)
       std::printf(
@@ -77,18 +99,12 @@ int RunCalibrateBench(bool json, const std::string& data_dir) {
     std::printf("%s]\n}\n", u.files.empty() ? "" : "\n  ");
     return kExitOk;
   }
-  std::printf("calibration benchmark: %.0f s log at 1 kHz (%lld samples), %d free parameters, one thread\n",
-              r.log_seconds, r.samples, r.free_parameters);
-  std::printf(
-      "fit        %.3f s in all, %.3f s in ceres::Solve (%d iterations, %lld residual blocks, %lld + %lld "
-      "evaluations)\n",
-      r.fit_seconds, r.solve_seconds, r.iterations, r.residual_blocks, r.jacobian_evaluations, r.residual_evaluations);
-  std::printf("baseline   %.3f s: Ceres evaluating as many trivial blocks as often; solve / baseline = %.2fx\n",
-              r.trivial_seconds, r.ratio);
-  if (!r.usable) std::printf("fit NOT usable: %s\n", r.why.c_str());
-  for (const auto& [name, e] : r.errors) std::printf("  %-12s error %.3f %%\n", name.c_str(), 100.0 * e);
-  std::printf("target: fit < %.1f s: %.3f s (%s)\n", kTargetFitSeconds, r.fit_seconds,
-              r.fit_seconds < kTargetFitSeconds ? "met" : "NOT met");
+  std::printf("calibration benchmark, both fits in this run:\n");
+  PrintFit(r);
+  PrintFit(previous);
+  std::printf("target: fit with rotor drag (%d parameters) < %.1f s: %.3f s (%s); without it %.3f s\n",
+              r.free_parameters, kTargetFitSeconds, r.fit_seconds,
+              r.fit_seconds < kTargetFitSeconds ? "met" : "NOT met", previous.fit_seconds);
   if (files.empty()) {
     std::printf("\nULog: no .ulg files in %s (skipped; give --data DIR)\n", ulog_dir.c_str());
     return kExitOk;

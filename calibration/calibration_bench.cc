@@ -28,19 +28,18 @@ constexpr int kDelaySamples = 15;  // [ms] at 1 kHz
 
 }  // namespace
 
-CalibrationBenchResult RunCalibrationBench(double log_seconds) {
+CalibrationBenchResult RunCalibrationBench(double log_seconds, bool rotor_drag) {
   vehicles::MulticopterParams truth;
   truth.name = "bench-truth";
   truth.inertia[2] = 5.4e-4;
   truth.drag_linear = {0.05, 0.05, 0.1};
+  if (rotor_drag) {  // tests/calibration/test_fit_rotor_drag.cc's: hubs 1 cm up, k_D sum(w) / m = 0.11 1/s
+    truth.rotor_drag = 3.0e-6;
+    truth.hub_height = 0.01;
+  }
   const auto model = std::make_shared<const vehicles::MulticopterModel>(vehicles::Compile(truth));
-  ExcitationOptions o;
-  o.duration = log_seconds;
-  o.noise_gyro = 0.003;
-  o.noise_acc = 0.03;
-  o.noise_rpm = 5.0;
-  o.noise_velocity = 0.02;
-  o.noise_position = 0.01;
+  ExcitationOptions o = NoisyExcitation(log_seconds);
+  if (rotor_drag) o.cruise_deg = 12.0;  // slow swings to 5 m/s, so that rotor drag shows
   logs::FlightData log = SimulateExcitationFlight(model, o);
   // The logged command at t_k is the one the motors see 15 ms later: a known delay to find.
   for (size_t k = 0; k < log.command.size(); ++k)
@@ -53,8 +52,11 @@ CalibrationBenchResult RunCalibrationBench(double log_seconds) {
   start.inertia = truth.inertia.cwiseProduct(Eigen::Vector3d(0.7, 1.3, 0.75));
   start.motor_gain *= 0.6;
   start.drag_linear = {0.03, 0.07, 0.06};
+  start.rotor_drag = 0.65 * truth.rotor_drag;
+  start.hub_height = 1.35 * truth.hub_height;
   CalibrationConfig c = DefaultCalibrationConfig();
   for (int id : {kDragX, kDragY, kDragZ, kDelay}) c.parameters[id].fit = true;
+  c.parameters[kRotorDrag].fit = c.parameters[kHubHeight].fit = rotor_drag;
   c.parameters[kDelay].initial = 0.005;
   c.parameters[kDelay].upper = 0.05;
   c.threads = 1;
@@ -63,8 +65,10 @@ CalibrationBenchResult RunCalibrationBench(double log_seconds) {
   CalibrationBenchResult r;
   r.log_seconds = log_seconds;
   r.samples = static_cast<long long>(log.size());
+  r.rotor_drag = rotor_drag;
   const FitResult fit = Fit(log, start, c);
   r.free_parameters = static_cast<int>(fit.free.size());
+  r.model_error = fit.model_error;
   r.usable = fit.usable;
   r.why = fit.why;
   r.fit_seconds = fit.total_seconds;
@@ -78,6 +82,8 @@ CalibrationBenchResult RunCalibrationBench(double log_seconds) {
   truth_values[kKMoment] = truth.k_moment;
   for (int a = 0; a < 3; ++a) truth_values[kInertiaX + a] = truth.inertia[a];
   for (int a = 0; a < 3; ++a) truth_values[kDragX + a] = truth.drag_linear[a];
+  truth_values[kRotorDrag] = truth.rotor_drag;
+  truth_values[kHubHeight] = truth.hub_height;
   truth_values[kMotorGain] = truth.motor_gain;
   truth_values[kDelay] = kDelaySamples * 1e-3;
   for (int id : fit.free)

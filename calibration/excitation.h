@@ -33,6 +33,19 @@ struct ExcitationOptions {
   std::string csv_path;
 };
 
+/// The known-answer flights' and the benchmark's sensor noise (docs/calibration.md): gyro 0.003 rad/s,
+/// accelerometer 0.03 m/s^2, rotor speed 5 rpm, position 0.01 m, velocity 0.02 m/s.
+inline ExcitationOptions NoisyExcitation(double duration) {
+  ExcitationOptions o;
+  o.duration = duration;
+  o.noise_gyro = 0.003;
+  o.noise_acc = 0.03;
+  o.noise_rpm = 5.0;
+  o.noise_position = 0.01;
+  o.noise_velocity = 0.02;
+  return o;
+}
+
 /// Flies `model` under its attitude loop from hover and logs every 1 ms step. Commands in the result
 /// are at the time they were issued (as logs::ReadCsvLog returns an alight log). Throws std::runtime_error
 /// when the flight ends early (a runaway state).

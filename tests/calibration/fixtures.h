@@ -4,6 +4,7 @@
 
 #include <memory>
 
+#include "calibration/excitation.h"
 #include "vehicles/multicopter.h"
 
 namespace alight_test {
@@ -25,6 +26,11 @@ inline alight::vehicles::MulticopterParams Perturbed(const alight::vehicles::Mul
   p.inertia = t.inertia.cwiseProduct(Eigen::Vector3d(0.7, 1.3, 0.75));
   p.motor_gain *= 0.6;
   return p;
+}
+
+/// The known-answer flights' sensor noise (calibration::NoisyExcitation).
+inline alight::calibration::ExcitationOptions Noisy(double duration) {
+  return alight::calibration::NoisyExcitation(duration);
 }
 
 }  // namespace alight_test

@@ -19,16 +19,7 @@ namespace {
 using alight_test::Perturbed;
 using alight_test::Truth;
 
-calibration::ExcitationOptions Noisy(double duration) {
-  calibration::ExcitationOptions o;
-  o.duration = duration;
-  o.noise_gyro = 0.003;
-  o.noise_acc = 0.03;
-  o.noise_rpm = 5.0;
-  o.noise_position = 0.01;
-  o.noise_velocity = 0.02;
-  return o;
-}
+using alight_test::Noisy;
 
 double RelError(double fitted, double truth) { return std::abs(fitted - truth) / std::abs(truth); }
 

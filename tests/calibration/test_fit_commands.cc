@@ -132,14 +132,7 @@ using alight_test::Truth;
 
 // The noisy excitation flight of test_fit.cc without its rpm channel.
 logs::FlightData CommandsOnly(const std::shared_ptr<const vehicles::MulticopterModel>& truth, double duration) {
-  calibration::ExcitationOptions o;
-  o.duration = duration;
-  o.noise_gyro = 0.003;
-  o.noise_acc = 0.03;
-  o.noise_rpm = 5.0;
-  o.noise_position = 0.01;
-  o.noise_velocity = 0.02;
-  logs::FlightData d = calibration::SimulateExcitationFlight(truth, o);
+  logs::FlightData d = calibration::SimulateExcitationFlight(truth, alight_test::Noisy(duration));
   d.rpm.clear();
   return d;
 }

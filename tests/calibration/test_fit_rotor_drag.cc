@@ -10,6 +10,7 @@
 
 #include "calibration/excitation.h"
 #include "calibration/fit.h"
+#include "tests/calibration/fixtures.h"
 
 using namespace alight;
 using calibration::ParameterNames;
@@ -30,16 +31,23 @@ std::shared_ptr<const vehicles::MulticopterModel> DragTruth() {
 
 /// test_fit.cc's sensor noise, with slow pitch and roll swings to reach a few m/s.
 calibration::ExcitationOptions FastNoisy(double duration, std::uint64_t seed = 1) {
-  calibration::ExcitationOptions o;
-  o.duration = duration;
+  calibration::ExcitationOptions o = alight_test::Noisy(duration);
   o.seed = seed;
   o.cruise_deg = 12.0;
-  o.noise_gyro = 0.003;
-  o.noise_acc = 0.03;
-  o.noise_rpm = 5.0;
-  o.noise_position = 0.01;
-  o.noise_velocity = 0.02;
   return o;
+}
+
+/// The truth of every parameter the tests fit, in ParameterId order.
+std::array<double, calibration::kParameterCount> TruthValues(const vehicles::MulticopterParams& t) {
+  std::array<double, calibration::kParameterCount> v{};
+  v[calibration::kKThrust] = t.k_thrust;
+  v[calibration::kKMoment] = t.k_moment;
+  for (int a = 0; a < 3; ++a) v[calibration::kInertiaX + a] = t.inertia[a];
+  for (int a = 0; a < 3; ++a) v[calibration::kDragX + a] = t.drag_linear[a];
+  v[calibration::kRotorDrag] = t.rotor_drag;
+  v[calibration::kHubHeight] = t.hub_height;
+  v[calibration::kMotorGain] = t.motor_gain;
+  return v;
 }
 
 /// 30-40 % off, rotor drag and hub height included.
@@ -68,14 +76,7 @@ double MaxAirSpeed(const logs::FlightData& d) {
 void Print(const char* what, const calibration::FitResult& r, const vehicles::MulticopterParams& t) {
   std::printf("%s: usable %d (%s), %d iterations, %.3f s total\n", what, int(r.usable), r.why.c_str(), r.iterations,
               r.total_seconds);
-  std::array<double, calibration::kParameterCount> truth{};
-  truth[calibration::kKThrust] = t.k_thrust;
-  truth[calibration::kKMoment] = t.k_moment;
-  for (int a = 0; a < 3; ++a) truth[calibration::kInertiaX + a] = t.inertia[a];
-  for (int a = 0; a < 3; ++a) truth[calibration::kDragX + a] = t.drag_linear[a];
-  truth[calibration::kRotorDrag] = t.rotor_drag;
-  truth[calibration::kHubHeight] = t.hub_height;
-  truth[calibration::kMotorGain] = t.motor_gain;
+  const auto truth = TruthValues(t);
   for (int id : r.free) {
     const auto& p = r.parameters[id];
     std::printf("  %-11s error %7.3f %%, std %.3g %%, robust %.3g %%, halves %.4g / %.4g%s\n", ParameterNames()[id],
@@ -137,14 +138,7 @@ TEST_CASE("the fit recovers rotor drag and the vehicle from a fast flight with r
 TEST_CASE("the robust covariance covers the truth over seeded noisy logs", "[calibration]") {
   const auto truth = DragTruth();
   const auto& t = truth->params;
-  std::array<double, calibration::kParameterCount> value{};
-  value[calibration::kKThrust] = t.k_thrust;
-  value[calibration::kKMoment] = t.k_moment;
-  for (int a = 0; a < 3; ++a) value[calibration::kInertiaX + a] = t.inertia[a];
-  for (int a = 0; a < 3; ++a) value[calibration::kDragX + a] = t.drag_linear[a];
-  value[calibration::kRotorDrag] = t.rotor_drag;
-  value[calibration::kHubHeight] = t.hub_height;
-  value[calibration::kMotorGain] = t.motor_gain;
+  const auto value = TruthValues(t);
   // Over 8 logs x 11 free parameters, how often the error is within k of each std: a Gaussian std
   // covers 95.4 % at 2 and 99.7 % at 3; one half the true size covers 68 % and 87 %.
   int pairs = 0, ceres_3 = 0, robust_3 = 0, stated_2 = 0, stated_3 = 0;
@@ -162,9 +156,10 @@ TEST_CASE("the robust covariance covers the truth over seeded noisy logs", "[cal
       stated_3 += err <= 3 * p.StatedStd();
     }
   }
-  std::printf("coverage of the truth over %d fitted parameters: within 3 std %d (Ceres), %d (robust); within 2 / 3 "
-              "stated std %d / %d\n",
-              pairs, ceres_3, robust_3, stated_2, stated_3);
+  std::printf(
+      "coverage of the truth over %d fitted parameters: within 3 std %d (Ceres), %d (robust); within 2 / 3 "
+      "stated std %d / %d\n",
+      pairs, ceres_3, robust_3, stated_2, stated_3);
   CHECK(robust_3 >= 0.95 * pairs);
   CHECK(stated_2 >= 0.85 * pairs);
   CHECK(stated_3 >= 0.95 * pairs);
