@@ -64,12 +64,15 @@ int RunCalibrate(int argc, char** argv) {
     scenarios::LoadVehicle(out_path);  // what was written loads
   }
   if (!quiet) {
-    std::printf("%-16s %-11s %14s %14s %10s\n", "parameter", "unit", "initial", "fitted", "std");
+    // The stated uncertainty: the largest of Ceres' std, the robust std and half the halves' difference.
+    std::printf("%-16s %-11s %14s %14s %10s %10s %10s\n", "parameter", "unit", "initial", "fitted", "+-", "std",
+                "robust");
     for (int id = 0; id < calibration::kParameterCount; ++id) {
       const auto& p = fit.parameters[id];
       if (!p.fitted) continue;
-      std::printf("%-16s %-11s %14.6g %14.6g %9.2g%s\n", calibration::ParameterNames()[id],
-                  calibration::ParameterUnits()[id], p.initial, p.value, p.std, p.excited ? "" : "  (not excited)");
+      std::printf("%-16s %-11s %14.6g %14.6g %10.2g %10.2g %10.2g%s%s\n", calibration::ParameterNames()[id],
+                  calibration::ParameterUnits()[id], p.initial, p.value, p.StatedStd(), p.std, p.robust_std,
+                  p.excited ? "" : "  (not excited)", p.model_error ? "  (model error suspected)" : "");
     }
     for (const auto& s : fit.residuals)
       std::printf("rms %-22s %10.4g -> %10.4g %s\n", s.name.c_str(), s.rms_before, s.rms_after, s.unit.c_str());

@@ -9,6 +9,7 @@ add_library(alight_calibration
   fit_samples.cc
   fit.cc
   fit_uncertainty.cc
+  ceres_log.cc
   fit_report.cc
   replay.cc
   calibration_bench.cc)

@@ -1,6 +1,7 @@
 // The fit: builds the Ceres problem from the samples, solves it, and judges what came out.
 #include "calibration/fit.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <memory>
@@ -8,6 +9,7 @@
 #include <ceres/ceres.h>
 #include <Eigen/Eigenvalues>
 
+#include "calibration/ceres_log.h"
 #include "calibration/cost_functors.h"
 #include "calibration/fit_problem.h"
 #include "calibration/fit_samples.h"
@@ -47,6 +49,8 @@ constexpr double kFlatBodyTolerance = 3.0;
 constexpr double kMinDivisorOfInitial = 1e-3;
 /// [m/s] RMS in-plane air speed below which a fitted rotor drag is warned about (it looks like body drag)
 constexpr double kMinAirSpeedForRotorDrag = 2.0;
+/// [1] |correlation| of rotor_drag with another free parameter above which, at low air speed, they are confounded
+constexpr double kRotorDragConfound = 0.9;
 /// [m/s] in-plane air speed above which a fit without rotor drag is warned about
 constexpr double kFastWithoutRotorDrag = 3.0;
 /// [s] the plots' traces cover this much of the log from the first used sample
@@ -579,13 +583,30 @@ void WarnRotorDrag(const FitProblem& p, FitResult* res) {
   const std::string speeds = "RMS " + common::FormatValue(std::round(100.0 * rms) / 100.0) + " m/s, at most " +
                              common::FormatValue(std::round(100.0 * top) / 100.0) + " m/s";
   const bool body_drag = p.specs[kDragX].fit || p.specs[kDragY].fit;
-  if (p.specs[kRotorDrag].fit && rms < kMinAirSpeedForRotorDrag)
-    res->warnings.push_back("rotor_drag: the log's in-plane air speed (" + speeds +
-                            ") is too low to separate the "
-                            "rotor drag" +
-                            std::string(body_drag ? " from the body drag (drag_x, drag_y)" : "") + " (below " +
-                            common::FormatValue(kMinAirSpeedForRotorDrag) +
-                            " m/s RMS): fly faster, or hold rotor_drag");
+  // How far the log tells the rotor drag apart from what looks like it at low speed (the body drag,
+  // and through the yaw damping of the hubs' w x r the yaw moment): the strongest correlation, k_D's std.
+  double confound = 0.0;
+  int with = -1;
+  const int f = static_cast<int>(res->free.size());
+  const int k = int(std::find(res->free.begin(), res->free.end(), kRotorDrag) - res->free.begin());
+  if (k < f && res->correlation.rows() == f)
+    for (int b = 0; b < f; ++b)
+      if (b != k && res->free[b] != kHubHeight && std::abs(res->correlation(k, b)) > confound) {
+        confound = std::abs(res->correlation(k, b));
+        with = res->free[b];
+      }
+  const ParameterResult& rd = res->parameters[kRotorDrag];
+  const bool weak = confound > kRotorDragConfound || rd.std > 0.5 * p.config.max_relative_std * std::abs(rd.value);
+  if (p.specs[kRotorDrag].fit && rms < kMinAirSpeedForRotorDrag && weak)
+    res->warnings.push_back(
+        "rotor_drag: the log's in-plane air speed (" + speeds + ") is too low to separate the rotor drag" +
+        std::string(body_drag ? " from the body drag (drag_x, drag_y)" : "") + " (below " +
+        common::FormatValue(kMinAirSpeedForRotorDrag) + " m/s RMS; std " +
+        common::FormatValue(std::round(1000.0 * rd.std / std::abs(rd.value)) / 10.0) + " %" +
+        (with >= 0 ? std::string(", correlated ") + common::FormatValue(std::round(100.0 * confound) / 100.0) +
+                         " with " + ParameterNames()[with]
+                   : std::string()) +
+        "): fly faster, or hold rotor_drag");
   if (!RotorDragInModel(p.config, p.initial) && top > kFastWithoutRotorDrag)
     res->warnings.push_back("the log flies at in-plane air speeds up to " +
                             common::FormatValue(std::round(10.0 * top) / 10.0) +
@@ -689,6 +710,7 @@ vehicles::MulticopterParams ApplyParameters(const vehicles::MulticopterParams& v
 FitResult Fit(const logs::FlightData& data, const vehicles::MulticopterParams& vehicle,
               const CalibrationConfig& config) {
   const auto t_start = Clock::now();
+  const CeresLogCapture ceres_log;  // what Ceres logs becomes one warning, not pages on stderr
   if (auto e = Validate(config)) throw common::InputError("calibration config: " + e->Message());
   data.CheckConsistent();
   FitProblem p(data, vehicle, config);
@@ -708,6 +730,7 @@ FitResult Fit(const logs::FlightData& data, const vehicles::MulticopterParams& v
   res.thrust_to_weight =
       double(p.n) * value[kKThrust] * vehicle.rpm_max * vehicle.rpm_max / (value[kMass] * vehicles::kGravity);
   Judge(&p, summary, value, &res);
+  if (std::string said = ceres_log.Summary(); !said.empty()) res.warnings.push_back(said);
   res.total_seconds = std::chrono::duration<double>(Clock::now() - t_start).count();
   return res;
 }

@@ -70,9 +70,19 @@ std::string ReportJson(const FitResult& r, const ReportContext& c, const ReportF
          ", \"fitted\": " + (p.fitted ? "true" : "false") + ", \"initial\": " + Num(p.initial) +
          ", \"value\": " + Num(p.value) + ", \"std\": " + Num(p.std) +
          ", \"relative_std\": " + Num(p.value != 0.0 ? p.std / std::abs(p.value) : 0.0) +
-         ", \"excited\": " + (p.excited ? "true" : "false") + "}" + (id + 1 < kParameterCount ? ",\n" : "\n");
+         ", \"robust_std\": " + Num(p.robust_std) + ", \"stated_std\": " + Num(p.fitted ? p.StatedStd() : 0.0) +
+         ", \"excited\": " + (p.excited ? "true" : "false") +
+         (p.halves_compared
+              ? ", \"slow\": " + Num(p.slow) + ", \"slow_std\": " + Num(p.slow_std) + ", \"fast\": " + Num(p.fast) +
+                    ", \"fast_std\": " + Num(p.fast_std) + ", \"model_error\": " + (p.model_error ? "true" : "false")
+              : std::string()) +
+         "}" + (id + 1 < kParameterCount ? ",\n" : "\n");
   }
-  j += "  ],\n  \"thrust_to_weight\": " + Num(r.thrust_to_weight) + ",\n";
+  j += "  ],\n  \"uncertainty\": {\"robust_window\": " + Num(r.robust_window) + ", \"halves\": " + Str(r.halves) +
+       ", \"model_error\": [";
+  for (size_t i = 0; i < r.model_error.size(); ++i) j += (i ? ", " : "") + Str(r.model_error[i]);
+  j += "], \"model_error_family\": " + Str(r.model_error_family) + "},\n";
+  j += "  \"thrust_to_weight\": " + Num(r.thrust_to_weight) + ",\n";
   j += "  \"residuals\": [\n";
   for (size_t i = 0; i < r.residuals.size(); ++i) {
     const ResidualStats& s = r.residuals[i];
@@ -122,15 +132,21 @@ std::string ReportMarkdown(const FitResult& r, const ReportContext& c, const Rep
     m += "- fitted vehicle: `" + c.fitted_path + "`\n\n";
   else
     m += "\n**The fit is not usable; no vehicle file was written:** " + r.why + "\n\n";
-  m += "## Parameters\n\n| parameter | unit | initial | fitted | ± std | std / value | "
-       "|\n|---|---|---|---|---|---|---|\n";
+  m += "## Parameters\n\n± is the stated uncertainty: the largest of Ceres' std, the robust (sandwich, " +
+       Sig(r.robust_window) + " s windows) std and half the difference of the halves (" + r.halves +
+       ").\n\n| parameter | unit | initial | fitted | ± | ± / value | Ceres std | robust std | slow half | fast "
+       "half | |\n|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (int id = 0; id < kParameterCount; ++id) {
     const ParameterResult& p = r.parameters[id];
     if (!p.fitted) continue;
+    const double stated = p.StatedStd();
+    std::string flags = p.excited ? "" : "**not excited**";
+    if (p.model_error) flags += std::string(flags.empty() ? "" : ", ") + "**model error suspected**";
     m += "| " + std::string(ParameterNames()[id]) + " | " + ParameterUnits()[id] + " | " + Sig(p.initial, 6) + " | " +
-         Sig(p.value, 6) + " | " + Sig(p.std, 2) + " | " +
-         (p.value != 0.0 ? Sig(100.0 * p.std / std::abs(p.value), 2) + " %" : "-") + " | " +
-         (p.excited ? "" : "**not excited**") + " |\n";
+         Sig(p.value, 6) + " | " + Sig(stated, 2) + " | " +
+         (p.value != 0.0 ? Sig(100.0 * stated / std::abs(p.value), 2) + " %" : "-") + " | " + Sig(p.std, 2) + " | " +
+         Sig(p.robust_std, 2) + " | " + (p.halves_compared ? Sig(p.slow, 4) : "-") + " | " +
+         (p.halves_compared ? Sig(p.fast, 4) : "-") + " | " + flags + " |\n";
   }
   m += "\nHeld: ";
   bool first = true;

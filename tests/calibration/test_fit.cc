@@ -127,5 +127,10 @@ TEST_CASE("bad logs get a clear error", "[calibration]") {
         calibration::Fit(calibration::SimulateExcitationFlight(truth, o), truth->params, cfg);
     CHECK_FALSE(r.usable);
     CHECK_THAT(r.why, Catch::Contains("the log does not excite") && Catch::Contains("inertia_z"));
+    // Ceres' complaint about the rank-deficient covariance is one warning of the fit's, not stderr.
+    bool routed = false;
+    for (const auto& w : r.warnings)
+      routed = routed || (w.rfind("Ceres logged ", 0) == 0 && w.find("rank deficient") != std::string::npos);
+    CHECK(routed);
   }
 }

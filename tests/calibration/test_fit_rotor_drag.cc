@@ -135,6 +135,39 @@ TEST_CASE("the fit recovers rotor drag and the vehicle from a fast flight with r
   }
 }
 
+TEST_CASE("a near-hover flight says it cannot tell rotor drag from body drag", "[calibration]") {
+  const auto truth = DragTruth();
+  calibration::ExcitationOptions o = FastNoisy(20.0);
+  o.cruise_deg = 0.0;  // a gentle multisine alone: a few cm/s
+  o.tilt_deg = 2.0;
+  const calibration::FitResult r =
+      calibration::Fit(calibration::SimulateExcitationFlight(truth, o), DragStart(truth->params), DragConfig(true));
+  Print("slow flight", r, truth->params);
+  bool said = false;
+  for (const auto& w : r.warnings) said = said || w.find("too low to separate the rotor drag") != std::string::npos;
+  CHECK(said);
+}
+
+TEST_CASE("a fit from far off with a large rotor drag stays finite and Ceres stays quiet", "[calibration]") {
+  // The issue's failure: a larger rotor drag and a start far from it drove residuals to -inf/NaN and
+  // Ceres printed pages. Mass and inertia are bounded away from 0 and every functor refuses a
+  // non-finite residual, so the solve only ever sees finite values.
+  vehicles::MulticopterParams p = DragTruth()->params;
+  p.rotor_drag = 8.0e-6;
+  const auto truth = std::make_shared<const vehicles::MulticopterModel>(vehicles::Compile(p));
+  const logs::FlightData log = calibration::SimulateExcitationFlight(truth, FastNoisy(10.0));
+  vehicles::MulticopterParams start = DragStart(p);
+  start.inertia *= 0.05;
+  start.rotor_drag = 1e-4;  // 12x the truth
+  calibration::CalibrationConfig c = DragConfig(true);
+  for (int id : {calibration::kInertiaX, calibration::kInertiaY, calibration::kInertiaZ}) c.parameters[id].lower = 0.0;
+  const calibration::FitResult r = calibration::Fit(log, start, c);
+  Print("large rotor drag, far start", r, p);
+  for (int id : r.free) CHECK(std::isfinite(r.parameters[id].value));
+  for (const auto& s : r.residuals) CHECK(std::isfinite(s.rms_after));
+  for (const auto& w : r.warnings) CHECK(w.rfind("Ceres logged", 0) != 0);
+}
+
 TEST_CASE("the robust covariance covers the truth over seeded noisy logs", "[calibration]") {
   const auto truth = DragTruth();
   const auto& t = truth->params;
