@@ -63,11 +63,6 @@ std::optional<common::FieldError> Validate(const CalibrationConfig& c) {
   if (c.parameters[kDelay].lower && *c.parameters[kDelay].lower < 0.0)
     return common::FieldError{"parameters.delay.lower", common::FormatValue(*c.parameters[kDelay].lower),
                               "must be >= 0 (a response cannot precede its command)"};
-  if (c.log.command.kind == logs::CommandKind::kRpm)
-    for (int id : {kCommandA0, kCommandA1, kCommandA2})
-      if (c.parameters[id].fit)
-        return common::FieldError{std::string("parameters.") + ParameterNames()[id] + ".fit", "true",
-                                  "needs log.command.kind normalised (rpm commands need no map)"};
   if (auto e = common::Positive("weights.specific_force", c.sigma_specific_force)) return e;
   if (auto e = common::Positive("weights.angular_acceleration", c.sigma_angular_acceleration)) return e;
   if (auto e = common::Positive("weights.rpm", c.sigma_rpm)) return e;

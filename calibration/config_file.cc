@@ -110,7 +110,7 @@ void ReadLog(common::YamlReader& r, const YAML::Node& n, logs::LogConfig* log) {
     log->units.frame = *frame;
   }
   if (const YAML::Node cmd = n["command"]) {
-    r.RequireMap(cmd, "log.command", {"kind", "map", "issued_previous_row"});
+    r.RequireMap(cmd, "log.command", {"kind", "map", "pwm_range", "issued_previous_row"});
     if (cmd["kind"]) {
       const std::string s = r.String(cmd["kind"], "log.command.kind");
       const auto kind = common::FromName(logs::kCommandKindNames, s);
@@ -124,6 +124,12 @@ void ReadLog(common::YamlReader& r, const YAML::Node& n, logs::LogConfig* log) {
       log->command.coefficients = {0.0, 0.0, 0.0};
       for (size_t i = 0; i < m.size(); ++i)
         log->command.coefficients[i] = r.Number(m[i], "log.command.map[" + std::to_string(i) + "]");
+    }
+    if (const YAML::Node p = cmd["pwm_range"]) {
+      if (!p.IsSequence() || p.size() != 2)
+        r.Fail(p, "log.command.pwm_range", common::Describe(p),
+               "must be [min, max] in us (PWM_MAIN_MIN, PWM_MAIN_MAX)");
+      log->command.pwm_range = {r.Number(p[0], "log.command.pwm_range[0]"), r.Number(p[1], "log.command.pwm_range[1]")};
     }
     if (cmd["issued_previous_row"])
       log->command.issued_previous_row = Bool(r, cmd["issued_previous_row"], "log.command.issued_previous_row");

@@ -58,6 +58,7 @@ struct SampleStats {
   long long outside_time_range = 0;
   long long disarmed = 0;
   long long landed = 0;               ///< rotor thrust under min_thrust_to_weight of the weight
+  long long ground_contact = 0;       ///< standing on the ground (still at the log's lowest point for 0.2 s)
   long long saturated = 0;            ///< a command or rotor speed at an end of its range
   double dt = 0.0;                    ///< [s] median sample step
   std::string specific_force_source;  ///< "acc columns" or "differentiated velocity"

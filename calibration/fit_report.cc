@@ -107,8 +107,8 @@ std::string ReportJson(const FitResult& r, const ReportContext& c, const ReportF
        ", \"non_finite\": " + std::to_string(s.non_finite) +
        ", \"outside_time_range\": " + std::to_string(s.outside_time_range) +
        ", \"disarmed\": " + std::to_string(s.disarmed) + ", \"landed\": " + std::to_string(s.landed) +
-       ", \"saturated\": " + std::to_string(s.saturated) + ", \"dt\": " + Num(s.dt) +
-       ", \"motor_windows\": " + std::to_string(s.motor_windows) +
+       ", \"ground_contact\": " + std::to_string(s.ground_contact) + ", \"saturated\": " + std::to_string(s.saturated) +
+       ", \"dt\": " + Num(s.dt) + ", \"motor_windows\": " + std::to_string(s.motor_windows) +
        ", \"specific_force_source\": " + Str(s.specific_force_source) +
        ", \"rotor_speed_source\": " + Str(s.rotor_speed_source) +
        ", \"command_warmup\": " + std::to_string(s.command_warmup) + "},\n";
@@ -166,10 +166,11 @@ std::string ReportMarkdown(const FitResult& r, const ReportContext& c, const Rep
   }
   const SampleStats& s = r.samples;
   m += "\n## Samples\n\n" + std::to_string(s.used) + " of " + std::to_string(s.total) + " samples used (step " +
-       Sig(s.dt * 1e3) + " ms; left out: " + std::to_string(s.landed) + " landed, " + std::to_string(s.saturated) +
-       " saturated, " + std::to_string(s.non_finite) + " non-finite, " + std::to_string(s.disarmed) + " disarmed, " +
-       std::to_string(s.outside_time_range) + " outside the time range); specific force from " +
-       s.specific_force_source + "; rotor speeds " + s.rotor_speed_source + "; " + std::to_string(s.motor_windows) +
+       Sig(s.dt * 1e3) + " ms; left out: " + std::to_string(s.landed) + " landed, " + std::to_string(s.ground_contact) +
+       " on the ground, " + std::to_string(s.saturated) + " saturated, " + std::to_string(s.non_finite) +
+       " non-finite, " + std::to_string(s.disarmed) + " disarmed, " + std::to_string(s.outside_time_range) +
+       " outside the time range); specific force from " + s.specific_force_source + "; rotor speeds " +
+       s.rotor_speed_source + "; " + std::to_string(s.motor_windows) +
        (s.rotor_speed_source == "measured"
             ? std::string(" motor windows")
             : " command windows (run-in " + std::to_string(s.command_warmup) + " samples)") +

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "common/input_error.h"
 #include "vehicles/rigid_body.h"
@@ -12,8 +13,65 @@ namespace {
 
 constexpr double kMinDuration = 1.0;  // [s] of used samples
 constexpr long long kMinSamples = 100;
+// Ground contact: still (speed and rates below these) within kGroundBand of the log's lowest point for
+// at least kGroundMinSeconds in a row, in a log that flies at least kGroundClearance above that point
+// (a log that never leaves its lowest metre shows no ground). Not judged by thrust: the starting
+// k_thrust may be 40 % off. A hover that still at the lowest point is dropped too; it excites nothing.
+constexpr double kGroundStillSpeed = 0.1;  // [m/s]
+constexpr double kGroundStillRate = 0.1;   // [rad/s]
+constexpr double kGroundBand = 0.1;        // [m]
+constexpr double kGroundMinSeconds = 0.2;  // [s]
+constexpr double kGroundClearance = 1.0;   // [m]
 
 bool AllFinite(const Eigen::VectorXd& v) { return v.allFinite(); }
+
+// What "saturated" means for this log, for the too-short message.
+std::string SaturationRule(logs::CommandKind kind, double margin) {
+  const std::string pc = common::FormatValue(100.0 * margin) + " %";
+  if (kind == logs::CommandKind::kNormalised)
+    return "a command within " + pc + " of 0 or 1, or a measured speed within " + pc + " of rpm_max";
+  return "a command, through log.command.map, within " + pc +
+         " of the range of rpm_min or rpm_max, or a measured speed within " + pc + " of rpm_max";
+}
+
+// Rotor thrust over weight at sample k with the starting k_F: the measured speeds, or the commands
+// through the starting map.
+double ThrustToWeight(const logs::FlightData& d, long long k, const std::array<double, kParameterCount>& p,
+                      bool commands_only) {
+  double sum_rpm2 = 0.0;
+  if (commands_only)
+    for (int i = 0; i < d.rotors; ++i) sum_rpm2 += std::pow(MapCommand(p, d.command[k][i]), 2);
+  else
+    sum_rpm2 = d.rpm[k].squaredNorm();
+  return p[kKThrust] * sum_rpm2 / (p[kMass] * vehicles::kGravity);
+}
+
+// Samples where the vehicle stands on the ground (needs position and velocity; all false without).
+std::vector<char> GroundContact(const logs::FlightData& d, double dt) {
+  const long long N = static_cast<long long>(d.size());
+  std::vector<char> ground(N, 0);
+  if (d.p_W.empty() || d.v_W.empty()) return ground;
+  double z_floor = std::numeric_limits<double>::infinity(), z_top = -z_floor;
+  for (const auto& x : d.p_W)
+    if (std::isfinite(x.z())) {
+      z_floor = std::min(z_floor, x.z());
+      z_top = std::max(z_top, x.z());
+    }
+  if (!(z_top - z_floor >= kGroundClearance)) return ground;
+  std::vector<char> still(N, 0);
+  for (long long k = 0; k < N; ++k)
+    still[k] = d.v_W[k].norm() < kGroundStillSpeed && d.w_B[k].norm() < kGroundStillRate &&
+               d.p_W[k].z() < z_floor + kGroundBand;
+  const long long min_run = std::max(1LL, static_cast<long long>(std::ceil(kGroundMinSeconds / dt)));
+  for (long long k = 0; k < N;) {
+    long long e = k;
+    while (e < N && still[e]) ++e;
+    if (e - k >= min_run)
+      for (long long j = k; j < e; ++j) ground[j] = 1;
+    k = std::max(e, k + 1);
+  }
+  return ground;
+}
 
 }  // namespace
 
@@ -54,7 +112,7 @@ FitSamples PrepareSamples(const logs::FlightData& d, const vehicles::Multicopter
   // Per-sample checks; ok[k] = usable as a centre or a neighbour.
   const bool normalised = d.command_kind == logs::CommandKind::kNormalised;
   const double margin = c.saturation_margin;
-  const double weight = p[kMass] * vehicles::kGravity;
+  const std::vector<char> ground = GroundContact(d, st.dt);
   std::vector<char> ok(N, 1);
   for (long long k = 0; k < N; ++k) {
     const bool finite = d.q_WB[k].coeffs().allFinite() && d.w_B[k].allFinite() &&
@@ -76,25 +134,27 @@ FitSamples PrepareSamples(const logs::FlightData& d, const vehicles::Multicopter
       ++st.disarmed;
       continue;
     }
-    double sum_rpm2 = 0.0;  // measured, or the commanded speeds through the starting map
-    if (commands_only)
-      for (int i = 0; i < n; ++i) sum_rpm2 += std::pow(MapCommand(p, d.command[k][i]), 2);
-    else
-      sum_rpm2 = d.rpm[k].squaredNorm();
-    if (p[kKThrust] * sum_rpm2 < c.min_thrust_to_weight * weight) {
+    if (ThrustToWeight(d, k, p, commands_only) < c.min_thrust_to_weight) {
       ok[k] = 0;
       ++st.landed;
+      continue;
+    }
+    if (ground[k]) {
+      ok[k] = 0;
+      ++st.ground_contact;
       continue;
     }
     bool saturated = !commands_only && d.rpm[k].maxCoeff() >= rpm_max * (1.0 - margin);
     if (!d.command.empty() && d.command[k].allFinite()) {
       for (int i = 0; i < n; ++i) {
         const double u = d.command[k][i];
-        if (normalised)
+        if (normalised) {
           saturated = saturated || u >= 1.0 - margin || u <= margin;
-        else
-          saturated =
-              saturated || u >= rpm_max - margin * (rpm_max - rpm_min) || u <= rpm_min + margin * (rpm_max - rpm_min);
+        } else {  // rpm commands, through the (starting) map as the fit reads them
+          const double c_rpm = MapCommand(p, u);
+          saturated = saturated || c_rpm >= rpm_max - margin * (rpm_max - rpm_min) ||
+                      c_rpm <= rpm_min + margin * (rpm_max - rpm_min);
+        }
       }
     }
     if (saturated) {
@@ -203,7 +263,8 @@ FitSamples PrepareSamples(const logs::FlightData& d, const vehicles::Multicopter
     throw common::InputError(
         src + ": usable flight (" + std::to_string(st.used) + " samples, " + common::FormatValue(used_s) + " s of " +
         common::FormatValue(d.duration()) + " s: " + std::to_string(st.landed) + " landed, " +
-        std::to_string(st.saturated) + " saturated, " + std::to_string(st.non_finite) + " non-finite, " +
+        std::to_string(st.ground_contact) + " on the ground, " + std::to_string(st.saturated) + " saturated (" +
+        SaturationRule(d.command_kind, c.saturation_margin) + "), " + std::to_string(st.non_finite) + " non-finite, " +
         std::to_string(st.disarmed) + " disarmed) must be at least " + common::FormatValue(kMinDuration) + " s");
 
   // Motor windows: uniform steps, finite commands over the lead, usable samples inside.

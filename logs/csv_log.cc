@@ -9,6 +9,7 @@
 #include <map>
 #include <sstream>
 
+#include "common/field_error.h"
 #include "common/input_error.h"
 #include "vehicles/rigid_body.h"
 
@@ -234,6 +235,42 @@ Eigen::Quaterniond RowAttitude(const std::vector<double>& row, const Columns& c,
   return q;
 }
 
+// A logged command in the unit the fit reads: rpm for rpm commands (log.units.rotor_speed), u in
+// [0, 1] for normalised ones, and PWM [us] mapped to [0, 1] by log.command.pwm_range.
+double CommandValue(double raw, const LogConfig& config) {
+  switch (config.command.kind) {
+    case CommandKind::kRpm: return raw * config.units.rpm_scale;
+    case CommandKind::kPwm: {
+      const auto& r = config.command.pwm_range;
+      return (raw - r[0]) / (r[1] - r[0]);
+    }
+    default: return raw;
+  }
+}
+
+// Normalised commands must lie in [0, 1], PWM ones in [0, 2 max] us: anything else is a wrong kind or
+// range (raw PWM read as normalised is the common case), named with its column, row and the range.
+void CheckCommandRange(const std::vector<double>& row, const Columns& c, const std::vector<std::string>& names,
+                       const LogConfig& config, const std::string& source, int line_no) {
+  const CommandKind kind = config.command.kind;
+  if (kind != CommandKind::kNormalised && kind != CommandKind::kPwm) return;
+  const auto& pwm = config.command.pwm_range;
+  for (int col : c.cmd) {
+    const double v = row[col];
+    if (!std::isfinite(v)) continue;  // left out by the fit and counted there
+    if (kind == CommandKind::kNormalised && (v < 0.0 || v > 1.0))
+      throw common::InputError(source + ":" + std::to_string(line_no) + ": column '" + names[col] + "' (" +
+                               common::FormatValue(v) +
+                               ") must be in [0, 1] for log.command.kind normalised (PWM in us? set kind: pwm "
+                               "and log.command.pwm_range [min, max]; rotor speeds? kind: rpm)");
+    if (kind == CommandKind::kPwm && (v < 0.0 || v > 2.0 * pwm[1]))
+      throw common::InputError(source + ":" + std::to_string(line_no) + ": column '" + names[col] + "' (" +
+                               common::FormatValue(v) + ") must be a pulse width in [0, " +
+                               common::FormatValue(2.0 * pwm[1]) + "] us for log.command.kind pwm (pwm_range " +
+                               common::FormatValue(pwm[0]) + ".." + common::FormatValue(pwm[1]) + " us)");
+  }
+}
+
 // Appends a row's channels to d in W/B and SI units, the motors in the vehicle's rotor order (rpm and
 // cmd: scratch vectors of `rotors` entries, kept from row to row).
 void AppendRow(const std::vector<double>& row, const Columns& c, const LogConfig& config, Eigen::VectorXd* rpm,
@@ -251,8 +288,7 @@ void AppendRow(const std::vector<double>& row, const Columns& c, const LogConfig
     d->rpm.push_back(*rpm);
   }
   if (!c.cmd.empty()) {
-    const double scale = config.command.kind == CommandKind::kRpm ? u.rpm_scale : 1.0;
-    for (int i = 0; i < c.rotors; ++i) (*cmd)[rotor_index(i)] = row[c.cmd[i]] * scale;
+    for (int i = 0; i < c.rotors; ++i) (*cmd)[rotor_index(i)] = CommandValue(row[c.cmd[i]], config);
     d->command.push_back(*cmd);
   }
   if (c.battery >= 0) d->battery_v.push_back(row[c.battery]);
@@ -284,7 +320,9 @@ FlightData ParseCsvLog(std::string_view text, const std::string& source, const L
   FlightData d;
   d.source = source;
   d.rotors = c.rotors;
-  d.command_kind = c.cmd.empty() ? CommandKind::kNone : config.command.kind;
+  d.command_kind = c.cmd.empty()                              ? CommandKind::kNone
+                   : config.command.kind == CommandKind::kPwm ? CommandKind::kNormalised
+                                                              : config.command.kind;
   std::vector<double> row(names.size());
   int line_no = 1;
   double t0 = kNaN;
@@ -295,6 +333,7 @@ FlightData ParseCsvLog(std::string_view text, const std::string& source, const L
     ParseRow(line, names, source, line_no, &fields, &row);
     if (c.uav >= 0 && row[c.uav] != config.uav) continue;
     const double t = RowTime(row[c.t], fields[c.t], config, source, line_no, d.t, &t0);
+    CheckCommandRange(row, c, names, config, source, line_no);
     d.t.push_back(t);
     AppendRow(row, c, config, &rpm, &cmd, &d);
   }

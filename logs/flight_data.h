@@ -15,6 +15,7 @@ enum class CommandKind {
   kNone,        ///< no commands logged
   kRpm,         ///< desired rotor speed [rpm] (alight's own logs: rpm_cmd_i)
   kNormalised,  ///< a normalised command in [0, 1] (PX4 actuator_motors / actuator_outputs mapped from PWM)
+  kPwm,         ///< a log config's only: PWM [us], which the CSV reader maps to kNormalised by the PWM range
 };
 
 /// Samples on one increasing time base `t`; a channel is either empty (not in the log) or has one

@@ -12,6 +12,13 @@ std::optional<common::FieldError> Validate(const LogConfig& c) {
   for (int i = 0; i < 3; ++i)
     if (!std::isfinite(c.command.coefficients[i]))
       return common::FieldError{"command.coefficients[" + std::to_string(i) + "]", "non-finite", "must be finite"};
+  for (int i = 0; i < 2; ++i)
+    if (auto e = common::Positive("command.pwm_range[" + std::to_string(i) + "]", c.command.pwm_range[i])) return e;
+  if (!(c.command.pwm_range[0] < c.command.pwm_range[1]))
+    return common::FieldError{
+        "command.pwm_range",
+        common::FormatValue(c.command.pwm_range[0]) + ", " + common::FormatValue(c.command.pwm_range[1]),
+        "must be [min, max] in us with min < max"};
   const auto& order = c.rotor_order;
   for (size_t i = 0; i < order.size(); ++i) {
     if (order[i] < 1 || order[i] > static_cast<int>(order.size()))

@@ -50,12 +50,16 @@ struct LogUnits {
 inline constexpr auto kCommandKindNames = std::to_array<common::EnumName<CommandKind>>(
     {{CommandKind::kRpm, "rpm"},
      {CommandKind::kNormalised, "normalised"},
+     {CommandKind::kPwm, "pwm"},
      {.value = CommandKind::kNormalised, .name = "normalized", .alias = true}});
 
-/// How logged commands become desired rotor speed: rpm = a0 + a1 u + a2 u^2 for normalised commands.
+/// How logged commands become desired rotor speed: rpm = a0 + a1 u + a2 u^2 for every kind, u the rpm
+/// command [rpm], the normalised one in [0, 1], or the PWM one mapped to [0, 1] by pwm_range.
 struct CommandMap {
   CommandKind kind = CommandKind::kRpm;
-  std::array<double, 3> coefficients{0.0, 1.0, 0.0};  ///< [rpm], [rpm], [rpm]; identity for kRpm
+  std::array<double, 3> coefficients{0.0, 1.0, 0.0};  ///< [rpm], [rpm], [rpm]; the identity by default
+  /// [us] kPwm: PWM_MAIN_MIN and PWM_MAIN_MAX, the pulse widths of u = 0 and u = 1
+  std::array<double, 2> pwm_range{1000.0, 2000.0};
   /// Commands in row k are those that drove the step that ended at t_k (alight's logs): the reader
   /// moves each command one row earlier, to the time it was issued.
   bool issued_previous_row = true;

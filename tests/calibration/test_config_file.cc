@@ -67,8 +67,19 @@ TEST_CASE("calibration config errors name file, line, key, value and rule", "[ca
                     Catch::Contains("c.yaml:2: weights.rpm (-1) must be a finite value > 0"));
   CHECK_THROWS_WITH(calibration::ParseCalibrationConfig("log:\n  format: columns\n", "c.yaml"),
                     Catch::Contains("log.columns (missing) is required with format: columns"));
-  CHECK_THROWS_WITH(calibration::ParseCalibrationConfig("parameters:\n  command_a1: true\n", "c.yaml"),
-                    Catch::Contains("needs log.command.kind normalised"));
+  // rpm commands go through the map too (the identity by default), so fitting it is allowed for every kind.
+  CHECK(calibration::ParseCalibrationConfig("parameters:\n  command_a1: true\n", "c.yaml")
+            .parameters[calibration::kCommandA1]
+            .fit);
+  CHECK_THROWS_WITH(
+      calibration::ParseCalibrationConfig("log:\n  command: {kind: pwm, pwm_range: [2000, 1000]}\n", "c.yaml"),
+      Catch::Contains("c.yaml:") && Catch::Contains("log.command.pwm_range (2000, 1000) must be [min, max] in us"));
+  CHECK_THROWS_WITH(calibration::ParseCalibrationConfig("uncertainty:\n  window: 0\n", "c.yaml"),
+                    Catch::Contains("uncertainty.window (0) must be a finite value > 0"));
+  const auto pwm =
+      calibration::ParseCalibrationConfig("log:\n  command: {kind: pwm, pwm_range: [1100, 1900]}\n", "c.yaml");
+  CHECK(pwm.log.command.kind == logs::CommandKind::kPwm);
+  CHECK(pwm.log.command.pwm_range == std::array<double, 2>{1100, 1900});
   CHECK_THROWS_WITH(calibration::ParseCalibrationConfig("colour: red\n", "c.yaml"),
                     Catch::Contains("c.yaml:1: colour (red) is not a known key"));
 }
@@ -113,8 +124,8 @@ TEST_CASE("the log frame, command kind and loss names parse back, an alias inclu
   CHECK(common::NameOf(logs::kCommandKindNames, logs::CommandKind::kNormalised) == "normalised");
   CHECK_THROWS_WITH(calibration::ParseCalibrationConfig("log:\n  frame: nwu\n", "c.yaml"),
                     "c.yaml:2: log.frame (nwu) must be enu_flu (alight's) or ned_frd (PX4's)");
-  CHECK_THROWS_WITH(calibration::ParseCalibrationConfig("log:\n  command: {kind: pwm}\n", "c.yaml"),
-                    "c.yaml:2: log.command.kind (pwm) must be rpm or normalised");
+  CHECK_THROWS_WITH(calibration::ParseCalibrationConfig("log:\n  command: {kind: dshot}\n", "c.yaml"),
+                    "c.yaml:2: log.command.kind (dshot) must be rpm, normalised or pwm");
   CHECK_THROWS_WITH(calibration::ParseCalibrationConfig("loss: {type: l1}\n", "c.yaml"),
                     "c.yaml:1: loss.type (l1) must be huber, cauchy or none");
   CHECK(calibration::ParseCalibrationConfig("log:\n  command: {kind: normalized}\n", "c.yaml").log.command.kind ==

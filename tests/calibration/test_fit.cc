@@ -134,3 +134,45 @@ TEST_CASE("bad logs get a clear error", "[calibration]") {
     CHECK(routed);
   }
 }
+
+TEST_CASE("ground contact before take-off is dropped and counted", "[calibration]") {
+  // 1 s standing on the ground with the rotors at 80 % of the weight (the accelerometer reads g: the
+  // ground carries the rest; above min_thrust_to_weight, so not "landed"), then the flight.
+  const auto truth = Truth();
+  const logs::FlightData flight = calibration::SimulateExcitationFlight(truth, Noisy(6.0));
+  logs::FlightData d;
+  d.source = "ground.csv";
+  d.rotors = flight.rotors;
+  d.command_kind = flight.command_kind;
+  const double dt = flight.t[1] - flight.t[0];
+  const int ground = 1000;
+  double z_min = flight.p_W[0].z();
+  for (const auto& p : flight.p_W) z_min = std::min(z_min, p.z());
+  const double idle = std::sqrt(0.8 * truth->params.mass * 9.81 / (4 * truth->params.k_thrust));
+  for (int k = 0; k < ground; ++k) {
+    d.t.push_back(k * dt);
+    d.p_W.emplace_back(0.0, 0.0, z_min - 2.0);  // a take-off from 2 m below the excitation
+    d.v_W.emplace_back(Eigen::Vector3d::Zero());
+    d.q_WB.push_back(Eigen::Quaterniond::Identity());
+    d.w_B.emplace_back(Eigen::Vector3d::Zero());
+    d.acc_B.emplace_back(0.0, 0.0, 9.81);
+    d.rpm.push_back(Eigen::VectorXd::Constant(4, idle));
+    d.command.push_back(Eigen::VectorXd::Constant(4, idle));
+  }
+  for (size_t k = 0; k < flight.size(); ++k) {
+    d.t.push_back((ground + double(k)) * dt);
+    d.p_W.push_back(flight.p_W[k]);
+    d.v_W.push_back(flight.v_W[k]);
+    d.q_WB.push_back(flight.q_WB[k]);
+    d.w_B.push_back(flight.w_B[k]);
+    d.acc_B.push_back(flight.acc_B[k]);
+    d.rpm.push_back(flight.rpm[k]);
+    d.command.push_back(flight.command[k]);
+  }
+  const calibration::FitResult r =
+      calibration::Fit(d, Perturbed(truth->params), calibration::DefaultCalibrationConfig());
+  INFO(r.why);
+  CHECK(r.samples.ground_contact >= ground - 1);
+  CHECK(r.samples.ground_contact <= ground);
+  CHECK(RelError(r.vehicle.k_thrust, truth->params.k_thrust) < 0.02);
+}

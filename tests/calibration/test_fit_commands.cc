@@ -11,6 +11,7 @@
 #include "calibration/excitation.h"
 #include "calibration/fit.h"
 #include "calibration/fit_samples.h"
+#include "logs/csv_log.h"
 #include "tests/calibration/fixtures.h"
 #include "tests/calibration/gradient_check.h"
 
@@ -177,6 +178,58 @@ TEST_CASE("the fit recovers a perturbed vehicle from rpm commands alone", "[cali
   const calibration::FitResult r =
       calibration::Fit(log, Perturbed(truth->params), calibration::DefaultCalibrationConfig());
   CheckRecovery(r, truth->params, "rpm commands");
+}
+
+TEST_CASE("a PWM CSV round trip: commands in us through the PWM range and a known map fit as the rpm ones",
+          "[calibration]") {
+  const auto truth = Truth();
+  const logs::FlightData flown = CommandsOnly(truth, 20.0);
+  // rpm = a0 + a1 u with u = (pwm - 1100) / 800: write the commands as PWM (whole us, as PX4 logs them)
+  // into a CSV with the PX4 names, and read it back through the column map.
+  const double a0 = 600.0, a1 = 7600.0, pwm_min = 1100.0, pwm_max = 1900.0;
+  std::string csv = "timestamp,vx,vy,vz,qw,qx,qy,qz,gx,gy,gz,ax,ay,az,m1,m2,m3,m4\n";
+  char buf[64];
+  for (size_t k = 0; k < flown.size(); ++k) {
+    auto num = [&](double v) {
+      std::snprintf(buf, sizeof buf, "%.17g,", v);
+      csv += buf;
+    };
+    num(std::round(flown.t[k] * 1e6));
+    for (int a = 0; a < 3; ++a) num(flown.v_W[k][a]);
+    num(flown.q_WB[k].w());
+    num(flown.q_WB[k].x());
+    num(flown.q_WB[k].y());
+    num(flown.q_WB[k].z());
+    for (int a = 0; a < 3; ++a) num(flown.w_B[k][a]);
+    for (int a = 0; a < 3; ++a) num(flown.acc_B[k][a]);
+    for (int i = 0; i < 4; ++i) {
+      const double u = (flown.command[k][i] - a0) / a1;
+      std::snprintf(buf, sizeof buf, "%.6f%s", std::isfinite(u) ? pwm_min + u * (pwm_max - pwm_min) : u,
+                    i < 3 ? "," : "\n");
+      csv += buf;
+    }
+  }
+  calibration::CalibrationConfig cfg = calibration::DefaultCalibrationConfig();
+  logs::ColumnMap& m = cfg.log.columns;
+  m.defaults = false;
+  m.t = "timestamp";
+  m.position = {"", "", ""};
+  m.velocity = {"vx", "vy", "vz"};
+  m.quaternion = {"qw", "qx", "qy", "qz"};
+  m.rates = {"gx", "gy", "gz"};
+  m.acc = {"ax", "ay", "az"};
+  m.command = {"m1", "m2", "m3", "m4"};
+  cfg.log.units.time_scale = 1e-6;
+  cfg.log.command.kind = logs::CommandKind::kPwm;
+  cfg.log.command.pwm_range = {pwm_min, pwm_max};
+  cfg.log.command.coefficients = {a0, a1, 0.0};
+  cfg.log.command.issued_previous_row = false;
+  const logs::FlightData read = logs::ParseCsvLog(csv, "pwm.csv", cfg.log);
+  REQUIRE(read.size() == flown.size());
+  CHECK(read.command_kind == logs::CommandKind::kNormalised);
+  CHECK(read.command[500][2] == Approx((flown.command[500][2] - a0) / a1).margin(1e-8));
+  const calibration::FitResult r = calibration::Fit(read, Perturbed(truth->params), cfg);
+  CheckRecovery(r, truth->params, "PWM commands");
 }
 
 TEST_CASE("the fit recovers a perturbed vehicle from normalised commands through a known map", "[calibration]") {

@@ -61,3 +61,24 @@ TEST_CASE("bad CSV logs are named by file, line and column", "[logs]") {
                     Catch::Contains("motor columns"));
   CHECK_THROWS_WITH(logs::ReadCsvLog("/nonexistent/log.csv", c), Catch::Contains("does not exist"));
 }
+
+TEST_CASE("PWM commands map to [0, 1] by the PWM range; normalised ones outside [0, 1] are named", "[logs]") {
+  logs::LogConfig c;
+  c.command.issued_previous_row = false;
+  const std::string head = "t,x,y,z,vx,vy,vz,qw,qx,qy,qz,p,q,r,rpm_cmd_1,rpm_cmd_2\n";
+  const std::string rows = "0,0,0,10,0,0,0,1,0,0,0,0,0,0,1250,1900\n0.01,0,0,10,0,0,0,1,0,0,0,0,0,0,1000,900\n";
+  c.command.kind = logs::CommandKind::kPwm;
+  c.command.pwm_range = {1000.0, 2000.0};
+  const logs::FlightData d = logs::ParseCsvLog(head + rows, "pwm.csv", c);
+  CHECK(d.command_kind == logs::CommandKind::kNormalised);
+  CHECK(d.command[0][0] == Approx(0.25));
+  CHECK(d.command[0][1] == Approx(0.9));
+  CHECK(d.command[1][1] == Approx(-0.1));  // a disarmed output below the range: the fit drops it as saturated
+  c.command.kind = logs::CommandKind::kNormalised;
+  CHECK_THROWS_WITH(logs::ParseCsvLog(head + rows, "pwm.csv", c),
+                    Catch::Contains("pwm.csv:2: column 'rpm_cmd_1' (1250) must be in [0, 1] for log.command.kind "
+                                    "normalised (PWM in us? set kind: pwm"));
+  c.command.kind = logs::CommandKind::kPwm;
+  CHECK_THROWS_WITH(logs::ParseCsvLog(head + "0,0,0,10,0,0,0,1,0,0,0,0,0,0,1250,-5\n", "pwm.csv", c),
+                    Catch::Contains("pwm.csv:2: column 'rpm_cmd_2' (-5) must be a pulse width in [0, 4000] us"));
+}
