@@ -12,6 +12,8 @@ parameters:
   drag_x: false
   drag_y: false
   drag_z: false
+  rotor_drag: {fit: false, lower: 0}   # the H-force; fit it (and hub_height) on logs with a few m/s
+  hub_height: false
   motor_gain: {fit: true, lower: 0}
   motor_gain_down: false       # true: a separate gain for spinning down
   delay: {fit: false, lower: 0, upper: 0.5}
@@ -27,4 +29,5 @@ derivative_half_span: 0.01     # [s]
 motor_window: 0.1              # [s]
 solver: {max_iterations: 100, threads: 1}
 identifiability: {max_relative_std: 0.1}
+uncertainty: {window: 1, compare_halves: true, model_error_sigmas: 3}   # robust covariance, slow/fast halves
 report: {plots: true}
