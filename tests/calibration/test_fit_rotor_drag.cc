@@ -135,6 +135,25 @@ TEST_CASE("the fit recovers rotor drag and the vehicle from a fast flight with r
   }
 }
 
+TEST_CASE("commands alone (no measured speeds) recover the rotor drag too", "[calibration]") {
+  // Most PX4 logs have no rotor speeds: the command windows carry the rotor drag terms per sample and
+  // weigh them with the speeds the motor model predicts.
+  const auto truth = DragTruth();
+  logs::FlightData log = calibration::SimulateExcitationFlight(truth, FastNoisy(20.0));
+  log.rpm.clear();
+  const auto& t = truth->params;
+  const calibration::FitResult r = calibration::Fit(log, DragStart(t), DragConfig(true));
+  Print("commands only, rotor drag in the model", r, t);
+  INFO(r.why << " / " << r.termination);
+  REQUIRE(r.usable);
+  REQUIRE(r.residual_families == std::vector<std::string>{"command_windows"});
+  CHECK(RelError(r.vehicle.k_thrust, t.k_thrust) < 0.02);
+  CHECK(RelError(r.vehicle.k_moment, t.k_moment) < 0.02);
+  for (int a = 0; a < 3; ++a) CHECK(RelError(r.vehicle.inertia[a], t.inertia[a]) < 0.05);
+  CHECK(RelError(r.vehicle.rotor_drag, t.rotor_drag) < 0.05);
+  CHECK(RelError(r.vehicle.motor_gain, t.motor_gain) < 0.05);
+}
+
 TEST_CASE("a near-hover flight says it cannot tell rotor drag from body drag", "[calibration]") {
   const auto truth = DragTruth();
   calibration::ExcitationOptions o = FastNoisy(20.0);
