@@ -16,7 +16,8 @@ struct ReplayOptions {
   std::vector<double> horizons{0.1, 0.25, 0.5, 1.0};  ///< [s] where the error is measured
   double stride = 0.5;                                ///< [s] between window starts
   double delay = 0.0;                                 ///< [s] command-to-response delay (from a fit's report)
-  std::array<double, 3> command_map{0.0, 1.0, 0.0};   ///< rpm = a0 + a1 u + a2 u^2 (identity for rpm commands)
+  std::array<double, 3> command_map{0.0, 1.0,
+                                    0.0};  ///< rpm = a0 + a1 u + a2 u^2, every command kind (identity by default)
 };
 
 /// Prediction error at one horizon over all windows.

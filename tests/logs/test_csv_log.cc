@@ -62,7 +62,7 @@ TEST_CASE("bad CSV logs are named by file, line and column", "[logs]") {
   CHECK_THROWS_WITH(logs::ReadCsvLog("/nonexistent/log.csv", c), Catch::Contains("does not exist"));
 }
 
-TEST_CASE("PWM commands map to [0, 1] by the PWM range; normalised ones outside [0, 1] are named", "[logs]") {
+TEST_CASE("PWM commands map to [0, 1] by the PWM range, normalised ones outside [0, 1] are named", "[logs]") {
   logs::LogConfig c;
   c.command.issued_previous_row = false;
   const std::string head = "t,x,y,z,vx,vy,vz,qw,qx,qy,qz,p,q,r,rpm_cmd_1,rpm_cmd_2\n";
