@@ -58,9 +58,10 @@ int RunCalibrate(int argc, char** argv) {
   const std::string stem = Stem(out_path);
   const calibration::ReportFiles files = calibration::WriteReport(fit, context, stem, config.plots && !no_plots);
   if (fit.usable) {
-    common::WriteFileAtomic(out_path,
-                            scenarios::EmitVehicle(fit.vehicle, "Fitted by alight calibrate from " + log_path +
-                                                                    " (report: " + files.markdown + ")"));
+    vehicles::MulticopterParams fitted = fit.vehicle;
+    fitted.name += " (fitted by alight calibrate)";
+    common::WriteFileAtomic(out_path, scenarios::EmitVehicle(fitted, "Fitted by alight calibrate from " + log_path +
+                                                                         " (report: " + files.markdown + ")"));
     scenarios::LoadVehicle(out_path);  // what was written loads
   }
   if (!quiet) {

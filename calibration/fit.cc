@@ -53,8 +53,6 @@ constexpr double kMinAirSpeedForRotorDrag = 2.0;
 constexpr double kRotorDragConfound = 0.9;
 /// [m/s] in-plane air speed above which a fit without rotor drag is warned about
 constexpr double kFastWithoutRotorDrag = 3.0;
-/// [s] the plots' traces cover this much of the log from the first used sample
-constexpr double kTraceSeconds = 5.0;
 
 // Starting values: the config's `initial`, else the vehicle's.
 std::array<double, kParameterCount> InitialValues(const vehicles::MulticopterParams& v, const CalibrationConfig& c) {
@@ -439,18 +437,15 @@ struct Traces {
   }
 };
 
-// Residuals after, and the traces of the plots (the first 5 s of used samples, decimated).
+// Residuals after, and the traces of the plots (the whole log).
 void ReportResiduals(const FitProblem& p, const FamilySigmas& sigma, const std::vector<std::vector<double>>& r_before,
                      const FamilyRms& before, FitResult* res) {
   FamilyRms after;
-  const double t_trace0 = p.data.t[p.s.index.front()];
-  const double t_trace1 = t_trace0 + kTraceSeconds;
   Traces traces;
   for (size_t b = 0; b < p.blocks.size(); ++b) {
     const Block& bl = p.blocks[b];
     const std::vector<double> r = Residuals(bl);
     Accumulate(bl, r, sigma, &after);
-    if (p.data.t[bl.sample] > t_trace1) continue;
     if (bl.kind == Kind::kCommand)
       traces.AddCommandWindow(p, bl, r_before[b], r, sigma);
     else if (bl.kind == Kind::kMotor)
@@ -563,6 +558,10 @@ void WarnAssumptions(const FitProblem& p, const std::array<double, kParameterCou
         "gives them off by 1/s^2)" +
         std::string(p.specs[kKThrust].fit ? "" : "; k_thrust is held, so the map's scale comes from it"));
   }
+  if (!p.data.battery_v.empty())
+    res->warnings.push_back(
+        "battery voltage is logged but not modelled: thrust sag with voltage goes into k_thrust (a mean over the log) "
+        "and the motor model; fit a stretch of steady voltage for the nominal value");
   if (!p.specs[kMass].fit)
     res->warnings.push_back("mass is held at " + common::FormatValue(value[kMass]) +
                             " kg: specific force alone fixes only k_thrust / mass, so k_thrust and inertia scale "

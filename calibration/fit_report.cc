@@ -182,7 +182,11 @@ std::string ReportMarkdown(const FitResult& r, const ReportContext& c, const Rep
        " residual blocks.\n\n    " + r.termination + "\n";
   m += "\n## Plots\n\n";
   if (files.plots.empty()) m += files.plot_note + "\n";
-  for (const auto& p : files.plots) m += "![" + std::filesystem::path(p).stem().string() + "](" + p + ")\n";
+  // Links relative to the report file, so that the report and its plots can move together.
+  const std::filesystem::path md_dir = std::filesystem::absolute(files.markdown).parent_path();
+  for (const auto& p : files.plots)
+    m += "![" + std::filesystem::path(p).stem().string() + "](" +
+         std::filesystem::absolute(p).lexically_relative(md_dir).generic_string() + ")\n";
   return m;
 }
 
@@ -207,8 +211,9 @@ ReportFiles WriteReport(const FitResult& r, const ReportContext& c, const std::s
       WriteFile(base + ".dat", data);
       const std::string png = base + ".png";
       std::string gp =
-          "set terminal pngcairo size 1200,500\nset output " + Str(png) + "\nset xlabel 't [s]'\nset ylabel " +
-          Str(t.name + " [" + t.unit + "]") + "\nset grid\nplot " + Str(base + ".dat") +
+          "set terminal pngcairo size 1200,500 noenhanced\nset output " + Str(png) +
+          "\nset xlabel 't [s]'\nset ylabel " + Str(t.name + " [" + t.unit + "]") + "\nset grid\nplot " +
+          Str(base + ".dat") +
           " using 1:2 with lines lw 1 lc rgb '#888888' title 'logged', '' using 1:3 with lines lc rgb "
           "'#d62728' title 'predicted, initial', '' using 1:4 with lines lc rgb '#1f77b4' title 'predicted, fitted'\n";
       WriteFile(base + ".gp", gp);

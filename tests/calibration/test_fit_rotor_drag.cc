@@ -6,10 +6,14 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <memory>
 
 #include "calibration/excitation.h"
 #include "calibration/fit.h"
+#include "calibration/fit_report.h"
 #include "tests/calibration/fixtures.h"
 
 using namespace alight;
@@ -215,4 +219,30 @@ TEST_CASE("the robust covariance covers the truth over seeded noisy logs", "[cal
   CHECK(robust_3 >= 0.95 * pairs);
   CHECK(stated_2 >= 0.85 * pairs);
   CHECK(stated_3 >= 0.95 * pairs);
+}
+
+TEST_CASE("the report states the robust and the halves' uncertainty and links its plots relative to itself",
+          "[calibration]") {
+  namespace fs = std::filesystem;
+  const auto truth = DragTruth();
+  const logs::FlightData log = calibration::SimulateExcitationFlight(truth, FastNoisy(8.0));
+  const calibration::FitResult r = calibration::Fit(log, DragStart(truth->params), DragConfig(true));
+  const fs::path dir = fs::temp_directory_path() / "alight_test_report";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string stem = (dir / "fitted").string();
+  const calibration::ReportFiles files =
+      calibration::WriteReport(r, {"log.csv", "v.yaml", "", stem + ".yaml"}, stem, true);
+  std::ifstream md_in(files.markdown), json_in(files.json);
+  const std::string md((std::istreambuf_iterator<char>(md_in)), {}),
+      json((std::istreambuf_iterator<char>(json_in)), {});
+  CHECK(md.find("robust std") != std::string::npos);
+  CHECK(md.find("slow half") != std::string::npos);
+  CHECK(json.find("\"robust_std\": ") != std::string::npos);
+  CHECK(json.find("\"uncertainty\": {\"robust_window\": 1") != std::string::npos);
+  if (!files.plots.empty()) {  // gnuplot installed
+    CHECK(md.find("](fitted.plots/specific_force_z.png)") != std::string::npos);
+    CHECK(md.find("](/") == std::string::npos);  // no absolute link
+  }
+  fs::remove_all(dir);
 }
