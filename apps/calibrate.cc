@@ -59,7 +59,10 @@ int RunCalibrate(int argc, char** argv) {
   const calibration::ReportFiles files = calibration::WriteReport(fit, context, stem, config.plots && !no_plots);
   if (fit.usable) {
     vehicles::MulticopterParams fitted = fit.vehicle;
-    fitted.name += " (fitted by alight calibrate)";
+    const std::string mark = " (fitted by alight calibrate)";
+    if (fitted.name.size() < mark.size() ||
+        fitted.name.compare(fitted.name.size() - mark.size(), mark.size(), mark) != 0)
+      fitted.name += mark;  // once, however often a fitted vehicle is fitted again
     common::WriteFileAtomic(out_path, scenarios::EmitVehicle(fitted, "Fitted by alight calibrate from " + log_path +
                                                                          " (report: " + files.markdown + ")"));
     scenarios::LoadVehicle(out_path);  // what was written loads
