@@ -51,6 +51,7 @@ int RunReplay(int argc, char** argv) {
     std::printf("replay of %s with %s: %d windows of %.2f s every %.2f s (%d skipped)\n", log_path.c_str(),
                 r.vehicle.c_str(), r.windows, r.horizons.empty() ? 0.0 : r.horizons.back().horizon, options.stride,
                 r.skipped);
+    std::printf("position: %s\n", r.position_source.c_str());
     std::printf("%9s %14s %14s %14s %14s %14s %14s\n", "horizon", "pos rms [m]", "pos max [m]", "vel rms [m/s]",
                 "vel max [m/s]", "att rms [deg]", "att max [deg]");
     for (const auto& e : r.horizons)

@@ -37,8 +37,8 @@ double CommandedRpm(const ReplayOptions& o, double u) {
 // Throws unless the log has what a replay needs and is long enough; returns the longest horizon [s].
 double CheckReplayInputs(const logs::FlightData& d, const vehicles::MulticopterModel& model, const ReplayOptions& o) {
   const std::string& src = d.source;
-  if (d.p_W.empty() || d.v_W.empty() || d.q_WB.empty() || d.w_B.empty())
-    throw common::InputError(src + ": replay needs position, velocity, attitude and body rates");
+  if (d.v_W.empty() || d.q_WB.empty() || d.w_B.empty())
+    throw common::InputError(src + ": replay needs velocity, attitude and body rates (position is optional)");
   if (d.command.empty())
     throw common::InputError(src + ": replay needs the motor commands (rpm_cmd or a command column map)");
   if (d.rotors != model.RotorCount())
@@ -50,6 +50,28 @@ double CheckReplayInputs(const logs::FlightData& d, const vehicles::MulticopterM
     throw common::InputError(src + ": log (" + common::FormatValue(d.duration()) +
                              " s) is shorter than the longest horizon (" + common::FormatValue(h_max) + " s)");
   return h_max;
+}
+
+// The log with p_W integrated from v_W (trapezoidal, 0 at the first sample). A non-finite velocity
+// breaks the track: position is NaN there, and restarts from 0 at the next finite velocity.
+logs::FlightData WithIntegratedPosition(const logs::FlightData& d) {
+  logs::FlightData out = d;
+  out.p_W.assign(d.size(), Eigen::Vector3d::Constant(std::nan("")));
+  Eigen::Vector3d p = Eigen::Vector3d::Zero();
+  bool on = false;
+  for (size_t k = 0; k < d.size(); ++k) {
+    if (!d.v_W[k].allFinite()) {
+      on = false;
+      continue;
+    }
+    if (on)
+      p += 0.5 * (d.t[k] - d.t[k - 1]) * (d.v_W[k] + d.v_W[k - 1]);
+    else
+      p.setZero();
+    on = true;
+    out.p_W[k] = p;
+  }
+  return out;
 }
 
 // The vehicle in the logged state of sample k, its rotors at the measured speeds (else the commanded).
@@ -136,10 +158,14 @@ void AddWindow(const std::vector<Eigen::Vector3d>& errs, SquareSums* sums, Repla
 
 }  // namespace
 
-ReplayResult Replay(const logs::FlightData& d, std::shared_ptr<const vehicles::MulticopterModel> model,
+ReplayResult Replay(const logs::FlightData& log, std::shared_ptr<const vehicles::MulticopterModel> model,
                     const ReplayOptions& o) {
-  const double h_max = CheckReplayInputs(d, *model, o);
+  const double h_max = CheckReplayInputs(log, *model, o);
+  const bool integrated = log.p_W.empty();
+  const logs::FlightData integrated_log = integrated ? WithIntegratedPosition(log) : logs::FlightData{};
+  const logs::FlightData& d = integrated ? integrated_log : log;
   ReplayResult r;
+  r.position_source = integrated ? "integrated from the logged velocity (the log has no position)" : "logged";
   r.vehicle = model->params.name;
   r.log = d.source;
   r.log_duration = d.duration();
@@ -172,7 +198,8 @@ ReplayResult Replay(const logs::FlightData& d, std::shared_ptr<const vehicles::M
 std::string ReplayJson(const ReplayResult& r) {
   std::string j = "{\n  \"vehicle\": " + JsonString(r.vehicle) + ",\n  \"log\": " + JsonString(r.log) + ",\n";
   j += "  \"log_duration_s\": " + Num(r.log_duration) + ",\n  \"windows\": " + std::to_string(r.windows) +
-       ",\n  \"skipped\": " + std::to_string(r.skipped) + ",\n  \"horizons\": [\n";
+       ",\n  \"skipped\": " + std::to_string(r.skipped) + ",\n  \"position_source\": " + JsonString(r.position_source) +
+       ",\n  \"horizons\": [\n";
   for (size_t i = 0; i < r.horizons.size(); ++i) {
     const HorizonError& e = r.horizons[i];
     j += "    {\"horizon_s\": " + Num(e.horizon) + ", \"windows\": " + std::to_string(e.windows) +

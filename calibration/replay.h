@@ -35,11 +35,16 @@ struct ReplayResult {
   int windows = 0;            ///< windows started
   int skipped = 0;            ///< window starts left out (non-finite log samples)
   double log_duration = 0.0;  ///< [s]
+  /// "logged", or "integrated from the logged velocity (the log has no position)": what the position
+  /// error is measured against
+  std::string position_source;
   std::vector<HorizonError> horizons;
 };
 
-/// Runs the windows; throws common::InputError when the log lacks position, velocity, attitude, rates
-/// or motor commands, or is shorter than the longest horizon.
+/// Runs the windows; throws common::InputError when the log lacks velocity, attitude, rates or motor
+/// commands, or is shorter than the longest horizon. A log without position is replayed against the
+/// position integrated from its velocity (trapezoidal, from 0 at its first sample; a non-finite
+/// velocity leaves the position non-finite until the next finite one, so those windows are skipped).
 ReplayResult Replay(const logs::FlightData& log, std::shared_ptr<const vehicles::MulticopterModel> model,
                     const ReplayOptions& options = {});
 

@@ -176,3 +176,28 @@ TEST_CASE("ground contact before take-off is dropped and counted", "[calibration
   CHECK(r.samples.ground_contact <= ground);
   CHECK(RelError(r.vehicle.k_thrust, truth->params.k_thrust) < 0.02);
 }
+
+TEST_CASE("replay without position integrates the logged velocity and says so", "[calibration]") {
+  const auto truth = Truth();
+  const logs::FlightData log = calibration::SimulateExcitationFlight(truth, Noisy(4.0));
+  logs::FlightData no_position = log;
+  no_position.p_W.clear();
+  const auto logged = calibration::Replay(log, truth), integrated = calibration::Replay(no_position, truth);
+  CHECK(logged.position_source == "logged");
+  CHECK_THAT(integrated.position_source, Catch::StartsWith("integrated from the logged velocity"));
+  REQUIRE(integrated.windows == logged.windows);
+  const auto perturbed = calibration::Replay(
+      no_position, std::make_shared<const vehicles::MulticopterModel>(vehicles::Compile(Perturbed(truth->params))));
+  for (size_t h = 0; h < logged.horizons.size(); ++h) {
+    const auto &a = logged.horizons[h], &b = integrated.horizons[h];
+    INFO("horizon " << a.horizon << ": position rms " << a.position_rms << " logged, " << b.position_rms
+                    << " integrated, " << perturbed.horizons[h].position_rms
+                    << " integrated with the perturbed vehicle");
+    // The same velocity and attitude errors; the position error against the integrated track is of the
+    // size of the logged one (both see the velocity noise), far below a wrong vehicle's.
+    CHECK(b.velocity_rms == Approx(a.velocity_rms));
+    CHECK(b.attitude_rms_deg == Approx(a.attitude_rms_deg));
+    CHECK(b.position_rms < 2.0 * a.position_rms + 0.01);
+    if (a.horizon >= 0.5) CHECK(perturbed.horizons[h].position_rms > 3.0 * b.position_rms);
+  }
+}
