@@ -9,7 +9,9 @@
 #include <set>
 
 #include "common/csv.h"
+#include "common/field_error.h"
 #include "common/input_error.h"
+#include "logs/csv_log.h"
 #include "logs/ulog_flight_data.h"
 
 namespace alight::logs {
@@ -204,6 +206,62 @@ LogSummary SummariseCsvLog(const std::string& path) {
   return s;
 }
 
+namespace {
+
+// "a, b, c" of the non-empty names.
+template <typename C>
+std::string Names(const C& names) {
+  std::string s;
+  for (const auto& n : names)
+    if (!n.empty()) s += (s.empty() ? "" : ",") + n;
+  return s;
+}
+
+}  // namespace
+
+LogSummary SummariseCsvLog(const std::string& path, const LogConfig& config, const std::string& config_path) {
+  const FlightData d = ReadCsvLog(path, config);
+  LogSummary s;
+  s.path = path;
+  s.format = "csv";
+  s.config = config_path;
+  std::ifstream in(path);
+  std::string header;
+  std::getline(in, header);
+  for (const std::string& c : common::SplitCsvLine(header)) s.columns.push_back(common::Trim(c));
+  s.rows = d.size();
+  s.duration_s = d.duration();
+  const double rate = s.rows >= 2 && s.duration_s > 0 ? double(s.rows - 1) / s.duration_s : 0.0;
+  const ColumnMap& m = config.columns;
+  const bool ned = config.units.frame == LogFrame::kNedFrd;
+  auto add = [&](const char* channel, size_t finite, const std::string& columns, const std::string& how) {
+    const bool present = finite > 0;
+    s.channels.push_back({channel, present,
+                          present ? columns + how : "missing" + (columns.empty() ? "" : " (" + columns + ")"),
+                          present ? rate : 0.0});
+  };
+  const std::string frame = ned ? " (NED/FRD, converted)" : "";
+  add("p_W", CountFinite(d.p_W), Names(m.position), frame);
+  add("v_W", CountFinite(d.v_W), Names(m.velocity), frame);
+  add("q_WB", CountFinite(d.q_WB), m.quaternion[0].empty() ? Names(m.euler) : Names(m.quaternion), frame);
+  add("w_B", CountFinite(d.w_B), Names(m.rates), frame);
+  add("acc_B", CountFinite(d.acc_B), Names(m.acc), frame);
+  const std::string rotors = std::to_string(d.rotors);
+  add("rpm", CountFinite(d.rpm), m.rpm.empty() ? "rpm_1..rpm_" + rotors : Names(m.rpm), " [rpm after units]");
+  const auto& cmd = config.command;
+  std::string how = " [" + std::string(common::NameOf(kCommandKindNames, cmd.kind));
+  if (cmd.kind == CommandKind::kPwm)
+    how += " " + common::FormatValue(cmd.pwm_range[0]) + ".." + common::FormatValue(cmd.pwm_range[1]) + " us";
+  how += ", map " + common::FormatValue(cmd.coefficients[0]) + ", " + common::FormatValue(cmd.coefficients[1]) + ", " +
+         common::FormatValue(cmd.coefficients[2]) + "]";
+  add("command", CountFinite(d.command), m.command.empty() ? "rpm_cmd_1..rpm_cmd_" + rotors : Names(m.command), how);
+  add("battery_v", CountFinite(d.battery_v), m.battery_v, "");
+  add("armed", d.armed.size(), m.armed, "");
+  s.rotors = d.rotors;
+  s.usable = Usable(s);
+  return s;
+}
+
 LogSummary SummariseLog(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw common::InputError(path + ": cannot open");
@@ -233,8 +291,9 @@ std::string FormatLogSummary(const LogSummary& s) {
     line("  %-36s %5s %9s %9s", "name", "multi", "samples", "rate Hz");
     for (const auto& t : s.topics) line("  %-36s %5d %9zu %9.1f", t.name.c_str(), t.multi_id, t.samples, t.rate_hz);
   } else {
-    line("%s: alight CSV flight log, %zu rows, duration %.3f s, rate %.1f Hz", s.path.c_str(), s.rows, s.duration_s,
-         s.rows >= 2 && s.duration_s > 0 ? (s.rows - 1) / s.duration_s : 0.0);
+    line("%s: %s, %zu rows, duration %.3f s, rate %.1f Hz", s.path.c_str(),
+         s.config.empty() ? "alight CSV flight log" : ("CSV flight log through the column map of " + s.config).c_str(),
+         s.rows, s.duration_s, s.rows >= 2 && s.duration_s > 0 ? (s.rows - 1) / s.duration_s : 0.0);
     std::string cols;
     for (const auto& c : s.columns) cols += (cols.empty() ? "" : ", ") + c;
     out += "columns (" + std::to_string(s.columns.size()) + "): " + cols + "\n";

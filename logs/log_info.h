@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "logs/log_config.h"
 #include "logs/ulog.h"
 
 namespace alight::logs {
@@ -29,6 +30,7 @@ struct LogChannelSummary {
 struct LogSummary {
   std::string path;
   std::string format;                   ///< "ulog" or "csv"
+  std::string config;                   ///< CSV read through a calibration config's column map: its path
   int version = 0;                      ///< ULog version
   double duration_s = 0;                ///< [s] ULog: last data timestamp minus the start; CSV: last t minus first
   std::vector<LogTopicSummary> topics;  ///< ULog topics (with samples), in file order
@@ -50,6 +52,10 @@ LogSummary SummariseUlog(const Ulog& log);
 /// Summarises an alight CSV flight log (docs/flight-log.md) from its header and rows; throws
 /// common::InputError "FILE:LINE: ..." when it cannot be read or `t` is missing or not a number.
 LogSummary SummariseCsvLog(const std::string& path);
+/// A CSV log read as calibrate reads it: through `config`'s column map, units, frame and command kind
+/// (config_path names it in the printout); channels list the configured columns. Throws
+/// common::InputError as logs::ReadCsvLog does.
+LogSummary SummariseCsvLog(const std::string& path, const LogConfig& config, const std::string& config_path);
 /// A ULog (by its magic bytes) or a CSV flight log.
 LogSummary SummariseLog(const std::string& path);
 /// The text `alight log info` prints.

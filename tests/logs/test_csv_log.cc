@@ -2,10 +2,12 @@
 #include <catch2/catch.hpp>
 
 #include <filesystem>
+#include <fstream>
 #include <numbers>
 
 #include "common/input_error.h"
 #include "logs/csv_log.h"
+#include "logs/log_info.h"
 
 using namespace alight;
 namespace fs = std::filesystem;
@@ -81,4 +83,40 @@ TEST_CASE("PWM commands map to [0, 1] by the PWM range, normalised ones outside 
   c.command.kind = logs::CommandKind::kPwm;
   CHECK_THROWS_WITH(logs::ParseCsvLog(head + "0,0,0,10,0,0,0,1,0,0,0,0,0,0,1250,-5\n", "pwm.csv", c),
                     Catch::Contains("pwm.csv:2: column 'rpm_cmd_2' (-5) must be a pulse width in [0, 4000] us"));
+}
+
+TEST_CASE("log info through a column map lists the channels calibration can use, and as many columns as it counts",
+          "[logs]") {
+  const fs::path path = fs::temp_directory_path() / "alight_test_log_info_pwm.csv";
+  {
+    std::ofstream out(path);
+    out << "timestamp,vn,ve,vd,q0,q1,q2,q3,gx,gy,gz,m1,m2,m3,m4\n";
+    for (int k = 0; k < 50; ++k) out << 1000 * k << ",1,0,0,1,0,0,0,0,0,0,1500,1500,1500,1500\n";
+  }
+  logs::LogConfig c;
+  c.columns.defaults = false;
+  c.columns.t = "timestamp";
+  c.columns.position = {"", "", ""};
+  c.columns.velocity = {"vn", "ve", "vd"};
+  c.columns.quaternion = {"q0", "q1", "q2", "q3"};
+  c.columns.rates = {"gx", "gy", "gz"};
+  c.columns.acc = {"", "", ""};
+  c.columns.command = {"m1", "m2", "m3", "m4"};
+  c.units.time_scale = 1e-6;
+  c.units.frame = logs::LogFrame::kNedFrd;
+  c.command.kind = logs::CommandKind::kPwm;
+  c.command.issued_previous_row = false;
+  const logs::LogSummary s = logs::SummariseCsvLog(path.string(), c, "px4.yaml");
+  const std::string text = logs::FormatLogSummary(s);
+  INFO(text);
+  CHECK(s.rows == 50);
+  CHECK(s.rotors == 4);
+  CHECK_THAT(text, Catch::Contains("through the column map of px4.yaml"));
+  CHECK_THAT(text, Catch::Contains("columns (15): timestamp, vn,"));
+  CHECK_THAT(text,
+             Catch::Contains("command    yes") && Catch::Contains("m1,m2,m3,m4 [pwm 1000..2000 us, map 0, 1, 0]"));
+  CHECK_THAT(text, Catch::Contains("p_W        no"));
+  CHECK_THAT(text, Catch::Contains("v_W        yes") && Catch::Contains("vn,ve,vd (NED/FRD, converted)"));
+  CHECK_THAT(text, Catch::Contains("motor lag (motor_gain): no rpm, so the fit has commands only"));
+  fs::remove(path);
 }
