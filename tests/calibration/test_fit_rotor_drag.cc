@@ -197,11 +197,12 @@ TEST_CASE("the robust covariance covers the truth over seeded noisy logs", "[cal
   const auto value = TruthValues(t);
   // Over 8 logs x 11 free parameters, how often the error is within k of each std: a Gaussian std
   // covers 95.4 % at 2 and 99.7 % at 3; one half the true size covers 68 % and 87 %.
-  int pairs = 0, ceres_3 = 0, robust_3 = 0, stated_2 = 0, stated_3 = 0;
+  int pairs = 0, ceres_3 = 0, robust_3 = 0, stated_2 = 0, stated_3 = 0, flagged = 0;
   for (std::uint64_t seed = 1; seed <= 8; ++seed) {
     const calibration::FitResult r = calibration::Fit(
         calibration::SimulateExcitationFlight(truth, FastNoisy(12.0, seed)), DragStart(t), DragConfig(true));
     REQUIRE(r.usable);
+    flagged += !r.model_error.empty();  // the right model: a false alarm
     for (int id : r.free) {
       const auto& p = r.parameters[id];
       const double err = std::abs(p.value - value[id]);
@@ -214,11 +215,12 @@ TEST_CASE("the robust covariance covers the truth over seeded noisy logs", "[cal
   }
   std::printf(
       "coverage of the truth over %d fitted parameters: within 3 std %d (Ceres), %d (robust); within 2 / 3 "
-      "stated std %d / %d\n",
-      pairs, ceres_3, robust_3, stated_2, stated_3);
+      "stated std %d / %d; model error flagged in %d of 8 logs of the right model\n",
+      pairs, ceres_3, robust_3, stated_2, stated_3, flagged);
   CHECK(robust_3 >= 0.95 * pairs);
   CHECK(stated_2 >= 0.85 * pairs);
   CHECK(stated_3 >= 0.95 * pairs);
+  CHECK(flagged <= 1);
 }
 
 TEST_CASE("the report states the robust and the halves' uncertainty and links its plots relative to itself",
