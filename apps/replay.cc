@@ -9,6 +9,7 @@
 #include "calibration/replay.h"
 #include "common/atomic_file.h"
 #include "common/input_error.h"
+#include "common/yaml_reader.h"
 #include "logs/load_log.h"
 #include "scenarios/vehicle_file.h"
 
@@ -28,6 +29,10 @@ int RunReplay(int argc, char** argv) {
   app.add_option("--vehicle", vehicle_path, "vehicle file or shipped name")->required();
   app.add_option("--report", report_path, "report to write (JSON, atomically)")->required();
   app.add_option("--config", config_path, "calibration config: its log section (column map, command map) is used");
+  std::string fit_report;
+  auto* from_report = app.add_option("--fit-report", fit_report,
+                                     "a fit's FITTED.report.json: its fitted delay and command map replace --delay "
+                                     "and the config's map");
   app.add_option("--horizons", options.horizons, "[s] horizons")->capture_default_str()->delimiter(',');
   app.add_option("--stride", options.stride, "[s] between window starts")
       ->capture_default_str()
@@ -44,6 +49,14 @@ int RunReplay(int argc, char** argv) {
   const calibration::CalibrationConfig config =
       config_path.empty() ? calibration::DefaultCalibrationConfig() : calibration::LoadCalibrationConfig(config_path);
   options.command_map = config.log.command.coefficients;
+  if (!fit_report.empty()) {
+    if (app.count("--delay") > 0)
+      throw common::InputError("--delay and --fit-report (" + fit_report + ") both give the delay: give one");
+    std::string text, why;
+    if (!common::ReadYamlFile(fit_report, &text, &why))  // any bounded text file: JSON is a subset of YAML
+      throw common::InputError(fit_report + ": cannot read the fit's report (it " + why + ")");
+    calibration::ApplyFitReport(text, fit_report, &options);
+  }
   const logs::FlightData log = logs::LoadFlightLog(log_path, config.log);
   const calibration::ReplayResult r = calibration::Replay(log, model, options);
   common::WriteFileAtomic(report_path, calibration::ReplayJson(r));

@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <cstring>
 #include <numbers>
 
 #include "calibration/fit_report.h"
@@ -193,6 +195,33 @@ ReplayResult Replay(const logs::FlightData& log, std::shared_ptr<const vehicles:
     e.attitude_rms_deg = std::sqrt(sums.a[h] / e.windows);
   }
   return r;
+}
+
+namespace {
+
+// [SI] the "value" of parameter `name` in a fit report (as fit_report.cc writes it: one object a line).
+double ReportValue(const std::string& text, const std::string& source, const std::string& name) {
+  const size_t at = text.find("{\"name\": \"" + name + "\"");
+  const size_t end = at == std::string::npos ? at : text.find('}', at);
+  const size_t v = at == std::string::npos ? at : text.find("\"value\": ", at);
+  if (at == std::string::npos || v == std::string::npos || v > end)
+    throw common::InputError(source + ": parameters." + name +
+                             " (missing) must be in the fit's report (FITTED.report.json of alight calibrate)");
+  const char* begin = text.c_str() + v + 9;
+  char* stop = nullptr;
+  const double value = std::strtod(begin, &stop);
+  if (stop == begin || !std::isfinite(value))
+    throw common::InputError(source + ": parameters." + name + ".value (" +
+                             std::string(begin, std::min<size_t>(20, std::strlen(begin))) +
+                             ") must be a finite number");
+  return value;
+}
+
+}  // namespace
+
+void ApplyFitReport(const std::string& text, const std::string& source, ReplayOptions* o) {
+  o->delay = ReportValue(text, source, "delay");
+  for (int a = 0; a < 3; ++a) o->command_map[a] = ReportValue(text, source, "command_a" + std::to_string(a));
 }
 
 std::string ReplayJson(const ReplayResult& r) {

@@ -48,6 +48,11 @@ struct ReplayResult {
 ReplayResult Replay(const logs::FlightData& log, std::shared_ptr<const vehicles::MulticopterModel> model,
                     const ReplayOptions& options = {});
 
+/// The fitted delay and command map of a fit's report (FITTED.report.json of alight calibrate), into
+/// `options`, so that a replay flies the commands as the fit read them. `text` is the report, `source`
+/// its path for messages; throws common::InputError naming the missing or malformed entry.
+void ApplyFitReport(const std::string& text, const std::string& source, ReplayOptions* options);
+
 /// The result as one JSON object.
 std::string ReplayJson(const ReplayResult& result);
 

@@ -10,7 +10,9 @@
 #include "calibration/cost_functors.h"
 #include "calibration/excitation.h"
 #include "calibration/fit.h"
+#include "calibration/fit_report.h"
 #include "calibration/fit_samples.h"
+#include "calibration/replay.h"
 #include "logs/csv_log.h"
 #include "tests/calibration/fixtures.h"
 #include "tests/calibration/gradient_check.h"
@@ -283,4 +285,19 @@ TEST_CASE("commands alone also give drag and a command delay", "[calibration]") 
               100 * e_delay);
   CHECK(e_delay < 0.05);
   for (int a = 0; a < 3; ++a) CHECK(RelError(r.vehicle.drag_linear[a], tp.drag_linear[a]) < 0.05);
+}
+
+TEST_CASE("replay takes the fitted delay and command map from the fit's report", "[calibration]") {
+  calibration::FitResult r;
+  r.parameters[calibration::kDelay].value = 0.015;
+  r.parameters[calibration::kCommandA0].value = 800.0;
+  r.parameters[calibration::kCommandA1].value = 6000.0;
+  r.parameters[calibration::kCommandA2].value = 1000.0;
+  const std::string json = calibration::ReportJson(r, {"log.csv", "v.yaml", "", ""}, {});
+  calibration::ReplayOptions o;
+  calibration::ApplyFitReport(json, "fitted.report.json", &o);
+  CHECK(o.delay == 0.015);
+  CHECK(o.command_map == std::array<double, 3>{800.0, 6000.0, 1000.0});
+  CHECK_THROWS_WITH(calibration::ApplyFitReport("{}", "x.json", &o),
+                    Catch::Contains("x.json: parameters.delay (missing) must be in the fit's report"));
 }
