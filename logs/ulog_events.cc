@@ -39,12 +39,15 @@ struct Json {
   bool boolean = false;
   std::string text;                                   // a string's value, or a number's text
   std::vector<Json> items;                            // array
-  std::vector<std::pair<std::string, Json>> members;  // object, in file order
+  // An object's members in file order: keys[i] names values[i]. Two vectors, not one of pairs: a
+  // std::pair of the still-incomplete Json is refused by libstdc++ under clang (std::vector<Json> is not).
+  std::vector<std::string> keys;
+  std::vector<Json> values;
 
   const Json* Get(std::string_view key) const {
     if (kind != kObject) return nullptr;
-    for (const auto& [k, v] : members)
-      if (k == key) return &v;
+    for (size_t i = 0; i < keys.size(); ++i)
+      if (keys[i] == key) return &values[i];
     return nullptr;
   }
   std::string_view Str(std::string_view key) const {
@@ -103,7 +106,8 @@ class JsonReader {
         if (i_ >= s_.size() || s_[i_] != '"') Fail("expected a member name");
         std::string key = String();
         Expect(':');
-        v.members.emplace_back(std::move(key), Value(depth + 1));
+        v.keys.push_back(std::move(key));
+        v.values.push_back(Value(depth + 1));
       } while (Eat(','));
       Expect('}');
     } else if (c == '[') {
@@ -233,7 +237,7 @@ template <typename F>
 void ForEachKeyed(const Json* c, const char* key_field, F f) {
   if (!c) return;
   if (c->kind == Json::kObject) {
-    for (const auto& [k, v] : c->members) f(std::string_view(k), v);
+    for (size_t i = 0; i < c->keys.size(); ++i) f(std::string_view(c->keys[i]), c->values[i]);
   } else if (c->kind == Json::kArray) {
     for (const Json& v : c->items) {
       const Json* k = v.Get(key_field);
