@@ -37,8 +37,8 @@ int BaseType(std::string_view name) {
 struct Json {
   enum Kind : std::uint8_t { kNull, kBool, kNumber, kString, kArray, kObject } kind = kNull;
   bool boolean = false;
-  std::string text;                                   // a string's value, or a number's text
-  std::vector<Json> items;                            // array
+  std::string text;         // a string's value, or a number's text
+  std::vector<Json> items;  // array
   // An object's members in file order: keys[i] names values[i]. Two vectors, not one of pairs: a
   // std::pair of the still-incomplete Json is refused by libstdc++ under clang (std::vector<Json> is not).
   std::vector<std::string> keys;
