@@ -8,6 +8,8 @@ add_library(alight_calibration
   excitation.cc
   fit_samples.cc
   fit.cc
+  fit_uncertainty.cc
+  ceres_log.cc
   fit_report.cc
   replay.cc
   calibration_bench.cc)

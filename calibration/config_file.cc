@@ -110,7 +110,7 @@ void ReadLog(common::YamlReader& r, const YAML::Node& n, logs::LogConfig* log) {
     log->units.frame = *frame;
   }
   if (const YAML::Node cmd = n["command"]) {
-    r.RequireMap(cmd, "log.command", {"kind", "map", "issued_previous_row"});
+    r.RequireMap(cmd, "log.command", {"kind", "map", "pwm_range", "issued_previous_row"});
     if (cmd["kind"]) {
       const std::string s = r.String(cmd["kind"], "log.command.kind");
       const auto kind = common::FromName(logs::kCommandKindNames, s);
@@ -124,6 +124,12 @@ void ReadLog(common::YamlReader& r, const YAML::Node& n, logs::LogConfig* log) {
       log->command.coefficients = {0.0, 0.0, 0.0};
       for (size_t i = 0; i < m.size(); ++i)
         log->command.coefficients[i] = r.Number(m[i], "log.command.map[" + std::to_string(i) + "]");
+    }
+    if (const YAML::Node p = cmd["pwm_range"]) {
+      if (!p.IsSequence() || p.size() != 2)
+        r.Fail(p, "log.command.pwm_range", common::Describe(p),
+               "must be [min, max] in us (PWM_MAIN_MIN, PWM_MAIN_MAX)");
+      log->command.pwm_range = {r.Number(p[0], "log.command.pwm_range[0]"), r.Number(p[1], "log.command.pwm_range[1]")};
     }
     if (cmd["issued_previous_row"])
       log->command.issued_previous_row = Bool(r, cmd["issued_previous_row"], "log.command.issued_previous_row");
@@ -173,7 +179,7 @@ CalibrationConfig ParseCalibrationConfig(const std::string& text, const std::str
   if (doc.IsNull()) return cfg;  // an empty file: all defaults
   r.RequireMap(doc, "",
                {"log", "parameters", "weights", "loss", "segments", "derivative_half_span", "motor_window", "solver",
-                "identifiability", "report"});
+                "identifiability", "uncertainty", "report"});
   if (doc["log"]) ReadLog(r, doc["log"], &cfg.log);
   if (doc["parameters"]) ReadParameters(r, doc["parameters"], &cfg.parameters);
   if (const YAML::Node w = doc["weights"]) {
@@ -213,6 +219,12 @@ CalibrationConfig ParseCalibrationConfig(const std::string& text, const std::str
   if (const YAML::Node i = doc["identifiability"]) {
     r.RequireMap(i, "identifiability", {"max_relative_std"});
     r.OptionalNumber(i, "identifiability", "max_relative_std", &cfg.max_relative_std);
+  }
+  if (const YAML::Node u = doc["uncertainty"]) {
+    r.RequireMap(u, "uncertainty", {"window", "compare_halves", "model_error_sigmas"});
+    r.OptionalNumber(u, "uncertainty", "window", &cfg.uncertainty_window);
+    if (u["compare_halves"]) cfg.compare_halves = Bool(r, u["compare_halves"], "uncertainty.compare_halves");
+    r.OptionalNumber(u, "uncertainty", "model_error_sigmas", &cfg.model_error_sigmas);
   }
   if (const YAML::Node p = doc["report"]) {
     r.RequireMap(p, "report", {"plots"});

@@ -70,9 +70,19 @@ std::string ReportJson(const FitResult& r, const ReportContext& c, const ReportF
          ", \"fitted\": " + (p.fitted ? "true" : "false") + ", \"initial\": " + Num(p.initial) +
          ", \"value\": " + Num(p.value) + ", \"std\": " + Num(p.std) +
          ", \"relative_std\": " + Num(p.value != 0.0 ? p.std / std::abs(p.value) : 0.0) +
-         ", \"excited\": " + (p.excited ? "true" : "false") + "}" + (id + 1 < kParameterCount ? ",\n" : "\n");
+         ", \"robust_std\": " + Num(p.robust_std) + ", \"stated_std\": " + Num(p.fitted ? p.StatedStd() : 0.0) +
+         ", \"excited\": " + (p.excited ? "true" : "false") +
+         (p.halves_compared
+              ? ", \"slow\": " + Num(p.slow) + ", \"slow_std\": " + Num(p.slow_std) + ", \"fast\": " + Num(p.fast) +
+                    ", \"fast_std\": " + Num(p.fast_std) + ", \"model_error\": " + (p.model_error ? "true" : "false")
+              : std::string()) +
+         "}" + (id + 1 < kParameterCount ? ",\n" : "\n");
   }
-  j += "  ],\n  \"thrust_to_weight\": " + Num(r.thrust_to_weight) + ",\n";
+  j += "  ],\n  \"uncertainty\": {\"robust_window\": " + Num(r.robust_window) + ", \"halves\": " + Str(r.halves) +
+       ", \"model_error\": [";
+  for (size_t i = 0; i < r.model_error.size(); ++i) j += (i ? ", " : "") + Str(r.model_error[i]);
+  j += "], \"model_error_family\": " + Str(r.model_error_family) + "},\n";
+  j += "  \"thrust_to_weight\": " + Num(r.thrust_to_weight) + ",\n";
   j += "  \"residuals\": [\n";
   for (size_t i = 0; i < r.residuals.size(); ++i) {
     const ResidualStats& s = r.residuals[i];
@@ -97,8 +107,8 @@ std::string ReportJson(const FitResult& r, const ReportContext& c, const ReportF
        ", \"non_finite\": " + std::to_string(s.non_finite) +
        ", \"outside_time_range\": " + std::to_string(s.outside_time_range) +
        ", \"disarmed\": " + std::to_string(s.disarmed) + ", \"landed\": " + std::to_string(s.landed) +
-       ", \"saturated\": " + std::to_string(s.saturated) + ", \"dt\": " + Num(s.dt) +
-       ", \"motor_windows\": " + std::to_string(s.motor_windows) +
+       ", \"ground_contact\": " + std::to_string(s.ground_contact) + ", \"saturated\": " + std::to_string(s.saturated) +
+       ", \"dt\": " + Num(s.dt) + ", \"motor_windows\": " + std::to_string(s.motor_windows) +
        ", \"specific_force_source\": " + Str(s.specific_force_source) +
        ", \"rotor_speed_source\": " + Str(s.rotor_speed_source) +
        ", \"command_warmup\": " + std::to_string(s.command_warmup) + "},\n";
@@ -122,15 +132,21 @@ std::string ReportMarkdown(const FitResult& r, const ReportContext& c, const Rep
     m += "- fitted vehicle: `" + c.fitted_path + "`\n\n";
   else
     m += "\n**The fit is not usable; no vehicle file was written:** " + r.why + "\n\n";
-  m += "## Parameters\n\n| parameter | unit | initial | fitted | ± std | std / value | "
-       "|\n|---|---|---|---|---|---|---|\n";
+  m += "## Parameters\n\n± is the stated uncertainty: the largest of Ceres' std, the robust (sandwich, " +
+       Sig(r.robust_window) + " s windows) std and half the difference of the halves (" + r.halves +
+       ").\n\n| parameter | unit | initial | fitted | ± | ± / value | Ceres std | robust std | slow half | fast "
+       "half | |\n|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (int id = 0; id < kParameterCount; ++id) {
     const ParameterResult& p = r.parameters[id];
     if (!p.fitted) continue;
+    const double stated = p.StatedStd();
+    std::string flags = p.excited ? "" : "**not excited**";
+    if (p.model_error) flags += std::string(flags.empty() ? "" : ", ") + "**model error suspected**";
     m += "| " + std::string(ParameterNames()[id]) + " | " + ParameterUnits()[id] + " | " + Sig(p.initial, 6) + " | " +
-         Sig(p.value, 6) + " | " + Sig(p.std, 2) + " | " +
-         (p.value != 0.0 ? Sig(100.0 * p.std / std::abs(p.value), 2) + " %" : "-") + " | " +
-         (p.excited ? "" : "**not excited**") + " |\n";
+         Sig(p.value, 6) + " | " + Sig(stated, 2) + " | " +
+         (p.value != 0.0 ? Sig(100.0 * stated / std::abs(p.value), 2) + " %" : "-") + " | " + Sig(p.std, 2) + " | " +
+         Sig(p.robust_std, 2) + " | " + (p.halves_compared ? Sig(p.slow, 4) : "-") + " | " +
+         (p.halves_compared ? Sig(p.fast, 4) : "-") + " | " + flags + " |\n";
   }
   m += "\nHeld: ";
   bool first = true;
@@ -150,10 +166,11 @@ std::string ReportMarkdown(const FitResult& r, const ReportContext& c, const Rep
   }
   const SampleStats& s = r.samples;
   m += "\n## Samples\n\n" + std::to_string(s.used) + " of " + std::to_string(s.total) + " samples used (step " +
-       Sig(s.dt * 1e3) + " ms; left out: " + std::to_string(s.landed) + " landed, " + std::to_string(s.saturated) +
-       " saturated, " + std::to_string(s.non_finite) + " non-finite, " + std::to_string(s.disarmed) + " disarmed, " +
-       std::to_string(s.outside_time_range) + " outside the time range); specific force from " +
-       s.specific_force_source + "; rotor speeds " + s.rotor_speed_source + "; " + std::to_string(s.motor_windows) +
+       Sig(s.dt * 1e3) + " ms; left out: " + std::to_string(s.landed) + " landed, " + std::to_string(s.ground_contact) +
+       " on the ground, " + std::to_string(s.saturated) + " saturated, " + std::to_string(s.non_finite) +
+       " non-finite, " + std::to_string(s.disarmed) + " disarmed, " + std::to_string(s.outside_time_range) +
+       " outside the time range); specific force from " + s.specific_force_source + "; rotor speeds " +
+       s.rotor_speed_source + "; " + std::to_string(s.motor_windows) +
        (s.rotor_speed_source == "measured"
             ? std::string(" motor windows")
             : " command windows (run-in " + std::to_string(s.command_warmup) + " samples)") +
@@ -165,7 +182,11 @@ std::string ReportMarkdown(const FitResult& r, const ReportContext& c, const Rep
        " residual blocks.\n\n    " + r.termination + "\n";
   m += "\n## Plots\n\n";
   if (files.plots.empty()) m += files.plot_note + "\n";
-  for (const auto& p : files.plots) m += "![" + std::filesystem::path(p).stem().string() + "](" + p + ")\n";
+  // Links relative to the report file, so that the report and its plots can move together.
+  const std::filesystem::path md_dir = std::filesystem::absolute(files.markdown).parent_path();
+  for (const auto& p : files.plots)
+    m += "![" + std::filesystem::path(p).stem().string() + "](" +
+         std::filesystem::absolute(p).lexically_relative(md_dir).generic_string() + ")\n";
   return m;
 }
 
@@ -190,8 +211,9 @@ ReportFiles WriteReport(const FitResult& r, const ReportContext& c, const std::s
       WriteFile(base + ".dat", data);
       const std::string png = base + ".png";
       std::string gp =
-          "set terminal pngcairo size 1200,500\nset output " + Str(png) + "\nset xlabel 't [s]'\nset ylabel " +
-          Str(t.name + " [" + t.unit + "]") + "\nset grid\nplot " + Str(base + ".dat") +
+          "set terminal pngcairo size 1200,500 noenhanced\nset output " + Str(png) +
+          "\nset xlabel 't [s]'\nset ylabel " + Str(t.name + " [" + t.unit + "]") + "\nset grid\nplot " +
+          Str(base + ".dat") +
           " using 1:2 with lines lw 1 lc rgb '#888888' title 'logged', '' using 1:3 with lines lc rgb "
           "'#d62728' title 'predicted, initial', '' using 1:4 with lines lc rgb '#1f77b4' title 'predicted, fitted'\n";
       WriteFile(base + ".gp", gp);

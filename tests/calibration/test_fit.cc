@@ -19,16 +19,7 @@ namespace {
 using alight_test::Perturbed;
 using alight_test::Truth;
 
-calibration::ExcitationOptions Noisy(double duration) {
-  calibration::ExcitationOptions o;
-  o.duration = duration;
-  o.noise_gyro = 0.003;
-  o.noise_acc = 0.03;
-  o.noise_rpm = 5.0;
-  o.noise_position = 0.01;
-  o.noise_velocity = 0.02;
-  return o;
-}
+using alight_test::Noisy;
 
 double RelError(double fitted, double truth) { return std::abs(fitted - truth) / std::abs(truth); }
 
@@ -136,5 +127,77 @@ TEST_CASE("bad logs get a clear error", "[calibration]") {
         calibration::Fit(calibration::SimulateExcitationFlight(truth, o), truth->params, cfg);
     CHECK_FALSE(r.usable);
     CHECK_THAT(r.why, Catch::Contains("the log does not excite") && Catch::Contains("inertia_z"));
+    // Ceres' complaint about the rank-deficient covariance is one warning of the fit's, not stderr.
+    bool routed = false;
+    for (const auto& w : r.warnings)
+      routed = routed || (w.rfind("Ceres logged ", 0) == 0 && w.find("rank deficient") != std::string::npos);
+    CHECK(routed);
+  }
+}
+
+TEST_CASE("ground contact before take-off is dropped and counted", "[calibration]") {
+  // 1 s standing on the ground with the rotors at 80 % of the weight (the accelerometer reads g: the
+  // ground carries the rest; above min_thrust_to_weight, so not "landed"), then the flight.
+  const auto truth = Truth();
+  const logs::FlightData flight = calibration::SimulateExcitationFlight(truth, Noisy(6.0));
+  logs::FlightData d;
+  d.source = "ground.csv";
+  d.rotors = flight.rotors;
+  d.command_kind = flight.command_kind;
+  const double dt = flight.t[1] - flight.t[0];
+  const int ground = 1000;
+  double z_min = flight.p_W[0].z();
+  for (const auto& p : flight.p_W) z_min = std::min(z_min, p.z());
+  const double idle = std::sqrt(0.8 * truth->params.mass * 9.81 / (4 * truth->params.k_thrust));
+  for (int k = 0; k < ground; ++k) {
+    d.t.push_back(k * dt);
+    d.p_W.emplace_back(0.0, 0.0, z_min - 2.0);  // a take-off from 2 m below the excitation
+    d.v_W.emplace_back(Eigen::Vector3d::Zero());
+    d.q_WB.push_back(Eigen::Quaterniond::Identity());
+    d.w_B.emplace_back(Eigen::Vector3d::Zero());
+    d.acc_B.emplace_back(0.0, 0.0, 9.81);
+    d.rpm.push_back(Eigen::VectorXd::Constant(4, idle));
+    d.command.push_back(Eigen::VectorXd::Constant(4, idle));
+  }
+  for (size_t k = 0; k < flight.size(); ++k) {
+    d.t.push_back((ground + double(k)) * dt);
+    d.p_W.push_back(flight.p_W[k]);
+    d.v_W.push_back(flight.v_W[k]);
+    d.q_WB.push_back(flight.q_WB[k]);
+    d.w_B.push_back(flight.w_B[k]);
+    d.acc_B.push_back(flight.acc_B[k]);
+    d.rpm.push_back(flight.rpm[k]);
+    d.command.push_back(flight.command[k]);
+  }
+  const calibration::FitResult r =
+      calibration::Fit(d, Perturbed(truth->params), calibration::DefaultCalibrationConfig());
+  INFO(r.why);
+  CHECK(r.samples.ground_contact >= ground - 1);
+  CHECK(r.samples.ground_contact <= ground);
+  CHECK(RelError(r.vehicle.k_thrust, truth->params.k_thrust) < 0.02);
+}
+
+TEST_CASE("replay without position integrates the logged velocity and says so", "[calibration]") {
+  const auto truth = Truth();
+  const logs::FlightData log = calibration::SimulateExcitationFlight(truth, Noisy(4.0));
+  logs::FlightData no_position = log;
+  no_position.p_W.clear();
+  const auto logged = calibration::Replay(log, truth), integrated = calibration::Replay(no_position, truth);
+  CHECK(logged.position_source == "logged");
+  CHECK_THAT(integrated.position_source, Catch::StartsWith("integrated from the logged velocity"));
+  REQUIRE(integrated.windows == logged.windows);
+  const auto perturbed = calibration::Replay(
+      no_position, std::make_shared<const vehicles::MulticopterModel>(vehicles::Compile(Perturbed(truth->params))));
+  for (size_t h = 0; h < logged.horizons.size(); ++h) {
+    const auto &a = logged.horizons[h], &b = integrated.horizons[h];
+    INFO("horizon " << a.horizon << ": position rms " << a.position_rms << " logged, " << b.position_rms
+                    << " integrated, " << perturbed.horizons[h].position_rms
+                    << " integrated with the perturbed vehicle");
+    // The same velocity and attitude errors; the position error against the integrated track is of the
+    // size of the logged one (both see the velocity noise), far below a wrong vehicle's.
+    CHECK(b.velocity_rms == Approx(a.velocity_rms));
+    CHECK(b.attitude_rms_deg == Approx(a.attitude_rms_deg));
+    CHECK(b.position_rms < 2.0 * a.position_rms + 0.01);
+    if (a.horizon >= 0.5) CHECK(perturbed.horizons[h].position_rms > 3.0 * b.position_rms);
   }
 }

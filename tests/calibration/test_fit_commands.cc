@@ -10,7 +10,10 @@
 #include "calibration/cost_functors.h"
 #include "calibration/excitation.h"
 #include "calibration/fit.h"
+#include "calibration/fit_report.h"
 #include "calibration/fit_samples.h"
+#include "calibration/replay.h"
+#include "logs/csv_log.h"
 #include "tests/calibration/fixtures.h"
 #include "tests/calibration/gradient_check.h"
 
@@ -43,15 +46,30 @@ Eigen::Matrix<double, 3, Eigen::Dynamic> UnitM() {
 }
 
 std::array<double, calibration::kParameterCount> Scales() {
-  // k_F, k_M, m, I x3, D x3, k_up, k_down, delay, a0, a1, a2
-  return {6e-8, 1.5e-9, 0.5, 3e-4, 3e-4, 6e-4, 0.05, 0.05, 0.05, 20.0, 20.0, 0.01, 100.0, 8000.0, 500.0};
+  // k_F, k_M, m, I x3, D x3, k_D, hub height, k_up, k_down, delay, a0, a1, a2
+  return {6e-8, 1.5e-9, 0.5, 3e-4, 3e-4, 6e-4, 0.05, 0.05, 0.05, 3e-6, 0.02, 20.0, 20.0, 0.01, 100.0, 8000.0, 500.0};
 }
 
-std::vector<CommandSpan> Spans(int count) {
+// `rotor_drag_samples`: with rotor drag terms for that many samples a span (2h), else none.
+std::vector<CommandSpan> Spans(int count, int rotor_drag_samples = 0) {
   std::vector<CommandSpan> s;
-  for (int q = 0; q < count; ++q)
-    s.push_back({Eigen::Vector3d(0.1, -0.2, 9.5 + 0.1 * q), Eigen::Vector3d(2.0, -3.0, 1.0 * q),
-                 Eigen::Vector3d(1.0, -0.5, 0.3), Eigen::Vector3d(0.4, -0.3, 0.2)});
+  for (int q = 0; q < count; ++q) {
+    s.push_back({Eigen::Vector3d(0.1, -0.2, 9.5 + 0.1 * q),
+                 Eigen::Vector3d(2.0, -3.0, 1.0 * q),
+                 Eigen::Vector3d(1.0, -0.5, 0.3),
+                 Eigen::Vector3d(0.4, -0.3, 0.2),
+                 {}});
+    for (int j = 0; j < rotor_drag_samples; ++j)
+      for (int i = 0; i < 2; ++i) {
+        calibration::RotorDragTerms t;
+        t.f0 = Eigen::Vector3d(-1.0 - 0.1 * j, 0.5 * i, 0.0);
+        t.f1 = Eigen::Vector3d(0.2, -0.3 + j * 0.01, 0.0);
+        t.m0 = Eigen::Vector3d(0.0, 0.0, 0.1 * (i ? 1 : -1));
+        t.m1 = Eigen::Vector3d(0.3, -1.0, 0.05);
+        t.m2 = Eigen::Vector3d(0.2, 0.1, 0.0);
+        s.back().rotor_drag.push_back(t);
+      }
+  }
   return s;
 }
 
@@ -66,18 +84,23 @@ TEST_CASE("the command-window functors' derivatives check, with the delay betwee
     u.push_back(Eigen::Vector2d(0.5 + 0.004 * j, 0.6 - 0.003 * j));
   std::string why;
   // delay 3.4 ms at 1 ms samples: m = 3, f = 0.4 (away from the kinks at whole samples)
-  std::vector<double> x = {1.02, 0.9, 1.0, 1.05, 0.95, 1.1, 0.3, 0.7, 1.1, 1.0, 0.7, 0.34, 1.0, 1.0, 0.5};
-  bool ok = Check(
-      CommandWindowResidual::Create(u, Spans(spans), UnitF(), UnitM(), lead, warmup, h, 0.001, 0.05, 0.5, Scales()), x,
-      &why);
-  INFO(why);
-  CHECK(ok);
-  x.erase(x.begin() + calibration::kMotorGainDown);
-  ok = Check(
-      TiedCommandWindowResidual::Create(u, Spans(spans), UnitF(), UnitM(), lead, warmup, h, 0.001, 0.05, 0.5, Scales()),
-      x, &why);
-  INFO(why);
-  CHECK(ok);
+  const std::vector<double> x0 = {1.02, 0.9, 1.0, 1.05, 0.95, 1.1, 0.3, 0.7, 1.1,
+                                  0.8,  1.3, 1.0, 0.7,  0.34, 1.0, 1.0, 0.5};
+  for (const int drag_samples : {0, 2 * h}) {  // without and with rotor drag terms
+    INFO("rotor drag terms for " << drag_samples << " samples a span");
+    std::vector<double> x = x0;
+    bool ok = Check(CommandWindowResidual::Create(u, Spans(spans, drag_samples), UnitF(), UnitM(), lead, warmup, h,
+                                                  0.001, 0.05, 0.5, Scales()),
+                    x, &why);
+    INFO(why);
+    CHECK(ok);
+    x.erase(x.begin() + calibration::kMotorGainDown);
+    ok = Check(TiedCommandWindowResidual::Create(u, Spans(spans, drag_samples), UnitF(), UnitM(), lead, warmup, h,
+                                                 0.001, 0.05, 0.5, Scales()),
+               x, &why);
+    INFO(why);
+    CHECK(ok);
+  }
 }
 
 TEST_CASE("a command window under constant commands predicts the steady-state wrench", "[calibration]") {
@@ -112,14 +135,7 @@ using alight_test::Truth;
 
 // The noisy excitation flight of test_fit.cc without its rpm channel.
 logs::FlightData CommandsOnly(const std::shared_ptr<const vehicles::MulticopterModel>& truth, double duration) {
-  calibration::ExcitationOptions o;
-  o.duration = duration;
-  o.noise_gyro = 0.003;
-  o.noise_acc = 0.03;
-  o.noise_rpm = 5.0;
-  o.noise_position = 0.01;
-  o.noise_velocity = 0.02;
-  logs::FlightData d = calibration::SimulateExcitationFlight(truth, o);
+  logs::FlightData d = calibration::SimulateExcitationFlight(truth, alight_test::Noisy(duration));
   d.rpm.clear();
   return d;
 }
@@ -164,6 +180,58 @@ TEST_CASE("the fit recovers a perturbed vehicle from rpm commands alone", "[cali
   const calibration::FitResult r =
       calibration::Fit(log, Perturbed(truth->params), calibration::DefaultCalibrationConfig());
   CheckRecovery(r, truth->params, "rpm commands");
+}
+
+TEST_CASE("a PWM CSV round trip: commands in us through the PWM range and a known map fit as the rpm ones",
+          "[calibration]") {
+  const auto truth = Truth();
+  const logs::FlightData flown = CommandsOnly(truth, 20.0);
+  // rpm = a0 + a1 u with u = (pwm - 1100) / 800: write the commands as PWM (whole us, as PX4 logs them)
+  // into a CSV with the PX4 names, and read it back through the column map.
+  const double a0 = 600.0, a1 = 7600.0, pwm_min = 1100.0, pwm_max = 1900.0;
+  std::string csv = "timestamp,vx,vy,vz,qw,qx,qy,qz,gx,gy,gz,ax,ay,az,m1,m2,m3,m4\n";
+  char buf[64];
+  for (size_t k = 0; k < flown.size(); ++k) {
+    auto num = [&](double v) {
+      std::snprintf(buf, sizeof buf, "%.17g,", v);
+      csv += buf;
+    };
+    num(std::round(flown.t[k] * 1e6));
+    for (int a = 0; a < 3; ++a) num(flown.v_W[k][a]);
+    num(flown.q_WB[k].w());
+    num(flown.q_WB[k].x());
+    num(flown.q_WB[k].y());
+    num(flown.q_WB[k].z());
+    for (int a = 0; a < 3; ++a) num(flown.w_B[k][a]);
+    for (int a = 0; a < 3; ++a) num(flown.acc_B[k][a]);
+    for (int i = 0; i < 4; ++i) {
+      const double u = (flown.command[k][i] - a0) / a1;
+      std::snprintf(buf, sizeof buf, "%.6f%s", std::isfinite(u) ? pwm_min + u * (pwm_max - pwm_min) : u,
+                    i < 3 ? "," : "\n");
+      csv += buf;
+    }
+  }
+  calibration::CalibrationConfig cfg = calibration::DefaultCalibrationConfig();
+  logs::ColumnMap& m = cfg.log.columns;
+  m.defaults = false;
+  m.t = "timestamp";
+  m.position = {"", "", ""};
+  m.velocity = {"vx", "vy", "vz"};
+  m.quaternion = {"qw", "qx", "qy", "qz"};
+  m.rates = {"gx", "gy", "gz"};
+  m.acc = {"ax", "ay", "az"};
+  m.command = {"m1", "m2", "m3", "m4"};
+  cfg.log.units.time_scale = 1e-6;
+  cfg.log.command.kind = logs::CommandKind::kPwm;
+  cfg.log.command.pwm_range = {pwm_min, pwm_max};
+  cfg.log.command.coefficients = {a0, a1, 0.0};
+  cfg.log.command.issued_previous_row = false;
+  const logs::FlightData read = logs::ParseCsvLog(csv, "pwm.csv", cfg.log);
+  REQUIRE(read.size() == flown.size());
+  CHECK(read.command_kind == logs::CommandKind::kNormalised);
+  CHECK(read.command[500][2] == Approx((flown.command[500][2] - a0) / a1).margin(1e-8));
+  const calibration::FitResult r = calibration::Fit(read, Perturbed(truth->params), cfg);
+  CheckRecovery(r, truth->params, "PWM commands");
 }
 
 TEST_CASE("the fit recovers a perturbed vehicle from normalised commands through a known map", "[calibration]") {
@@ -217,4 +285,19 @@ TEST_CASE("commands alone also give drag and a command delay", "[calibration]") 
               100 * e_delay);
   CHECK(e_delay < 0.05);
   for (int a = 0; a < 3; ++a) CHECK(RelError(r.vehicle.drag_linear[a], tp.drag_linear[a]) < 0.05);
+}
+
+TEST_CASE("replay takes the fitted delay and command map from the fit's report", "[calibration]") {
+  calibration::FitResult r;
+  r.parameters[calibration::kDelay].value = 0.015;
+  r.parameters[calibration::kCommandA0].value = 800.0;
+  r.parameters[calibration::kCommandA1].value = 6000.0;
+  r.parameters[calibration::kCommandA2].value = 1000.0;
+  const std::string json = calibration::ReportJson(r, {"log.csv", "v.yaml", "", ""}, {});
+  calibration::ReplayOptions o;
+  calibration::ApplyFitReport(json, "fitted.report.json", &o);
+  CHECK(o.delay == 0.015);
+  CHECK(o.command_map == std::array<double, 3>{800.0, 6000.0, 1000.0});
+  CHECK_THROWS_WITH(calibration::ApplyFitReport("{}", "x.json", &o),
+                    Catch::Contains("x.json: parameters.delay (missing) must be in the fit's report"));
 }
