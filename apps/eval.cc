@@ -50,14 +50,16 @@ int ParseEvalArgs(int argc, char** argv, EvalArgs* a) {
   app.add_option("--episodes", a->episodes, "episodes per scenario")->capture_default_str();
   app.add_option("--seed", a->seed, "scenario seed (default: each file's own; training never draws from it)");
   app.add_option("--first-episode", a->first_episode, "first episode index")->capture_default_str();
-  app.add_option("--threads", a->threads, "threads (the results do not depend on it)")->capture_default_str();
+  app.add_option("--threads", a->threads,
+                 "threads; with --camera rendered, worker processes (the results do not depend on it)")
+      ->capture_default_str();
   app.add_option("--report", a->report, "report to write (JSON; a Markdown table beside it, .md)")->required();
   app.add_option("--plots", a->plots_dir, "folder for trajectory plots (PNG, gnuplot), top and side views");
   app.add_option("--trajectories", a->trajectories, "episodes per scenario and pilot drawn in the plots")
       ->capture_default_str();
   app.add_option("--camera", a->camera,
-                 "oracle (the camera model: fast) or rendered (EGL renderer + tracker for every UAV; about 1 s per "
-                 "simulated 10 s)")
+                 "oracle (the camera model: fast) or rendered (EGL renderer + tracker for every UAV; about 2.5 "
+                 "CPU-seconds per simulated 10 s on llvmpipe)")
       ->capture_default_str()
       ->check(CLI::IsMember({"oracle", "rendered"}));
   app.add_option("--processing-latency", a->processing,

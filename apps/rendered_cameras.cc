@@ -3,6 +3,8 @@
 
 #include <vector>
 
+#include <unistd.h>
+
 #include <opencv2/core.hpp>
 
 #include "render/egl_context.h"
@@ -13,12 +15,21 @@ namespace alight::apps {
 std::function<std::shared_ptr<void>(engine::Episode&, const engine::Scenario&)> RenderedCameras(double processing) {
   cv::setNumThreads(1);  // OpenCV's own thread pool makes the tracker 2x slower (docs/tracker.md)
   return [processing](engine::Episode& ep, const engine::Scenario& s) -> std::shared_ptr<void> {
-    thread_local std::unique_ptr<render::EglContext> context;
-    if (!context) context = std::make_unique<render::EglContext>();
+    // The main thread's context lives until the process ends (held by a static, as the tests hold
+    // theirs): terminating the display at exit unloads Mesa's driver, and LeakSanitizer then reports
+    // its per-thread state from an unknown module. Other threads' contexts go with their threads.
+    render::EglContext* context = nullptr;
+    if (gettid() == getpid()) {
+      static render::EglContext* const main_context = new render::EglContext();
+      context = main_context;
+    } else {
+      thread_local std::unique_ptr<render::EglContext> own;
+      if (!own) own = std::make_unique<render::EglContext>();
+      context = own.get();
+    }
     auto sources = std::make_shared<std::vector<std::unique_ptr<render::RenderedSource>>>();
     for (int u = 0; u < ep.UavCount(); ++u) {
-      sources->push_back(
-          std::make_unique<render::RenderedSource>(context.get(), s, render::AppearanceFor(s), processing));
+      sources->push_back(std::make_unique<render::RenderedSource>(context, s, render::AppearanceFor(s), processing));
       ep.SetFrameSource(u, sources->back().get());
     }
     return sources;

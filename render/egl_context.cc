@@ -126,6 +126,9 @@ struct EglContext::Impl {
         std::fprintf(stderr, "alight::render: %s\n", EglError("eglDestroyContext").c_str());
       context = EGL_NO_CONTEXT;
     }
+    // The thread's own EGL state (its bound API and context) goes before the display may be terminated
+    // (and Mesa's driver unloaded), or LeakSanitizer finds it, from an unknown module, at exit.
+    eglReleaseThread();
     if (display_acquired) ReleaseDisplay(display);
     display_acquired = false;
     display = EGL_NO_DISPLAY;
