@@ -13,6 +13,12 @@ option(ALIGHT_BULLET_DOUBLE "Link Bullet's double-precision build (see docs/phys
 option(ALIGHT_BUILD_TESTS "Build the Catch2 tests" ON)
 option(ALIGHT_BUILD_FUZZERS "Build fuzz/ with libFuzzer, ASan and UBSan (clang only; see scripts/fuzz)" OFF)
 option(ALIGHT_SANITIZE "Build everything with ASan and UBSan (scripts/test --sanitize; docs/testing.md)" OFF)
+# AUTO: on when the packages are found (the Python module: not in sanitizer or fuzzing builds, whose
+# runtime Python would have to preload).
+set(ALIGHT_PYTHON AUTO CACHE STRING "Build the Python module (pybind11; docs/python.md): ON, OFF or AUTO")
+set(ALIGHT_MPI AUTO CACHE STRING "Build with MPI (Open MPI; docs/scaling.md): ON, OFF or AUTO")
+set_property(CACHE ALIGHT_PYTHON PROPERTY STRINGS ON OFF AUTO)
+set_property(CACHE ALIGHT_MPI PROPERTY STRINGS ON OFF AUTO)
 
 # Sanitizers must cover every object, so in a fuzzing build they go in the global flags.
 if(ALIGHT_BUILD_FUZZERS)
@@ -44,6 +50,7 @@ find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
 include(cmake/Bullet.cmake)
+include(cmake/Optional.cmake)  # ALIGHT_WITH_PYTHON, ALIGHT_WITH_MPI
 
 add_subdirectory(common)
 add_subdirectory(vehicles)
@@ -54,9 +61,13 @@ add_subdirectory(guidance)
 add_subdirectory(learning)
 add_subdirectory(logs)
 add_subdirectory(calibration)
+add_subdirectory(distributed)
 add_subdirectory(apps)
 if(ALIGHT_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(ALIGHT_WITH_PYTHON)
+  add_subdirectory(python)
 endif()
 add_subdirectory(fuzz)

@@ -1,5 +1,6 @@
 // alight bench: benchmarks that print their figures beside a baseline measured in the same run.
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 
 #include "apps/cli.h"
@@ -129,15 +130,28 @@ void PrintTracker(const render::TrackerBenchResult& r, bool json) {
                 x.poses > 0 && x.rms_m <= kTargetM ? "met" : "NOT met");
 }
 
+/// `bench python`: python/bench_vector.py against the module of this build (docs/python.md).
+int RunPythonBench(bool json) {
+#ifdef ALIGHT_PYTHON_DIR
+  const std::string command = "PYTHONPATH='" + std::string(ALIGHT_PYTHON_DIR) + "' /usr/bin/python3 '" +
+                              std::string(ALIGHT_SOURCE_DIR) + "/python/bench_vector.py'" + (json ? " --json" : "");
+  const int rc = std::system(command.c_str());
+  return rc == 0 ? kExitOk : kExitRunEnded;
+#else
+  (void)json;
+  throw common::InputError("bench python: this build has no Python module (pybind11-dev, python3-dev; docs/python.md)");
+#endif
+}
+
 int RunBench(int argc, char** argv) {
   CLI::App app("Benchmarks (docs/benchmarks.md). Each prints its baseline, measured in the same run.", "bench");
   std::string which, vehicle = "paper-quad";
   bool json = false;
   double seconds = 0.4;
   int repeats = 3;
-  app.add_option("benchmark", which, "physics, render, tracker, train, calibrate or vision")
+  app.add_option("benchmark", which, "physics, render, tracker, train, calibrate, vision or python")
       ->required()
-      ->check(CLI::IsMember({"physics", "render", "tracker", "train", "calibrate", "vision"}));
+      ->check(CLI::IsMember({"physics", "render", "tracker", "train", "calibrate", "vision", "python"}));
   VisionBenchArgs vision;
   app.add_option("scenarios", vision.scenarios, "vision: scenario files (default: scenarios/library/truck_gusts.yaml)");
   app.add_option("--pilot", vision.pilots,
@@ -183,6 +197,7 @@ int RunBench(int argc, char** argv) {
     return RunVisionBench(vision);
   }
   if (which == "calibrate") return RunCalibrateBench(json, data_dir);
+  if (which == "python") return RunPythonBench(json);
   if (which == "train") return RunTrainBenchCommand(json, task, train_out, eval_episodes);
 
   if (which == "tracker") {

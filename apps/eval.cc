@@ -18,6 +18,10 @@
 #include "learning/plots.h"
 #include "scenarios/scenario_file.h"
 #include "scenarios/scenario_spec.h"
+#ifdef ALIGHT_HAVE_MPI
+#include "distributed/mpi_eval.h"
+#include "distributed/mpi_world.h"
+#endif
 
 namespace alight::apps {
 
@@ -108,6 +112,31 @@ void PlotPilot(const EvalArgs& a, const std::string& scenario_name, const std::s
   if (!a.quiet) std::printf("  %s\n", note.c_str());
 }
 
+/// Whether this process writes the report and prints: the only one, or MPI rank 0.
+bool Reporting() {
+#ifdef ALIGHT_HAVE_MPI
+  return distributed::MpiWorld::rank() == 0;
+#else
+  return true;
+#endif
+}
+
+/// One pilot's trials on one scenario; under mpirun, dealt over the ranks and gathered on rank 0
+/// (the other ranks get none).
+std::vector<learning::TrialResult> FlyTrials(const EvalArgs& a, const std::string& path, const std::string& pilot,
+                                             const learning::PilotFactory& factory,
+                                             const learning::EvalOptions& options) {
+  // Rendered: worker processes (apps/eval_workers.h).
+  auto fly = [&](const learning::EvalOptions& o) {
+    return a.camera == "rendered" ? EvaluateRendered(path, pilot, o, a.processing)
+                                  : learning::Evaluate(path, factory, o);
+  };
+#ifdef ALIGHT_HAVE_MPI
+  if (distributed::MpiWorld::active()) return distributed::EvaluateAcrossRanks(options, fly);
+#endif
+  return fly(options);
+}
+
 /// Every pilot on one scenario's episodes: a line each (unless quiet) and the plots if asked.
 learning::ScenarioEval EvalScenario(const EvalArgs& a, const std::string& path, const std::vector<std::string>& pilots,
                                     const std::vector<learning::PilotFactory>& factories,
@@ -118,9 +147,8 @@ learning::ScenarioEval EvalScenario(const EvalArgs& a, const std::string& path, 
   se.scenario_name = std::filesystem::path(path).stem().string();
   se.seed = a.seed.value_or(spec.seed);
   for (size_t i = 0; i < pilots.size(); ++i) {
-    // Rendered: worker processes (apps/eval_workers.h).
-    const auto trials = a.camera == "rendered" ? EvaluateRendered(path, pilots[i], options, a.processing)
-                                               : learning::Evaluate(path, factories[i], options);
+    const auto trials = FlyTrials(a, path, pilots[i], factories[i], options);
+    if (!Reporting()) continue;
     const learning::EvalSummary s = learning::Summarise(trials);
     const std::string name = PilotDisplayName(pilots[i]);
     if (!a.quiet)
@@ -158,7 +186,7 @@ int RunEval(int argc, char** argv) {
   const learning::EvalOptions options = MakeEvalOptions(a);
   std::vector<learning::ScenarioEval> results;
   for (const auto& path : a.scenario_paths) results.push_back(EvalScenario(a, path, pilots, factories, options));
-  WriteReports(a, results);
+  if (Reporting()) WriteReports(a, results);
   return kExitOk;
 }
 

@@ -6,6 +6,10 @@
 
 #include "apps/commands.h"
 #include "apps/eval_workers.h"
+#include "distributed/launch.h"
+#ifdef ALIGHT_HAVE_MPI
+#include "distributed/mpi_world.h"
+#endif
 
 namespace {
 
@@ -49,6 +53,15 @@ int main(int argc, char** argv) {
     std::printf("alight 0.1.0\n");
     return 0;
   }
+  // An eval worker (apps/eval_workers.h) inherits its rank's launcher environment: it is not a rank.
+  const bool worker = command == "eval-worker";
+  if (const char* error = alight::distributed::MpirunWithoutMpiError(); *error && !worker) {
+    std::fprintf(stderr, "alight %s: %s\n", command.c_str(), error);
+    return alight::apps::kExitBadInput;
+  }
+#ifdef ALIGHT_HAVE_MPI
+  if (!worker) alight::distributed::MpiWorld::Start(&argc, &argv);
+#endif
   try {
     if (command == "simulate") return alight::apps::RunSimulate(argc - 1, argv + 1);
     if (command == "bench") return alight::apps::RunBench(argc - 1, argv + 1);

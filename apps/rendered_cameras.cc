@@ -3,8 +3,6 @@
 
 #include <vector>
 
-#include <unistd.h>
-
 #include <opencv2/core.hpp>
 
 #include "render/egl_context.h"
@@ -15,18 +13,7 @@ namespace alight::apps {
 std::function<std::shared_ptr<void>(engine::Episode&, const engine::Scenario&)> RenderedCameras(double processing) {
   cv::setNumThreads(1);  // OpenCV's own thread pool makes the tracker 2x slower (docs/tracker.md)
   return [processing](engine::Episode& ep, const engine::Scenario& s) -> std::shared_ptr<void> {
-    // The main thread's context lives until the process ends (held by a static, as the tests hold
-    // theirs): terminating the display at exit unloads Mesa's driver, and LeakSanitizer then reports
-    // its per-thread state from an unknown module. Other threads' contexts go with their threads.
-    render::EglContext* context = nullptr;
-    if (gettid() == getpid()) {
-      static render::EglContext* const main_context = new render::EglContext();
-      context = main_context;
-    } else {
-      thread_local std::unique_ptr<render::EglContext> own;
-      if (!own) own = std::make_unique<render::EglContext>();
-      context = own.get();
-    }
+    render::EglContext* context = render::ThreadEglContext();
     auto sources = std::make_shared<std::vector<std::unique_ptr<render::RenderedSource>>>();
     for (int u = 0; u < ep.UavCount(); ++u) {
       sources->push_back(std::make_unique<render::RenderedSource>(context, s, render::AppearanceFor(s), processing));

@@ -13,6 +13,10 @@
 #include "common/input_error.h"
 #include "learning/plots.h"
 #include "learning/trainer.h"
+#ifdef ALIGHT_HAVE_MPI
+#include "distributed/mpi_envs.h"
+#include "distributed/mpi_world.h"
+#endif
 
 namespace alight::apps {
 
@@ -91,14 +95,42 @@ int RunTrain(int argc, char** argv) {
   if (camera == "rendered") {
     options.attach = RenderedCameras(processing);
   }
+  int ranks = 1;
+#ifdef ALIGHT_HAVE_MPI
+  // mpirun: rank 0 learns and steps its block of the environments, the other ranks step theirs
+  // (distributed/mpi_envs.h); the run is the one-process run, whatever the number of ranks.
+  if (distributed::MpiWorld::active()) {
+    ranks = distributed::MpiWorld::size();
+    if (distributed::MpiWorld::rank() > 0) {
+      try {
+        distributed::ServeEnvs(learning::TrainEnvSpec(config, options));
+      } catch (const std::exception& e) {
+        distributed::MpiWorld::Abort(
+            "alight train (rank " + std::to_string(distributed::MpiWorld::rank()) + "): " + e.what(), kExitBadInput);
+      }
+      return kExitOk;
+    }
+    options.make_envs = distributed::MakeMpiEnvGroup;
+  }
+#endif
   if (!quiet)
     options.progress = [](const std::string& line) { std::printf("%s\n", line.c_str()), std::fflush(stdout); };
   if (!quiet)
-    std::printf("train: %s (%s), %d episodes on %d environment%s, %d thread%s, seed %llu -> %s\n",
+    std::printf("train: %s (%s), %d episodes on %d environment%s, %d thread%s%s, seed %llu -> %s\n",
                 config.preset.c_str(), learning::AlgoName(config.algo).c_str(), config.episodes, config.envs,
-                config.envs == 1 ? "" : "s", threads, threads == 1 ? "" : "s", (unsigned long long)config.seed,
-                out.c_str());
-  const learning::TrainResult r = learning::Train(config, options);
+                config.envs == 1 ? "" : "s", threads, threads == 1 ? "" : "s",
+                ranks > 1 ? (" on each of " + std::to_string(ranks) + " MPI ranks").c_str() : "",
+                (unsigned long long)config.seed, out.c_str());
+  learning::TrainResult r;
+  try {
+    r = learning::Train(config, options);
+  } catch (const std::exception& e) {
+#ifdef ALIGHT_HAVE_MPI
+    // The serving ranks wait for rank 0's next command: end them too.
+    if (ranks > 1) distributed::MpiWorld::Abort(std::string("alight train: ") + e.what(), kExitBadInput);
+#endif
+    throw;
+  }
   const double other = r.wall_s - r.env_seconds - r.update_seconds - r.act_seconds - r.validate_seconds;
   std::printf("train: %s %zu episodes in %.1f s: %lld env steps (%.0f/s), %lld updates (%.0f/s)\n",
               r.finished ? "finished," : "stopped (resume with --resume),", r.episodes.size(), r.wall_s, r.env_steps,

@@ -5,6 +5,7 @@ set(ALIGHT_LEARNING_SOURCES
   policy_input.cc
   env.cc
   env_pool.cc
+  env_group.cc
   train_config.cc
   agent.cc
   checkpoint.cc

@@ -36,11 +36,14 @@ LandingEnv::~LandingEnv() = default;
 void LandingEnv::Reset(int scenario, std::uint64_t seed, std::uint64_t episode) {
   const auto& spec = specs_.at(scenario);
   engine::Scenario s = scenarios::ParseScenario(scenarios::Sample(spec, seed, episode));
-  // The other UAVs wait or follow the deck; UAV 0's command is the learner's (or the hand-off's).
+  if (learner_ >= static_cast<int>(s.uavs.size()))
+    throw common::InputError(spec.source + ": uav (" + std::to_string(learner_) +
+                             ") must be below the scenario's UAV count (" + std::to_string(s.uavs.size()) + ")");
+  // The other UAVs wait or follow the deck; the learner's command is the agent's (or the hand-off's).
   others_.clear();
-  others_.push_back(nullptr);
-  for (size_t i = 1; i < s.uavs.size(); ++i)
-    others_.push_back(std::make_unique<guidance::HoldPilot>(s.episode_spec.max_tilt_deg, /*follow=*/true));
+  for (int i = 0; i < static_cast<int>(s.uavs.size()); ++i)
+    others_.push_back(
+        i == learner_ ? nullptr : std::make_unique<guidance::HoldPilot>(s.episode_spec.max_tilt_deg, /*follow=*/true));
   other_pilots_.clear();
   for (const auto& p : others_) other_pilots_.push_back(p.get());
   handoff_ = std::make_unique<guidance::BlindHandoff>(s);
@@ -51,8 +54,8 @@ void LandingEnv::Reset(int scenario, std::uint64_t seed, std::uint64_t episode) 
   if (attach_) attached_ = attach_(*episode_, s);
   done_ = false;
   // A learner that starts late waits (the episode holds it) until its start time.
-  while (!episode_->Active(0) && !episode_->Done()) episode_->StepPhysics();
-  if (!episode_->Active(0)) {
+  while (!episode_->Active(learner_) && !episode_->Done()) episode_->StepPhysics();
+  if (!episode_->Active(learner_)) {
     done_ = true;
     obs_.setZero(obs_size_);
     return;
@@ -62,18 +65,18 @@ void LandingEnv::Reset(int scenario, std::uint64_t seed, std::uint64_t episode) 
 }
 
 void LandingEnv::ObserveLearner() {
-  raw_ = episode_->Observe(0);
+  raw_ = episode_->Observe(learner_);
   obs_ = input_->Observe(raw_);
 }
 
 void LandingEnv::FlyHandoff() {
   engine::Episode& ep = *episode_;
-  while (ep.Active(0)) {
-    const engine::Observation o = ep.Observe(0);
+  while (ep.Active(learner_)) {
+    const engine::Observation o = ep.Observe(learner_);
     handoff_->Engaged(o);
-    ep.SetAction(0, handoff_->Act(o), o);
+    ep.SetAction(learner_, handoff_->Act(o), o);
     guidance::AskPilots(&ep, other_pilots_);
-    ep.AdvancePilotPeriod(/*watch=*/0);
+    ep.AdvancePilotPeriod(learner_);
   }
 }
 
@@ -90,13 +93,13 @@ EnvStep LandingEnv::Step(const Eigen::Vector2f& action) {
   a.roll = command.x();
   a.pitch = command.y();
   a.climb_rate = handoff_->ClimbRate();  // the heave-aware descent (guidance/descent.h)
-  ep.SetAction(0, a, raw_);
+  ep.SetAction(learner_, a, raw_);
   guidance::AskPilots(&ep, other_pilots_);
-  ep.AdvancePilotPeriod(/*watch=*/0);
+  ep.AdvancePilotPeriod(learner_);
 
   EnvStep r;
-  const engine::UavOutcome& o = ep.outcome(0);
-  if (ep.Active(0)) {
+  const engine::UavOutcome& o = ep.outcome(learner_);
+  if (ep.Active(learner_)) {
     ObserveLearner();
     r.reward = raw_.target_seen ? static_cast<float>(engine::PaperReward(raw_.d_norm)) : 0.0f;
     if (!handoff_->Engaged(raw_)) return r;
@@ -110,7 +113,7 @@ EnvStep LandingEnv::Step(const Eigen::Vector2f& action) {
   r.truncated = o.reason == engine::EndReason::kTimeLimit;
   r.terminal = !r.truncated;
   // The final state: what the camera shows now (the pad's reward if still seen, else nothing).
-  raw_ = ep.Observe(0);
+  raw_ = ep.Observe(learner_);
   obs_ = input_->Observe(raw_);
   if (!obs_.allFinite()) obs_.setZero();  // a non-finite end: nothing of it may reach the networks
   r.reward = raw_.target_seen && o.reason != engine::EndReason::kTargetLost

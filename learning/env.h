@@ -1,7 +1,8 @@
 // The learning environment over scenario files (the paper's pilot problem): Reset samples a
 // concrete scenario for (seed, episode); Step holds the action for one pilot period of 1 ms physics
-// steps and returns eq. (11)'s reward of the observation it leads to. UAV 0 is the learner's; any
-// other UAV of the scenario waits or follows the deck (guidance::HoldPilot in follow mode).
+// steps and returns eq. (11)'s reward of the observation it leads to. One UAV is the learner's (UAV 0
+// unless SetLearner chose another); every other UAV of the scenario waits or follows the deck
+// (guidance::HoldPilot in follow mode).
 #pragma once
 
 #include <cstdint>
@@ -57,6 +58,11 @@ class LandingEnv {
   /// of an episode or at none (the PID keeps state from step to step).
   Eigen::Vector2f DemoAction();
 
+  /// Which UAV of the scenario the agent flies from the next Reset on (default 0; Reset throws
+  /// common::InputError when the scenario has no such UAV).
+  void SetLearner(int uav) { learner_ = uav; }
+  int learner() const { return learner_; }
+
   /// The hook every later Reset calls on its new episode (empty: none, the oracle camera).
   void SetAttach(EpisodeAttach attach) { attach_ = std::move(attach); }
   /// Drops what the hook attached to the current episode (call on the owning thread, when no more
@@ -65,7 +71,7 @@ class LandingEnv {
 
   bool done() const { return done_; }
   const engine::Episode& episode() const { return *episode_; }
-  const engine::UavOutcome& outcome() const { return episode_->outcome(0); }
+  const engine::UavOutcome& outcome() const { return episode_->outcome(learner_); }
 
  private:
   void ObserveLearner();
@@ -74,6 +80,7 @@ class LandingEnv {
   std::vector<scenarios::ScenarioSpec> specs_;
   ObservationKind kind_;
   int obs_size_ = 0;
+  int learner_ = 0;
   std::unique_ptr<engine::Episode> episode_;
   EpisodeAttach attach_;
   std::shared_ptr<void> attached_;                        // what attach_ returned for episode_

@@ -26,6 +26,7 @@ class EnvPool {
   int size() const { return static_cast<int>(envs_.size()); }
   int threads() const { return threads_; }
   LandingEnv& env(int i) { return *envs_[i]; }
+  const LandingEnv& env(int i) const { return *envs_[i]; }
 
   /// Runs fn(i, env i) for every i with `mask[i]` (all when empty), each on the thread that owns it;
   /// returns when all are done. Exceptions are rethrown here (the first by index).

@@ -249,14 +249,16 @@ Policy LoadPolicy(const std::string& path) {
 }
 
 PolicyPilot::PolicyPilot(std::shared_ptr<const Policy> policy, const engine::Scenario& scenario, std::string name)
-    : policy_(std::move(policy)),
-      handoff_(scenario),
-      input_(policy_->observation, policy_->base, scenario),
-      name_(std::move(name)) {}
+    : PolicyPilot([policy](const Eigen::VectorXf& x) { return policy->Act(x); }, policy->observation, policy->base,
+                  scenario, std::move(name)) {}
+
+PolicyPilot::PolicyPilot(ActorFunction actor, ObservationKind resolved, const BaseSpec& base,
+                         const engine::Scenario& scenario, std::string name)
+    : actor_(std::move(actor)), handoff_(scenario), input_(resolved, base, scenario), name_(std::move(name)) {}
 
 engine::PilotAction PolicyPilot::Act(const engine::Observation& o) {
   if (handoff_.Engaged(o)) return handoff_.Act(o);
-  const Eigen::Vector2f out = policy_->Act(input_.Observe(o));
+  const Eigen::Vector2f out = actor_(input_.Observe(o));
   const Eigen::Vector2d a = input_.Command(out.cast<double>());
   engine::PilotAction act;
   act.roll = a.x();

@@ -3,6 +3,8 @@
 // flies it (`policy:FILE`).
 #pragma once
 
+#include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -38,16 +40,23 @@ void SavePolicy(const Policy& policy, const std::string& path);
 /// Reads a policy; throws common::InputError "FILE:LINE: key (value) rule".
 Policy LoadPolicy(const std::string& path);
 
-/// Flies a policy: picks the observation vector it was trained on, normalises, runs the actor; below
-/// the task's blind height it hands over to the velocity hold (learning/handoff.h).
+/// What a pilot's actor computes: the normalised (roll, pitch) action for one observation vector.
+using ActorFunction = std::function<Eigen::Vector2f(const Eigen::VectorXf&)>;
+
+/// Flies an actor: builds the observation vector it was trained on (PolicyInput), runs the actor, adds
+/// the base pilot's command; below the task's blind height it hands over to the terminal guidance
+/// (guidance/handoff.h). A policy file's actor, or any other (the Python bindings' callables).
 class PolicyPilot : public guidance::Pilot {
  public:
   PolicyPilot(std::shared_ptr<const Policy> policy, const engine::Scenario& scenario, std::string name = "policy");
+  /// `resolved`: the observation kind the actor expects (paper, extended or estimated).
+  PolicyPilot(ActorFunction actor, ObservationKind resolved, const BaseSpec& base, const engine::Scenario& scenario,
+              std::string name);
   engine::PilotAction Act(const engine::Observation& observation) override;
   std::string Name() const override { return name_; }
 
  private:
-  std::shared_ptr<const Policy> policy_;
+  ActorFunction actor_;
   guidance::BlindHandoff handoff_;
   PolicyInput input_;
   std::string name_;

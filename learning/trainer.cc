@@ -21,7 +21,7 @@
 #include "engine/flight_log.h"
 #include "learning/agent.h"
 #include "learning/checkpoint.h"
-#include "learning/env_pool.h"
+#include "learning/env_group.h"
 #include "learning/evaluator.h"
 #include "learning/policy_file.h"
 
@@ -32,6 +32,13 @@ constexpr std::uint32_t kCheckpointVersion = 1;
 using Clock = std::chrono::steady_clock;
 
 double Since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+/// The run's environments: options.make_envs's (e.g. over MPI ranks), else on this process's threads.
+std::unique_ptr<EnvGroup> MakeEnvGroup(const TrainConfig& config, const TrainOptions& options, const BaseSpec& base) {
+  EnvGroupSpec spec = TrainEnvSpec(config, options);
+  spec.base = base;
+  return options.make_envs ? options.make_envs(spec) : std::make_unique<LocalEnvGroup>(spec);
+}
 
 /// The scenario seed training episodes are drawn under (never a scenario file's own seed, which
 /// evaluation uses by default).
@@ -224,7 +231,7 @@ class Trainer {
   /// while their EGL contexts are still there.
   ~Trainer() {
     try {
-      pool_.ForEach({}, [](int, LandingEnv& env) { env.ReleaseAttached(); });
+      group_->ReleaseAttached();
     } catch (...) {
       // Destruction goes on; the contexts take their GL objects with them.
     }
@@ -268,7 +275,7 @@ class Trainer {
   const TrainOptions& options_;
   const std::string checkpoint_path_, metrics_path_, policy_path_, last_path_;
   const BaseSpec base_;
-  EnvPool pool_;
+  std::unique_ptr<EnvGroup> group_;
   const ObservationKind kind_;
   const int obs_size_, scenario_count_;
   Agent agent_;
@@ -294,7 +301,8 @@ class Trainer {
   std::vector<NStepWindow> windows_;
   std::vector<double> returns_;
   std::vector<int> pilot_steps_;
-  std::vector<int> column_;  ///< the active environment's column in obs_batch_ and actions_
+  std::vector<int> column_;            ///< the active environment's column in obs_batch_ and actions_
+  std::vector<Eigen::Vector2f> demo_;  ///< the demonstrator's actions
   Eigen::MatrixXf obs_batch_, actions_;
   long long first_ = 0;  ///< the round's first episode
   double loss_sum_ = 0.0;
@@ -309,10 +317,10 @@ Trainer::Trainer(const TrainConfig& config, const TrainOptions& options)
       policy_path_(OutFile(options, "policy.yaml")),
       last_path_(OutFile(options, "last.yaml")),
       base_{BasePilotFromName(config.base_pilot), config.residual_scale},
-      pool_(config.envs, options.scenarios, ObservationKindFromName(config.observation), options.threads, base_),
-      kind_(pool_.env(0).observation_kind()),
-      obs_size_(pool_.env(0).observation_size()),
-      scenario_count_(pool_.env(0).scenario_count()),
+      group_(MakeEnvGroup(config, options, base_)),
+      kind_(group_->observation_kind()),
+      obs_size_(group_->observation_size()),
+      scenario_count_(group_->scenario_count()),
       agent_(obs_size_, kActSize, config, common::Mix64(config.seed)),
       buffer_(config.buffer_capacity, obs_size_, kActSize),
       norm_(obs_size_),
@@ -327,9 +335,8 @@ Trainer::Trainer(const TrainConfig& config, const TrainOptions& options)
       windows_(envs_, NStepWindow(config.n_step, config.gamma, obs_size_, kActSize)),
       returns_(envs_),
       pilot_steps_(envs_),
-      column_(envs_) {
-  for (int i = 0; i < pool_.size(); ++i) pool_.env(i).SetAttach(options.attach);
-}
+      column_(envs_),
+      demo_(envs_) {}
 
 void Trainer::SetUp() {
   if (options_.resume) {
@@ -436,15 +443,17 @@ void Trainer::ResetRound() {
   // Reset: episode e of the run is episode e of scenario file e mod count.
   first_ = state_.round * envs_;
   const auto t0 = Clock::now();
-  pool_.ForEach({}, [&](int i, LandingEnv& env) {
+  std::vector<ResetRequest> requests(envs_);
+  for (int i = 0; i < envs_; ++i) {
     const long long e = first_ + i;
-    env.Reset(static_cast<int>(e % scenario_count_), sample_seed_, static_cast<std::uint64_t>(e));
-  });
+    requests[i] = {static_cast<int>(e % scenario_count_), sample_seed_, static_cast<std::uint64_t>(e)};
+  }
+  group_->Reset(requests);
   result_.env_seconds += Since(t0);
   for (int i = 0; i < envs_; ++i) {
     noise_rng_[i].Seed(common::Mix64(config_.seed) ^ common::Mix64(static_cast<std::uint64_t>(first_ + i) + 1));
     ou_[i].setZero();
-    active_[i] = !pool_.env(i).done();
+    active_[i] = !group_->done(i);
     returns_[i] = 0.0;
     windows_[i].Clear();
     pilot_steps_[i] = 0;
@@ -477,7 +486,7 @@ void Trainer::Act(int count) {
   const auto t0 = Clock::now();
   obs_batch_.resize(obs_size_, count);
   for (int i = 0; i < envs_; ++i)
-    if (active_[i]) obs_batch_.col(column_[i]) = pool_.env(i).observation();
+    if (active_[i]) obs_batch_.col(column_[i]) = group_->observation(i);
   const bool random = state_.env_steps < config_.start_steps;
   // Demonstration rounds: the PID baseline flies (with the exploration noise), the learner learns
   // from its transitions off-policy.
@@ -485,7 +494,7 @@ void Trainer::Act(int count) {
   ChooseActions(count, random, demo);
   Explore(random, demo);
   for (int i = 0; i < envs_; ++i)
-    if (active_[i]) prev_[i] = pool_.env(i).observation();
+    if (active_[i]) prev_[i] = group_->observation(i);
   result_.act_seconds += Since(t0);
 }
 
@@ -493,10 +502,11 @@ void Trainer::Act(int count) {
 void Trainer::ChooseActions(int count, bool random, bool demo) {
   if (demo) {
     actions_.resize(kActSize, count);
+    group_->DemoActions(active_, &demo_);
     for (int i = 0; i < envs_; ++i)
       if (active_[i]) {
         // Element by element: GCC 12 reports a false array-bounds warning on the vector copy.
-        const Eigen::Vector2f d = pool_.env(i).DemoAction();
+        const Eigen::Vector2f d = demo_[i];
         actions_(0, column_[i]) = d.x();
         actions_(1, column_[i]) = d.y();
       }
@@ -532,7 +542,7 @@ void Trainer::Explore(bool random, bool demo) {
 /// Steps the active environments, each on its thread.
 void Trainer::StepEnvironments() {
   const auto t0 = Clock::now();
-  pool_.ForEach(active_, [&](int i, LandingEnv& env) { steps_[i] = env.Step(actions_.col(column_[i])); });
+  group_->Step(active_, actions_, column_, &steps_);
   result_.env_seconds += Since(t0);
 }
 
@@ -540,12 +550,11 @@ void Trainer::StepEnvironments() {
 void Trainer::StoreTransitions(int count) {
   for (int i = 0; i < envs_; ++i) {
     if (!active_[i]) continue;
-    const LandingEnv& env = pool_.env(i);
     // The learner's reward: eq. (11), plus lost_penalty when the pad left the view (the metrics keep
     // eq. (11)'s return).
-    const bool lost = steps_[i].terminal && env.outcome().reason == engine::EndReason::kTargetLost;
+    const bool lost = steps_[i].terminal && group_->end(i).reason == engine::EndReason::kTargetLost;
     const float learner_reward = steps_[i].reward + (lost ? config_.lost_penalty : 0.0f);
-    windows_[i].Push(prev_[i], actions_.col(column_[i]), learner_reward, env.observation(), steps_[i].terminal,
+    windows_[i].Push(prev_[i], actions_.col(column_[i]), learner_reward, group_->observation(i), steps_[i].terminal,
                      steps_[i].truncated, &buffer_);
     if (config_.running_normalisation) norm_.Update(prev_[i]);
     returns_[i] += steps_[i].reward;
@@ -572,15 +581,15 @@ void Trainer::Update(int count) {
 void Trainer::RecordRound() {
   state_.wall_s = wall_before_ + Since(t_start_);
   for (int i = 0; i < envs_; ++i) {
-    const engine::UavOutcome& out = pool_.env(i).outcome();
+    const EpisodeEnd out = group_->end(i);
     EpisodeRecord r;
     r.episode = first_ + i;
     r.scenario = static_cast<int>((first_ + i) % scenario_count_);
     r.episode_return = returns_[i];
     r.steps = pilot_steps_[i];
     r.end = engine::EndReasonName(out.reason);
-    r.success = out.touched_down && out.touchdown.success;
-    r.touchdown_distance = out.touched_down ? out.touchdown.distance : -1.0;
+    r.success = out.success;
+    r.touchdown_distance = out.touchdown_distance;
     r.env_steps = state_.env_steps;
     r.updates = agent_.updates();
     r.wall_s = state_.wall_s;
@@ -713,6 +722,17 @@ TrainResult Trainer::Result() const {
 }
 
 }  // namespace
+
+EnvGroupSpec TrainEnvSpec(const TrainConfig& config, const TrainOptions& options) {
+  EnvGroupSpec spec;
+  spec.count = config.envs;
+  spec.scenarios = options.scenarios;
+  spec.observation = ObservationKindFromName(config.observation);
+  spec.threads = options.threads;
+  spec.base = {BasePilotFromName(config.base_pilot), config.residual_scale};
+  spec.attach = options.attach;
+  return spec;
+}
 
 TrainResult Train(const TrainConfig& config, const TrainOptions& options) {
   Validate(config);

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "engine/episode.h"
+#include "learning/env_group.h"
 #include "learning/train_config.h"
 
 namespace alight::learning {
@@ -28,6 +29,9 @@ struct TrainOptions {
   /// Attached to every training episode (and the validation episodes), e.g. the rendered cameras
   /// (`alight train --camera rendered`); empty: the oracle camera.
   std::function<std::shared_ptr<void>(engine::Episode&, const engine::Scenario&)> attach;
+  /// Makes the run's environments (empty: on this process's `threads`; `mpirun`: over the ranks,
+  /// distributed/mpi_envs.h). The run's results do not depend on which.
+  EnvGroupFactory make_envs;
   /// Progress lines (every few seconds); nullptr: silent.
   std::function<void(const std::string&)> progress;
 };
@@ -81,6 +85,10 @@ struct TrainResult {
 /// config.yaml}. Throws
 /// common::InputError on bad scenarios or config, std::runtime_error on I/O failure.
 TrainResult Train(const TrainConfig& config, const TrainOptions& options);
+
+/// The environments a run of `config` steps (what MakeEnvGroup gets; the MPI ranks serving a run
+/// build their blocks of it).
+EnvGroupSpec TrainEnvSpec(const TrainConfig& config, const TrainOptions& options);
 
 /// Reads the metrics file's rows (for plots and resume checks).
 std::vector<EpisodeRecord> ReadMetrics(const std::string& path);

@@ -7,10 +7,13 @@
 #include <cstdlib>
 #include <cstring>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <sstream>
 #include <stdexcept>
 #include <vector>
+
+#include <unistd.h>
 
 #include <EGL/egl.h>
 #include <EGL/eglext.h>
@@ -264,6 +267,16 @@ void EglContext::MakeCurrent() {
   if (eglGetCurrentContext() == impl_->context) return;
   if (!eglMakeCurrent(impl_->display, EGL_NO_SURFACE, EGL_NO_SURFACE, impl_->context))
     throw std::runtime_error(EglError("eglMakeCurrent"));
+}
+
+EglContext* ThreadEglContext() {
+  if (gettid() == getpid()) {
+    static EglContext* const main_context = new EglContext();
+    return main_context;
+  }
+  thread_local std::unique_ptr<EglContext> own;
+  if (!own) own = std::make_unique<EglContext>();
+  return own.get();
 }
 
 void CheckGl(const char* what) {

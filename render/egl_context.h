@@ -27,6 +27,12 @@ class EglContext {
   std::unique_ptr<Impl> impl_;
 };
 
+/// This thread's context, made on its first call here and current from then on. The main thread's
+/// lives until the process ends (terminating the display at exit unloads Mesa's driver, and
+/// LeakSanitizer then reports its per-thread state from an unknown module); other threads' go with
+/// their threads.
+EglContext* ThreadEglContext();
+
 /// Throws std::runtime_error "WHAT: GL error 0xNNNN" if glGetError reports one.
 void CheckGl(const char* what);
 

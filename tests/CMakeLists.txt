@@ -89,3 +89,7 @@ add_test(NAME test_case_names_have_no_semicolons
 add_test(NAME check_layers COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-layers)
 # The house format (.clang-format, 120 columns).
 add_test(NAME check_format COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-format)
+
+# MPI (docs/scaling.md): 2 ranks on this machine, or, in a build without MPI, its refusal under mpirun.
+add_test(NAME mpi_two_ranks COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/distributed/mpi.sh $<TARGET_FILE:alight>
+                                    ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/mpi_work ${ALIGHT_WITH_MPI})
