@@ -25,6 +25,8 @@ add_executable(alight
   log.cc
   calibrate.cc
   replay.cc
+  sweep.cc
+  sweep_grid.cc
   bench_calibrate.cc)
 target_link_libraries(alight PRIVATE alight::scenarios alight::engine alight::render alight::calibration alight::learning alight::pilots CLI11::CLI11)
 target_compile_definitions(alight PRIVATE ALIGHT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -130,11 +130,12 @@ void PrintTracker(const render::TrackerBenchResult& r, bool json) {
                 x.poses > 0 && x.rms_m <= kTargetM ? "met" : "NOT met");
 }
 
-/// `bench python`: python/bench_vector.py against the module of this build (docs/python.md).
+/// `bench python`: python/benchmarks/bench_vector.py against the module of this build (docs/python.md).
 int RunPythonBench(bool json) {
 #ifdef ALIGHT_PYTHON_DIR
   const std::string command = "PYTHONPATH='" + std::string(ALIGHT_PYTHON_DIR) + "' /usr/bin/python3 '" +
-                              std::string(ALIGHT_SOURCE_DIR) + "/python/bench_vector.py'" + (json ? " --json" : "");
+                              std::string(ALIGHT_SOURCE_DIR) + "/python/benchmarks/bench_vector.py'" +
+                              (json ? " --json" : "");
   const int rc = std::system(command.c_str());
   return rc == 0 ? kExitOk : kExitRunEnded;
 #else

@@ -21,6 +21,8 @@ int RunPlot(int argc, char** argv);
 int RunCalibrate(int argc, char** argv);
 int RunReplay(int argc, char** argv);
 int RunTracker(int argc, char** argv);
+/// `sweep FILE`: a grid of train or eval runs (sweep.cc; docs/scaling.md).
+int RunSweep(int argc, char** argv);
 /// `bench calibrate`: fit timing and ULog parse speed (bench_calibrate.cc); data_dir holds the .ulg files.
 int RunCalibrateBench(bool json, const std::string& data_dir);
 /// `bench train` (bench_train.cc).

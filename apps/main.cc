@@ -23,16 +23,18 @@ void Usage(FILE* out) {
       "commands:\n"
       "  simulate   a scripted flight (--vehicle, --commands) or a scenario episode (SCENARIO.yaml)\n"
       "  scenario   check or sample a scenario file\n"
-      "  train      train a landing pilot (DDPG/TD3) on scenario files\n"
+      "  train      train a landing pilot (DDPG/TD3) on scenario files (mpirun: environments over ranks)\n"
       "  eval       fly pilots (policies, baselines) on held-out episodes: success, errors, 95%% intervals\n"
+      "             (mpirun: episodes over ranks, the same report)\n"
       "  export     a policy's actor as ONNX\n"
       "  plot       the learning curve of a training run (metrics.csv -> PNG)\n"
       "  render     a scenario episode through the renderer and tracker: video, frames, log\n"
       "  tracker    tracker fit LOG.csv... --out FILE: the oracle's tracker error model from render logs\n"
-      "  bench      benchmarks: bench physics|render [--json]\n"
+      "  bench      benchmarks: bench physics|render|tracker|train|calibrate|vision|python [--json]\n"
       "  log        log info FILE: a flight log's topics, rates and what calibration can use\n"
       "  calibrate  fit a vehicle file to a flight log (--log, --vehicle, --out; writes a report beside it)\n"
       "  replay     a flight log's commands through the simulation: error vs horizon (--log, --vehicle, --report)\n"
+      "  sweep      a grid of train or eval runs (FILE.yaml), dealt over MPI ranks under mpirun\n"
       "\n"
       "docs: docs/README.md\n");
 }
@@ -76,6 +78,7 @@ int main(int argc, char** argv) {
     if (command == "calibrate") return alight::apps::RunCalibrate(argc - 1, argv + 1);
     if (command == "replay") return alight::apps::RunReplay(argc - 1, argv + 1);
     if (command == "tracker") return alight::apps::RunTracker(argc - 1, argv + 1);
+    if (command == "sweep") return alight::apps::RunSweep(argc - 1, argv + 1);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "alight %s: %s\n", command.c_str(), e.what());
     return alight::apps::kExitBadInput;

@@ -30,9 +30,9 @@ int RunReplay(int argc, char** argv) {
   app.add_option("--report", report_path, "report to write (JSON, atomically)")->required();
   app.add_option("--config", config_path, "calibration config: its log section (column map, command map) is used");
   std::string fit_report;
-  auto* from_report = app.add_option("--fit-report", fit_report,
-                                     "a fit's FITTED.report.json: its fitted delay and command map replace --delay "
-                                     "and the config's map");
+  app.add_option("--fit-report", fit_report,
+                 "a fit's FITTED.report.json: its fitted delay and command map replace --delay "
+                 "and the config's map");
   app.add_option("--horizons", options.horizons, "[s] horizons")->capture_default_str()->delimiter(',');
   app.add_option("--stride", options.stride, "[s] between window starts")
       ->capture_default_str()

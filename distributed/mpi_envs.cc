@@ -121,7 +121,8 @@ class MpiEnvGroup : public learning::EnvGroup {
       MPI_Recv(reply.data(), 2 * m, MPI_DOUBLE, r, kTagReply, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
       for (int k = 0; k < m; ++k)
         if (active[begin_[r] + k])
-          (*actions)[begin_[r] + k] = Eigen::Vector2f(static_cast<float>(reply[2 * k]), static_cast<float>(reply[2 * k + 1]));
+          (*actions)[begin_[r] + k] =
+              Eigen::Vector2f(static_cast<float>(reply[2 * k]), static_cast<float>(reply[2 * k + 1]));
     }
   }
 

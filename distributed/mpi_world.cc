@@ -1,8 +1,8 @@
 // MpiWorld over Open MPI.
 #include "distributed/mpi_world.h"
 
-#include <cstdio>
 #include <algorithm>
+#include <cstdio>
 #include <cstdlib>
 
 #include <mpi.h>
@@ -29,6 +29,10 @@ void MpiWorld::Stop() {
   if (!g_started) return;
   g_started = false;
   MPI_Finalize();
+}
+
+void MpiWorld::Barrier() {
+  if (g_started) MPI_Barrier(MPI_COMM_WORLD);
 }
 
 int MpiWorld::rank() { return g_rank; }

@@ -17,6 +17,8 @@ class MpiWorld {
   static int rank();
   static int size();
   static bool active() { return size() > 1; }
+  /// MPI_Barrier (nothing in a world of one).
+  static void Barrier();
   /// Ends every rank now with `code` (MPI_Abort), after this rank's message on stderr.
   [[noreturn]] static void Abort(const std::string& message, int code);
 };

@@ -20,7 +20,8 @@ namespace {
 
 std::unique_ptr<learning::LandingEnv> MakeEnv(const EnvConfig& c) {
   const learning::BaseSpec base{learning::BasePilotFromName(c.base_pilot), c.residual_scale};
-  auto env = std::make_unique<learning::LandingEnv>(c.scenarios, learning::ObservationKindFromName(c.observation), base);
+  auto env =
+      std::make_unique<learning::LandingEnv>(c.scenarios, learning::ObservationKindFromName(c.observation), base);
   env->SetLearner(c.uav);
   return env;
 }
@@ -91,7 +92,8 @@ GymEnv::~GymEnv() = default;
 
 std::string GymEnv::observation_kind() const { return learning::ObservationKindName(env_->observation_kind()); }
 
-void GymEnv::Reset(std::optional<std::uint64_t> seed, std::optional<std::uint64_t> episode, std::optional<int> scenario) {
+void GymEnv::Reset(std::optional<std::uint64_t> seed, std::optional<std::uint64_t> episode,
+                   std::optional<int> scenario) {
   if (seed) {
     seed_ = *seed;
     next_episode_ = 0;
@@ -119,7 +121,8 @@ std::vector<std::uint8_t> GymEnv::Render(int* rows, int* cols) {
   const engine::Scenario& s = ep.scenario();
   if (!view_) view_ = std::make_unique<View>();
   if (!view_->renderer || view_->episode != episode_ || view_->scenario != scenario_) {
-    view_->renderer = std::make_unique<render::Renderer>(render::ThreadEglContext(), s.camera, render::AppearanceFor(s));
+    view_->renderer =
+        std::make_unique<render::Renderer>(render::ThreadEglContext(), s.camera, render::AppearanceFor(s));
     view_->episode = episode_;
     view_->scenario = scenario_;
   }
@@ -146,9 +149,8 @@ VectorGymEnv::VectorGymEnv(int n, const EnvConfig& config, int threads) : config
   if (threads < 1 || threads > 256)
     throw std::invalid_argument("threads (" + std::to_string(threads) + ") must be in [1, 256]");
   const learning::BaseSpec base{learning::BasePilotFromName(config_.base_pilot), config_.residual_scale};
-  pool_ = std::make_unique<learning::EnvPool>(n, config_.scenarios,
-                                              learning::ObservationKindFromName(config_.observation),
-                                              std::min(threads, n), base);
+  pool_ = std::make_unique<learning::EnvPool>(
+      n, config_.scenarios, learning::ObservationKindFromName(config_.observation), std::min(threads, n), base);
   obs_size_ = pool_->env(0).observation_size();
   for (int i = 0; i < n; ++i) {
     pool_->env(i).SetLearner(config_.uav);
@@ -182,8 +184,8 @@ void VectorGymEnv::Reset(std::optional<std::uint64_t> seed, float* observations)
   });
 }
 
-void VectorGymEnv::Step(const float* actions, float* observations, double* rewards, bool* terminated,
-                        bool* truncated, double* true_state) {
+void VectorGymEnv::Step(const float* actions, float* observations, double* rewards, bool* terminated, bool* truncated,
+                        double* true_state) {
   std::vector<Eigen::Vector2f> checked(pool_->size());
   for (int i = 0; i < pool_->size(); ++i) checked[i] = CheckedAction(actions + 2 * i, i);
   pool_->ForEach({}, [&](int i, learning::LandingEnv& env) {
@@ -201,7 +203,8 @@ void VectorGymEnv::Step(const float* actions, float* observations, double* rewar
       ResetEnv(i, env);
     }
     std::copy_n(env.observation().data(), obs_size_, observations + static_cast<size_t>(i) * obs_size_);
-    const EnvInfo& now = s.done() ? InfoOf(env, static_cast<int>(episode_[i] % env.scenario_count()), episode_[i]) : info;
+    const EnvInfo& now =
+        s.done() ? InfoOf(env, static_cast<int>(episode_[i] % env.scenario_count()), episode_[i]) : info;
     for (int k = 0; k < 3; ++k) {
       true_state[6 * i + k] = now.relative_position[k];
       true_state[6 * i + 3 + k] = now.relative_velocity[k];

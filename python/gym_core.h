@@ -19,13 +19,13 @@ namespace alight::python {
 /// How an environment is built (the keyword arguments of alight.LandingEnv).
 struct EnvConfig {
   std::vector<std::string> scenarios;
-  int uav = 0;                                  ///< the UAV the agent flies
-  std::string observation = "scenario";         ///< learning::ObservationKind name
-  std::string camera = "oracle";                ///< oracle or rendered
-  double processing = 0.01;                     ///< [s] rendered: the render+track time added to the latency
-  std::string base_pilot = "none";              ///< residual policies: none or pid
+  int uav = 0;                           ///< the UAV the agent flies
+  std::string observation = "scenario";  ///< learning::ObservationKind name
+  std::string camera = "oracle";         ///< oracle or rendered
+  double processing = 0.01;              ///< [s] rendered: the render+track time added to the latency
+  std::string base_pilot = "none";       ///< residual policies: none or pid
   float residual_scale = 1.0f;
-  std::uint64_t seed = 0;                       ///< the scenario sample seed until reset(seed=...)
+  std::uint64_t seed = 0;  ///< the scenario sample seed until reset(seed=...)
 };
 
 /// What `info` carries after a reset or a step (python/module.cc turns it into a dict).

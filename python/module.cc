@@ -81,10 +81,10 @@ EnvConfig MakeConfig(std::vector<std::string> scenarios, int uav, std::string ob
   return c;
 }
 
-#define ALIGHT_ENV_ARGS                                                                                          \
+#define ALIGHT_ENV_ARGS                                                                                        \
   py::arg("scenarios"), py::arg("uav") = 0, py::arg("observation") = "scenario", py::arg("camera") = "oracle", \
-      py::arg("seed") = 0, py::arg("base_pilot") = "none", py::arg("residual_scale") = 1.0f,                   \
-      py::arg("processing_latency") = 0.01
+                        py::arg("seed") = 0, py::arg("base_pilot") = "none", py::arg("residual_scale") = 1.0f, \
+                        py::arg("processing_latency") = 0.01
 
 void BindEnv(py::module_& m) {
   py::class_<GymEnv>(m, "_Env")
@@ -211,7 +211,8 @@ void BindPolicy(py::module_& m) {
       .def_readonly("path", &PyPolicy::path)
       .def_property_readonly("observation",
                              [](const PyPolicy& p) { return learning::ObservationKindName(p.policy->observation); })
-      .def_property_readonly("base_pilot", [](const PyPolicy& p) { return learning::BasePilotName(p.policy->base.pilot); })
+      .def_property_readonly("base_pilot",
+                             [](const PyPolicy& p) { return learning::BasePilotName(p.policy->base.pilot); })
       .def_property_readonly("residual_scale", [](const PyPolicy& p) { return p.policy->base.residual_scale; })
       .def_property_readonly("input_size", [](const PyPolicy& p) { return p.policy->obs_mean.size(); })
       .def("__repr__", [](const PyPolicy& p) { return "<alight.Policy " + p.path + ">"; });

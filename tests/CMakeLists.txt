@@ -93,3 +93,5 @@ add_test(NAME check_format COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-format)
 # MPI (docs/scaling.md): 2 ranks on this machine, or, in a build without MPI, its refusal under mpirun.
 add_test(NAME mpi_two_ranks COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/distributed/mpi.sh $<TARGET_FILE:alight>
                                     ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/mpi_work ${ALIGHT_WITH_MPI})
+add_test(NAME sweep COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/apps/sweep.sh $<TARGET_FILE:alight> ${PROJECT_SOURCE_DIR}
+                            ${CMAKE_CURRENT_BINARY_DIR}/sweep_work)

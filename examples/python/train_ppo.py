@@ -31,7 +31,8 @@ class ActorCritic(nn.Module):
                                    nn.Linear(hidden, act_size), nn.Tanh())
         self.critic = nn.Sequential(nn.Linear(obs_size, hidden), nn.Tanh(), nn.Linear(hidden, hidden), nn.Tanh(),
                                     nn.Linear(hidden, 1))
-        self.log_std = nn.Parameter(torch.full((act_size,), -1.0))
+        # Small initial noise: a wide one tilts the UAV until the pad leaves the view within seconds.
+        self.log_std = nn.Parameter(torch.full((act_size,), -1.6))
 
     def dist(self, obs):
         return torch.distributions.Normal(self.actor(obs), self.log_std.exp())
@@ -53,6 +54,24 @@ def gae(rewards, values, dones, last_value, gamma, lam):
     return advantages
 
 
+class ReturnScale:
+    """Rewards over the running standard deviation of the discounted return (PPO's usual reward scaling)."""
+
+    def __init__(self, n, gamma):
+        self.ret, self.gamma = np.zeros(n), gamma
+        self.count, self.mean, self.m2 = 1e-4, 0.0, 0.0
+
+    def __call__(self, reward, done):
+        self.ret = self.ret * self.gamma + reward
+        for x in self.ret:  # Welford's running variance
+            self.count += 1
+            delta = x - self.mean
+            self.mean += delta / self.count
+            self.m2 += delta * (x - self.mean)
+        self.ret[done] = 0.0
+        return reward / (np.sqrt(self.m2 / self.count) + 1e-8)
+
+
 def train(args):
     torch.manual_seed(args.seed)
     torch.set_num_threads(1)
@@ -62,6 +81,7 @@ def train(args):
     optimiser = torch.optim.Adam(model.parameters(), lr=args.lr)
     rng = np.random.default_rng(args.seed)
     obs, _ = env.reset(seed=args.seed)
+    scale = ReturnScale(args.envs, args.gamma)
     start, iteration, episodes, successes = time.time(), 0, 0, []
     while time.time() - start < 60 * args.minutes:
         # Rollout: T steps of n environments; truncated episodes bootstrap from their final state.
@@ -78,7 +98,8 @@ def train(args):
                 buf_val[t] = model.value(o).numpy()
             buf_obs[t], buf_act[t] = obs, a.numpy()
             obs, reward, terminated, truncated, info = env.step(np.clip(a.numpy(), -1, 1))
-            buf_rew[t], buf_done[t] = reward, terminated | truncated
+            buf_done[t] = terminated | truncated
+            buf_rew[t] = scale(reward, buf_done[t].astype(bool))
             for i in np.flatnonzero(truncated):  # the time limit is not a terminal state
                 with torch.no_grad():
                     final = torch.from_numpy(info["final_observation"][i])
@@ -112,8 +133,9 @@ def train(args):
                 optimiser.step()
         iteration += 1
         recent = successes[-100:]
-        print(f"ppo: iteration {iteration}, {episodes} episodes, {time.time() - start:.0f} s, success (last 100) "
-              f"{100 * np.mean(recent) if recent else 0:.0f} %, return/step {buf_rew.mean():.3f}", flush=True)
+        if iteration % 10 == 0:
+            print(f"ppo: iteration {iteration}, {episodes} episodes, {time.time() - start:.0f} s, success (last 100) "
+                  f"{100 * np.mean(recent) if recent else 0:.0f} %", flush=True)
     return model, time.time() - start, episodes
 
 
@@ -122,9 +144,9 @@ def main():
     p.add_argument("--minutes", type=float, default=10.0, help="training wall time")
     p.add_argument("--envs", type=int, default=8)
     p.add_argument("--threads", type=int, default=2)
-    p.add_argument("--steps", type=int, default=128, help="rollout length per environment")
-    p.add_argument("--epochs", type=int, default=4)
-    p.add_argument("--minibatch", type=int, default=256)
+    p.add_argument("--steps", type=int, default=256, help="rollout length per environment")
+    p.add_argument("--epochs", type=int, default=10)
+    p.add_argument("--minibatch", type=int, default=512)
     p.add_argument("--lr", type=float, default=3e-4)
     p.add_argument("--gamma", type=float, default=0.99)
     p.add_argument("--lam", type=float, default=0.95)

@@ -53,3 +53,16 @@ if $mpirun "$alight" train $args --envs 1 --out "$work/t3" >/dev/null 2>"$work/e
 fi
 grep -q "must be at least the MPI ranks" "$work/err" || fail "no clear message: $(cat "$work/err")"
 echo "ok: too few environments for the ranks is refused"
+
+# A sweep dealt over the 2 ranks: every point done, once, and the summary written by rank 0.
+cat >"$work/grid.yaml" <<YAML
+command: eval
+args: [pid, $pad, --episodes, "2", --threads, "1", --quiet]
+grid:
+  --seed: [1, 2, 3]
+out: $work/sweep
+YAML
+$mpirun "$alight" sweep "$work/grid.yaml" >"$work/sweep.log"
+grep -q "3 of 3 points done" "$work/sweep.log" || fail "mpirun sweep: $(cat "$work/sweep.log")"
+[ "$(grep -c '(rank 1) done' "$work/sweep.log")" -eq 1 ] || fail "rank 1 did not run its point"
+echo "ok: mpirun -n 2 alight sweep deals the points over the ranks"

@@ -40,11 +40,11 @@ def pilot_period(task):
 
 
 def main():
-    root = os.path.abspath(os.path.join(os.path.dirname(__file__), ".."))
+    root = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
     p = argparse.ArgumentParser(description=__doc__)
     p.add_argument("--task", default=os.path.join(root, "scenarios", "library", "paper_fixed_target.yaml"))
     p.add_argument("--threads", type=int, default=2)
-    p.add_argument("--steps", type=int, default=600, help="vector steps per measurement")
+    p.add_argument("--steps", type=int, default=2000, help="vector steps per measurement")
     p.add_argument("--repeats", type=int, default=3)
     p.add_argument("--json", action="store_true")
     args = p.parse_args()
