@@ -110,3 +110,19 @@ def test_errors_cross_as_exceptions():
     run_demo(env, seed=0)
     with pytest.raises(RuntimeError, match="reset"):
         env.step([0.0, 0.0])
+
+
+def test_rendered_camera():
+    """camera="rendered": the EGL renderer and the tracker give the fixes (llvmpipe here)."""
+    env = alight.LandingEnv(PAD, camera="rendered")
+    obs, _ = env.reset(seed=4)
+    oracle = alight.LandingEnv(PAD)
+    oracle_obs, _ = oracle.reset(seed=4)
+    seen = 0
+    for _ in range(20):
+        obs, reward, terminated, truncated, _ = env.step(env.demo_action())
+        seen += reward > 0
+        assert np.all(np.isfinite(obs)) and not (terminated or truncated)
+    assert seen > 10  # the tracker found the pad
+    report = alight.evaluate("pid", PAD, episodes=1, camera="rendered")
+    assert report["scenarios"][0]["pilots"][0]["trials"] == 1
