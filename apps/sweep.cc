@@ -80,8 +80,8 @@ int RunPoint(const std::string& self, const SweepPoint& p) {
 /// sweep.json: every point with its values, arguments and state (done, failed, pending).
 std::string SummaryJson(const SweepGrid& g, const std::vector<SweepPoint>& points, int* done, int* failed) {
   std::ostringstream o;
-  o << "{\n  \"report\": \"alight sweep\",\n  \"sweep\": " << Quote(g.source) << ",\n  \"command\": "
-    << Quote(g.command) << ",\n  \"axes\": [";
+  o << "{\n  \"report\": \"alight sweep\",\n  \"sweep\": " << Quote(g.source)
+    << ",\n  \"command\": " << Quote(g.command) << ",\n  \"axes\": [";
   for (size_t a = 0; a < g.axes.size(); ++a) o << (a ? ", " : "") << Quote(g.axes[a].first);
   o << "],\n  \"points\": [\n";
   *done = *failed = 0;
@@ -98,8 +98,8 @@ std::string SummaryJson(const SweepGrid& g, const std::vector<SweepPoint>& point
     o << "], \"state\": \"" << state << "\"";
     if (ran) o << ", \"exit\": " << code << ", \"wall_s\": " << wall;
     o << ", \"result\": "
-      << Quote((std::filesystem::path(p.dir) / (g.command == "train" ? "policy.yaml" : "report.json")).string())
-      << "}" << (i + 1 < points.size() ? "," : "") << "\n";
+      << Quote((std::filesystem::path(p.dir) / (g.command == "train" ? "policy.yaml" : "report.json")).string()) << "}"
+      << (i + 1 < points.size() ? "," : "") << "\n";
   }
   o << "  ]\n}\n";
   return o.str();

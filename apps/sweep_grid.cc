@@ -29,7 +29,8 @@ SweepGrid LoadSweepGrid(const std::string& path) {
     for (size_t i = 0; i < args.size(); ++i) g.args.push_back(r.String(args[i], "args[" + std::to_string(i) + "]"));
   }
   const YAML::Node grid = r.Required(root, "", "grid");
-  if (!grid.IsMap() || grid.size() == 0) r.Fail(grid, "grid", common::Describe(grid), "must map options to value lists");
+  if (!grid.IsMap() || grid.size() == 0)
+    r.Fail(grid, "grid", common::Describe(grid), "must map options to value lists");
   long long points = 1;
   for (const auto& kv : grid) {
     const std::string option = kv.first.as<std::string>();
