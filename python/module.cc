@@ -275,7 +275,38 @@ std::string Evaluate(const std::vector<std::pair<std::string, py::object>>& pilo
   return learning::EvalReportJson(results, episodes, apps::SourceRevision());
 }
 
+/// A YAML node as Python objects: maps to dicts, sequences to lists, scalars to int, float, bool or str.
+py::object ToPython(const YAML::Node& node) {
+  if (node.IsMap()) {
+    py::dict d;
+    for (const auto& kv : node) d[py::str(kv.first.as<std::string>())] = ToPython(kv.second);
+    return d;
+  }
+  if (node.IsSequence()) {
+    py::list l;
+    for (const auto& v : node) l.append(ToPython(v));
+    return l;
+  }
+  if (!node.IsScalar()) return py::none();
+  const std::string text = node.Scalar();
+  long long i = 0;
+  double x = 0.0;
+  bool b = false;
+  if (node.Tag() != "!" && YAML::convert<long long>::decode(node, i)) return py::int_(i);
+  if (node.Tag() != "!" && YAML::convert<double>::decode(node, x)) return py::float_(x);
+  if (node.Tag() != "!" && YAML::convert<bool>::decode(node, b)) return py::bool_(b);
+  return py::str(text);
+}
+
 void BindTools(py::module_& m) {
+  m.def(
+      "load_scenario",
+      [](const std::string& path) {
+        // The spec with `extends` merged and its distributions in place, as plain Python objects.
+        const scenarios::ScenarioSpec spec = scenarios::LoadScenarioSpec(path);
+        return ToPython(spec.tree);
+      },
+      py::arg("path"));
   m.def(
       "check_scenario",
       [](const std::string& path, int draws) {

@@ -10,6 +10,16 @@ import alight
 from conftest import ALIGHT, BAD, PAD, POLICY
 
 
+def test_load_scenario():
+    spec = alight.load_scenario(PAD)
+    assert spec["name"] == "paper_fixed_target" and spec["seed"] == 11
+    assert spec["carrier"]["type"] == "pad"  # merged from the file itself
+    assert "uniform" in spec["uavs"][0]["position"][0]  # distributions stay in place
+    assert "task" in spec  # and what `extends: base.yaml` brought
+    with pytest.raises(alight.InputError, match="nope.yaml"):
+        alight.load_scenario("nope.yaml")
+
+
 def test_check_and_sample_scenario(tmp_path):
     r = alight.check_scenario(PAD, draws=4)
     assert r["name"] == "paper_fixed_target" and r["uavs"] == 1 and r["distributions"] > 0
