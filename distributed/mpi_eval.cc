@@ -21,8 +21,13 @@ std::vector<learning::TrialResult> EvaluateAcrossRanks(const learning::EvalOptio
   for (size_t k = static_cast<size_t>(rank); k < all.size(); k += static_cast<size_t>(ranks))
     mine.episode_list.push_back(all[k]);
   std::string lines;
-  if (!mine.episode_list.empty())
-    for (const auto& t : fly(mine)) lines += learning::TrialLine(t) + "\n";
+  try {
+    if (!mine.episode_list.empty())
+      for (const auto& t : fly(mine)) lines += learning::TrialLine(t) + "\n";
+  } catch (const std::exception& e) {
+    // The other ranks wait in the gather below: end them all, with this rank's reason.
+    MpiWorld::Abort("alight eval (rank " + std::to_string(rank) + "): " + e.what(), 2);
+  }
   const std::vector<std::string> gathered = GatherToRoot(lines);
   std::vector<learning::TrialResult> trials;
   for (const auto& text : gathered) {
