@@ -336,29 +336,32 @@ bool Episode::StepWorld() {
   return false;
 }
 
+FrameRequest Episode::CameraRequest(int i, double t) const {
+  const World::Motion s = impl_->world.UavMotion(i);
+  const Eigen::Matrix3d& R = s.R_WB;
+  FrameRequest req;
+  req.t = t;
+  req.uav = i;
+  req.camera_W = s.p_W + R * scenario_.camera.offset_B;
+  req.yaw = std::atan2(-R(0, 1), R(1, 1));  // Z-X-Y heading (vehicles::EulerZXYFromRotation)
+  req.deck = impl_->DeckAt(t);
+  req.v_B = R.transpose() * s.v_W;
+  return req;
+}
+
 // A camera frame when one is due (the oracle's projection, or the frame source's result), and the
 // delivery of results whose latency has passed.
 void Episode::TakeCameraFrame(int i, double t) {
   Impl& m = *impl_;
   Impl::Uav& u = m.uavs[i];
   if (u.camera.FrameDue(t)) {
-    const World::Motion s = m.world.UavMotion(i);
-    const Eigen::Matrix3d& R = s.R_WB;
-    const double yaw = std::atan2(-R(0, 1), R(1, 1));  // Z-X-Y heading (vehicles::EulerZXYFromRotation)
-    const Eigen::Vector3d cam = s.p_W + R * scenario_.camera.offset_B;
-    const Eigen::Vector3d pad = m.PadAt(m.DeckAt(t), scenario_);
+    const FrameRequest req = CameraRequest(i, t);
+    const Eigen::Vector3d pad = m.PadAt(req.deck, scenario_);
     if (u.frames == nullptr) {
-      u.camera.TakeFrame(t, pad, m.DeckAt(t).q_WC.toRotationMatrix(), cam, yaw);
+      u.camera.TakeFrame(t, pad, req.deck.q_WC.toRotationMatrix(), req.camera_W, req.yaw);
     } else {
-      FrameRequest req;
-      req.t = t;
-      req.uav = i;
-      req.camera_W = cam;
-      req.yaw = yaw;
-      req.deck = m.DeckAt(t);
-      req.v_B = R.transpose() * s.v_W;
       const FrameResult r = u.frames->Process(req);
-      u.camera.TakeProcessedFrame(t, pad, cam, yaw, r.fix, r.processing_time);
+      u.camera.TakeProcessedFrame(t, pad, req.camera_W, req.yaw, r.fix, r.processing_time);
     }
   }
   u.camera.Deliver(t);

@@ -84,6 +84,9 @@ class Episode {
   /// Switches a UAV's camera from the `oracle` to a frame source (the `rendered` pipeline: renderer
   /// and tracker); nullptr switches back. The source must outlive the episode's use of it.
   void SetFrameSource(int uav, FrameSource* source);
+  /// What a UAV's camera sees at time t, as a frame source is asked to draw it (gimbal position,
+  /// heading, the deck's pose, the body velocity); the current state's at t = time().
+  FrameRequest CameraRequest(int uav, double t) const;
   /// The true (noise-free) deviation of the pad centre from the image centre [px] at the newest frame
   /// (NaN when out of view): the oracle, for comparing a tracker with.
   Eigen::Vector2d TruePadPixel(int uav) const;

@@ -34,9 +34,8 @@ using Clock = std::chrono::steady_clock;
 double Since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
 /// The run's environments: options.make_envs's (e.g. over MPI ranks), else on this process's threads.
-std::unique_ptr<EnvGroup> MakeEnvGroup(const TrainConfig& config, const TrainOptions& options, const BaseSpec& base) {
-  EnvGroupSpec spec = TrainEnvSpec(config, options);
-  spec.base = base;
+std::unique_ptr<EnvGroup> MakeEnvGroup(const TrainConfig& config, const TrainOptions& options) {
+  const EnvGroupSpec spec = TrainEnvSpec(config, options);
   return options.make_envs ? options.make_envs(spec) : std::make_unique<LocalEnvGroup>(spec);
 }
 
@@ -317,7 +316,7 @@ Trainer::Trainer(const TrainConfig& config, const TrainOptions& options)
       policy_path_(OutFile(options, "policy.yaml")),
       last_path_(OutFile(options, "last.yaml")),
       base_{BasePilotFromName(config.base_pilot), config.residual_scale},
-      group_(MakeEnvGroup(config, options, base_)),
+      group_(MakeEnvGroup(config, options)),
       kind_(group_->observation_kind()),
       obs_size_(group_->observation_size()),
       scenario_count_(group_->scenario_count()),

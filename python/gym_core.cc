@@ -126,14 +126,7 @@ std::vector<std::uint8_t> GymEnv::Render(int* rows, int* cols) {
     view_->episode = episode_;
     view_->scenario = scenario_;
   }
-  const engine::UavSnapshot u = ep.Snapshot(env_->learner());
-  const Eigen::Matrix3d R = u.q_WB.toRotationMatrix();
-  engine::FrameRequest req;
-  req.t = ep.time();
-  req.uav = env_->learner();
-  req.camera_W = u.p_W + R * s.camera.offset_B;
-  req.yaw = std::atan2(-R(0, 1), R(1, 1));  // Z-X-Y heading, as the episode's camera takes it
-  req.deck = ep.CarrierNow();
+  const engine::FrameRequest req = ep.CameraRequest(env_->learner(), ep.time());
   const cv::Mat bgr = view_->renderer->Render(render::SceneFor(req, s.carrier));
   cv::Mat rgb;
   cv::cvtColor(bgr, rgb, cv::COLOR_BGR2RGB);
@@ -196,18 +189,16 @@ void VectorGymEnv::Step(const float* actions, float* observations, double* rewar
     terminated[i] = s.terminal;
     truncated[i] = s.truncated;
     ended_[i] = s.done();
-    const EnvInfo info = InfoOf(env, static_cast<int>(episode_[i] % env.scenario_count()), episode_[i]);
     if (s.done()) {
       final_obs_[i] = env.observation();
-      final_info_[i] = info;
+      final_info_[i] = InfoOf(env, static_cast<int>(episode_[i] % env.scenario_count()), episode_[i]);
       ResetEnv(i, env);
     }
     std::copy_n(env.observation().data(), obs_size_, observations + static_cast<size_t>(i) * obs_size_);
-    const EnvInfo& now =
-        s.done() ? InfoOf(env, static_cast<int>(episode_[i] % env.scenario_count()), episode_[i]) : info;
+    const engine::Observation& o = env.raw_observation();  // the current episode's truth
     for (int k = 0; k < 3; ++k) {
-      true_state[6 * i + k] = now.relative_position[k];
-      true_state[6 * i + 3 + k] = now.relative_velocity[k];
+      true_state[6 * i + k] = o.p_W[k] - o.pad_W[k];
+      true_state[6 * i + 3 + k] = o.v_W[k] - o.pad_v_W[k];
     }
   });
 }

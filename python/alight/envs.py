@@ -100,9 +100,9 @@ class VectorLandingEnv:
         if options:
             raise ValueError("VectorLandingEnv.reset takes no options")
         obs = self._core.reset(seed=seed)
-        return obs, {"true_state": np.stack([self._core.info(i)["true_relative_position"].tolist() +
-                                             self._core.info(i)["true_relative_velocity"].tolist()
-                                             for i in range(self.num_envs)])}
+        infos = [self._core.info(i) for i in range(self.num_envs)]
+        state = np.stack([np.concatenate([f["true_relative_position"], f["true_relative_velocity"]]) for f in infos])
+        return obs, {"true_state": state}
 
     def step(self, actions):
         obs, rewards, terminated, truncated, state = self._core.step(actions)
