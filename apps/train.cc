@@ -35,8 +35,10 @@ int RunTrain(int argc, char** argv) {
   std::vector<std::string> sets;
   app.add_option("scenarios", scenarios, "scenario files (episode k draws from file k mod count)")->required();
   app.add_option("--out", out, "output folder")->required();
-  app.add_option("--config", preset, "default (TD3, 64-64) or paper (the paper's DDPG)")->capture_default_str();
-  app.add_option("--algo", algo, "ddpg or td3 (overrides the preset's)");
+  app.add_option("--config", preset,
+                 "default (TD3, 64-64), paper (the paper's DDPG) or ppo (PPO, 64-64, 16 environments)")
+      ->capture_default_str();
+  app.add_option("--algo", algo, "ddpg, td3 or ppo (overrides the preset's)");
   app.add_option("--episodes", episodes, "episodes in all (rounded up to a multiple of --envs)");
   app.add_option("--envs", envs, "environments stepped together (the results depend on this)");
   app.add_option("--threads", threads, "threads stepping them (the results do not depend on this)")

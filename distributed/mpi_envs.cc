@@ -21,7 +21,7 @@ namespace {
 enum Command : int { kReset = 1, kStep, kDemo, kRelease, kStop };
 constexpr int kTagCommand = 11, kTagPayload = 12, kTagReply = 13;
 // Reply layout of one environment after a reset or step: reward, terminal, truncated, done, end
-// reason, touched down, success, touchdown distance, then the observation.
+// reason, touched down, success, touchdown distance, then the observation and the privileged state.
 constexpr int kEndFields = 8;
 
 void SendCommand(int rank, Command c, const void* data, int count, MPI_Datatype type) {
@@ -45,6 +45,8 @@ void PackState(const learning::EnvGroup& g, int i, const learning::EnvStep& s, s
                            e.touchdown_distance});
   const Eigen::VectorXf& o = g.observation(i);
   for (int k = 0; k < o.size(); ++k) out->push_back(o[k]);
+  const Eigen::VectorXf x = g.privileged(i);
+  for (int k = 0; k < x.size(); ++k) out->push_back(x[k]);
 }
 
 class MpiEnvGroup : public learning::EnvGroup {
@@ -57,6 +59,7 @@ class MpiEnvGroup : public learning::EnvGroup {
     for (int r = 0; r < ranks_; ++r) begin_.push_back(Block(spec.count, ranks_, r).first);
     begin_.push_back(spec.count);
     obs_.assign(spec.count, Eigen::VectorXf::Zero(local_->observation_size()));
+    privileged_.assign(spec.count, Eigen::VectorXf::Zero(learning::kPrivilegedSize));
     done_.assign(spec.count, 1);
     end_.resize(spec.count);
   }
@@ -127,6 +130,7 @@ class MpiEnvGroup : public learning::EnvGroup {
   }
 
   const Eigen::VectorXf& observation(int i) const override { return obs_[i]; }
+  Eigen::VectorXf privileged(int i) const override { return privileged_[i]; }
   bool done(int i) const override { return done_[i]; }
   learning::EpisodeEnd end(int i) const override { return end_[i]; }
   void ReleaseAttached() override {
@@ -137,13 +141,14 @@ class MpiEnvGroup : public learning::EnvGroup {
  private:
   void CopyLocal(int i) {
     obs_[i] = local_->observation(i);
+    privileged_[i] = local_->privileged(i);
     done_[i] = local_->done(i);
     end_[i] = local_->end(i);
   }
 
   /// The replies of ranks 1.. to a reset or step: the state of each environment that was active.
   void ReceiveStates(const std::vector<char>& active, std::vector<learning::EnvStep>* steps) {
-    const int d = observation_size(), stride = kEndFields + d;
+    const int d = observation_size(), stride = kEndFields + d + learning::kPrivilegedSize;
     for (int r = 1; r < ranks_; ++r) {
       int n_active = 0;
       for (int i = begin_[r]; i < begin_[r + 1]; ++i) n_active += active[i] ? 1 : 0;
@@ -163,6 +168,8 @@ class MpiEnvGroup : public learning::EnvGroup {
         end_[i].success = p[6] != 0;
         end_[i].touchdown_distance = p[7];
         for (int k = 0; k < d; ++k) obs_[i][k] = static_cast<float>(p[kEndFields + k]);
+        for (int k = 0; k < learning::kPrivilegedSize; ++k)
+          privileged_[i][k] = static_cast<float>(p[kEndFields + d + k]);
         p += stride;
       }
     }
@@ -172,7 +179,7 @@ class MpiEnvGroup : public learning::EnvGroup {
   int ranks_;
   std::unique_ptr<learning::LocalEnvGroup> local_;
   std::vector<int> begin_;  // rank r's block: [begin_[r], begin_[r + 1])
-  std::vector<Eigen::VectorXf> obs_;
+  std::vector<Eigen::VectorXf> obs_, privileged_;
   std::vector<char> done_;
   std::vector<learning::EpisodeEnd> end_;
 };

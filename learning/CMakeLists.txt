@@ -8,6 +8,7 @@ set(ALIGHT_LEARNING_SOURCES
   env_group.cc
   train_config.cc
   agent.cc
+  ppo.cc
   checkpoint.cc
   policy_file.cc
   trainer.cc

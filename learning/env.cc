@@ -122,4 +122,18 @@ EnvStep LandingEnv::Step(const Eigen::Vector2f& action) {
   return r;
 }
 
+Eigen::VectorXf PrivilegedState(const LandingEnv& env) {
+  const engine::Observation& o = env.raw_observation();
+  const double c = std::cos(o.euler.z()), s = std::sin(o.euler.z());
+  auto heading = [&](const Eigen::Vector3d& w) {
+    return Eigen::Vector2d(c * w.x() + s * w.y(), -s * w.x() + c * w.y());
+  };
+  const Eigen::Vector3d dp = o.p_W - o.pad_W, dv = o.v_W - o.pad_v_W;
+  Eigen::VectorXf x(kPrivilegedSize);
+  const Eigen::Vector2d hp = heading(dp) / 5.0, hv = heading(dv) / 2.0;
+  x << static_cast<float>(hp.x()), static_cast<float>(hp.y()), static_cast<float>(dp.z() / 10.0),
+      static_cast<float>(hv.x()), static_cast<float>(hv.y()), static_cast<float>(dv.z() / 2.0);
+  return x;
+}
+
 }  // namespace alight::learning

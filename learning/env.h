@@ -95,4 +95,12 @@ class LandingEnv {
   bool done_ = true;
 };
 
+/// The size of PrivilegedState.
+inline constexpr int kPrivilegedSize = 6;
+/// What an asymmetric critic sees beside the observation (TrainConfig::privileged_critic): the true
+/// position and velocity of the learner's UAV relative to the pad, horizontal parts in the UAV's
+/// heading axes (forward, left), over 5 m and 2 m/s; the vertical parts over 10 m and 2 m/s. Only the
+/// simulator knows them; the actor never sees them.
+Eigen::VectorXf PrivilegedState(const LandingEnv& env);
+
 }  // namespace alight::learning

@@ -46,6 +46,8 @@ class EnvGroup {
   /// The PID baseline's action for each active environment (LandingEnv::DemoAction).
   virtual void DemoActions(const std::vector<char>& active, std::vector<Eigen::Vector2f>* actions) = 0;
   virtual const Eigen::VectorXf& observation(int i) const = 0;
+  /// Environment i's PrivilegedState, as of its last reset or step.
+  virtual Eigen::VectorXf privileged(int i) const = 0;
   virtual bool done(int i) const = 0;
   virtual EpisodeEnd end(int i) const = 0;
   /// LandingEnv::ReleaseAttached on every environment, on its own thread.
@@ -77,6 +79,7 @@ class LocalEnvGroup : public EnvGroup {
             std::vector<EnvStep>* steps) override;
   void DemoActions(const std::vector<char>& active, std::vector<Eigen::Vector2f>* actions) override;
   const Eigen::VectorXf& observation(int i) const override { return pool_.env(i).observation(); }
+  Eigen::VectorXf privileged(int i) const override { return PrivilegedState(pool_.env(i)); }
   bool done(int i) const override { return pool_.env(i).done(); }
   EpisodeEnd end(int i) const override;
   void ReleaseAttached() override;

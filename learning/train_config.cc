@@ -16,7 +16,15 @@ std::string AlgoName(Algo a) { return std::string(common::NameOf(kAlgoNames, a))
 TrainConfig PresetConfig(const std::string& name) {
   TrainConfig c;
   if (name == "default") return c;
-  if (name != "paper") throw common::InputError("--config (" + name + ") must be default or paper");
+  if (name == "ppo") {
+    c.preset = "ppo";
+    c.algo = Algo::kPpo;
+    c.actor_lr = c.critic_lr = 3e-4f;
+    c.envs = 16;
+    c.running_normalisation = true;
+    return c;
+  }
+  if (name != "paper") throw common::InputError("--config (" + name + ") must be default, paper or ppo");
   c.preset = "paper";
   c.algo = Algo::kDdpg;
   c.actor_hidden = {300, 300};
@@ -56,6 +64,21 @@ std::string List(const std::vector<int>& v) {
   throw common::InputError("training config: " + field + " (" + value + ") " + rule);
 }
 
+/// PPO's keys, written only for a PPO run (the other algorithms' files stay as they were).
+std::string PpoKeys(const TrainConfig& c) {
+  if (c.algo != Algo::kPpo) return "";
+  std::ostringstream o;
+  o << "ppo_epochs: " << c.ppo_epochs << "\n"
+    << "ppo_minibatch: " << c.ppo_minibatch << "\n"
+    << "ppo_clip: " << Num(c.ppo_clip) << "\n"
+    << "gae_lambda: " << Num(c.gae_lambda) << "\n"
+    << "entropy_coef: " << Num(c.entropy_coef) << "\n"
+    << "max_grad_norm: " << Num(c.max_grad_norm) << "\n"
+    << "ppo_log_std_init: " << Num(c.ppo_log_std_init) << "\n"
+    << "privileged_critic: " << (c.privileged_critic ? "true" : "false") << "\n";
+  return o.str();
+}
+
 }  // namespace
 
 std::string DescribeConfig(const TrainConfig& c) {
@@ -85,7 +108,7 @@ std::string DescribeConfig(const TrainConfig& c) {
     << "policy_delay: " << c.policy_delay << "\n"
     << "target_noise: " << Num(c.target_noise) << "\n"
     << "target_noise_clip: " << Num(c.target_noise_clip) << "\n"
-    << "exploration: " << common::NameOf(kExplorationNames, c.exploration) << "\n"
+    << PpoKeys(c) << "exploration: " << common::NameOf(kExplorationNames, c.exploration) << "\n"
     << "exploration_sigma: " << Num(c.exploration_sigma) << "\n"
     << "ou_theta: " << Num(c.ou_theta) << "\n"
     << "running_normalisation: " << (c.running_normalisation ? "true" : "false") << "\n"
@@ -243,6 +266,25 @@ void Validate(const TrainConfig& c) {
     Fail("residual_scale", Num(c.residual_scale), "must be in (0, 1]");
   if (!common::FromName(kBasePilotNames, c.base_pilot))
     Fail("base_pilot", c.base_pilot, "must be " + common::AllowedNames(kBasePilotNames));
+  if (c.ppo_epochs < 1 || c.ppo_epochs > 100) Fail("ppo_epochs", std::to_string(c.ppo_epochs), "must be in [1, 100]");
+  if (c.ppo_minibatch < 1) Fail("ppo_minibatch", std::to_string(c.ppo_minibatch), "must be >= 1");
+  if (!(c.ppo_clip > 0.0f && c.ppo_clip < 1.0f)) Fail("ppo_clip", Num(c.ppo_clip), "must be in (0, 1)");
+  if (!(c.gae_lambda >= 0.0f && c.gae_lambda <= 1.0f)) Fail("gae_lambda", Num(c.gae_lambda), "must be in [0, 1]");
+  if (!(c.entropy_coef >= 0.0f && c.entropy_coef <= 1.0f))
+    Fail("entropy_coef", Num(c.entropy_coef), "must be in [0, 1]");
+  if (!(c.max_grad_norm >= 0.0f)) Fail("max_grad_norm", Num(c.max_grad_norm), "must be >= 0");
+  if (!(c.ppo_log_std_init >= -5.0f && c.ppo_log_std_init <= 1.0f))
+    Fail("ppo_log_std_init", Num(c.ppo_log_std_init), "must be in [-5, 1]");
+  if (c.algo == Algo::kPpo) {
+    if (c.demo_episodes > 0)
+      Fail("demo_episodes", std::to_string(c.demo_episodes), "must be 0 with algo ppo (it learns on-policy)");
+    if (c.start_steps > 0)
+      Fail("start_steps", std::to_string(c.start_steps), "must be 0 with algo ppo (it explores with its own policy)");
+    if (c.critic_split_state > 0)
+      Fail("critic_split_state", std::to_string(c.critic_split_state), "must be 0 with algo ppo (its critic is V(s))");
+  } else if (c.privileged_critic) {
+    Fail("privileged_critic", "true", "needs algo ppo");
+  }
 }
 
 }  // namespace alight::learning

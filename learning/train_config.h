@@ -1,5 +1,6 @@
 // Every hyperparameter of a training run in one struct (CleanRL's habit), saved in each checkpoint
-// and policy file: `paper` is the paper's DDPG (Section III.A), the default is TD3.
+// and policy file: `paper` is the paper's DDPG (Section III.A), `ppo` the on-policy learner
+// (learning/ppo.h), the default is TD3.
 #pragma once
 
 #include <array>
@@ -11,14 +12,15 @@
 
 namespace alight::learning {
 
-enum class Algo { kDdpg, kTd3 };
-inline constexpr auto kAlgoNames = std::to_array<common::EnumName<Algo>>({{Algo::kDdpg, "ddpg"}, {Algo::kTd3, "td3"}});
+enum class Algo { kDdpg, kTd3, kPpo };
+inline constexpr auto kAlgoNames =
+    std::to_array<common::EnumName<Algo>>({{Algo::kDdpg, "ddpg"}, {Algo::kTd3, "td3"}, {Algo::kPpo, "ppo"}});
 enum class Exploration { kGaussian, kOrnsteinUhlenbeck };
 inline constexpr auto kExplorationNames = std::to_array<common::EnumName<Exploration>>(
     {{Exploration::kGaussian, "gaussian"}, {Exploration::kOrnsteinUhlenbeck, "ornstein_uhlenbeck"}});
 
 struct TrainConfig {
-  std::string preset = "default";  ///< "default" (TD3) or "paper" (the paper's DDPG)
+  std::string preset = "default";  ///< "default" (TD3), "paper" (the paper's DDPG) or "ppo"
   Algo algo = Algo::kTd3;
   // Networks.
   std::vector<int> actor_hidden = {64, 64};   ///< ReLU layers; tanh output
@@ -51,7 +53,18 @@ struct TrainConfig {
   // TD3.
   int policy_delay = 2;
   float target_noise = 0.2f, target_noise_clip = 0.5f;
-  // Exploration.
+  // PPO (algo: ppo; learning/ppo.h). Each round of episodes (one per environment) is one batch.
+  int ppo_epochs = 10;             ///< passes over a round's steps
+  int ppo_minibatch = 256;         ///< steps per gradient step
+  float ppo_clip = 0.2f;           ///< the surrogate's ratio clip epsilon
+  float gae_lambda = 0.95f;        ///< GAE's lambda
+  float entropy_coef = 0.0f;       ///< the entropy bonus's weight
+  float max_grad_norm = 0.5f;      ///< global gradient-norm clip of each network (0: none)
+  float ppo_log_std_init = -0.5f;  ///< the policy's initial log standard deviation (per action)
+  /// The asymmetric critic (Pinto et al. 2018): the critic also sees the true relative state of the
+  /// deck (learning::PrivilegedState), the actor only the observation. PPO only.
+  bool privileged_critic = false;
+  // Exploration (DDPG and TD3; PPO samples its own Gaussian policy).
   Exploration exploration = Exploration::kGaussian;
   float exploration_sigma = 0.1f;  ///< Gaussian std, or OU sigma
   float ou_theta = 0.15f;
@@ -73,8 +86,9 @@ struct TrainConfig {
   int validate_episodes = 16;
 };
 
-/// The named presets: "default" (TD3, 64-64) and "paper" (DDPG, actor 300-300, critic 300+300 -> 300,
-/// Adam 1e-3, OU noise, tau 0.001, batch 64, as in the paper and its reference [12]).
+/// The named presets: "default" (TD3, 64-64), "paper" (DDPG, actor 300-300, critic 300+300 -> 300,
+/// Adam 1e-3, OU noise, tau 0.001, batch 64, as in the paper and its reference [12]) and "ppo" (PPO,
+/// 64-64, 16 environments, running normalisation, Adam 3e-4).
 TrainConfig PresetConfig(const std::string& name);
 
 std::string AlgoName(Algo a);

@@ -1,6 +1,7 @@
 // The training loop: rounds of one episode per environment (so that a checkpoint at a round's end
 // captures everything and --resume continues bit-identically), actions in a batch, environments
-// stepped on their threads, transitions stored in environment order, then gradient steps.
+// stepped on their threads, transitions stored in environment order, then gradient steps (DDPG and
+// TD3 between pilot steps from the replay buffer; PPO once a round, on the round's episodes).
 #include "learning/trainer.h"
 
 #include <chrono>
@@ -24,6 +25,7 @@
 #include "learning/env_group.h"
 #include "learning/evaluator.h"
 #include "learning/policy_file.h"
+#include "learning/ppo.h"
 
 namespace alight::learning {
 namespace {
@@ -258,8 +260,20 @@ class Trainer {
   void StepEnvironments();
   void StoreTransitions(int count);
   void Update(int count);
+  void UpdateOnPolicy();
+  // PPO's acting and storing.
+  void ActOnPolicy(const Eigen::MatrixXf& normed);
+  void StoreOnPolicy(int i, float learner_reward);
+  /// Calls f on the run's agent (Agent for DDPG and TD3, PpoAgent for PPO).
+  template <typename F>
+  decltype(auto) WithAgent(F&& f) const {
+    return ppo_ ? f(*ppo_) : f(*td_);
+  }
   void RecordRound();
   // Between rounds.
+  long long Updates() const {
+    return WithAgent([](const auto& agent) { return agent.updates(); });
+  }
   long long EpisodesDone() const { return state_.round * envs_; }
   bool Finished() const { return state_.round >= total_rounds_; }
   bool CheckpointDue() const;
@@ -277,7 +291,9 @@ class Trainer {
   std::unique_ptr<EnvGroup> group_;
   const ObservationKind kind_;
   const int obs_size_, scenario_count_;
-  Agent agent_;
+  std::unique_ptr<Agent> td_;      ///< DDPG and TD3
+  std::unique_ptr<PpoAgent> ppo_;  ///< PPO
+  Rollout rollout_;                ///< PPO: the round's steps
   ReplayBuffer buffer_;
   Normaliser norm_;
   const std::uint64_t sample_seed_;
@@ -302,6 +318,8 @@ class Trainer {
   std::vector<int> pilot_steps_;
   std::vector<int> column_;            ///< the active environment's column in obs_batch_ and actions_
   std::vector<Eigen::Vector2f> demo_;  ///< the demonstrator's actions
+  std::vector<Eigen::VectorXf> prev_normed_, prev_extra_, sampled_;  ///< PPO: what each action answered
+  std::vector<float> logp_;                                          ///< PPO: the sampled action's log-probability
   Eigen::MatrixXf obs_batch_, actions_;
   long long first_ = 0;  ///< the round's first episode
   double loss_sum_ = 0.0;
@@ -320,8 +338,14 @@ Trainer::Trainer(const TrainConfig& config, const TrainOptions& options)
       kind_(group_->observation_kind()),
       obs_size_(group_->observation_size()),
       scenario_count_(group_->scenario_count()),
-      agent_(obs_size_, kActSize, config, common::Mix64(config.seed)),
-      buffer_(config.buffer_capacity, obs_size_, kActSize),
+      td_(config.algo == Algo::kPpo ? nullptr
+                                    : std::make_unique<Agent>(obs_size_, kActSize, config, common::Mix64(config.seed))),
+      ppo_(config.algo != Algo::kPpo
+               ? nullptr
+               : std::make_unique<PpoAgent>(obs_size_, kActSize, config, common::Mix64(config.seed),
+                                            config.privileged_critic ? kPrivilegedSize : 0)),
+      rollout_(obs_size_, kActSize, config.privileged_critic ? kPrivilegedSize : 0),
+      buffer_(config.algo == Algo::kPpo ? 1 : config.buffer_capacity, obs_size_, kActSize),
       norm_(obs_size_),
       sample_seed_(TrainingSampleSeed(config.seed)),
       envs_(config.envs),
@@ -335,7 +359,11 @@ Trainer::Trainer(const TrainConfig& config, const TrainOptions& options)
       returns_(envs_),
       pilot_steps_(envs_),
       column_(envs_),
-      demo_(envs_) {}
+      demo_(envs_),
+      prev_normed_(envs_),
+      prev_extra_(envs_),
+      sampled_(envs_),
+      logp_(envs_) {}
 
 void Trainer::SetUp() {
   if (options_.resume) {
@@ -365,9 +393,11 @@ void Trainer::LoadCheckpoint() {
   state_.wall_s = r.Pod<double>();
   state_.best_success = r.Pod<double>();
   state_.best_return = r.Pod<double>();
-  agent_.ForEachState([&](float* d, size_t n) { r.Floats(d, n, "network state"); },
-                      [&](long long& v) { v = r.Pod<long long>(); });
-  agent_.rng().set_state(r.Pod<Rng::State>());
+  WithAgent([&](auto& agent) {
+    agent.ForEachState([&](float* d, size_t n) { r.Floats(d, n, "network state"); },
+                       [&](long long& v) { v = r.Pod<long long>(); });
+    agent.rng().set_state(r.Pod<Rng::State>());
+  });
   norm_.count() = r.Pod<long long>();
   const auto n = r.Pod<std::uint64_t>();
   if (n != static_cast<std::uint64_t>(norm_.mean_d().size()))
@@ -409,7 +439,7 @@ void Trainer::InitFromPolicy() {
                              std::to_string(init.base.residual_scale) + ") must be the run's (" + config_.base_pilot +
                              ", " + std::to_string(config_.residual_scale) + ")");
   try {
-    agent_.InitActor(init.actor);
+    WithAgent([&](auto& agent) { agent.InitActor(init.actor); });
   } catch (const std::invalid_argument&) {
     throw common::InputError(path + ": actor layers must match the run's actor_hidden (" +
                              std::to_string(config_.actor_hidden.size()) + " hidden layers)");
@@ -421,11 +451,12 @@ TrainResult Trainer::Run() {
   t_start_ = Clock::now();
   wall_before_ = state_.wall_s;
   env_steps0_ = state_.env_steps;
-  updates0_ = agent_.updates();
+  updates0_ = Updates();
   last_progress_ = Clock::now();
   while (!Finished() && !OutOfTime()) {
     ResetRound();
     PlayRound();
+    if (ppo_) UpdateOnPolicy();
     RecordRound();
     const bool checkpoint = CheckpointDue();
     const std::string validation = checkpoint ? Checkpoint() : std::string();
@@ -457,6 +488,7 @@ void Trainer::ResetRound() {
     windows_[i].Clear();
     pilot_steps_[i] = 0;
   }
+  rollout_.Clear(envs_);
   loss_sum_ = 0.0;
   loss_count_ = 0;
 }
@@ -512,14 +544,30 @@ void Trainer::ChooseActions(int count, bool random, bool demo) {
   } else if (!random) {
     Eigen::MatrixXf normed = obs_batch_;
     norm_.Apply(&normed);
-    agent_.Act(normed, &actions_);
+    WithAgent([&](auto& agent) { agent.Act(normed, &actions_); });
+    if (ppo_) ActOnPolicy(normed);
   } else {
     actions_.resize(kActSize, count);
   }
 }
 
-/// Uniform random actions (before start_steps) or the exploration noise added, then clipped to [-1, 1].
+/// PPO: each active environment's action drawn from the Gaussian policy around the actor's mean (in
+/// actions_), kept with its log-probability and the inputs it answered; actions_ gets it clipped.
+void Trainer::ActOnPolicy(const Eigen::MatrixXf& normed) {
+  for (int i = 0; i < envs_; ++i) {
+    if (!active_[i]) continue;
+    const int c = column_[i];
+    logp_[i] = ppo_->Sample(actions_.col(c), &noise_rng_[i], &sampled_[i]);
+    actions_.col(c) = sampled_[i].cwiseMax(-1.0f).cwiseMin(1.0f);
+    prev_normed_[i] = normed.col(c);
+    if (config_.privileged_critic) prev_extra_[i] = group_->privileged(i);
+  }
+}
+
+/// Uniform random actions (before start_steps) or the exploration noise added, then clipped to [-1, 1]
+/// (PPO's policy draws its own: ActOnPolicy).
 void Trainer::Explore(bool random, bool demo) {
+  if (ppo_) return;
   for (int i = 0; i < envs_; ++i) {
     if (!active_[i]) continue;
     auto a = actions_.col(column_[i]);
@@ -553,8 +601,11 @@ void Trainer::StoreTransitions(int count) {
     // eq. (11)'s return).
     const bool lost = steps_[i].terminal && group_->end(i).reason == engine::EndReason::kTargetLost;
     const float learner_reward = steps_[i].reward + (lost ? config_.lost_penalty : 0.0f);
-    windows_[i].Push(prev_[i], actions_.col(column_[i]), learner_reward, group_->observation(i), steps_[i].terminal,
-                     steps_[i].truncated, &buffer_);
+    if (ppo_)
+      StoreOnPolicy(i, learner_reward);
+    else
+      windows_[i].Push(prev_[i], actions_.col(column_[i]), learner_reward, group_->observation(i), steps_[i].terminal,
+                       steps_[i].truncated, &buffer_);
     if (config_.running_normalisation) norm_.Update(prev_[i]);
     returns_[i] += steps_[i].reward;
     ++pilot_steps_[i];
@@ -563,12 +614,37 @@ void Trainer::StoreTransitions(int count) {
   state_.env_steps += count;
 }
 
-/// Gradient steps: updates_per_step per environment step, once the buffer holds update_after.
+/// PPO: environment i's step into the round's rollout (a truncated step keeps the next inputs, to
+/// bootstrap from).
+void Trainer::StoreOnPolicy(int i, float learner_reward) {
+  const EnvStep& s = steps_[i];
+  Eigen::VectorXf next, next_extra;
+  if (s.truncated && !s.terminal) {
+    Eigen::MatrixXf o = group_->observation(i);
+    norm_.Apply(&o);
+    next = o.col(0);
+    if (config_.privileged_critic) next_extra = group_->privileged(i);
+  }
+  rollout_.Add(i, prev_normed_[i], prev_extra_[i], sampled_[i], logp_[i], learner_reward, s.terminal, s.truncated, next,
+               next_extra);
+}
+
+/// PPO: the round's update, on its episodes.
+void Trainer::UpdateOnPolicy() {
+  const auto t0 = Clock::now();
+  loss_sum_ += ppo_->Update(rollout_).critic_loss;
+  ++loss_count_;
+  result_.update_seconds += Since(t0);
+}
+
+/// Gradient steps: updates_per_step per environment step, once the buffer holds update_after (DDPG and
+/// TD3; PPO updates once a round).
 void Trainer::Update(int count) {
+  if (ppo_) return;
   const auto t0 = Clock::now();
   state_.update_credit += config_.updates_per_step * count;
   while (state_.update_credit >= 1.0 && buffer_.size() >= config_.update_after) {
-    loss_sum_ += agent_.Update(buffer_, norm_).critic_loss;
+    loss_sum_ += td_->Update(buffer_, norm_).critic_loss;
     ++loss_count_;
     state_.update_credit -= 1.0;
   }
@@ -590,7 +666,7 @@ void Trainer::RecordRound() {
     r.success = out.success;
     r.touchdown_distance = out.touchdown_distance;
     r.env_steps = state_.env_steps;
-    r.updates = agent_.updates();
+    r.updates = Updates();
     r.wall_s = state_.wall_s;
     r.critic_loss = loss_count_ ? static_cast<float>(loss_sum_ / loss_count_) : 0.0f;
     state_.records.push_back(r);
@@ -647,8 +723,10 @@ void Trainer::SaveCheckpoint() {
   w.Pod(state_.wall_s);
   w.Pod(state_.best_success);
   w.Pod(state_.best_return);
-  agent_.ForEachState([&](float* d, size_t n) { w.Floats(d, n); }, [&](long long& v) { w.Pod(v); });
-  WriteRngState(&w, agent_.rng().state());
+  WithAgent([&](auto& agent) {
+    agent.ForEachState([&](float* d, size_t n) { w.Floats(d, n); }, [&](long long& v) { w.Pod(v); });
+    WriteRngState(&w, agent.rng().state());
+  });
   w.Pod(norm_.count());
   w.Pod(static_cast<std::uint64_t>(norm_.mean_d().size()));
   for (Eigen::Index i = 0; i < norm_.mean_d().size(); ++i) {
@@ -672,7 +750,7 @@ Policy Trainer::LatestPolicy() const {
   Policy p;
   p.observation = kind_;
   p.base = base_;
-  p.actor = agent_.actor();
+  p.actor = WithAgent([](const auto& agent) -> const Mlp& { return agent.actor(); });
   p.obs_mean = norm_.mean();
   p.obs_scale = norm_.scale();
   p.obs_clip = norm_.clip();
@@ -703,7 +781,7 @@ void Trainer::Report(bool checkpoint, const std::string& validation) {
                 "episode %6lld/%lld  env steps %8lld (%5.0f/s)  updates %8lld (%5.0f/s)  return %7.1f  "
                 "success %3.0f%% (last %zu)  loss %.4f%s%s",
                 EpisodesDone(), total_rounds_ * envs_, state_.env_steps, (state_.env_steps - env_steps0_) / elapsed,
-                agent_.updates(), (agent_.updates() - updates0_) / elapsed, window ? ret / window : 0.0,
+                Updates(), (Updates() - updates0_) / elapsed, window ? ret / window : 0.0,
                 window ? 100.0 * succ / window : 0.0, window, loss_count_ ? loss_sum_ / loss_count_ : 0.0,
                 checkpoint ? "  [checkpoint]" : "", validation.c_str());
   options_.progress(line);
@@ -714,7 +792,7 @@ TrainResult Trainer::Result() const {
   result.wall_s = Since(t_start_);
   result.episodes = state_.records;
   result.env_steps = state_.env_steps;
-  result.updates = agent_.updates();
+  result.updates = Updates();
   result.finished = Finished();
   result.policy_path = policy_path_;
   return result;

@@ -1,11 +1,12 @@
-// DDPG and TD3 learn a small control task: the 1-D double integrator, to a stated return within a
-// fixed number of updates.
+// DDPG, TD3 and PPO learn a small control task: the 1-D double integrator, to a stated return within
+// a fixed number of updates; PPO's advantages and densities against their closed forms.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
 #include <cmath>
 
 #include "learning/agent.h"
+#include "learning/ppo.h"
 
 using namespace alight::learning;
 
@@ -26,7 +27,8 @@ struct DoubleIntegrator {
 };
 
 // The mean return of the deterministic policy over fixed starts.
-double EvaluatePolicy(const Agent& agent) {
+template <typename AgentT>
+double EvaluatePolicy(const AgentT& agent) {
   double total = 0.0;
   const float starts[] = {-1.0f, -0.6f, -0.2f, 0.3f, 0.7f, 1.0f};
   for (float x0 : starts) {
@@ -65,6 +67,32 @@ double Train(TrainConfig c, int episodes) {
       ++steps;
       if (buffer.size() >= c.update_after) agent.Update(buffer, norm);
     }
+  }
+  return EvaluatePolicy(agent);
+}
+
+// PPO: rounds of `envs` episodes, each round one update (as the trainer does).
+double TrainPpo(const TrainConfig& c, int rounds, int envs) {
+  PpoAgent agent(2, 1, c, 42);
+  Rollout rollout(2, 1);
+  Rng rng(5);
+  const Eigen::VectorXf none;
+  for (int round = 0; round < rounds; ++round) {
+    rollout.Clear(envs);
+    for (int e = 0; e < envs; ++e) {
+      DoubleIntegrator env;
+      env.x = static_cast<float>(rng.Uniform(-1, 1));
+      while (!env.Done()) {
+        const Eigen::VectorXf s = env.Obs();
+        Eigen::MatrixXf mean;
+        agent.Act(s, &mean);
+        Eigen::VectorXf a;
+        const float logp = agent.Sample(mean.col(0), &rng, &a);
+        const float r = env.Step(std::clamp(a[0], -1.0f, 1.0f));
+        rollout.Add(e, s, none, a, logp, r, false, env.Done(), env.Obs(), none);
+      }
+    }
+    agent.Update(rollout);
   }
   return EvaluatePolicy(agent);
 }
@@ -158,4 +186,41 @@ TEST_CASE("n-step windows write discounted sums, flush at a terminal and drop at
   CHECK(buffer.size() == 5);
   CHECK(buffer.rewards()[4] == 2.5f);
   CHECK(buffer.next_states()(0, 4) == 8.0f);
+}
+
+TEST_CASE("PPO learns the double integrator to the same bar as TD3 and DDPG", "[learning][agents][ppo]") {
+  TrainConfig c;
+  c.algo = Algo::kPpo;
+  c.actor_hidden = {32, 32};
+  c.critic_hidden = {32, 32};
+  c.gamma = 0.95f;
+  c.actor_lr = c.critic_lr = 1e-3f;
+  c.ppo_minibatch = 200;
+  PpoAgent untrained(2, 1, c, 42);
+  CHECK(EvaluatePolicy(untrained) < -15.0);
+  // 120 rounds of 8 episodes (48,000 steps; 10 epochs of 2 minibatches a round: 2,400 updates).
+  const double ret = TrainPpo(c, 120, 8);
+  INFO("ppo return " << ret);
+  CHECK(ret > -8.0);
+}
+
+TEST_CASE("GAE and the Gaussian log-density against their closed forms", "[learning][ppo]") {
+  const std::vector<float> r = {1.0f, 0.0f, 2.0f}, v = {0.5f, 1.0f, -1.0f};
+  std::vector<float> adv;
+  // lambda = 1: the discounted return (bootstrapped by V(s_T) = 3) minus V(s_t).
+  GeneralisedAdvantages(r, v, 3.0f, 0.9f, 1.0f, &adv);
+  REQUIRE(adv.size() == 3);
+  CHECK(adv[2] == Approx(2.0 + 0.9 * 3.0 - (-1.0)));
+  CHECK(adv[1] == Approx(0.0 + 0.9 * 2.0 + 0.81 * 3.0 - 1.0));
+  CHECK(adv[0] == Approx(1.0 + 0.9 * 0.0 + 0.81 * 2.0 + 0.729 * 3.0 - 0.5));
+  // lambda = 0: one-step TD errors; after a terminal step the bootstrap is 0.
+  GeneralisedAdvantages(r, v, 0.0f, 0.9f, 0.0f, &adv);
+  CHECK(adv[0] == Approx(1.0 + 0.9 * 1.0 - 0.5));
+  CHECK(adv[1] == Approx(0.0 + 0.9 * -1.0 - 1.0));
+  CHECK(adv[2] == Approx(2.0 - (-1.0)));
+  // A diagonal Gaussian's log-density: sum of -z^2/2 - log sigma - log(2 pi)/2.
+  const Eigen::Vector2f a(0.3f, -0.2f), mean(0.1f, 0.1f), log_std(std::log(0.5f), std::log(0.2f));
+  const double z0 = 0.2 / 0.5, z1 = -0.3 / 0.2;
+  const double expected = -0.5 * (z0 * z0 + z1 * z1) - std::log(0.5) - std::log(0.2) - std::log(2.0 * M_PI);
+  CHECK(GaussianLogProb(a, mean, log_std) == Approx(expected).epsilon(1e-5));
 }

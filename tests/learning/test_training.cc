@@ -182,6 +182,42 @@ TEST_CASE("A resumed run continues exactly where the checkpoint left it", "[lear
   CHECK_THROWS_WITH(RunSmall(c, TempDir("none"), 2, true), Catch::Contains("no checkpoint"));
 }
 
+TEST_CASE("PPO with the asymmetric critic trains bit-identically for any thread count and resumes exactly",
+          "[learning][train][ppo]") {
+  TrainConfig c = SmallConfig();
+  c.algo = Algo::kPpo;
+  c.start_steps = 0;
+  c.privileged_critic = true;
+  c.running_normalisation = true;
+  c.ppo_minibatch = 64;
+  c.ppo_epochs = 2;
+  const fs::path a = TempDir("ppo1"), b = TempDir("ppo2"), split = TempDir("ppo_split");
+  const TrainResult ra = RunSmall(c, a, 1);
+  RunSmall(c, b, 2);
+  REQUIRE(ra.episodes.size() == 8);
+  CHECK(ra.updates > 0);
+  CHECK(PolicyText(a / "policy.yaml") == PolicyText(b / "policy.yaml"));
+  CHECK(PolicyText(a / "last.yaml") == PolicyText(b / "last.yaml"));
+  TrainConfig half = c;
+  half.episodes = 4;
+  RunSmall(half, split, 2);
+  RunSmall(c, split, 2, /*resume=*/true);
+  CHECK(PolicyText(a / "last.yaml") == PolicyText(split / "last.yaml"));
+  const auto ma = ReadMetrics((a / "metrics.csv").string()), ms = ReadMetrics((split / "metrics.csv").string());
+  REQUIRE(ma.size() == ms.size());
+  for (size_t i = 0; i < ma.size(); ++i) {
+    CHECK(ma[i].episode_return == ms[i].episode_return);
+    CHECK(ma[i].critic_loss == ms[i].critic_loss);
+  }
+  // PPO's own rules: no demonstrations, no random start, and the asymmetric critic is PPO's.
+  TrainConfig bad = c;
+  bad.demo_episodes = 4;
+  CHECK_THROWS_WITH(Validate(bad), Catch::Contains("demo_episodes") && Catch::Contains("ppo"));
+  bad = SmallConfig();
+  bad.privileged_critic = true;
+  CHECK_THROWS_WITH(Validate(bad), Catch::Contains("privileged_critic"));
+}
+
 TEST_CASE("Policy files round-trip exactly and bad ones are refused by file, line and key", "[learning][policy]") {
   Policy p;
   p.observation = ObservationKind::kExtended;

@@ -1,0 +1,271 @@
+// PPO's rollout, advantages and clipped-surrogate update.
+#include "learning/ppo.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <stdexcept>
+
+namespace alight::learning {
+
+namespace {
+
+constexpr float kHalfLog2Pi = 0.91893853320467274f;  // 0.5 log(2 pi)
+constexpr float kMinLogStd = -5.0f, kMaxLogStd = 1.0f;
+
+std::vector<LayerShape> Layers(const std::vector<int>& hidden, Activation out_act, int out) {
+  std::vector<LayerShape> l;
+  for (int w : hidden) l.push_back({w, Activation::kRelu});
+  l.push_back({out, out_act});
+  return l;
+}
+
+/// Scales the concatenated gradients down to `max_norm` when their global norm exceeds it (0: no clip).
+void ClipGlobalNorm(std::initializer_list<std::vector<float>*> grads, float max_norm) {
+  if (max_norm <= 0.0f) return;
+  double sq = 0.0;
+  for (const auto* g : grads)
+    for (float x : *g) sq += static_cast<double>(x) * x;
+  const double norm = std::sqrt(sq);
+  if (norm <= max_norm) return;
+  const float s = static_cast<float>(max_norm / norm);
+  for (auto* g : grads)
+    for (float& x : *g) x *= s;
+}
+
+}  // namespace
+
+Rollout::Rollout(int obs_size, int act_size, int critic_extra) : obs_(obs_size), act_(act_size), extra_(critic_extra) {}
+
+void Rollout::Clear(int envs) {
+  steps_.resize(envs);
+  for (auto& s : steps_) s.clear();
+}
+
+void Rollout::Add(int env, const Eigen::VectorXf& obs, const Eigen::VectorXf& extra, const Eigen::VectorXf& action,
+                  float logp, float reward, bool terminal, bool truncated, const Eigen::VectorXf& next_obs,
+                  const Eigen::VectorXf& next_extra) {
+  Step s;
+  s.obs = obs;
+  s.extra = extra;
+  s.action = action;
+  s.logp = logp;
+  s.reward = reward;
+  s.terminal = terminal;
+  s.truncated = truncated && !terminal;
+  if (s.truncated) {
+    s.next_obs = next_obs;
+    s.next_extra = next_extra;
+  }
+  steps_.at(env).push_back(std::move(s));
+}
+
+int Rollout::size() const {
+  size_t n = 0;
+  for (const auto& s : steps_) n += s.size();
+  return static_cast<int>(n);
+}
+
+void GeneralisedAdvantages(const std::vector<float>& rewards, const std::vector<float>& values, float bootstrap,
+                           float gamma, float lambda, std::vector<float>* advantages) {
+  const size_t n = rewards.size();
+  advantages->assign(n, 0.0f);
+  float next_value = bootstrap, next_adv = 0.0f;
+  for (size_t k = n; k-- > 0;) {
+    const float delta = rewards[k] + gamma * next_value - values[k];
+    next_adv = delta + gamma * lambda * next_adv;
+    (*advantages)[k] = next_adv;
+    next_value = values[k];
+  }
+}
+
+float GaussianLogProb(const Eigen::VectorXf& a, const Eigen::VectorXf& mean, const Eigen::VectorXf& log_std) {
+  float lp = 0.0f;
+  for (Eigen::Index k = 0; k < a.size(); ++k) {
+    const float z = (a[k] - mean[k]) * std::exp(-log_std[k]);
+    lp += -0.5f * z * z - log_std[k] - kHalfLog2Pi;
+  }
+  return lp;
+}
+
+PpoAgent::PpoAgent(int obs_size, int act_size, const TrainConfig& config, std::uint64_t seed, int critic_extra)
+    : config_(config), obs_(obs_size), act_(act_size), extra_(critic_extra), rng_(seed) {
+  Validate(config_);
+  actor_ = Mlp(obs_size, Layers(config_.actor_hidden, Activation::kTanh, act_size));
+  actor_.Init(&rng_);
+  critic_ = Mlp(obs_size + critic_extra, Layers(config_.critic_hidden, Activation::kLinear, 1));
+  critic_.Init(&rng_, 1.0f / std::sqrt(static_cast<float>(config_.critic_hidden.back())));
+  log_std_ = Eigen::VectorXf::Constant(act_size, config_.ppo_log_std_init);
+  const AdamConfig actor_adam{config_.actor_lr, config_.adam_beta1, config_.adam_beta2, config_.adam_eps};
+  const AdamConfig critic_adam{config_.critic_lr, config_.adam_beta1, config_.adam_beta2, config_.adam_eps};
+  actor_opt_ = Adam(actor_.param_count(), actor_adam);
+  log_std_opt_ = Adam(act_size, actor_adam);
+  critic_opt_ = Adam(critic_.param_count(), critic_adam);
+  actor_grad_.assign(actor_.param_count(), 0.0f);
+  log_std_grad_.assign(act_size, 0.0f);
+  critic_grad_.assign(critic_.param_count(), 0.0f);
+}
+
+void PpoAgent::Act(const Eigen::MatrixXf& obs_normalised, Eigen::MatrixXf* actions) const {
+  actor_.Predict(obs_normalised, actions);
+}
+
+float PpoAgent::Sample(const Eigen::VectorXf& mean, Rng* rng, Eigen::VectorXf* action) const {
+  action->resize(act_);
+  for (int k = 0; k < act_; ++k) (*action)[k] = mean[k] + std::exp(log_std_[k]) * static_cast<float>(rng->Normal());
+  return GaussianLogProb(*action, mean, log_std_);
+}
+
+Eigen::RowVectorXf PpoAgent::Value(const Eigen::MatrixXf& critic_input) const {
+  Eigen::MatrixXf v;
+  critic_.Predict(critic_input, &v);
+  return (v.row(0).array() * ReturnScale() + ReturnMean()).matrix();
+}
+
+float PpoAgent::ReturnScale() const {
+  if (return_count_ < 2) return 1.0f;
+  return std::max(std::sqrt(return_stats_[1] / static_cast<float>(return_count_ - 1)), 1e-2f);
+}
+
+void PpoAgent::AddReturn(float g) {
+  ++return_count_;
+  const float delta = g - return_stats_[0];
+  return_stats_[0] += delta / static_cast<float>(return_count_);
+  return_stats_[1] += delta * (g - return_stats_[0]);
+}
+
+/// The round's steps as columns, with the advantages (normalised over the batch) and the critic's
+/// normalised targets; the return statistics take this round's returns.
+void PpoAgent::BuildBatch(const Rollout& rollout) {
+  if (rollout.obs_size() != obs_ || rollout.act_size() != act_ || rollout.critic_extra() != extra_)
+    throw std::invalid_argument("PPO rollout sizes differ from the agent's");
+  const int n = rollout.size();
+  b_obs_.resize(obs_, n);
+  b_critic_.resize(obs_ + extra_, n);
+  b_act_.resize(act_, n);
+  logp_.resize(n);
+  advantages_.resize(n);
+  targets_.resize(n);
+  Eigen::VectorXf last(obs_ + extra_);
+  std::vector<float> rewards, values, adv;
+  int col = 0;
+  for (int e = 0; e < rollout.envs(); ++e) {
+    const auto& steps = rollout.steps(e);
+    if (steps.empty()) continue;
+    const int first = col;
+    for (const auto& s : steps) {
+      b_obs_.col(col) = s.obs;
+      b_critic_.col(col).head(obs_) = s.obs;
+      if (extra_ > 0) b_critic_.col(col).tail(extra_) = s.extra;
+      b_act_.col(col) = s.action;
+      logp_[col] = s.logp;
+      ++col;
+    }
+    const int len = col - first;
+    const Eigen::RowVectorXf v = Value(b_critic_.middleCols(first, len));
+    float bootstrap = 0.0f;
+    const auto& end = steps.back();
+    if (end.truncated) {
+      last.head(obs_) = end.next_obs;
+      if (extra_ > 0) last.tail(extra_) = end.next_extra;
+      bootstrap = Value(last)[0];
+    }
+    rewards.resize(len);
+    values.resize(len);
+    for (int k = 0; k < len; ++k) {
+      rewards[k] = steps[k].reward;
+      values[k] = v[k];
+    }
+    GeneralisedAdvantages(rewards, values, bootstrap, config_.gamma, config_.gae_lambda, &adv);
+    for (int k = 0; k < len; ++k) {
+      advantages_[first + k] = adv[k];
+      targets_[first + k] = adv[k] + values[k];  // the lambda-return
+    }
+  }
+  for (int k = 0; k < n; ++k) AddReturn(targets_[k]);
+  targets_ = ((targets_.array() - ReturnMean()) / ReturnScale()).matrix();
+  const float mean = advantages_.mean();
+  const float sd = std::sqrt((advantages_.array() - mean).square().mean());
+  advantages_ = ((advantages_.array() - mean) / (sd + 1e-8f)).matrix();
+}
+
+UpdateStats PpoAgent::Update(const Rollout& rollout) {
+  UpdateStats stats;
+  BuildBatch(rollout);
+  const int n = static_cast<int>(b_obs_.cols());
+  if (n == 0) return stats;
+  std::vector<int> index(n);
+  int minibatches = 0;
+  for (int epoch = 0; epoch < config_.ppo_epochs; ++epoch) {
+    std::iota(index.begin(), index.end(), 0);
+    for (int k = n - 1; k > 0; --k) std::swap(index[k], index[rng_.Below(static_cast<std::uint64_t>(k) + 1)]);
+    for (int from = 0; from < n; from += config_.ppo_minibatch) {
+      Minibatch(index, from, std::min(n, from + config_.ppo_minibatch), &stats);
+      ++minibatches;
+    }
+  }
+  stats.critic_loss /= static_cast<float>(minibatches);
+  stats.actor_q /= static_cast<float>(minibatches);
+  return stats;
+}
+
+/// One gradient step of the actor (clipped surrogate and entropy bonus) and the critic (squared error
+/// to the normalised targets) on the batch's columns index[from, to). stats: the critic's loss and
+/// the approximate KL divergence from the acting policy (in actor_q), summed.
+void PpoAgent::Minibatch(const std::vector<int>& index, size_t from, size_t to, UpdateStats* stats) {
+  const int m = static_cast<int>(to - from);
+  mb_obs_.resize(obs_, m);
+  mb_critic_.resize(obs_ + extra_, m);
+  mb_act_.resize(act_, m);
+  for (int j = 0; j < m; ++j) {
+    const int c = index[from + j];
+    mb_obs_.col(j) = b_obs_.col(c);
+    mb_critic_.col(j) = b_critic_.col(c);
+    mb_act_.col(j) = b_act_.col(c);
+  }
+  // Actor: L = -mean_j min(r_j A_j, clip(r_j, 1 - eps, 1 + eps) A_j) - c_H * entropy.
+  const Eigen::MatrixXf& mean = actor_.Forward(mb_obs_);
+  const Eigen::ArrayXf inv_std = (-log_std_.array()).exp();
+  dmean_.resize(act_, m);
+  std::fill(log_std_grad_.begin(), log_std_grad_.end(), 0.0f);
+  const float eps = config_.ppo_clip;
+  float kl = 0.0f;
+  for (int j = 0; j < m; ++j) {
+    const int c = index[from + j];
+    const float lp = GaussianLogProb(mb_act_.col(j), mean.col(j), log_std_);
+    const float ratio = std::exp(lp - logp_[c]);
+    kl += logp_[c] - lp;
+    const float a = advantages_[c];
+    const bool active = a >= 0.0f ? ratio <= 1.0f + eps : ratio >= 1.0f - eps;
+    const float dlogp = active ? -ratio * a / static_cast<float>(m) : 0.0f;  // dL/dlog pi
+    for (int k = 0; k < act_; ++k) {
+      const float z = (mb_act_(k, j) - mean(k, j)) * inv_std[k];
+      dmean_(k, j) = dlogp * z * inv_std[k];
+      log_std_grad_[k] += dlogp * (z * z - 1.0f);
+    }
+  }
+  for (int k = 0; k < act_; ++k) log_std_grad_[k] -= config_.entropy_coef;  // entropy: sum of log_std + const
+  actor_.Backward(dmean_, actor_grad_.data());
+  ClipGlobalNorm({&actor_grad_, &log_std_grad_}, config_.max_grad_norm);
+  actor_opt_.Step(actor_.params(), actor_grad_.data());
+  log_std_opt_.Step(log_std_.data(), log_std_grad_.data());
+  log_std_ = log_std_.cwiseMax(kMinLogStd).cwiseMin(kMaxLogStd);
+
+  // Critic: 0.5 mean (V_j - target_j)^2 in normalised units.
+  const Eigen::MatrixXf& v = critic_.Forward(mb_critic_);
+  dv_.resize(1, m);
+  float loss = 0.0f;
+  for (int j = 0; j < m; ++j) {
+    const float d = v(0, j) - targets_[index[from + j]];
+    loss += 0.5f * d * d;
+    dv_(0, j) = d / static_cast<float>(m);
+  }
+  critic_.Backward(dv_, critic_grad_.data());
+  ClipGlobalNorm({&critic_grad_}, config_.max_grad_norm);
+  critic_opt_.Step(critic_.params(), critic_grad_.data());
+  ++updates_;
+  stats->critic_loss += loss / static_cast<float>(m);
+  stats->actor_q += kl / static_cast<float>(m);
+}
+
+}  // namespace alight::learning

@@ -1,0 +1,127 @@
+// PPO (Schulman et al. 2017): the on-policy actor-critic beside DDPG and TD3. A Gaussian policy whose
+// mean is the actor (the same tanh network a policy file keeps; evaluation flies the mean) and whose
+// log standard deviations are free parameters; a state-value critic trained on normalised targets
+// (running statistics of the returns); generalised advantage estimation (GAE, Schulman et al. 2016);
+// the clipped surrogate objective, several epochs of minibatches over each round's episodes, and a
+// global gradient-norm clip. With an asymmetric critic (TrainConfig::privileged_critic) the critic
+// also sees the true state that only the simulator knows, while the actor sees the camera's view.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "learning/agent.h"
+#include "learning/mlp.h"
+#include "learning/train_config.h"
+
+namespace alight::learning {
+
+/// A round's on-policy experience: for each environment, its episode's steps in order. Observations
+/// are stored as the actor saw them (normalised), so every epoch scores the same inputs.
+class Rollout {
+ public:
+  Rollout(int obs_size, int act_size, int critic_extra = 0);
+  void Clear(int envs);
+  /// Appends a step of environment `env`: the actor's input, the critic's extra input (the privileged
+  /// state; empty without an asymmetric critic), the sampled action before clipping and its
+  /// log-probability, the reward, and how the step ended. A truncated episode bootstraps from
+  /// V(next_obs, next_extra) (the time limit is not a terminal state).
+  void Add(int env, const Eigen::VectorXf& obs, const Eigen::VectorXf& extra, const Eigen::VectorXf& action,
+           float logp, float reward, bool terminal, bool truncated, const Eigen::VectorXf& next_obs,
+           const Eigen::VectorXf& next_extra);
+  int size() const;  ///< steps of every environment
+  int envs() const { return static_cast<int>(steps_.size()); }
+
+  struct Step {
+    Eigen::VectorXf obs, extra, action;
+    float logp = 0.0f, reward = 0.0f;
+    bool terminal = false, truncated = false;
+    Eigen::VectorXf next_obs, next_extra;  ///< only on a truncated step
+  };
+  const std::vector<Step>& steps(int env) const { return steps_[env]; }
+  int obs_size() const { return obs_; }
+  int act_size() const { return act_; }
+  int critic_extra() const { return extra_; }
+
+ private:
+  int obs_, act_, extra_;
+  std::vector<std::vector<Step>> steps_;
+};
+
+/// Generalised advantage estimates of one trajectory, in place of `advantages` (same length as
+/// rewards): delta_t = r_t + gamma V(s_t+1) - V(s_t), A_t = delta_t + gamma lambda A_t+1, where
+/// V(s_T) is `bootstrap` (0 after a terminal step) and values[t] = V(s_t).
+void GeneralisedAdvantages(const std::vector<float>& rewards, const std::vector<float>& values, float bootstrap,
+                           float gamma, float lambda, std::vector<float>* advantages);
+
+/// Log-density of a diagonal Gaussian at `a` (sum over the dimensions).
+float GaussianLogProb(const Eigen::VectorXf& a, const Eigen::VectorXf& mean, const Eigen::VectorXf& log_std);
+
+class PpoAgent {
+ public:
+  /// `critic_extra`: inputs the critic gets after the observation (the privileged state, 0: none).
+  PpoAgent(int obs_size, int act_size, const TrainConfig& config, std::uint64_t seed, int critic_extra = 0);
+
+  /// The policy's mean actions for normalised observations (columns), in [-1, 1]: what it flies in
+  /// evaluation.
+  void Act(const Eigen::MatrixXf& obs_normalised, Eigen::MatrixXf* actions) const;
+  /// Draws an action around `mean` with noise from `rng` (before clipping to the actuator range) and
+  /// returns its log-probability.
+  float Sample(const Eigen::VectorXf& mean, Rng* rng, Eigen::VectorXf* action) const;
+  /// The clipped-surrogate update over a round's experience: ppo_epochs passes of ppo_minibatch steps.
+  UpdateStats Update(const Rollout& rollout);
+
+  const Mlp& actor() const { return actor_; }
+  const Eigen::VectorXf& log_std() const { return log_std_; }
+  long long updates() const { return updates_; }
+  Rng& rng() { return rng_; }
+  void InitActor(const Mlp& actor) { actor_.SetLayers(actor.Layers()); }
+  /// The value of normalised observations (and extra inputs), in return units (tests, progress).
+  Eigen::RowVectorXf Value(const Eigen::MatrixXf& critic_input) const;
+
+  /// As Agent::ForEachState: every float array and counter of the state, in a fixed order.
+  template <typename F, typename G>
+  void ForEachState(F&& f, G&& g) {
+    auto net = [&](Mlp& m) { f(m.params(), static_cast<size_t>(m.param_count())); };
+    auto adam = [&](Adam& o) {
+      f(o.m().data(), o.m().size());
+      f(o.v().data(), o.v().size());
+      g(o.t());
+    };
+    net(actor_);
+    f(log_std_.data(), static_cast<size_t>(log_std_.size()));
+    adam(actor_opt_);
+    adam(log_std_opt_);
+    net(critic_);
+    adam(critic_opt_);
+    f(return_stats_.data(), return_stats_.size());
+    g(return_count_);
+    g(updates_);
+  }
+
+ private:
+  void BuildBatch(const Rollout& rollout);
+  void Minibatch(const std::vector<int>& index, size_t from, size_t to, UpdateStats* stats);
+  float ReturnMean() const { return return_stats_[0]; }
+  float ReturnScale() const;
+  void AddReturn(float g);
+
+  TrainConfig config_;
+  int obs_, act_, extra_;
+  Mlp actor_, critic_;
+  Eigen::VectorXf log_std_;
+  Adam actor_opt_, log_std_opt_, critic_opt_;
+  std::vector<float> actor_grad_, critic_grad_, log_std_grad_;
+  std::vector<float> return_stats_ = {0.0f, 0.0f};  ///< Welford's mean and M2 of the returns
+  long long return_count_ = 0;
+  Rng rng_;
+  long long updates_ = 0;
+  // The batch of one update (every step of the round, environment by environment) and a minibatch.
+  Eigen::MatrixXf b_obs_, b_critic_, b_act_;
+  Eigen::RowVectorXf logp_, advantages_, targets_;
+  Eigen::MatrixXf mb_obs_, mb_critic_, mb_act_, dmean_, dv_;
+};
+
+}  // namespace alight::learning
