@@ -37,7 +37,7 @@ int RunTrainBenchCommand(bool json, const std::string& task, const std::string& 
       learning::RunTrainBench(tasks, out_dir, threads, eval_episodes, progress, SourceRevision());
   if (json) {
     std::printf(
-        "{\n  \"benchmark\": \"train\",\n  \"threads\": %d,\n  \"updates_per_s\": {\"default\": %.1f, \"paper\": "
+        "{\n  \"benchmark\": \"train\",\n  \"threads\": %d,\n  \"updates_per_s\": {\"td3\": %.1f, \"paper\": "
         "%.1f},\n  \"tasks\": [\n",
         threads, r.default_updates_per_s, r.paper_updates_per_s);
     for (size_t i = 0; i < r.rows.size(); ++i) {
@@ -58,7 +58,7 @@ int RunTrainBenchCommand(bool json, const std::string& task, const std::string& 
   }
   std::printf("training benchmark (default TD3 preset, %d threads)\n", threads);
   std::printf(
-      "speed baseline, same run: the paper's DDPG networks %.0f updates/s, the default %.0f updates/s (%.1fx)\n",
+      "speed baseline, same run: the paper's DDPG networks %.0f updates/s, TD3 (64-64) %.0f updates/s (%.1fx)\n",
       r.paper_updates_per_s, r.default_updates_per_s, r.default_updates_per_s / r.paper_updates_per_s);
   for (const auto& x : r.rows) {
     const auto& t = x.train;

@@ -35,8 +35,9 @@ int RunTrain(int argc, char** argv) {
   std::vector<std::string> sets;
   app.add_option("scenarios", scenarios, "scenario files (episode k draws from file k mod count)")->required();
   app.add_option("--out", out, "output folder")->required();
-  app.add_option("--config", preset,
-                 "default (TD3, 64-64), paper (the paper's DDPG) or ppo (PPO, 64-64, 16 environments)")
+  app.add_option(
+         "--config", preset,
+         "default (PPO with the asymmetric critic, 16 environments), td3 (TD3, 64-64) or paper (the paper's DDPG)")
       ->capture_default_str();
   app.add_option("--algo", algo, "ddpg, td3 or ppo (overrides the preset's)");
   app.add_option("--episodes", episodes, "episodes in all (rounded up to a multiple of --envs)");

@@ -28,8 +28,8 @@ class Rollout {
   /// state; empty without an asymmetric critic), the sampled action before clipping and its
   /// log-probability, the reward, and how the step ended. A truncated episode bootstraps from
   /// V(next_obs, next_extra) (the time limit is not a terminal state).
-  void Add(int env, const Eigen::VectorXf& obs, const Eigen::VectorXf& extra, const Eigen::VectorXf& action,
-           float logp, float reward, bool terminal, bool truncated, const Eigen::VectorXf& next_obs,
+  void Add(int env, const Eigen::VectorXf& obs, const Eigen::VectorXf& extra, const Eigen::VectorXf& action, float logp,
+           float reward, bool terminal, bool truncated, const Eigen::VectorXf& next_obs,
            const Eigen::VectorXf& next_extra);
   int size() const;  ///< steps of every environment
   int envs() const { return static_cast<int>(steps_.size()); }

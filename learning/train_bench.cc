@@ -46,7 +46,7 @@ TrainBenchResult RunTrainBench(const std::vector<TrainBenchTask>& tasks, const s
   TrainBenchResult result;
   // The speed baseline: the paper's configuration against the default, on the same machine now.
   result.paper_updates_per_s = MeasureUpdatesPerSecond(PresetConfig("paper"), 9, 3.0);
-  result.default_updates_per_s = MeasureUpdatesPerSecond(PresetConfig("default"), 9, 3.0);
+  result.default_updates_per_s = MeasureUpdatesPerSecond(PresetConfig("td3"), 9, 3.0);
   for (const TrainBenchTask& task : tasks) {
     TrainBenchRow row;
     row.task = task;

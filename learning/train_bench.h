@@ -33,7 +33,7 @@ struct TrainBenchRow {
 struct TrainBenchResult {
   std::vector<TrainBenchRow> rows;
   double paper_updates_per_s = 0.0;    ///< the paper's DDPG (300-300 actor, 600-300 critic, batch 64)
-  double default_updates_per_s = 0.0;  ///< the default TD3 (64-64, batch 128), same measurement
+  double default_updates_per_s = 0.0;  ///< TD3 (64-64, batch 128: the td3 preset), same measurement
 };
 
 /// Runs the tasks; `out_dir` keeps each run's folder (policy, metrics); progress lines to `progress`.

@@ -14,17 +14,20 @@ namespace alight::learning {
 std::string AlgoName(Algo a) { return std::string(common::NameOf(kAlgoNames, a)); }
 
 TrainConfig PresetConfig(const std::string& name) {
-  TrainConfig c;
-  if (name == "default") return c;
-  if (name == "ppo") {
-    c.preset = "ppo";
+  TrainConfig c;  // the struct's defaults: TD3
+  if (name == "td3") return c;
+  if (name == "default") {
+    // PPO with the asymmetric critic: on the paper task and the randomised mixture it learned in
+    // seconds and minutes where TD3 needed minutes or never learned (docs/training.md).
+    c.preset = "default";
     c.algo = Algo::kPpo;
     c.actor_lr = c.critic_lr = 3e-4f;
     c.envs = 16;
     c.running_normalisation = true;
+    c.privileged_critic = true;
     return c;
   }
-  if (name != "paper") throw common::InputError("--config (" + name + ") must be default, paper or ppo");
+  if (name != "paper") throw common::InputError("--config (" + name + ") must be default, td3 or paper");
   c.preset = "paper";
   c.algo = Algo::kDdpg;
   c.actor_hidden = {300, 300};
@@ -184,7 +187,23 @@ TrainConfig ParseConfig(const std::string& text, const std::string& source, cons
         const auto exploration = common::FromName(kExplorationNames, e);
         if (!exploration) Fail(key, e, "must be " + common::AllowedNames(kExplorationNames));
         c.exploration = *exploration;
-      } else if (key == "exploration_sigma")
+      } else if (key == "ppo_epochs")
+        c.ppo_epochs = v.as<int>();
+      else if (key == "ppo_minibatch")
+        c.ppo_minibatch = v.as<int>();
+      else if (key == "ppo_clip")
+        c.ppo_clip = v.as<float>();
+      else if (key == "gae_lambda")
+        c.gae_lambda = v.as<float>();
+      else if (key == "entropy_coef")
+        c.entropy_coef = v.as<float>();
+      else if (key == "max_grad_norm")
+        c.max_grad_norm = v.as<float>();
+      else if (key == "ppo_log_std_init")
+        c.ppo_log_std_init = v.as<float>();
+      else if (key == "privileged_critic")
+        c.privileged_critic = v.as<bool>();
+      else if (key == "exploration_sigma")
         c.exploration_sigma = v.as<float>();
       else if (key == "ou_theta")
         c.ou_theta = v.as<float>();

@@ -1,6 +1,6 @@
 // Every hyperparameter of a training run in one struct (CleanRL's habit), saved in each checkpoint
-// and policy file: `paper` is the paper's DDPG (Section III.A), `ppo` the on-policy learner
-// (learning/ppo.h), the default is TD3.
+// and policy file. Presets: `default` is PPO with the asymmetric critic (learning/ppo.h), `td3` is
+// TD3 (the struct's own defaults), `paper` the paper's DDPG (Section III.A).
 #pragma once
 
 #include <array>
@@ -20,7 +20,7 @@ inline constexpr auto kExplorationNames = std::to_array<common::EnumName<Explora
     {{Exploration::kGaussian, "gaussian"}, {Exploration::kOrnsteinUhlenbeck, "ornstein_uhlenbeck"}});
 
 struct TrainConfig {
-  std::string preset = "default";  ///< "default" (TD3), "paper" (the paper's DDPG) or "ppo"
+  std::string preset = "td3";  ///< "default" (PPO), "td3" (these defaults) or "paper" (the paper's DDPG)
   Algo algo = Algo::kTd3;
   // Networks.
   std::vector<int> actor_hidden = {64, 64};   ///< ReLU layers; tanh output
@@ -86,9 +86,10 @@ struct TrainConfig {
   int validate_episodes = 16;
 };
 
-/// The named presets: "default" (TD3, 64-64), "paper" (DDPG, actor 300-300, critic 300+300 -> 300,
-/// Adam 1e-3, OU noise, tau 0.001, batch 64, as in the paper and its reference [12]) and "ppo" (PPO,
-/// 64-64, 16 environments, running normalisation, Adam 3e-4).
+/// The named presets: "default" (PPO with the asymmetric critic, 64-64, 16 environments, running
+/// normalisation, Adam 3e-4), "td3" (TD3, 64-64: the struct's defaults) and "paper" (DDPG, actor
+/// 300-300, critic 300+300 -> 300, Adam 1e-3, OU noise, tau 0.001, batch 64, as in the paper and its
+/// reference [12]).
 TrainConfig PresetConfig(const std::string& name);
 
 std::string AlgoName(Algo a);

@@ -16,9 +16,10 @@ const std::string kPaper = kSource + "/scenarios/library/paper_fixed_target.yaml
 TEST_CASE("train writes a policy that eval, simulate and export use", "[apps][learning]") {
   const fs::path out = Dir() / "train";
   fs::remove_all(out);
-  Result r = Run("train " + kPaper + " --out " + out.string() +
-                 " --episodes 4 --envs 2 --threads 2 --set start_steps=60 --set update_after=32 --set batch=32"
-                 " --set validate_episodes=1 --set checkpoint_every=2");
+  Result r =
+      Run("train " + kPaper + " --out " + out.string() +
+          " --config td3 --episodes 4 --envs 2 --threads 2 --set start_steps=60 --set update_after=32 --set batch=32"
+          " --set validate_episodes=1 --set checkpoint_every=2");
   INFO(r.err);
   REQUIRE(r.code == 0);
   CHECK_THAT(r.out, Catch::Contains("finished, 4 episodes") && Catch::Contains("env steps"));

@@ -35,7 +35,7 @@ echo "ok: mpirun -n 2 alight eval writes the one-process report"
 
 # Training: the same run on 1 and 2 ranks (environments 0-1 on rank 0, 2 on rank 1), demonstrations,
 # random steps, updates, validation and a checkpoint included.
-args="$pad $truck --observation extended --episodes 12 --set start_steps=60 --set update_after=32
+args="$pad $truck --config td3 --observation extended --episodes 12 --set start_steps=60 --set update_after=32
   --set batch=32 --set validate_episodes=2 --set checkpoint_every=6 --set demo_episodes=3 --quiet"
 "$alight" train $args --envs 3 --threads 2 --out "$work/t1" >/dev/null
 $mpirun "$alight" train $args --envs 3 --threads 1 --out "$work/t2" >/dev/null
@@ -46,6 +46,14 @@ done
 cut -d, -f1-9,11 "$work/t1/metrics.csv" >"$work/a" && cut -d, -f1-9,11 "$work/t2/metrics.csv" >"$work/b"
 cmp "$work/a" "$work/b" || fail "mpirun train's metrics differ from one process's"
 echo "ok: mpirun -n 2 alight train makes the one-process run"
+
+# PPO, the default (its asymmetric critic's true state travels in every reply): the same run too.
+ppo="$pad $truck --observation extended --episodes 8 --envs 4 --set validate_episodes=2 --set checkpoint_every=4 --quiet"
+"$alight" train $ppo --threads 2 --out "$work/p1" >/dev/null
+$mpirun "$alight" train $ppo --threads 1 --out "$work/p2" >/dev/null
+grep -v "wall_s" "$work/p1/last.yaml" >"$work/a" && grep -v "wall_s" "$work/p2/last.yaml" >"$work/b"
+cmp "$work/a" "$work/b" || fail "mpirun train (PPO)'s last.yaml differs from one process's"
+echo "ok: mpirun -n 2 alight train (PPO) makes the one-process run"
 
 # More ranks than environments: one clear line, every rank ended.
 if $mpirun "$alight" train $args --envs 1 --out "$work/t3" >/dev/null 2>"$work/err"; then
