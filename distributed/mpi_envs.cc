@@ -5,6 +5,7 @@
 // and flags convert to them exactly; seeds and episode indices travel as 64-bit integers).
 #include "distributed/mpi_envs.h"
 
+#include <bit>
 #include <cstdint>
 #include <stdexcept>
 #include <string>
@@ -76,7 +77,8 @@ class MpiEnvGroup : public learning::EnvGroup {
     for (int r = 1; r < ranks_; ++r) {
       std::vector<std::uint64_t> p;
       for (int i = begin_[r]; i < begin_[r + 1]; ++i)
-        p.insert(p.end(), {static_cast<std::uint64_t>(requests[i].scenario), requests[i].seed, requests[i].episode});
+        p.insert(p.end(), {static_cast<std::uint64_t>(requests[i].scenario), requests[i].seed, requests[i].episode,
+                           std::bit_cast<std::uint64_t>(requests[i].difficulty)});
       SendCommand(r, kReset, p.data(), static_cast<int>(p.size()), MPI_UINT64_T);
     }
     local_->Reset({requests.begin(), requests.begin() + begin_[1]});
@@ -213,7 +215,8 @@ void ServeEnvs(const learning::EnvGroupSpec& spec) {
       std::vector<std::uint64_t> p(count);
       MPI_Recv(p.data(), count, MPI_UINT64_T, 0, kTagPayload, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
       std::vector<learning::ResetRequest> requests(m);
-      for (int i = 0; i < m; ++i) requests[i] = {static_cast<int>(p[3 * i]), p[3 * i + 1], p[3 * i + 2]};
+      for (int i = 0; i < m; ++i)
+        requests[i] = {static_cast<int>(p[4 * i]), p[4 * i + 1], p[4 * i + 2], std::bit_cast<double>(p[4 * i + 3])};
       envs.Reset(requests);
       for (int i = 0; i < m; ++i) PackState(envs, i, learning::EnvStep{}, &reply);
     } else {

@@ -9,6 +9,7 @@ set(ALIGHT_LEARNING_SOURCES
   train_config.cc
   agent.cc
   ppo.cc
+  curriculum.cc
   checkpoint.cc
   policy_file.cc
   trainer.cc

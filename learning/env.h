@@ -47,8 +47,9 @@ class LandingEnv {
   int observation_size() const { return obs_size_; }
   ObservationKind observation_kind() const { return kind_; }
 
-  /// Starts episode `episode` of scenario `scenario` under `seed` (the same triple: the same episode).
-  void Reset(int scenario, std::uint64_t seed, std::uint64_t episode);
+  /// Starts episode `episode` of scenario `scenario` under `seed` (the same triple: the same episode),
+  /// drawn at the curriculum's `difficulty` (scenarios::Sample; 1: the file as written).
+  void Reset(int scenario, std::uint64_t seed, std::uint64_t episode, double difficulty = 1.0);
   /// The current observation (after Reset or a Step that did not end the episode).
   const Eigen::VectorXf& observation() const { return obs_; }
   const engine::Observation& raw_observation() const { return raw_; }

@@ -28,6 +28,7 @@ struct EpisodeEnd {
 struct ResetRequest {
   int scenario = 0;
   std::uint64_t seed = 0, episode = 0;
+  double difficulty = 1.0;  ///< the curriculum's level (scenarios::Sample); 1: the file as written
 };
 
 class EnvGroup {

@@ -82,6 +82,17 @@ std::string PpoKeys(const TrainConfig& c) {
   return o.str();
 }
 
+/// The curriculum's keys, written only when it is on.
+std::string CurriculumKeys(const TrainConfig& c) {
+  if (c.curriculum_start >= 1.0f) return "";
+  std::ostringstream o;
+  o << "curriculum_start: " << Num(c.curriculum_start) << "\n"
+    << "curriculum_step: " << Num(c.curriculum_step) << "\n"
+    << "curriculum_success: " << Num(c.curriculum_success) << "\n"
+    << "curriculum_window: " << c.curriculum_window << "\n";
+  return o.str();
+}
+
 }  // namespace
 
 std::string DescribeConfig(const TrainConfig& c) {
@@ -111,7 +122,7 @@ std::string DescribeConfig(const TrainConfig& c) {
     << "policy_delay: " << c.policy_delay << "\n"
     << "target_noise: " << Num(c.target_noise) << "\n"
     << "target_noise_clip: " << Num(c.target_noise_clip) << "\n"
-    << PpoKeys(c) << "exploration: " << common::NameOf(kExplorationNames, c.exploration) << "\n"
+    << PpoKeys(c) << CurriculumKeys(c) << "exploration: " << common::NameOf(kExplorationNames, c.exploration) << "\n"
     << "exploration_sigma: " << Num(c.exploration_sigma) << "\n"
     << "ou_theta: " << Num(c.ou_theta) << "\n"
     << "running_normalisation: " << (c.running_normalisation ? "true" : "false") << "\n"
@@ -203,6 +214,14 @@ TrainConfig ParseConfig(const std::string& text, const std::string& source, cons
         c.ppo_log_std_init = v.as<float>();
       else if (key == "privileged_critic")
         c.privileged_critic = v.as<bool>();
+      else if (key == "curriculum_start")
+        c.curriculum_start = v.as<float>();
+      else if (key == "curriculum_step")
+        c.curriculum_step = v.as<float>();
+      else if (key == "curriculum_success")
+        c.curriculum_success = v.as<float>();
+      else if (key == "curriculum_window")
+        c.curriculum_window = v.as<int>();
       else if (key == "exploration_sigma")
         c.exploration_sigma = v.as<float>();
       else if (key == "ou_theta")
@@ -294,6 +313,13 @@ void Validate(const TrainConfig& c) {
   if (!(c.max_grad_norm >= 0.0f)) Fail("max_grad_norm", Num(c.max_grad_norm), "must be >= 0");
   if (!(c.ppo_log_std_init >= -5.0f && c.ppo_log_std_init <= 1.0f))
     Fail("ppo_log_std_init", Num(c.ppo_log_std_init), "must be in [-5, 1]");
+  if (!(c.curriculum_start >= 0.0f && c.curriculum_start <= 1.0f))
+    Fail("curriculum_start", Num(c.curriculum_start), "must be in [0, 1] (1: no curriculum)");
+  if (!(c.curriculum_step > 0.0f && c.curriculum_step <= 1.0f))
+    Fail("curriculum_step", Num(c.curriculum_step), "must be in (0, 1]");
+  if (!(c.curriculum_success >= 0.0f && c.curriculum_success <= 1.0f))
+    Fail("curriculum_success", Num(c.curriculum_success), "must be in [0, 1]");
+  if (c.curriculum_window < 1) Fail("curriculum_window", std::to_string(c.curriculum_window), "must be >= 1");
   if (c.algo == Algo::kPpo) {
     if (c.demo_episodes > 0)
       Fail("demo_episodes", std::to_string(c.demo_episodes), "must be 0 with algo ppo (it learns on-policy)");

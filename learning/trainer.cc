@@ -22,6 +22,7 @@
 #include "engine/flight_log.h"
 #include "learning/agent.h"
 #include "learning/checkpoint.h"
+#include "learning/curriculum.h"
 #include "learning/env_group.h"
 #include "learning/evaluator.h"
 #include "learning/policy_file.h"
@@ -300,6 +301,7 @@ class Trainer {
   const int envs_;
   const long long total_rounds_;
   RunState state_;
+  CurriculumState curriculum_;  ///< the difficulty the next round draws at (learning/curriculum.h)
   TrainResult result_;
 
   // Clocks and this process's starting point (for rates and the wall time across resumes).
@@ -350,6 +352,7 @@ Trainer::Trainer(const TrainConfig& config, const TrainOptions& options)
       sample_seed_(TrainingSampleSeed(config.seed)),
       envs_(config.envs),
       total_rounds_((config.episodes + envs_ - 1) / envs_),
+      curriculum_(StartCurriculum(config)),
       noise_rng_(envs_),
       ou_(envs_),
       active_(envs_),
@@ -426,6 +429,7 @@ void Trainer::LoadCheckpoint() {
     state_.records.push_back(std::move(e));
   }
   if (!r.AtEnd()) throw common::InputError(path + ": trailing bytes after the checkpoint's records");
+  curriculum_ = ReplayCurriculum(config_, state_.records);
 }
 
 void Trainer::InitFromPolicy() {
@@ -476,7 +480,8 @@ void Trainer::ResetRound() {
   std::vector<ResetRequest> requests(envs_);
   for (int i = 0; i < envs_; ++i) {
     const long long e = first_ + i;
-    requests[i] = {static_cast<int>(e % scenario_count_), sample_seed_, static_cast<std::uint64_t>(e)};
+    requests[i] = {static_cast<int>(e % scenario_count_), sample_seed_, static_cast<std::uint64_t>(e),
+                   curriculum_.difficulty};
   }
   group_->Reset(requests);
   result_.env_seconds += Since(t0);
@@ -672,6 +677,7 @@ void Trainer::RecordRound() {
     state_.records.push_back(r);
   }
   ++state_.round;
+  AdvanceCurriculum(config_, state_.records, &curriculum_);
 }
 
 /// At the end, every checkpoint_every episodes and when the wall time is up.
@@ -776,13 +782,15 @@ void Trainer::Report(bool checkpoint, const std::string& validation) {
     succ += records[k].success;
   }
   const double elapsed = Since(t_start_);
-  char line[256];
+  char difficulty[48] = "";
+  if (config_.curriculum_start < 1.0f) std::snprintf(difficulty, sizeof(difficulty), "  difficulty %.2f", curriculum_.difficulty);
+  char line[320];
   std::snprintf(line, sizeof(line),
                 "episode %6lld/%lld  env steps %8lld (%5.0f/s)  updates %8lld (%5.0f/s)  return %7.1f  "
-                "success %3.0f%% (last %zu)  loss %.4f%s%s",
+                "success %3.0f%% (last %zu)  loss %.4f%s%s%s",
                 EpisodesDone(), total_rounds_ * envs_, state_.env_steps, (state_.env_steps - env_steps0_) / elapsed,
                 Updates(), (Updates() - updates0_) / elapsed, window ? ret / window : 0.0,
-                window ? 100.0 * succ / window : 0.0, window, loss_count_ ? loss_sum_ / loss_count_ : 0.0,
+                window ? 100.0 * succ / window : 0.0, window, loss_count_ ? loss_sum_ / loss_count_ : 0.0, difficulty,
                 checkpoint ? "  [checkpoint]" : "", validation.c_str());
   options_.progress(line);
 }
@@ -795,6 +803,7 @@ TrainResult Trainer::Result() const {
   result.updates = Updates();
   result.finished = Finished();
   result.policy_path = policy_path_;
+  result.difficulty = curriculum_.difficulty;
   return result;
 }
 

@@ -79,6 +79,7 @@ struct TrainResult {
   long long env_steps = 0, updates = 0;
   bool finished = false;  ///< all episodes done (false: stopped by max_wall_seconds)
   std::string policy_path;
+  double difficulty = 1.0;  ///< the curriculum's difficulty at the end (learning/curriculum.h)
 };
 
 /// Trains; writes out_dir/{checkpoint.bin, metrics.csv, policy.yaml (the best validated), last.yaml,

@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <numeric>
 #include <random>
 #include <set>
 
@@ -135,8 +136,13 @@ std::pair<double, double> Pair(const YAML::Node& n, const std::string& what, con
 
 class Sampler {
  public:
-  Sampler(const ScenarioSpec& spec, std::uint64_t seed, std::uint64_t episode, SampleMode mode, int pick)
-      : spec_(spec), rng_(common::StreamSeed(seed, episode, common::Stream::kSample)), mode_(mode), pick_(pick) {}
+  Sampler(const ScenarioSpec& spec, std::uint64_t seed, std::uint64_t episode, SampleMode mode, int pick,
+          double difficulty)
+      : spec_(spec),
+        rng_(common::StreamSeed(seed, episode, common::Stream::kSample)),
+        mode_(mode),
+        pick_(pick),
+        difficulty_(std::clamp(difficulty, 0.0, 1.0)) {}
 
   YAML::Node Draw(const YAML::Node& n, const std::string& path, ConcreteScenario* out, int depth = 0) {
     if (depth > kMaxNesting) throw common::InputError(WhereOf(path) + ": " + path + " is nested too deeply");
@@ -193,31 +199,53 @@ class Sampler {
     }
     for (const auto& kv : n) {
       const std::string k = kv.first.Scalar();
-      const bool ok = k == kind || (kind == "normal" && k == "clip") || (kind == "choice" && k == "weights");
+      const bool ok = k == kind || k == "easy" || (kind == "normal" && k == "clip") ||
+                      (kind == "choice" && k == "weights");
       if (!ok)
         fail(k, "is not a key of a " + kind + " distribution" +
-                    (kind == "normal"   ? " (known: normal, clip)"
-                     : kind == "choice" ? " (known: choice, weights)"
-                                        : ""));
+                    (kind == "normal"   ? " (known: normal, clip, easy)"
+                     : kind == "choice" ? " (known: choice, weights, easy)"
+                                        : " (known: " + kind + ", easy)"));
     }
     std::uniform_real_distribution<double> unit(0.0, 1.0);
     if (kind == "uniform" || kind == "log_uniform") {
-      const auto [a, b] = Pair(n[kind], kind, where, path);
+      auto [a, b] = Pair(n[kind], kind, where, path);
       *from = kind + " [" + Text(a) + ", " + Text(b) + "]";
       if (!(a < b)) fail(*from, "needs low < high");
       if (!std::isfinite(b - a)) fail(*from, "needs high - low to be a finite number");
       if (kind == "log_uniform" && !(a > 0)) fail(*from, "needs 0 < low");
+      if (n["easy"]) {
+        // The curriculum's start: [a0, b0] at difficulty 0, widening linearly to [a, b] at 1.
+        const auto [a0, b0] = Pair(n["easy"], "easy", where, path + ".easy");
+        if (!(a0 <= b0)) fail("easy [" + Text(a0) + ", " + Text(b0) + "]", "needs low <= high");
+        if (kind == "log_uniform" && !(a0 > 0)) fail("easy [" + Text(a0) + ", " + Text(b0) + "]", "needs 0 < low");
+        if (difficulty_ < 1.0 && mode_ == SampleMode::kRandom) {
+          a = a0 + difficulty_ * (a - a0);
+          b = b0 + difficulty_ * (b - b0);
+          *from += " at difficulty " + Text(difficulty_);
+        }
+      }
       const double u = mode_ == SampleMode::kLow    ? 0.0
                        : mode_ == SampleMode::kHigh ? 1.0
                        : mode_ == SampleMode::kPick ? 0.5
                                                     : unit(rng_);
       const double v = kind == "uniform" ? a + (b - a) * u : std::exp(std::log(a) + (std::log(b) - std::log(a)) * u);
-      return YAML::Node(Text(std::clamp(v, a, b)));
+      return YAML::Node(Text(std::clamp(v, std::min(a, b), std::max(a, b))));
     }
     if (kind == "normal") {
-      const auto [mean, sd] = Pair(n["normal"], "normal", where, path);
+      auto [mean, sd] = Pair(n["normal"], "normal", where, path);
       *from = "normal [" + Text(mean) + ", " + Text(sd) + "]";
       if (!(sd > 0)) fail(*from, "needs std > 0");
+      if (n["easy"]) {
+        // The curriculum's start: [mean0, std0] at difficulty 0, moving linearly to [mean, std] at 1.
+        const auto [m0, sd0] = Pair(n["easy"], "easy", where, path + ".easy");
+        if (!(sd0 >= 0)) fail("easy [" + Text(m0) + ", " + Text(sd0) + "]", "needs std >= 0");
+        if (difficulty_ < 1.0 && mode_ == SampleMode::kRandom) {
+          mean = m0 + difficulty_ * (mean - m0);
+          sd = sd0 + difficulty_ * (sd - sd0);
+          *from += " at difficulty " + Text(difficulty_);
+        }
+      }
       double lo = -INFINITY, hi = INFINITY;
       if (n["clip"]) {
         std::tie(lo, hi) = Pair(n["clip"], "clip", where, path);
@@ -252,6 +280,22 @@ class Sampler {
       if (!std::isfinite(total)) fail(common::Describe(w), "weights need a finite sum");
     }
     *from = "choice of " + std::to_string(options.size());
+    if (const YAML::Node e = n["easy"]) {
+      // The curriculum's start: only the first `easy` options at difficulty 0; one more joins at each
+      // equal step of difficulty, all of them at 1.
+      double k = 0;
+      if (!e.IsScalar() || !common::ParseDouble(e.Scalar(), &k) || k != std::floor(k) || k < 1 ||
+          k > static_cast<double>(options.size()))
+        fail(common::Describe(e), "easy needs a whole number of options in [1, " + std::to_string(options.size()) + "]");
+      if (!(std::accumulate(weights.begin(), weights.begin() + static_cast<std::ptrdiff_t>(k), 0.0) > 0))
+        fail(common::Describe(e), "easy needs a positive weight among its first options");
+      if (difficulty_ < 1.0 && mode_ == SampleMode::kRandom) {
+        const double extra = std::floor(difficulty_ * (static_cast<double>(options.size()) - k) + 1e-9);
+        const size_t eligible = static_cast<size_t>(k + extra);
+        for (size_t j = eligible; j < weights.size(); ++j) weights[j] = 0.0;
+        *from += " (the first " + std::to_string(eligible) + " at difficulty " + Text(difficulty_) + ")";
+      }
+    }
     size_t i = 0;
     if (mode_ == SampleMode::kHigh) i = options.size() - 1;
     if (mode_ == SampleMode::kPick) i = static_cast<size_t>(pick_) % options.size();
@@ -263,6 +307,7 @@ class Sampler {
   std::mt19937_64 rng_;
   SampleMode mode_;
   int pick_;
+  double difficulty_;
 };
 
 }  // namespace
@@ -299,13 +344,13 @@ ScenarioSpec LoadScenarioSpec(const std::string& path) {
 }
 
 ConcreteScenario Sample(const ScenarioSpec& spec, std::uint64_t seed, std::uint64_t episode, SampleMode mode,
-                        int pick) {
+                        int pick, double difficulty) {
   ConcreteScenario c;
   c.source = spec.source;
   c.seed = seed;
   c.episode = episode;
   c.origins = spec.origins;
-  Sampler sampler(spec, seed, episode, mode, pick);
+  Sampler sampler(spec, seed, episode, mode, pick, difficulty);
   c.tree = sampler.Draw(spec.tree, "", &c);
   return c;
 }

@@ -44,8 +44,11 @@ struct ConcreteScenario {
 };
 
 /// Draws the concrete scenario of episode `episode` under `seed` (same inputs: same scenario).
+/// `difficulty` in [0, 1] is the training curriculum's level: a distribution with an `easy:` start
+/// draws from between that start (0) and its full range (1: the file's meaning, what evaluation
+/// flies); the number of draws does not depend on it. Only kRandom uses it.
 ConcreteScenario Sample(const ScenarioSpec& spec, std::uint64_t seed, std::uint64_t episode,
-                        SampleMode mode = SampleMode::kRandom, int pick = 0);
+                        SampleMode mode = SampleMode::kRandom, int pick = 0, double difficulty = 1.0);
 
 /// The concrete scenario as YAML, with `seed` and `episode` set: loading it again and sampling with
 /// the same seed and episode gives the same scenario (numbers in shortest round-trip form).

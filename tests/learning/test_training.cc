@@ -218,6 +218,55 @@ TEST_CASE("PPO with the asymmetric critic trains bit-identically for any thread 
   CHECK_THROWS_WITH(Validate(bad), Catch::Contains("privileged_critic"));
 }
 
+TEST_CASE("The curriculum rises with the training success, the same for any thread count and on resume",
+          "[learning][train][curriculum]") {
+  // The paper's task with its start offsets widening from the pad's centre.
+  const fs::path dir = TempDir("curriculum");
+  const fs::path scenario = dir / "widening.yaml";
+  {
+    std::ofstream f(scenario);
+    f << "extends: " << Library("paper_fixed_target.yaml") << "\n"
+      << "uavs:\n  - vehicle: paper-quad\n"
+      << "    position: [{uniform: [-3, 3], easy: [0, 0]}, {uniform: [-2, 2], easy: [0, 0]}, 10]\n";
+  }
+  TrainConfig c = SmallConfig();
+  c.curriculum_start = 0.0f;
+  c.curriculum_step = 0.5f;
+  c.curriculum_success = 0.0f;  // promote after every window (4 episodes: one round): 0, 0.5, 1
+  c.curriculum_window = 4;
+  auto run = [&](const TrainConfig& cfg, const fs::path& out, int threads, bool resume) {
+    TrainOptions o;
+    o.scenarios = {scenario.string()};
+    o.out_dir = out.string();
+    o.threads = threads;
+    o.resume = resume;
+    o.revision = "test";
+    return Train(cfg, o);
+  };
+  const TrainResult a = run(c, dir / "a", 1, false);
+  CHECK(a.difficulty == 1.0);
+  // Resumed: the difficulty is recomputed from the records, and the run continues as if unbroken.
+  TrainConfig half = c;
+  half.episodes = 4;
+  CHECK(run(half, dir / "c", 2, false).difficulty == 0.5);
+  const TrainResult resumed = run(c, dir / "c", 2, true);
+  CHECK(resumed.difficulty == 1.0);
+  CHECK(PolicyText(dir / "a" / "last.yaml") == PolicyText(dir / "c" / "last.yaml"));
+  // Thread counts: the same run.
+  const TrainResult b2 = run(c, dir / "d", 2, false);
+  CHECK(PolicyText(dir / "a" / "last.yaml") == PolicyText(dir / "d" / "last.yaml"));
+  REQUIRE(a.episodes.size() == b2.episodes.size());
+  for (size_t i = 0; i < a.episodes.size(); ++i) CHECK(a.episodes[i].episode_return == b2.episodes[i].episode_return);
+  // The first round started at the pad's centre (difficulty 0): a different episode than at 1.
+  TrainConfig flat = c;
+  flat.curriculum_start = 1.0f;
+  const TrainResult f = run(flat, dir / "e", 2, false);
+  CHECK(f.episodes[0].episode_return != a.episodes[0].episode_return);
+  TrainConfig bad = c;
+  bad.curriculum_start = 1.5f;
+  CHECK_THROWS_WITH(Validate(bad), Catch::Contains("curriculum_start (1.5) must be in [0, 1]"));
+}
+
 TEST_CASE("Policy files round-trip exactly and bad ones are refused by file, line and key", "[learning][policy]") {
   Policy p;
   p.observation = ObservationKind::kExtended;

@@ -148,3 +148,46 @@ TEST_CASE("a bad seed and an empty file are named", "[scenarios][spec]") {
   CHECK_THROWS_WITH(Spec(""), "s.yaml: the scenario file is empty");
   CHECK_THROWS_WITH(Spec("[1, 2]"), Catch::StartsWith("s.yaml:1: document (a list of 2) must be a map"));
 }
+
+TEST_CASE("A curriculum's easy starts widen to the full ranges with the difficulty", "[scenarios][spec][curriculum]") {
+  const std::string text = R"(
+a: {uniform: [0, 8], easy: [2, 3]}
+b: {normal: [5, 2], easy: [0, 0], clip: [-10, 10]}
+c: {choice: [x, y, z, w], easy: 1}
+d: {log_uniform: [0.1, 10], easy: [1, 1]}
+)";
+  const auto easy = Spec(text);
+  const auto plain = Spec(R"(
+a: {uniform: [0, 8]}
+b: {normal: [5, 2], clip: [-10, 10]}
+c: {choice: [x, y, z, w]}
+d: {log_uniform: [0.1, 10]}
+)");
+  bool saw_late_option = false;
+  for (std::uint64_t e = 0; e < 200; ++e) {
+    // Difficulty 0: the easy starts (a point where the start is one).
+    const auto t0 = scenarios::Sample(easy, 3, e, scenarios::SampleMode::kRandom, 0, 0.0).tree;
+    CHECK(Number(t0["a"]) >= 2.0);
+    CHECK(Number(t0["a"]) <= 3.0);
+    CHECK(Number(t0["b"]) == 0.0);
+    CHECK(t0["c"].Scalar() == "x");
+    CHECK(Number(t0["d"]) == Approx(1.0));
+    // Difficulty 0.5: halfway ([1, 5.5]; the first 2 of 4 options, 1 + floor(0.5 * 3)).
+    const auto t5 = scenarios::Sample(easy, 3, e, scenarios::SampleMode::kRandom, 0, 0.5).tree;
+    CHECK(Number(t5["a"]) >= 1.0);
+    CHECK(Number(t5["a"]) <= 5.5);
+    CHECK((t5["c"].Scalar() == "x" || t5["c"].Scalar() == "y"));
+    // Difficulty 1 is the file without its easy keys, to the bit.
+    CHECK(scenarios::EmitConcrete(scenarios::Sample(easy, 3, e)) ==
+          scenarios::EmitConcrete(scenarios::Sample(plain, 3, e)));
+    saw_late_option = saw_late_option || scenarios::Sample(easy, 3, e).tree["c"].Scalar() == "w";
+  }
+  CHECK(saw_late_option);
+  // Bad starts are refused with the file, the key and the rule.
+  CHECK_THAT(SampleError("a: {uniform: [0, 8], easy: [3, 2]}"), Catch::Contains("a.easy") || Catch::Contains("easy ["));
+  CHECK_THAT(SampleError("a: {uniform: [0, 8], easy: [3, 2]}"), Catch::Contains("needs low <= high"));
+  CHECK_THAT(SampleError("c: {choice: [x, y], easy: 3}"), Catch::Contains("easy needs a whole number of options in [1, 2]"));
+  CHECK_THAT(SampleError("c: {choice: [x, y], weights: [0, 1], easy: 1}"),
+             Catch::Contains("easy needs a positive weight"));
+  CHECK_THAT(SampleError("a: {uniform: [0, 8], hard: [3, 2]}"), Catch::Contains("known: uniform, easy"));
+}
