@@ -45,7 +45,8 @@ int RunTrain(int argc, char** argv) {
   app.add_option("--threads", threads, "threads stepping them (the results do not depend on this)")
       ->capture_default_str();
   app.add_option("--seed", seed, "training seed");
-  app.add_option("--observation", observation, "scenario, paper, extended or estimated (overrides the preset's)");
+  app.add_option("--observation", observation,
+                 "scenario, paper, extended, estimated or history (overrides the preset's)");
   app.add_option("--checkpoint-every", checkpoint_every, "[episodes] between checkpoints");
   app.add_option("--max-minutes", max_minutes,
                  "stop (with a checkpoint) after this much wall time; --resume continues");

@@ -35,8 +35,8 @@ LandingEnv::~LandingEnv() = default;
 
 void LandingEnv::Reset(int scenario, std::uint64_t seed, std::uint64_t episode, double difficulty) {
   const auto& spec = specs_.at(scenario);
-  engine::Scenario s = scenarios::ParseScenario(
-      scenarios::Sample(spec, seed, episode, scenarios::SampleMode::kRandom, 0, difficulty));
+  engine::Scenario s =
+      scenarios::ParseScenario(scenarios::Sample(spec, seed, episode, scenarios::SampleMode::kRandom, 0, difficulty));
   if (learner_ >= static_cast<int>(s.uavs.size()))
     throw common::InputError(spec.source + ": uav (" + std::to_string(learner_) +
                              ") must be below the scenario's UAV count (" + std::to_string(s.uavs.size()) + ")");

@@ -12,9 +12,9 @@ LocalEnvGroup::LocalEnvGroup(const EnvGroupSpec& spec)
 }
 
 void LocalEnvGroup::Reset(const std::vector<ResetRequest>& requests) {
-  pool_.ForEach(
-      {}, [&](int i, LandingEnv& env) { env.Reset(requests[i].scenario, requests[i].seed, requests[i].episode, requests[i].difficulty);
-      });
+  pool_.ForEach({}, [&](int i, LandingEnv& env) {
+    env.Reset(requests[i].scenario, requests[i].seed, requests[i].episode, requests[i].difficulty);
+  });
 }
 
 void LocalEnvGroup::Step(const std::vector<char>& active, const Eigen::MatrixXf& actions,

@@ -19,7 +19,10 @@ std::string ObservationKindName(ObservationKind kind) {
   return std::string(common::NameOf(kObservationKindNames, kind));
 }
 
-int ObservationSize(ObservationKind resolved) { return resolved == ObservationKind::kPaper ? 9 : 13; }
+int ObservationSize(ObservationKind resolved) {
+  if (resolved == ObservationKind::kHistory) return 37;
+  return resolved == ObservationKind::kPaper ? 9 : 13;
+}
 
 ObservationKind Resolve(ObservationKind kind, const engine::Scenario& scenario) {
   if (kind != ObservationKind::kScenario) return kind;
@@ -65,7 +68,9 @@ std::string BasePilotName(BasePilot base) { return std::string(common::NameOf(kB
 
 PolicyInput::PolicyInput(ObservationKind resolved, const BaseSpec& base, const engine::Scenario& scenario)
     : kind_(resolved), task_(scenario.episode_spec) {
-  if (kind_ == ObservationKind::kEstimated) pad_ = std::make_unique<guidance::PadFilter>(scenario);
+  if (kind_ == ObservationKind::kEstimated || kind_ == ObservationKind::kHistory)
+    pad_ = std::make_unique<guidance::PadFilter>(scenario);
+  for (auto& p : past_) p.setZero();
   if (base.pilot == BasePilot::kPid) {
     pid_ = std::make_unique<guidance::PidGuidancePilot>(scenario);
     scale_ = base.residual_scale;
@@ -85,11 +90,16 @@ const Eigen::VectorXf& PolicyInput::Observe(const engine::Observation& o) {
   }
   const int n = ObservationSize(kind_);
   x_.resize(n + (pid_ ? 2 : 0));
-  if (kind_ == ObservationKind::kEstimated) {
+  if (pad_) {
     pad_->Update(o);
     x_.head<13>() = ExtendedVector(o, task_).cast<float>();
     const Eigen::Vector2d rel_v = (pad_->RelativeVelocity() / kRelativeVelocityScale).cwiseMax(-1.0).cwiseMin(1.0);
     x_.segment<2>(9) = rel_v.cast<float>();
+    if (kind_ == ObservationKind::kHistory) {
+      for (int k = 0; k < kHistorySteps; ++k) x_.segment<6>(13 + 6 * k) = past_[k];
+      for (int k = kHistorySteps - 1; k > 0; --k) past_[k] = past_[k - 1];
+      past_[0] << x_[1], x_[2], x_[9], x_[10], x_[11], x_[12];
+    }
   } else {
     x_.head(n) = ObservationVector(o, kind_, task_);
   }

@@ -17,16 +17,17 @@
 namespace alight::learning {
 
 /// Which observation vector the pilot sees: kScenario is the scenario's task.observation.
-enum class ObservationKind { kScenario, kPaper, kExtended, kEstimated };
+enum class ObservationKind { kScenario, kPaper, kExtended, kEstimated, kHistory };
 inline constexpr auto kObservationKindNames =
     std::to_array<common::EnumName<ObservationKind>>({{ObservationKind::kScenario, "scenario"},
                                                       {ObservationKind::kPaper, "paper"},
                                                       {ObservationKind::kExtended, "extended"},
-                                                      {ObservationKind::kEstimated, "estimated"}});
+                                                      {ObservationKind::kEstimated, "estimated"},
+                                                      {ObservationKind::kHistory, "history"}});
 /// By kObservationKindNames; throws common::InputError "observation (NAME) must be scenario, paper, ..."
 ObservationKind ObservationKindFromName(const std::string& name);
 std::string ObservationKindName(ObservationKind kind);
-/// The size of the vector for `kind` once resolved (paper 9, extended and estimated 13).
+/// The size of the vector for `kind` once resolved (paper 9, extended and estimated 13, history 37).
 int ObservationSize(ObservationKind resolved);
 /// Resolves kScenario against a scenario's task.observation.
 ObservationKind Resolve(ObservationKind kind, const engine::Scenario& scenario);
@@ -63,7 +64,11 @@ int PolicyInputs(ObservationKind resolved, BasePilot base);
 /// filter's relative velocity of the deck in heading axes over kRelativeVelocityScale (2 m/s), clipped
 /// to [-1, 1], then the previous action), with the base pilot's command appended when there is one
 /// (the PID's integral and deck-velocity estimate are state the observation does not hold, and its
-/// command carries them). Used by the training environment and PolicyPilot alike.
+/// command carries them). `history` is a stacked memory: the estimated vector, then for each of the
+/// kHistorySteps previous pilot steps (most recent first; zeros before the episode's first) its image
+/// deviation dX_I, dY_I, relative deck velocity and action, so that a memoryless actor can see the
+/// deck's and the wind's trend over the last 0.2 s at 20 Hz. Used by the training environment and
+/// PolicyPilot alike.
 class PolicyInput {
  public:
   PolicyInput(ObservationKind resolved, const BaseSpec& base, const engine::Scenario& scenario);
@@ -83,6 +88,9 @@ class PolicyInput {
   double scale_ = 1.0;
   Eigen::Vector2d base_ = Eigen::Vector2d::Zero();
   Eigen::VectorXf x_;
+  static constexpr int kHistorySteps = 4;
+  using Past = Eigen::Matrix<float, 6, 1>;  // dX_I, dY_I, relative velocity (2), action (2)
+  std::array<Past, kHistorySteps> past_{};
 };
 
 }  // namespace alight::learning

@@ -66,10 +66,10 @@ struct TrainConfig {
   bool privileged_critic = false;
   // The curriculum (learning/curriculum.h): the scenario files' `easy:` starts widen to their full
   // ranges as the training success rises. curriculum_start 1: none (the files as written).
-  float curriculum_start = 1.0f;     ///< the difficulty of the first episodes, in [0, 1]
-  float curriculum_step = 0.1f;      ///< added to the difficulty at each promotion
-  float curriculum_success = 0.8f;   ///< training success over the window that promotes
-  int curriculum_window = 100;       ///< [episodes] at the current difficulty before a promotion
+  float curriculum_start = 1.0f;    ///< the difficulty of the first episodes, in [0, 1]
+  float curriculum_step = 0.1f;     ///< added to the difficulty at each promotion
+  float curriculum_success = 0.8f;  ///< training success over the window that promotes
+  int curriculum_window = 100;      ///< [episodes] at the current difficulty before a promotion
   // Exploration (DDPG and TD3; PPO samples its own Gaussian policy).
   Exploration exploration = Exploration::kGaussian;
   float exploration_sigma = 0.1f;  ///< Gaussian std, or OU sigma

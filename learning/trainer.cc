@@ -783,7 +783,8 @@ void Trainer::Report(bool checkpoint, const std::string& validation) {
   }
   const double elapsed = Since(t_start_);
   char difficulty[48] = "";
-  if (config_.curriculum_start < 1.0f) std::snprintf(difficulty, sizeof(difficulty), "  difficulty %.2f", curriculum_.difficulty);
+  if (config_.curriculum_start < 1.0f)
+    std::snprintf(difficulty, sizeof(difficulty), "  difficulty %.2f", curriculum_.difficulty);
   char line[320];
   std::snprintf(line, sizeof(line),
                 "episode %6lld/%lld  env steps %8lld (%5.0f/s)  updates %8lld (%5.0f/s)  return %7.1f  "

@@ -199,8 +199,8 @@ class Sampler {
     }
     for (const auto& kv : n) {
       const std::string k = kv.first.Scalar();
-      const bool ok = k == kind || k == "easy" || (kind == "normal" && k == "clip") ||
-                      (kind == "choice" && k == "weights");
+      const bool ok =
+          k == kind || k == "easy" || (kind == "normal" && k == "clip") || (kind == "choice" && k == "weights");
       if (!ok)
         fail(k, "is not a key of a " + kind + " distribution" +
                     (kind == "normal"   ? " (known: normal, clip, easy)"
@@ -286,7 +286,8 @@ class Sampler {
       double k = 0;
       if (!e.IsScalar() || !common::ParseDouble(e.Scalar(), &k) || k != std::floor(k) || k < 1 ||
           k > static_cast<double>(options.size()))
-        fail(common::Describe(e), "easy needs a whole number of options in [1, " + std::to_string(options.size()) + "]");
+        fail(common::Describe(e),
+             "easy needs a whole number of options in [1, " + std::to_string(options.size()) + "]");
       if (!(std::accumulate(weights.begin(), weights.begin() + static_cast<std::ptrdiff_t>(k), 0.0) > 0))
         fail(common::Describe(e), "easy needs a positive weight among its first options");
       if (difficulty_ < 1.0 && mode_ == SampleMode::kRandom) {
@@ -343,8 +344,8 @@ ScenarioSpec LoadScenarioSpec(const std::string& path) {
   return ParseScenarioSpec(text, path, fs::path(path).parent_path().string());
 }
 
-ConcreteScenario Sample(const ScenarioSpec& spec, std::uint64_t seed, std::uint64_t episode, SampleMode mode,
-                        int pick, double difficulty) {
+ConcreteScenario Sample(const ScenarioSpec& spec, std::uint64_t seed, std::uint64_t episode, SampleMode mode, int pick,
+                        double difficulty) {
   ConcreteScenario c;
   c.source = spec.source;
   c.seed = seed;

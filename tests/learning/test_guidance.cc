@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <vector>
 
 #include "guidance/baselines.h"
 #include "guidance/pad_filter.h"
@@ -86,6 +87,31 @@ TEST_CASE("The estimated observation carries the pad filter's relative velocity"
     ++checked;
   });
   CHECK(checked > 100);
+}
+
+TEST_CASE("The history observation stacks the estimated vector's last four steps", "[learning][guidance]") {
+  const std::string file = "truck_moderate_turbulence.yaml";
+  const engine::Scenario s = scenarios::LoadScenario(Library(file), 3, 1);
+  LandingEnv env({Library(file)}, ObservationKind::kHistory);
+  CHECK(env.observation_size() == 37);
+  PolicyInput history(ObservationKind::kHistory, {}, s), estimated(ObservationKind::kEstimated, {}, s);
+  std::vector<Eigen::VectorXf> seen;
+  FlyCheater(&env, file, 3, 1, [&](const engine::Observation& o) {
+    const Eigen::VectorXf x = history.Observe(o);
+    const Eigen::VectorXf e = estimated.Observe(o);
+    REQUIRE(x.size() == 37);
+    CHECK(x.head<13>() == e);
+    for (int k = 1; k <= 4; ++k) {
+      Eigen::Matrix<float, 6, 1> want = Eigen::Matrix<float, 6, 1>::Zero();
+      if (seen.size() >= static_cast<size_t>(k)) {
+        const Eigen::VectorXf& p = seen[seen.size() - k];
+        want << p[1], p[2], p[9], p[10], p[11], p[12];
+      }
+      CHECK(x.segment<6>(13 + 6 * (k - 1)) == want);
+    }
+    seen.push_back(e);
+  });
+  CHECK(seen.size() > 100);
 }
 
 TEST_CASE("The terminal guidance lands on the moving truck from where the approach leaves it", "[learning][guidance]") {

@@ -45,7 +45,6 @@ std::string TurnedTruck(double deg) {
 
 TEST_CASE("The same episode turned about the vertical gives the same observations, actions and landing",
           "[learning][rotation]") {
-  const auto policy = std::make_shared<const Policy>(LoadPolicy(Source("policies/randomized.yaml")));
   const std::string base = TurnedTruck(0);
   for (double deg : {90.0, 225.0}) {
     const std::string turned = TurnedTruck(deg);
@@ -66,22 +65,26 @@ TEST_CASE("The same episode turned about the vertical gives the same observation
     CHECK(steps >= 40);
     CHECK(worst < 1e-3);
 
-    // Whole landings with the shipped learned pilot: the same outcome, trial by trial.
-    EvalOptions eo;
-    eo.episodes = 4;
-    eo.seed = 3;
-    eo.threads = 2;
-    const PilotFactory pilot = [policy](const engine::Scenario& s, int) {
-      return std::make_unique<PolicyPilot>(policy, s, "learned");
-    };
-    const auto ta = Evaluate(base, pilot, eo), tb = Evaluate(turned, pilot, eo);
-    REQUIRE(ta.size() == tb.size());
-    for (size_t i = 0; i < ta.size(); ++i) {
-      INFO("episode " << ta[i].episode << ": " << ta[i].distance << " m against " << tb[i].distance << " m");
-      CHECK(ta[i].success == tb[i].success);
-      CHECK(ta[i].end == tb[i].end);
-      CHECK(std::abs(ta[i].distance - tb[i].distance) < 0.02);
-      CHECK(std::abs(ta[i].time - tb[i].time) < 0.1);
+    // Whole landings with the shipped learned pilots (pure and residual): the same outcome, trial by trial.
+    for (const char* file : {"policies/ppo.yaml", "policies/ppo_residual.yaml"}) {
+      const auto policy = std::make_shared<const Policy>(LoadPolicy(Source(file)));
+      INFO(file);
+      EvalOptions eo;
+      eo.episodes = 4;
+      eo.seed = 3;
+      eo.threads = 2;
+      const PilotFactory pilot = [policy](const engine::Scenario& s, int) {
+        return std::make_unique<PolicyPilot>(policy, s, "learned");
+      };
+      const auto ta = Evaluate(base, pilot, eo), tb = Evaluate(turned, pilot, eo);
+      REQUIRE(ta.size() == tb.size());
+      for (size_t i = 0; i < ta.size(); ++i) {
+        INFO("episode " << ta[i].episode << ": " << ta[i].distance << " m against " << tb[i].distance << " m");
+        CHECK(ta[i].success == tb[i].success);
+        CHECK(ta[i].end == tb[i].end);
+        CHECK(std::abs(ta[i].distance - tb[i].distance) < 0.02);
+        CHECK(std::abs(ta[i].time - tb[i].time) < 0.1);
+      }
     }
   }
 }

@@ -186,7 +186,8 @@ d: {log_uniform: [0.1, 10]}
   // Bad starts are refused with the file, the key and the rule.
   CHECK_THAT(SampleError("a: {uniform: [0, 8], easy: [3, 2]}"), Catch::Contains("a.easy") || Catch::Contains("easy ["));
   CHECK_THAT(SampleError("a: {uniform: [0, 8], easy: [3, 2]}"), Catch::Contains("needs low <= high"));
-  CHECK_THAT(SampleError("c: {choice: [x, y], easy: 3}"), Catch::Contains("easy needs a whole number of options in [1, 2]"));
+  CHECK_THAT(SampleError("c: {choice: [x, y], easy: 3}"),
+             Catch::Contains("easy needs a whole number of options in [1, 2]"));
   CHECK_THAT(SampleError("c: {choice: [x, y], weights: [0, 1], easy: 1}"),
              Catch::Contains("easy needs a positive weight"));
   CHECK_THAT(SampleError("a: {uniform: [0, 8], hard: [3, 2]}"), Catch::Contains("known: uniform, easy"));
