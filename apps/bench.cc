@@ -183,9 +183,9 @@ int RunBench(int argc, char** argv) {
                  "calibrate: folder of .ulg files (default: ../shared/data/px4-ulog beside the source)");
   std::string task = "all", train_out = "out/bench-train";
   int eval_episodes = 200;
-  app.add_option("--task", task, "train: paper, truck or all")
+  app.add_option("--task", task, "train: paper (10 min budget), paper_20s (training stopped after 20 s), truck or all")
       ->capture_default_str()
-      ->check(CLI::IsMember({"paper", "truck", "all"}));
+      ->check(CLI::IsMember({"paper", "paper_20s", "truck", "all"}));
   app.add_option("--out", train_out, "train: folder for the runs (policies, metrics)")->capture_default_str();
   app.add_option("--eval-episodes", eval_episodes, "train: held-out episodes per task")
       ->capture_default_str()

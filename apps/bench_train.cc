@@ -75,8 +75,8 @@ int RunTrainBenchCommand(bool json, const std::string& task, const std::string& 
     std::printf(";  ");
     PrintInterval("pid baseline", x.pid.success_rate);
     std::printf(
-        "\n  target: >= %.0f %% success within %.0f min: %.1f %% in %.1f min (%s)\n", 100 * x.task.target_success,
-        x.task.budget_s / 60, 100 * x.learned.success_rate.value, t.wall_s / 60,
+        "\n  target: >= %.0f %% success within %.0f s: %.1f %% in %.1f s (%s)\n", 100 * x.task.target_success,
+        x.task.budget_s, 100 * x.learned.success_rate.value, t.wall_s,
         x.learned.success_rate.value >= x.task.target_success && t.wall_s <= x.task.budget_s + 60 ? "met" : "NOT met");
   }
   std::printf("\nthe paper: 3,000 episodes in 6 hours on a GTX 1080Ti\n");

@@ -98,6 +98,8 @@ class Adam {
   std::vector<float>& v() { return v_; }
   long long& t() { return t_; }
   const AdamConfig& config() const { return config_; }
+  /// Changes the step size from the next step on (schedules).
+  void set_lr(float lr) { config_.lr = lr; }
 
  private:
   AdamConfig config_;

@@ -127,8 +127,8 @@ void CheckFormat(const std::string& path, const YAML::Node& root) {
 /// The observation kind into *p; returns its name.
 std::string ReadObservation(const std::string& path, const YAML::Node& root, Policy* p) {
   const std::string obs = Need(path, root, "observation").as<std::string>();
-  if (obs != "paper" && obs != "extended" && obs != "estimated")
-    Bad(path, root["observation"], "observation (" + obs + ")", "must be paper, extended or estimated");
+  if (obs != "paper" && obs != "extended" && obs != "estimated" && obs != "history")
+    Bad(path, root["observation"], "observation (" + obs + ")", "must be paper, extended, estimated or history");
   p->observation = ObservationKindFromName(obs);
   return obs;
 }

@@ -49,7 +49,7 @@ using ActorFunction = std::function<Eigen::Vector2f(const Eigen::VectorXf&)>;
 class PolicyPilot : public guidance::Pilot {
  public:
   PolicyPilot(std::shared_ptr<const Policy> policy, const engine::Scenario& scenario, std::string name = "policy");
-  /// `resolved`: the observation kind the actor expects (paper, extended or estimated).
+  /// `resolved`: the observation kind the actor expects (paper, extended, estimated or history).
   PolicyPilot(ActorFunction actor, ObservationKind resolved, const BaseSpec& base, const engine::Scenario& scenario,
               std::string name);
   engine::PilotAction Act(const engine::Observation& observation) override;

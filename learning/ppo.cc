@@ -189,8 +189,14 @@ void PpoAgent::BuildBatch(const Rollout& rollout) {
   advantages_ = ((advantages_.array() - mean) / (sd + 1e-8f)).matrix();
 }
 
-UpdateStats PpoAgent::Update(const Rollout& rollout) {
+UpdateStats PpoAgent::Update(const Rollout& rollout, double progress) {
   UpdateStats stats;
+  if (config_.ppo_anneal_lr) {
+    const float f = static_cast<float>(std::clamp(1.0 - progress, 0.0, 1.0));
+    actor_opt_.set_lr(config_.actor_lr * f);
+    log_std_opt_.set_lr(config_.actor_lr * f);
+    critic_opt_.set_lr(config_.critic_lr * f);
+  }
   BuildBatch(rollout);
   const int n = static_cast<int>(b_obs_.cols());
   if (n == 0) return stats;

@@ -71,7 +71,9 @@ class PpoAgent {
   /// returns its log-probability.
   float Sample(const Eigen::VectorXf& mean, Rng* rng, Eigen::VectorXf* action) const;
   /// The clipped-surrogate update over a round's experience: ppo_epochs passes of ppo_minibatch steps.
-  UpdateStats Update(const Rollout& rollout);
+  /// `progress` in [0, 1] is how far the run is (episodes done over its episodes): with ppo_anneal_lr
+  /// the step sizes fall linearly from their configured values to 0 at 1.
+  UpdateStats Update(const Rollout& rollout, double progress = 0.0);
 
   const Mlp& actor() const { return actor_; }
   const Eigen::VectorXf& log_std() const { return log_std_; }

@@ -14,6 +14,8 @@ std::vector<TrainBenchTask> TrainBenchTasks(const std::string& source_dir) {
   const std::string lib = source_dir + "/scenarios/library/";
   return {
       {"paper", lib + "paper_fixed_target.yaml", 1200, 600.0, 0.95},
+      // Issue 14's: the policy of a run stopped after 20 s of training.
+      {"paper_20s", lib + "paper_fixed_target.yaml", 100000, 20.0, 0.95},
       {"truck", lib + "truck_moderate_turbulence.yaml", 12000, 1800.0, 0.90},
   };
 }

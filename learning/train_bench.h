@@ -13,7 +13,7 @@
 namespace alight::learning {
 
 struct TrainBenchTask {
-  std::string name;             ///< "paper" or "truck"
+  std::string name;             ///< "paper", "paper_20s" or "truck"
   std::string scenario;         ///< the scenario file
   int episodes = 0;             ///< training episodes (the run stops earlier at the budget)
   double budget_s = 0.0;        ///< [s] wall-clock budget for training

@@ -78,7 +78,8 @@ std::string PpoKeys(const TrainConfig& c) {
     << "entropy_coef: " << Num(c.entropy_coef) << "\n"
     << "max_grad_norm: " << Num(c.max_grad_norm) << "\n"
     << "ppo_log_std_init: " << Num(c.ppo_log_std_init) << "\n"
-    << "privileged_critic: " << (c.privileged_critic ? "true" : "false") << "\n";
+    << "privileged_critic: " << (c.privileged_critic ? "true" : "false") << "\n"
+    << "ppo_anneal_lr: " << (c.ppo_anneal_lr ? "true" : "false") << "\n";
   return o.str();
 }
 
@@ -214,6 +215,8 @@ TrainConfig ParseConfig(const std::string& text, const std::string& source, cons
         c.ppo_log_std_init = v.as<float>();
       else if (key == "privileged_critic")
         c.privileged_critic = v.as<bool>();
+      else if (key == "ppo_anneal_lr")
+        c.ppo_anneal_lr = v.as<bool>();
       else if (key == "curriculum_start")
         c.curriculum_start = v.as<float>();
       else if (key == "curriculum_step")

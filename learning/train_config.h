@@ -61,6 +61,7 @@ struct TrainConfig {
   float entropy_coef = 0.0f;       ///< the entropy bonus's weight
   float max_grad_norm = 0.5f;      ///< global gradient-norm clip of each network (0: none)
   float ppo_log_std_init = -0.5f;  ///< the policy's initial log standard deviation (per action)
+  bool ppo_anneal_lr = false;      ///< step sizes fall linearly to 0 over `episodes` (CleanRL's anneal_lr)
   /// The asymmetric critic (Pinto et al. 2018): the critic also sees the true relative state of the
   /// deck (learning::PrivilegedState), the actor only the observation. PPO only.
   bool privileged_critic = false;

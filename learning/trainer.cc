@@ -637,7 +637,9 @@ void Trainer::StoreOnPolicy(int i, float learner_reward) {
 /// PPO: the round's update, on its episodes.
 void Trainer::UpdateOnPolicy() {
   const auto t0 = Clock::now();
-  loss_sum_ += ppo_->Update(rollout_).critic_loss;
+  // This round's episodes count as done: progress is the share of the run after this update.
+  const double progress = static_cast<double>(EpisodesDone() + envs_) / static_cast<double>(total_rounds_ * envs_);
+  loss_sum_ += ppo_->Update(rollout_, progress).critic_loss;
   ++loss_count_;
   result_.update_seconds += Since(t0);
 }

@@ -65,7 +65,8 @@ TEST_CASE("train and eval refuse bad input in one line", "[apps][learning]") {
   const fs::path bad = Write("bad_policy.yaml", "format: alight-policy\nversion: 1\nobservation: sideways\n");
   r = Run("eval " + bad.string() + " " + kPaper + " --report " + (Dir() / "r.json").string());
   CHECK(r.code == 2);
-  CHECK_THAT(r.err, Catch::Contains("bad_policy.yaml:3: observation (sideways) must be paper, extended or estimated"));
+  CHECK_THAT(r.err, Catch::Contains(
+                        "bad_policy.yaml:3: observation (sideways) must be paper, extended, estimated or history"));
   CHECK_FALSE(fs::exists(Dir() / "r.json"));
 }
 

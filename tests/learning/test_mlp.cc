@@ -152,7 +152,7 @@ TEST_CASE("learning's enum names parse back, and the old names and messages hold
   CHECK_THROWS_WITH(ActivationFromName("gelu"), "unknown activation 'gelu' (known: linear, relu, tanh)");
   CHECK(ObservationKindName(ObservationKind::kEstimated) == "estimated");
   CHECK_THROWS_WITH(ObservationKindFromName("pixels"),
-                    "observation (pixels) must be scenario, paper, extended or estimated");
+                    "observation (pixels) must be scenario, paper, extended, estimated or history");
   CHECK_THROWS_WITH(BasePilotFromName("lqr"), "base_pilot (lqr) must be none or pid");
   CHECK(AlgoName(Algo::kTd3) == "td3");
 }

@@ -360,7 +360,7 @@ TEST_CASE("fuzz: distributions with bad parameters name the key and the rule", "
   CHECK(at("{uniform: [0, 1], normal: [0, 1]}") ==
         "fz.yaml:6: carrier.yaw_deg (uniform and normal) a distribution has one kind");
   CHECK(at("{uniform: [0, 1], clip: [0, 1]}") ==
-        "fz.yaml:6: carrier.yaw_deg (clip) is not a key of a uniform distribution");
+        "fz.yaml:6: carrier.yaw_deg (clip) is not a key of a uniform distribution (known: uniform, easy)");
   // A drawn value out of range names what it was drawn from.
   CHECK(at("{uniform: [400, 500]}") ==
         "fz.yaml:6: carrier.yaw_deg (400, drawn from uniform [400, 500]) must be in [-360, 360]");

@@ -112,7 +112,7 @@ TEST_CASE("bad distributions are rejected with file, line, key and rule", "[scen
   CHECK(SampleError("a: {choice: [1, 2], weights: [1]}\n") ==
         "s.yaml:1: a (a list of 1) weights needs one number per option (2)");
   CHECK(SampleError("a: {uniform: [0, 1], spread: 2}\n") ==
-        "s.yaml:1: a (spread) is not a key of a uniform distribution");
+        "s.yaml:1: a (spread) is not a key of a uniform distribution (known: uniform, easy)");
   CHECK(SampleError("a: {uniform: [0, 1], normal: [0, 1]}\n") ==
         "s.yaml:1: a (uniform and normal) a distribution has one kind");
 }
