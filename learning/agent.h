@@ -60,12 +60,8 @@ class Agent {
   /// counter in a fixed order: f(float* data, size_t n) and g(long long& counter) (checkpoints).
   template <typename F, typename G>
   void ForEachState(F&& f, G&& g) {
-    auto net = [&](Mlp& m) { f(m.params(), static_cast<size_t>(m.param_count())); };
-    auto adam = [&](Adam& o) {
-      f(o.m().data(), o.m().size());
-      f(o.v().data(), o.v().size());
-      g(o.t());
-    };
+    auto net = [&](Mlp& m) { VisitState(m, f); };
+    auto adam = [&](Adam& o) { VisitState(o, f, g); };
     net(actor_);
     net(actor_target_);
     adam(actor_opt_);

@@ -107,4 +107,17 @@ class Adam {
   long long t_ = 0;
 };
 
+/// The agents' ForEachState pieces: a network's parameters as f(float*, size_t); an optimiser's
+/// moments as f and its step count as g(long long&).
+template <typename F>
+void VisitState(Mlp& m, F&& f) {
+  f(m.params(), static_cast<size_t>(m.param_count()));
+}
+template <typename F, typename G>
+void VisitState(Adam& o, F&& f, G&& g) {
+  f(o.m().data(), o.m().size());
+  f(o.v().data(), o.v().size());
+  g(o.t());
+}
+
 }  // namespace alight::learning

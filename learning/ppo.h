@@ -86,12 +86,8 @@ class PpoAgent {
   /// As Agent::ForEachState: every float array and counter of the state, in a fixed order.
   template <typename F, typename G>
   void ForEachState(F&& f, G&& g) {
-    auto net = [&](Mlp& m) { f(m.params(), static_cast<size_t>(m.param_count())); };
-    auto adam = [&](Adam& o) {
-      f(o.m().data(), o.m().size());
-      f(o.v().data(), o.v().size());
-      g(o.t());
-    };
+    auto net = [&](Mlp& m) { VisitState(m, f); };
+    auto adam = [&](Adam& o) { VisitState(o, f, g); };
     net(actor_);
     f(log_std_.data(), static_cast<size_t>(log_std_.size()));
     adam(actor_opt_);
