@@ -25,6 +25,7 @@ TrainConfig PresetConfig(const std::string& name) {
     c.envs = 16;
     c.running_normalisation = true;
     c.privileged_critic = true;
+    c.ppo_anneal_lr = true;  // without it, long runs on the mixture drifted down (docs/training.md)
     return c;
   }
   if (name != "paper") throw common::InputError("--config (" + name + ") must be default, td3 or paper");
