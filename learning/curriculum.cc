@@ -11,7 +11,7 @@ CurriculumState StartCurriculum(const TrainConfig& config) {
   return s;
 }
 
-bool AdvanceCurriculum(const TrainConfig& config, const std::vector<EpisodeRecord>& records, CurriculumState* state) {
+bool AdvanceCurriculum(const TrainConfig& config, std::span<const EpisodeRecord> records, CurriculumState* state) {
   if (state->difficulty >= 1.0) return false;
   const long long n = static_cast<long long>(records.size());
   const long long window = config.curriculum_window;
@@ -25,14 +25,10 @@ bool AdvanceCurriculum(const TrainConfig& config, const std::vector<EpisodeRecor
   return true;
 }
 
-CurriculumState ReplayCurriculum(const TrainConfig& config, const std::vector<EpisodeRecord>& records) {
+CurriculumState ReplayCurriculum(const TrainConfig& config, std::span<const EpisodeRecord> records) {
   CurriculumState s = StartCurriculum(config);
-  std::vector<EpisodeRecord> so_far;
-  so_far.reserve(records.size());
-  for (size_t k = 0; k < records.size(); ++k) {
-    so_far.push_back(records[k]);
-    if (so_far.size() % static_cast<size_t>(config.envs) == 0) AdvanceCurriculum(config, so_far, &s);
-  }
+  const size_t round = static_cast<size_t>(config.envs);
+  for (size_t end = round; end <= records.size(); end += round) AdvanceCurriculum(config, records.first(end), &s);
   return s;
 }
 

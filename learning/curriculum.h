@@ -7,7 +7,7 @@
 // --resume recomputes it from the checkpoint's records.
 #pragma once
 
-#include <vector>
+#include <span>
 
 #include "learning/train_config.h"
 #include "learning/trainer.h"
@@ -23,8 +23,8 @@ struct CurriculumState {
 CurriculumState StartCurriculum(const TrainConfig& config);
 /// After a round's records are appended (records holds every episode so far, in order): promotes
 /// when the rule says so. Returns true on a promotion.
-bool AdvanceCurriculum(const TrainConfig& config, const std::vector<EpisodeRecord>& records, CurriculumState* state);
+bool AdvanceCurriculum(const TrainConfig& config, std::span<const EpisodeRecord> records, CurriculumState* state);
 /// The state after `records` (rounds of config.envs episodes), replaying the rule round by round.
-CurriculumState ReplayCurriculum(const TrainConfig& config, const std::vector<EpisodeRecord>& records);
+CurriculumState ReplayCurriculum(const TrainConfig& config, std::span<const EpisodeRecord> records);
 
 }  // namespace alight::learning

@@ -44,6 +44,9 @@ std::unique_ptr<EnvGroup> MakeEnvGroup(const TrainConfig& config, const TrainOpt
 
 /// The scenario seed training episodes are drawn under (never a scenario file's own seed, which
 /// evaluation uses by default).
+/// The asymmetric critic's inputs beyond the observation (0 without one).
+int CriticExtra(const TrainConfig& c) { return c.privileged_critic ? kPrivilegedSize : 0; }
+
 std::uint64_t TrainingSampleSeed(std::uint64_t seed) { return common::Mix64(seed ^ 0x747261696e696e67ull); }
 /// The seed of the validation episodes that pick the best policy (neither training's nor a file's).
 std::uint64_t ValidationSeed(std::uint64_t seed) { return common::Mix64(seed ^ 0x76616c6964617465ull); }
@@ -342,11 +345,10 @@ Trainer::Trainer(const TrainConfig& config, const TrainOptions& options)
       scenario_count_(group_->scenario_count()),
       td_(config.algo == Algo::kPpo ? nullptr
                                     : std::make_unique<Agent>(obs_size_, kActSize, config, common::Mix64(config.seed))),
-      ppo_(config.algo != Algo::kPpo
-               ? nullptr
-               : std::make_unique<PpoAgent>(obs_size_, kActSize, config, common::Mix64(config.seed),
-                                            config.privileged_critic ? kPrivilegedSize : 0)),
-      rollout_(obs_size_, kActSize, config.privileged_critic ? kPrivilegedSize : 0),
+      ppo_(config.algo != Algo::kPpo ? nullptr
+                                     : std::make_unique<PpoAgent>(obs_size_, kActSize, config,
+                                                                  common::Mix64(config.seed), CriticExtra(config))),
+      rollout_(obs_size_, kActSize, CriticExtra(config)),
       buffer_(config.algo == Algo::kPpo ? 1 : config.buffer_capacity, obs_size_, kActSize),
       norm_(obs_size_),
       sample_seed_(TrainingSampleSeed(config.seed)),
