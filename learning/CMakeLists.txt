@@ -2,6 +2,7 @@
 # the trainer, evaluation against the baselines, policy files and ONNX export.
 set(ALIGHT_LEARNING_SOURCES
   mlp.cc
+  gru.cc
   policy_input.cc
   env.cc
   env_pool.cc

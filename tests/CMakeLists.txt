@@ -67,7 +67,7 @@ set(ALIGHT_TEST_CALIBRATION_SOURCES calibration/test_fit.cc calibration/test_fit
 alight_test(test_calibration SOURCES ${ALIGHT_TEST_CALIBRATION_SOURCES} LIBS alight::calibration alight::scenarios)
 
 # Learning: networks, agents, environment, baselines, evaluation, policy files and ONNX export.
-set(ALIGHT_TEST_LEARNING_SOURCES learning/test_mlp.cc learning/test_agents.cc learning/test_training.cc
+set(ALIGHT_TEST_LEARNING_SOURCES learning/test_mlp.cc learning/test_gru.cc learning/test_agents.cc learning/test_training.cc
     learning/test_guidance.cc learning/test_pad_filter.cc learning/test_deck_motion.cc learning/test_rotation.cc)
 set(ALIGHT_TEST_LEARNING_ONNX_SOURCES learning/test_onnx.cc)
 alight_test(test_learning SOURCES ${ALIGHT_TEST_LEARNING_SOURCES} ${ALIGHT_TEST_LEARNING_ONNX_SOURCES}
