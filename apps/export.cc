@@ -4,6 +4,7 @@
 
 #include "apps/cli.h"
 #include "apps/commands.h"
+#include "common/input_error.h"
 #include "learning/onnx_export.h"
 #include "learning/policy_file.h"
 
@@ -17,6 +18,9 @@ int RunExport(int argc, char** argv) {
   app.add_option("--onnx", onnx_path, "ONNX file to write (atomically)")->required();
   if (int rc = ParseArgs(app, argc, argv); rc >= 0) return rc;
   const learning::Policy p = learning::LoadPolicy(policy_path);
+  if (p.recurrent())
+    throw common::InputError(policy_path + ": memory (gru, " + std::to_string(p.memory.hidden()) +
+                             " units): ONNX export takes memoryless actors only");
   learning::ActorExport e;
   e.layers = p.actor.Layers();
   e.obs_mean = p.obs_mean;

@@ -4,6 +4,7 @@
 #include <charconv>
 #include <fstream>
 #include <sstream>
+#include <stdexcept>
 #include <utility>
 
 #include <yaml-cpp/yaml.h>
@@ -13,10 +14,22 @@
 
 namespace alight::learning {
 
-Eigen::Vector2f Policy::Act(const Eigen::VectorXf& obs) const {
+Eigen::Vector2f Policy::Act(const Eigen::VectorXf& obs, Eigen::VectorXf* state) const {
   Eigen::MatrixXf x = ((obs - obs_mean).cwiseQuotient(obs_scale)).cwiseMax(-obs_clip).cwiseMin(obs_clip);
   Eigen::MatrixXf y;
-  actor.Predict(x, &y);
+  if (recurrent()) {
+    if (!state || state->size() != memory.hidden())
+      throw std::logic_error("a recurrent policy acts with its state (memory.hidden() values)");
+    Eigen::MatrixXf next;
+    memory.Predict(x, *state, &next);
+    *state = next.col(0);
+    Eigen::MatrixXf in(x.rows() + memory.hidden(), 1);
+    in.topRows(x.rows()) = x;
+    in.bottomRows(memory.hidden()) = next;
+    actor.Predict(in, &y);
+  } else {
+    actor.Predict(x, &y);
+  }
   return {y(0, 0), y(1, 0)};
 }
 
@@ -57,11 +70,24 @@ void SavePolicy(const Policy& p, const std::string& path) {
     AppendFloat(&scale, p.base.residual_scale);
     o << "base_pilot: " << BasePilotName(p.base.pilot) << "\nresidual_scale: " << scale << "\n";
   }
-  o << "inputs: " << p.actor.inputs() << "\noutputs: " << p.actor.outputs() << "\n"
+  o << "inputs: " << p.actor.inputs() - p.memory.hidden() << "\noutputs: " << p.actor.outputs() << "\n"
     << "normalisation:\n  mean: " << FloatList(p.obs_mean) << "\n  scale: " << FloatList(p.obs_scale) << "\n  clip: ";
   std::string clip;
   AppendFloat(&clip, p.obs_clip);
-  o << clip << "\nactor:\n";
+  o << clip << "\n";
+  if (p.recurrent()) {
+    // Absent means memoryless: files written before recurrent actors stay valid.
+    const GruWeights g = p.memory.Weights();
+    auto matrix = [&](const char* key, const Eigen::MatrixXf& m) {
+      Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> r = m;
+      o << "  " << key << ": " << FloatList(Eigen::Map<const Eigen::VectorXf>(r.data(), r.size())) << "\n";
+    };
+    o << "memory:\n  kind: gru\n  units: " << p.memory.hidden() << "\n";
+    matrix("input_weights", g.w_input);
+    matrix("hidden_weights", g.w_hidden);
+    o << "  input_bias: " << FloatList(g.b_input) << "\n  hidden_bias: " << FloatList(g.b_hidden) << "\n";
+  }
+  o << "actor:\n";
   for (const DenseLayer& l : p.actor.Layers()) {
     Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> w = l.w;
     o << "  - activation: " << ActivationName(l.act) << "\n    rows: " << l.w.rows() << "\n    cols: " << l.w.cols()
@@ -213,6 +239,32 @@ Mlp ReadActor(const std::string& path, const YAML::Node& root, int inputs, int o
   return actor;
 }
 
+/// memory: (a recurrent actor's GRU over `inputs` values), where given (an empty GRU: none).
+Gru ReadMemory(const std::string& path, const YAML::Node& root, int inputs) {
+  const YAML::Node m = root["memory"];
+  if (!m) return Gru();
+  if (!m.IsMap()) Bad(path, m, "memory", "must be a map (kind, units, weights)");
+  const std::string kind = Need(path, m, "kind").as<std::string>();
+  if (kind != "gru") Bad(path, m["kind"], "memory.kind (" + kind + ")", "must be gru");
+  const int units = Need(path, m, "units").as<int>();
+  if (units < 1 || units > 1024)
+    Bad(path, m["units"], "memory.units (" + std::to_string(units) + ")", "must be in [1, 1024]");
+  auto matrix = [&](const char* key, int rows, int cols) -> Eigen::MatrixXf {
+    const Eigen::VectorXf v =
+        Floats(path, Need(path, m, key), std::string("memory.") + key, static_cast<Eigen::Index>(rows) * cols);
+    return Eigen::Map<const Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(v.data(), rows,
+                                                                                                   cols);
+  };
+  GruWeights g;
+  g.w_input = matrix("input_weights", 3 * units, inputs);
+  g.w_hidden = matrix("hidden_weights", 3 * units, units);
+  g.b_input = Floats(path, Need(path, m, "input_bias"), "memory.input_bias", 3 * units);
+  g.b_hidden = Floats(path, Need(path, m, "hidden_bias"), "memory.hidden_bias", 3 * units);
+  Gru gru(inputs, units);
+  gru.SetWeights(g);
+  return gru;
+}
+
 /// The provenance (training:), each key optional.
 void ReadTraining(const YAML::Node& root, Policy* p) {
   if (const YAML::Node t = root["training"]; t && t.IsMap()) {
@@ -240,7 +292,8 @@ Policy LoadPolicy(const std::string& path) {
     ReadBasePilot(path, root, &p);
     const auto [inputs, outputs] = ReadSizes(path, root, p, obs);
     ReadNormalisation(path, root, inputs, &p);
-    p.actor = ReadActor(path, root, inputs, outputs);
+    p.memory = ReadMemory(path, root, inputs);
+    p.actor = ReadActor(path, root, inputs + p.memory.hidden(), outputs);
     ReadTraining(root, &p);
     return p;
   } catch (const YAML::Exception& e) {
@@ -248,9 +301,20 @@ Policy LoadPolicy(const std::string& path) {
   }
 }
 
+namespace {
+
+/// A policy's actor as a pilot's function; a recurrent one keeps its GRU state in the function (a pilot
+/// flies one episode, so the state starts at zeros with it).
+ActorFunction PolicyActor(std::shared_ptr<const Policy> policy) {
+  if (!policy->recurrent()) return [policy](const Eigen::VectorXf& x) { return policy->Act(x); };
+  return [policy, state = Eigen::VectorXf(Eigen::VectorXf::Zero(policy->memory.hidden()))](
+             const Eigen::VectorXf& x) mutable { return policy->Act(x, &state); };
+}
+
+}  // namespace
+
 PolicyPilot::PolicyPilot(std::shared_ptr<const Policy> policy, const engine::Scenario& scenario, std::string name)
-    : PolicyPilot([policy](const Eigen::VectorXf& x) { return policy->Act(x); }, policy->observation, policy->base,
-                  scenario, std::move(name)) {}
+    : PolicyPilot(PolicyActor(policy), policy->observation, policy->base, scenario, std::move(name)) {}
 
 PolicyPilot::PolicyPilot(ActorFunction actor, ObservationKind resolved, const BaseSpec& base,
                          const engine::Scenario& scenario, std::string name)

@@ -13,6 +13,7 @@
 #include "guidance/handoff.h"
 #include "guidance/pilot.h"
 #include "learning/env.h"
+#include "learning/gru.h"
 #include "learning/mlp.h"
 
 namespace alight::learning {
@@ -21,7 +22,10 @@ struct Policy {
   ObservationKind observation = ObservationKind::kPaper;  ///< paper or extended (resolved)
   BaseSpec base;                                          ///< what the actor's output is added to
   Mlp actor;                                              ///< tanh output: normalised roll, pitch
-  Eigen::VectorXf obs_mean, obs_scale;                    ///< x_n = clip((x - mean) / scale, +-obs_clip)
+  /// A recurrent actor's GRU (empty: memoryless). It reads the normalised observation; the actor's
+  /// layers then read [normalised observation; the GRU's new state].
+  Gru memory;
+  Eigen::VectorXf obs_mean, obs_scale;  ///< x_n = clip((x - mean) / scale, +-obs_clip)
   float obs_clip = 5.0f;
   // Provenance.
   std::string config_yaml;             ///< DescribeConfig of the run
@@ -31,8 +35,10 @@ struct Policy {
   std::string revision = "unknown";
   double wall_s = 0.0;
 
-  /// The normalised action for one raw observation vector.
-  Eigen::Vector2f Act(const Eigen::VectorXf& obs) const;
+  /// The normalised action for one raw observation vector. A recurrent actor needs `state`: its GRU
+  /// state (memory.hidden() values, zeros at an episode's start), advanced in place.
+  Eigen::Vector2f Act(const Eigen::VectorXf& obs, Eigen::VectorXf* state = nullptr) const;
+  bool recurrent() const { return !memory.empty(); }
 };
 
 /// Writes the policy atomically.

@@ -35,29 +35,21 @@ void ClipGlobalNorm(std::initializer_list<std::vector<float>*> grads, float max_
 
 }  // namespace
 
-Rollout::Rollout(int obs_size, int act_size, int critic_extra) : obs_(obs_size), act_(act_size), extra_(critic_extra) {}
+Rollout::Rollout(int obs_size, int act_size, int critic_extra, int memory)
+    : obs_(obs_size), act_(act_size), extra_(critic_extra), memory_(memory) {}
 
 void Rollout::Clear(int envs) {
   steps_.resize(envs);
   for (auto& s : steps_) s.clear();
 }
 
-void Rollout::Add(int env, const Eigen::VectorXf& obs, const Eigen::VectorXf& extra, const Eigen::VectorXf& action,
-                  float logp, float reward, bool terminal, bool truncated, const Eigen::VectorXf& next_obs,
-                  const Eigen::VectorXf& next_extra) {
-  Step s;
-  s.obs = obs;
-  s.extra = extra;
-  s.action = action;
-  s.logp = logp;
-  s.reward = reward;
-  s.terminal = terminal;
-  s.truncated = truncated && !terminal;
-  if (s.truncated) {
-    s.next_obs = next_obs;
-    s.next_extra = next_extra;
+void Rollout::Add(int env, Step step) {
+  step.truncated = step.truncated && !step.terminal;
+  if (!step.truncated) {
+    step.next_obs.resize(0);
+    step.next_extra.resize(0);
   }
-  steps_.at(env).push_back(std::move(s));
+  steps_.at(env).push_back(std::move(step));
 }
 
 int Rollout::size() const {
@@ -104,10 +96,34 @@ PpoAgent::PpoAgent(int obs_size, int act_size, const TrainConfig& config, std::u
   actor_grad_.assign(actor_.param_count(), 0.0f);
   log_std_grad_.assign(act_size, 0.0f);
   critic_grad_.assign(critic_.param_count(), 0.0f);
+  if (config_.actor_memory > 0) {
+    // The actor's layers see [obs; the GRU's state]; memoryless runs draw nothing more (their streams
+    // are unchanged).
+    const int h = config_.actor_memory;
+    memory_ = Gru(obs_size, h);
+    actor_ = Mlp(obs_size + h, Layers(config_.actor_hidden, Activation::kTanh, act_size));
+    actor_.Init(&rng_);
+    memory_.Init(&rng_);
+    actor_opt_ = Adam(actor_.param_count(), actor_adam);
+    memory_opt_ = Adam(memory_.param_count(), actor_adam);
+    actor_grad_.assign(actor_.param_count(), 0.0f);
+    memory_grad_.assign(memory_.param_count(), 0.0f);
+  }
 }
 
 void PpoAgent::Act(const Eigen::MatrixXf& obs_normalised, Eigen::MatrixXf* actions) const {
+  if (recurrent()) throw std::logic_error("a recurrent actor acts with its memory");
   actor_.Predict(obs_normalised, actions);
+}
+
+void PpoAgent::Act(const Eigen::MatrixXf& obs_normalised, Eigen::MatrixXf* memory, Eigen::MatrixXf* actions) const {
+  Eigen::MatrixXf next;
+  memory_.Predict(obs_normalised, *memory, &next);
+  Eigen::MatrixXf in(obs_ + memory_.hidden(), obs_normalised.cols());
+  in.topRows(obs_) = obs_normalised;
+  in.bottomRows(memory_.hidden()) = next;
+  actor_.Predict(in, actions);
+  *memory = std::move(next);
 }
 
 float PpoAgent::Sample(const Eigen::VectorXf& mean, Rng* rng, Eigen::VectorXf* action) const {
@@ -137,7 +153,9 @@ void PpoAgent::AddReturn(float g) {
 /// The round's steps as columns, with the advantages (normalised over the batch) and the critic's
 /// normalised targets; the return statistics take this round's returns.
 void PpoAgent::BuildBatch(const Rollout& rollout) {
-  if (rollout.obs_size() != obs_ || rollout.act_size() != act_ || rollout.critic_extra() != extra_)
+  const int h = memory_.hidden();
+  if (rollout.obs_size() != obs_ || rollout.act_size() != act_ || rollout.critic_extra() != extra_ ||
+      rollout.memory() != h)
     throw std::invalid_argument("PPO rollout sizes differ from the agent's");
   const int n = rollout.size();
   b_obs_.resize(obs_, n);
@@ -146,6 +164,8 @@ void PpoAgent::BuildBatch(const Rollout& rollout) {
   logp_.resize(n);
   advantages_.resize(n);
   targets_.resize(n);
+  b_memory_.resize(h, n);
+  sequences_.clear();
   Eigen::VectorXf last(obs_ + extra_);
   std::vector<float> rewards, values, adv;
   int col = 0;
@@ -158,10 +178,14 @@ void PpoAgent::BuildBatch(const Rollout& rollout) {
       b_critic_.col(col).head(obs_) = s.obs;
       if (extra_ > 0) b_critic_.col(col).tail(extra_) = s.extra;
       b_act_.col(col) = s.action;
+      if (h > 0) b_memory_.col(col) = s.memory;
       logp_[col] = s.logp;
       ++col;
     }
     const int len = col - first;
+    if (h > 0)
+      for (int k = 0; k < len; k += config_.ppo_sequence)
+        sequences_.emplace_back(first + k, std::min(config_.ppo_sequence, len - k));
     const Eigen::RowVectorXf v = Value(b_critic_.middleCols(first, len));
     float bootstrap = 0.0f;
     const auto& end = steps.back();
@@ -200,13 +224,21 @@ UpdateStats PpoAgent::Update(const Rollout& rollout, double progress) {
   BuildBatch(rollout);
   const int n = static_cast<int>(b_obs_.cols());
   if (n == 0) return stats;
-  std::vector<int> index(n);
+  // Shuffled steps, or (recurrent) shuffled sequences, about ppo_minibatch steps at a time.
+  const bool seq = recurrent();
+  const int items = seq ? static_cast<int>(sequences_.size()) : n;
+  const int per = seq ? std::max(1, config_.ppo_minibatch / config_.ppo_sequence) : config_.ppo_minibatch;
+  std::vector<int> index(items);
   int minibatches = 0;
   for (int epoch = 0; epoch < config_.ppo_epochs; ++epoch) {
     std::iota(index.begin(), index.end(), 0);
-    for (int k = n - 1; k > 0; --k) std::swap(index[k], index[rng_.Below(static_cast<std::uint64_t>(k) + 1)]);
-    for (int from = 0; from < n; from += config_.ppo_minibatch) {
-      Minibatch(index, from, std::min(n, from + config_.ppo_minibatch), &stats);
+    for (int k = items - 1; k > 0; --k) std::swap(index[k], index[rng_.Below(static_cast<std::uint64_t>(k) + 1)]);
+    for (int from = 0; from < items; from += per) {
+      const int to = std::min(items, from + per);
+      if (seq)
+        SequenceMinibatch(index, from, to, &stats);
+      else
+        Minibatch(index, from, to, &stats);
       ++minibatches;
     }
   }
@@ -221,48 +253,96 @@ UpdateStats PpoAgent::Update(const Rollout& rollout, double progress) {
 void PpoAgent::Minibatch(const std::vector<int>& index, size_t from, size_t to, UpdateStats* stats) {
   const int m = static_cast<int>(to - from);
   mb_obs_.resize(obs_, m);
-  mb_critic_.resize(obs_ + extra_, m);
-  mb_act_.resize(act_, m);
+  mb_cols_.assign(index.begin() + static_cast<std::ptrdiff_t>(from), index.begin() + static_cast<std::ptrdiff_t>(to));
+  for (int j = 0; j < m; ++j) mb_obs_.col(j) = b_obs_.col(mb_cols_[j]);
+  const float kl = PolicyGradient(actor_.Forward(mb_obs_), mb_cols_, m);
+  actor_.Backward(dmean_, actor_grad_.data());
+  StepActor();
+  CriticStep(mb_cols_, stats);
+  stats->actor_q += kl / static_cast<float>(m);
+}
+
+/// The recurrent actor's step on the sequences order[from, to): each replays ppo_sequence steps
+/// (zero-padded past its end) from the GRU state it acted with, side by side as the columns of a
+/// batch; the loss back-propagates through the actor's layers and through time in the GRU.
+void PpoAgent::SequenceMinibatch(const std::vector<int>& order, size_t from, size_t to, UpdateStats* stats) {
+  const int len = config_.ppo_sequence, m = static_cast<int>(to - from), h = memory_.hidden();
+  mb_obs_ = Eigen::MatrixXf::Zero(obs_, static_cast<Eigen::Index>(len) * m);
+  mb_memory_.resize(h, m);
+  mb_cols_.assign(static_cast<size_t>(len) * m, -1);
+  std::vector<int> valid;
   for (int j = 0; j < m; ++j) {
-    const int c = index[from + j];
-    mb_obs_.col(j) = b_obs_.col(c);
-    mb_critic_.col(j) = b_critic_.col(c);
-    mb_act_.col(j) = b_act_.col(c);
+    const auto [first, steps] = sequences_[order[from + j]];
+    mb_memory_.col(j) = b_memory_.col(first);
+    for (int t = 0; t < steps; ++t) {
+      mb_obs_.col(t * m + j) = b_obs_.col(first + t);
+      mb_cols_[t * m + j] = first + t;
+      valid.push_back(first + t);
+    }
   }
-  // Actor: L = -mean_j min(r_j A_j, clip(r_j, 1 - eps, 1 + eps) A_j) - c_H * entropy.
-  const Eigen::MatrixXf& mean = actor_.Forward(mb_obs_);
+  memory_.Forward(mb_obs_, len, mb_memory_, &mb_hs_);
+  Eigen::MatrixXf in(obs_ + h, mb_obs_.cols());
+  in.topRows(obs_) = mb_obs_;
+  in.bottomRows(h) = mb_hs_;
+  const int count = static_cast<int>(valid.size());
+  const float kl = PolicyGradient(actor_.Forward(in), mb_cols_, count);
+  const Eigen::MatrixXf& din = actor_.Backward(dmean_, actor_grad_.data());
+  memory_.Backward(din.bottomRows(h), memory_grad_.data());
+  StepActor();
+  CriticStep(valid, stats);
+  stats->actor_q += kl / static_cast<float>(count);
+}
+
+/// dL/dmean (into dmean_, a column per entry of `cols`; zero where it is -1, padding) and dL/dlog_std
+/// of L = -(1 / count) sum_j min(r_j A_j, clip(r_j, 1 - eps, 1 + eps) A_j) - c_H * entropy, for the
+/// policy means `mean` of the batch columns `cols`; returns the summed approximate KL divergence.
+float PpoAgent::PolicyGradient(const Eigen::MatrixXf& mean, const std::vector<int>& cols, int count) {
   const Eigen::ArrayXf inv_std = (-log_std_.array()).exp();
-  dmean_.resize(act_, m);
+  dmean_.setZero(act_, static_cast<Eigen::Index>(cols.size()));
   std::fill(log_std_grad_.begin(), log_std_grad_.end(), 0.0f);
   const float eps = config_.ppo_clip;
   float kl = 0.0f;
-  for (int j = 0; j < m; ++j) {
-    const int c = index[from + j];
-    const float lp = GaussianLogProb(mb_act_.col(j), mean.col(j), log_std_);
+  for (size_t j = 0; j < cols.size(); ++j) {
+    const int c = cols[j];
+    if (c < 0) continue;
+    const float lp = GaussianLogProb(b_act_.col(c), mean.col(static_cast<Eigen::Index>(j)), log_std_);
     const float ratio = std::exp(lp - logp_[c]);
     kl += logp_[c] - lp;
     const float a = advantages_[c];
     const bool active = a >= 0.0f ? ratio <= 1.0f + eps : ratio >= 1.0f - eps;
-    const float dlogp = active ? -ratio * a / static_cast<float>(m) : 0.0f;  // dL/dlog pi
+    const float dlogp = active ? -ratio * a / static_cast<float>(count) : 0.0f;  // dL/dlog pi
     for (int k = 0; k < act_; ++k) {
-      const float z = (mb_act_(k, j) - mean(k, j)) * inv_std[k];
-      dmean_(k, j) = dlogp * z * inv_std[k];
+      const float z = (b_act_(k, c) - mean(k, static_cast<Eigen::Index>(j))) * inv_std[k];
+      dmean_(k, static_cast<Eigen::Index>(j)) = dlogp * z * inv_std[k];
       log_std_grad_[k] += dlogp * (z * z - 1.0f);
     }
   }
   for (int k = 0; k < act_; ++k) log_std_grad_[k] -= config_.entropy_coef;  // entropy: sum of log_std + const
-  actor_.Backward(dmean_, actor_grad_.data());
-  ClipGlobalNorm({&actor_grad_, &log_std_grad_}, config_.max_grad_norm);
+  return kl;
+}
+
+/// The actor's (and the GRU's) gradients, clipped together, into their Adam steps.
+void PpoAgent::StepActor() {
+  if (recurrent())
+    ClipGlobalNorm({&actor_grad_, &log_std_grad_, &memory_grad_}, config_.max_grad_norm);
+  else
+    ClipGlobalNorm({&actor_grad_, &log_std_grad_}, config_.max_grad_norm);
   actor_opt_.Step(actor_.params(), actor_grad_.data());
   log_std_opt_.Step(log_std_.data(), log_std_grad_.data());
   log_std_ = log_std_.cwiseMax(kMinLogStd).cwiseMin(kMaxLogStd);
+  if (recurrent()) memory_opt_.Step(memory_.params(), memory_grad_.data());
+}
 
-  // Critic: 0.5 mean (V_j - target_j)^2 in normalised units.
+/// The critic's step: 0.5 mean (V_j - target_j)^2 in normalised units over the batch columns `cols`.
+void PpoAgent::CriticStep(const std::vector<int>& cols, UpdateStats* stats) {
+  const int m = static_cast<int>(cols.size());
+  mb_critic_.resize(obs_ + extra_, m);
+  for (int j = 0; j < m; ++j) mb_critic_.col(j) = b_critic_.col(cols[j]);
   const Eigen::MatrixXf& v = critic_.Forward(mb_critic_);
   dv_.resize(1, m);
   float loss = 0.0f;
   for (int j = 0; j < m; ++j) {
-    const float d = v(0, j) - targets_[index[from + j]];
+    const float d = v(0, j) - targets_[cols[j]];
     loss += 0.5f * d * d;
     dv_(0, j) = d / static_cast<float>(m);
   }
@@ -271,7 +351,6 @@ void PpoAgent::Minibatch(const std::vector<int>& index, size_t from, size_t to, 
   critic_opt_.Step(critic_.params(), critic_grad_.data());
   ++updates_;
   stats->critic_loss += loss / static_cast<float>(m);
-  stats->actor_q += kl / static_cast<float>(m);
 }
 
 }  // namespace alight::learning

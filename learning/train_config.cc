@@ -81,6 +81,8 @@ std::string PpoKeys(const TrainConfig& c) {
     << "ppo_log_std_init: " << Num(c.ppo_log_std_init) << "\n"
     << "privileged_critic: " << (c.privileged_critic ? "true" : "false") << "\n"
     << "ppo_anneal_lr: " << (c.ppo_anneal_lr ? "true" : "false") << "\n";
+  // Written only for a recurrent actor: the memoryless runs' files stay as they were.
+  if (c.actor_memory > 0) o << "actor_memory: " << c.actor_memory << "\nppo_sequence: " << c.ppo_sequence << "\n";
   return o.str();
 }
 
@@ -218,6 +220,10 @@ TrainConfig ParseConfig(const std::string& text, const std::string& source, cons
         c.privileged_critic = v.as<bool>();
       else if (key == "ppo_anneal_lr")
         c.ppo_anneal_lr = v.as<bool>();
+      else if (key == "actor_memory")
+        c.actor_memory = v.as<int>();
+      else if (key == "ppo_sequence")
+        c.ppo_sequence = v.as<int>();
       else if (key == "curriculum_start")
         c.curriculum_start = v.as<float>();
       else if (key == "curriculum_step")
@@ -317,6 +323,10 @@ void Validate(const TrainConfig& c) {
   if (!(c.max_grad_norm >= 0.0f)) Fail("max_grad_norm", Num(c.max_grad_norm), "must be >= 0");
   if (!(c.ppo_log_std_init >= -5.0f && c.ppo_log_std_init <= 1.0f))
     Fail("ppo_log_std_init", Num(c.ppo_log_std_init), "must be in [-5, 1]");
+  if (c.actor_memory < 0 || c.actor_memory > 1024)
+    Fail("actor_memory", std::to_string(c.actor_memory), "must be in [0, 1024] (0: a memoryless actor)");
+  if (c.ppo_sequence < 1 || c.ppo_sequence > 4096)
+    Fail("ppo_sequence", std::to_string(c.ppo_sequence), "must be in [1, 4096]");
   if (!(c.curriculum_start >= 0.0f && c.curriculum_start <= 1.0f))
     Fail("curriculum_start", Num(c.curriculum_start), "must be in [0, 1] (1: no curriculum)");
   if (!(c.curriculum_step > 0.0f && c.curriculum_step <= 1.0f))
@@ -333,6 +343,8 @@ void Validate(const TrainConfig& c) {
       Fail("critic_split_state", std::to_string(c.critic_split_state), "must be 0 with algo ppo (its critic is V(s))");
   } else if (c.privileged_critic) {
     Fail("privileged_critic", "true", "needs algo ppo");
+  } else if (c.actor_memory > 0) {
+    Fail("actor_memory", std::to_string(c.actor_memory), "needs algo ppo (a recurrent actor learns on sequences)");
   }
 }
 

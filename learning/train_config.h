@@ -65,6 +65,10 @@ struct TrainConfig {
   /// The asymmetric critic (Pinto et al. 2018): the critic also sees the true relative state of the
   /// deck (learning::PrivilegedState), the actor only the observation. PPO only.
   bool privileged_critic = false;
+  /// A recurrent actor (PPO only): > 0 puts a GRU of this many units (learning/gru.h) before the actor's
+  /// layers, which then see the observation and the GRU's state; 0: a memoryless actor.
+  int actor_memory = 0;
+  int ppo_sequence = 16;  ///< recurrent actor: [steps] of back-propagation through time per sequence
   // The curriculum (learning/curriculum.h): the scenario files' `easy:` starts widen to their full
   // ranges as the training success rises. curriculum_start 1: none (the files as written).
   float curriculum_start = 1.0f;    ///< the difficulty of the first episodes, in [0, 1]

@@ -267,6 +267,7 @@ class Trainer {
   void UpdateOnPolicy();
   // PPO's acting and storing.
   void ActOnPolicy(const Eigen::MatrixXf& normed);
+  void ActRecurrent(const Eigen::MatrixXf& normed);
   void StoreOnPolicy(int i, float learner_reward);
   /// Calls f on the run's agent (Agent for DDPG and TD3, PpoAgent for PPO).
   template <typename F>
@@ -325,6 +326,8 @@ class Trainer {
   std::vector<Eigen::Vector2f> demo_;  ///< the demonstrator's actions
   std::vector<Eigen::VectorXf> prev_normed_, prev_extra_, sampled_;  ///< PPO: what each action answered
   std::vector<float> logp_;                                          ///< PPO: the sampled action's log-probability
+  Eigen::MatrixXf memory_;                    ///< PPO's recurrent actor: each environment's GRU state (a column)
+  std::vector<Eigen::VectorXf> prev_memory_;  ///< the state each pending action was chosen from
   Eigen::MatrixXf obs_batch_, actions_;
   long long first_ = 0;  ///< the round's first episode
   double loss_sum_ = 0.0;
@@ -348,7 +351,7 @@ Trainer::Trainer(const TrainConfig& config, const TrainOptions& options)
       ppo_(config.algo != Algo::kPpo ? nullptr
                                      : std::make_unique<PpoAgent>(obs_size_, kActSize, config,
                                                                   common::Mix64(config.seed), CriticExtra(config))),
-      rollout_(obs_size_, kActSize, CriticExtra(config)),
+      rollout_(obs_size_, kActSize, CriticExtra(config), config.actor_memory),
       buffer_(config.algo == Algo::kPpo ? 1 : config.buffer_capacity, obs_size_, kActSize),
       norm_(obs_size_),
       sample_seed_(TrainingSampleSeed(config.seed)),
@@ -368,7 +371,8 @@ Trainer::Trainer(const TrainConfig& config, const TrainOptions& options)
       prev_normed_(envs_),
       prev_extra_(envs_),
       sampled_(envs_),
-      logp_(envs_) {}
+      logp_(envs_),
+      prev_memory_(envs_) {}
 
 void Trainer::SetUp() {
   if (options_.resume) {
@@ -444,8 +448,12 @@ void Trainer::InitFromPolicy() {
     throw common::InputError(path + ": base_pilot (" + BasePilotName(init.base.pilot) + ", residual_scale " +
                              std::to_string(init.base.residual_scale) + ") must be the run's (" + config_.base_pilot +
                              ", " + std::to_string(config_.residual_scale) + ")");
+  if (init.memory.hidden() != config_.actor_memory)
+    throw common::InputError(path + ": memory (" + std::to_string(init.memory.hidden()) +
+                             " units) must be the run's actor_memory (" + std::to_string(config_.actor_memory) + ")");
   try {
     WithAgent([&](auto& agent) { agent.InitActor(init.actor); });
+    if (ppo_ && ppo_->recurrent()) ppo_->InitMemory(init.memory);
   } catch (const std::invalid_argument&) {
     throw common::InputError(path + ": actor layers must match the run's actor_hidden (" +
                              std::to_string(config_.actor_hidden.size()) + " hidden layers)");
@@ -496,6 +504,7 @@ void Trainer::ResetRound() {
     pilot_steps_[i] = 0;
   }
   rollout_.Clear(envs_);
+  memory_.setZero(config_.actor_memory, envs_);
   loss_sum_ = 0.0;
   loss_count_ = 0;
 }
@@ -551,11 +560,27 @@ void Trainer::ChooseActions(int count, bool random, bool demo) {
   } else if (!random) {
     Eigen::MatrixXf normed = obs_batch_;
     norm_.Apply(&normed);
-    WithAgent([&](auto& agent) { agent.Act(normed, &actions_); });
+    if (ppo_ && ppo_->recurrent())
+      ActRecurrent(normed);
+    else
+      WithAgent([&](auto& agent) { agent.Act(normed, &actions_); });
     if (ppo_) ActOnPolicy(normed);
   } else {
     actions_.resize(kActSize, count);
   }
+}
+
+/// PPO's recurrent actor: the means from each active environment's GRU state, which it then advances.
+void Trainer::ActRecurrent(const Eigen::MatrixXf& normed) {
+  Eigen::MatrixXf memory(memory_.rows(), normed.cols());
+  for (int i = 0; i < envs_; ++i)
+    if (active_[i]) {
+      prev_memory_[i] = memory_.col(i);
+      memory.col(column_[i]) = memory_.col(i);
+    }
+  ppo_->Act(normed, &memory, &actions_);
+  for (int i = 0; i < envs_; ++i)
+    if (active_[i]) memory_.col(i) = memory.col(column_[i]);
 }
 
 /// PPO: each active environment's action drawn from the Gaussian policy around the actor's mean (in
@@ -625,15 +650,22 @@ void Trainer::StoreTransitions(int count) {
 /// bootstrap from).
 void Trainer::StoreOnPolicy(int i, float learner_reward) {
   const EnvStep& s = steps_[i];
-  Eigen::VectorXf next, next_extra;
+  Rollout::Step r;
+  r.obs = prev_normed_[i];
+  r.extra = prev_extra_[i];
+  if (ppo_->recurrent()) r.memory = prev_memory_[i];
+  r.action = sampled_[i];
+  r.logp = logp_[i];
+  r.reward = learner_reward;
+  r.terminal = s.terminal;
+  r.truncated = s.truncated;
   if (s.truncated && !s.terminal) {
     Eigen::MatrixXf o = group_->observation(i);
     norm_.Apply(&o);
-    next = o.col(0);
-    if (config_.privileged_critic) next_extra = group_->privileged(i);
+    r.next_obs = o.col(0);
+    if (config_.privileged_critic) r.next_extra = group_->privileged(i);
   }
-  rollout_.Add(i, prev_normed_[i], prev_extra_[i], sampled_[i], logp_[i], learner_reward, s.terminal, s.truncated, next,
-               next_extra);
+  rollout_.Add(i, std::move(r));
 }
 
 /// PPO: the round's update, on its episodes.
@@ -761,6 +793,7 @@ Policy Trainer::LatestPolicy() const {
   p.observation = kind_;
   p.base = base_;
   p.actor = WithAgent([](const auto& agent) -> const Mlp& { return agent.actor(); });
+  if (ppo_) p.memory = ppo_->memory();
   p.obs_mean = norm_.mean();
   p.obs_scale = norm_.scale();
   p.obs_clip = norm_.clip();

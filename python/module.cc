@@ -191,23 +191,30 @@ void BindVectorEnv(py::module_& m) {
 struct PyPolicy {
   std::string path;
   std::shared_ptr<const learning::Policy> policy;
+  Eigen::VectorXf state;  ///< a recurrent actor's GRU state (reset() zeroes it)
 };
 
 void BindPolicy(py::module_& m) {
   py::class_<PyPolicy>(m, "Policy")
       .def(py::init([](const std::string& path) {
-             return PyPolicy{path, std::make_shared<const learning::Policy>(learning::LoadPolicy(path))};
+             auto policy = std::make_shared<const learning::Policy>(learning::LoadPolicy(path));
+             const Eigen::VectorXf state = Eigen::VectorXf::Zero(policy->memory.hidden());
+             return PyPolicy{path, policy, state};
            }),
            py::arg("path"))
       .def("__call__",
-           [](const PyPolicy& p, const py::handle& obs) {
+           [](PyPolicy& p, const py::handle& obs) {
              const FloatArray a = FloatArray::ensure(obs);
              const long size = p.policy->obs_mean.size();
              if (!a || a.ndim() != 1 || a.size() != size)
                throw py::value_error("observation must have shape (" + std::to_string(size) + ",)");
              const Eigen::Map<const Eigen::VectorXf> x(a.data(), size);
-             return ToArray(p.policy->Act(x));
+             return ToArray(p.policy->recurrent() ? p.policy->Act(x, &p.state) : p.policy->Act(x));
            })
+      .def(
+          "reset", [](PyPolicy& p) { p.state.setZero(); },
+          "a recurrent policy: forget the episode (call at each episode's start)")
+      .def_property_readonly("recurrent", [](const PyPolicy& p) { return p.policy->recurrent(); })
       .def_readonly("path", &PyPolicy::path)
       .def_property_readonly("observation",
                              [](const PyPolicy& p) { return learning::ObservationKindName(p.policy->observation); })

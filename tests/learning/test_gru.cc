@@ -102,8 +102,7 @@ TEST_CASE("GRU: the step matches the sequence pass, and the weights round-trip",
   CHECK_THROWS_AS(gru.Forward(x, steps + 1, h0, &hs), std::invalid_argument);
 }
 
-TEST_CASE("GRU: back-propagation through time learns to recall an input from three steps back",
-          "[learning][gru]") {
+TEST_CASE("GRU: back-propagation through time learns to recall an input from three steps back", "[learning][gru]") {
   // y_t = x_(t-3): a memoryless map cannot do better than predicting 0 (loss 1/6 for U(-1, 1) inputs).
   Rng rng(5);
   const int steps = 12, batch = 32, delay = 3, hidden = 16;

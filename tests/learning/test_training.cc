@@ -12,6 +12,7 @@
 #include "guidance/baselines.h"
 #include "learning/env.h"
 #include "learning/evaluator.h"
+#include "learning/gru.h"
 #include "learning/policy_file.h"
 #include "learning/policy_input.h"
 #include "learning/trainer.h"
@@ -184,38 +185,56 @@ TEST_CASE("A resumed run continues exactly where the checkpoint left it", "[lear
 
 TEST_CASE("PPO with the asymmetric critic trains bit-identically for any thread count and resumes exactly",
           "[learning][train][ppo]") {
-  TrainConfig c = SmallConfig();
-  c.algo = Algo::kPpo;
-  c.start_steps = 0;
-  c.privileged_critic = true;
-  c.running_normalisation = true;
-  c.ppo_minibatch = 64;
-  c.ppo_epochs = 2;
-  const fs::path a = TempDir("ppo1"), b = TempDir("ppo2"), split = TempDir("ppo_split");
-  const TrainResult ra = RunSmall(c, a, 1);
-  RunSmall(c, b, 2);
-  REQUIRE(ra.episodes.size() == 8);
-  CHECK(ra.updates > 0);
-  CHECK(PolicyText(a / "policy.yaml") == PolicyText(b / "policy.yaml"));
-  CHECK(PolicyText(a / "last.yaml") == PolicyText(b / "last.yaml"));
-  TrainConfig half = c;
-  half.episodes = 4;
-  RunSmall(half, split, 2);
-  RunSmall(c, split, 2, /*resume=*/true);
-  CHECK(PolicyText(a / "last.yaml") == PolicyText(split / "last.yaml"));
-  const auto ma = ReadMetrics((a / "metrics.csv").string()), ms = ReadMetrics((split / "metrics.csv").string());
-  REQUIRE(ma.size() == ms.size());
-  for (size_t i = 0; i < ma.size(); ++i) {
-    CHECK(ma[i].episode_return == ms[i].episode_return);
-    CHECK(ma[i].critic_loss == ms[i].critic_loss);
+  // Memoryless, and with a recurrent actor (its GRU states travel with the episodes and the policy).
+  for (const int memory : {0, 8}) {
+    INFO("actor_memory " << memory);
+    TrainConfig c = SmallConfig();
+    c.algo = Algo::kPpo;
+    c.start_steps = 0;
+    c.privileged_critic = true;
+    c.running_normalisation = true;
+    c.ppo_minibatch = 64;
+    c.ppo_epochs = 2;
+    c.actor_memory = memory;
+    c.ppo_sequence = 8;
+    const std::string tag = std::to_string(memory);
+    const fs::path a = TempDir("ppo1_" + tag), b = TempDir("ppo2_" + tag), split = TempDir("ppo_split_" + tag);
+    const TrainResult ra = RunSmall(c, a, 1);
+    RunSmall(c, b, 2);
+    REQUIRE(ra.episodes.size() == 8);
+    CHECK(ra.updates > 0);
+    CHECK(PolicyText(a / "policy.yaml") == PolicyText(b / "policy.yaml"));
+    CHECK(PolicyText(a / "last.yaml") == PolicyText(b / "last.yaml"));
+    TrainConfig half = c;
+    half.episodes = 4;
+    RunSmall(half, split, 2);
+    RunSmall(c, split, 2, /*resume=*/true);
+    CHECK(PolicyText(a / "last.yaml") == PolicyText(split / "last.yaml"));
+    const auto ma = ReadMetrics((a / "metrics.csv").string()), ms = ReadMetrics((split / "metrics.csv").string());
+    REQUIRE(ma.size() == ms.size());
+    for (size_t i = 0; i < ma.size(); ++i) {
+      CHECK(ma[i].episode_return == ms[i].episode_return);
+      CHECK(ma[i].critic_loss == ms[i].critic_loss);
+    }
+    const Policy last = LoadPolicy((a / "last.yaml").string());
+    CHECK(last.memory.hidden() == memory);
+    CHECK(last.actor.inputs() == last.obs_mean.size() + memory);
   }
-  // PPO's own rules: no demonstrations, no random start, and the asymmetric critic is PPO's.
-  TrainConfig bad = c;
+  // PPO's own rules: no demonstrations, no random start; the asymmetric critic and the recurrent
+  // actor are PPO's.
+  TrainConfig bad = SmallConfig();
+  bad.algo = Algo::kPpo;
   bad.demo_episodes = 4;
   CHECK_THROWS_WITH(Validate(bad), Catch::Contains("demo_episodes") && Catch::Contains("ppo"));
   bad = SmallConfig();
   bad.privileged_critic = true;
   CHECK_THROWS_WITH(Validate(bad), Catch::Contains("privileged_critic"));
+  bad = SmallConfig();
+  bad.actor_memory = 8;
+  CHECK_THROWS_WITH(Validate(bad), Catch::Contains("actor_memory (8) needs algo ppo"));
+  bad.algo = Algo::kPpo;
+  bad.ppo_sequence = 0;
+  CHECK_THROWS_WITH(Validate(bad), Catch::Contains("ppo_sequence (0) must be in [1, 4096]"));
 }
 
 TEST_CASE("The curriculum rises with the training success, the same for any thread count and on resume",
@@ -301,6 +320,29 @@ TEST_CASE("Policy files round-trip exactly and bad ones are refused by file, lin
                     Catch::Contains("actor[0].activation (gelu)"));
   CHECK_THROWS_WITH(LoadPolicy(write_bad("format: alight-policy", "format: other")), Catch::Contains("format"));
   CHECK_THROWS_WITH(LoadPolicy((dir / "missing.yaml").string()), Catch::Contains("cannot read"));
+
+  // A recurrent actor: the GRU round-trips, its state carries the episode, and bad memory is refused.
+  Policy r = p;
+  r.memory = Gru(13, 4);
+  r.memory.Init(&rng);
+  r.actor = Mlp(13 + 4, {{8, Activation::kRelu}, {2, Activation::kTanh}});
+  r.actor.Init(&rng, 0.3f);
+  const std::string rpath = (dir / "r.yaml").string();
+  SavePolicy(r, rpath);
+  const Policy rq = LoadPolicy(rpath);
+  REQUIRE(rq.recurrent());
+  Eigen::VectorXf s1 = Eigen::VectorXf::Zero(4), s2 = s1;
+  const Eigen::Vector2f first = r.Act(x, &s1);
+  CHECK(rq.Act(x, &s2) == first);
+  CHECK(s1 == s2);
+  CHECK(s1.norm() > 0.0f);
+  CHECK(r.Act(x, &s1) != first);  // the same input, another state: another action
+  CHECK_THROWS_AS(r.Act(x), std::logic_error);
+  text = Slurp(rpath);
+  CHECK_THROWS_WITH(LoadPolicy(write_bad("kind: gru", "kind: lstm")),
+                    Catch::Contains("memory.kind (lstm) must be gru"));
+  CHECK_THROWS_WITH(LoadPolicy(write_bad("units: 4", "units: 5")),
+                    Catch::Contains("memory.input_weights (156 values) must have 195"));
 }
 
 TEST_CASE("Wilson intervals and summaries", "[learning][eval]") {
