@@ -42,6 +42,21 @@ def test_policy_callable():
     assert action.shape == (2,) and action.dtype == np.float32 and np.all(np.abs(action) <= 1)
     with pytest.raises(ValueError, match=r"shape \(9,\)"):
         policy(np.zeros(4))
+    assert not policy.recurrent
+
+
+@pytest.mark.skipif(not os.path.exists(ALIGHT), reason="the alight binary is not built")
+def test_recurrent_policy_keeps_its_state_until_reset(tmp_path):
+    # A tiny PPO run with a recurrent actor: its policy file carries the GRU.
+    subprocess.run([ALIGHT, "train", PAD, "--out", str(tmp_path), "--episodes", "4", "--envs", "4", "--quiet",
+                    "--set", "actor_memory=4", "--set", "validate_episodes=0"], check=True, capture_output=True)
+    policy = alight.load_policy(tmp_path / "policy.yaml")
+    assert policy.recurrent
+    obs = np.linspace(-0.5, 0.5, policy.input_size, dtype=np.float32)
+    first = policy(obs)
+    assert not np.array_equal(policy(obs), first)  # the same input, a state that moved on
+    policy.reset()
+    assert np.array_equal(policy(obs), first)
 
 
 @pytest.mark.skipif(not os.path.exists(ALIGHT), reason="the alight binary is not built")

@@ -46,6 +46,24 @@ TEST_CASE("train writes a policy that eval, simulate and export use", "[apps][le
   CHECK_THAT(r.out, Catch::Contains("onnx::checker passed"));
 }
 
+TEST_CASE("A recurrent PPO policy flies through eval, and export refuses it in one line", "[apps][learning]") {
+  const fs::path out = Dir() / "train_gru";
+  fs::remove_all(out);
+  Result r = Run("train " + kPaper + " --out " + out.string() +
+                 " --episodes 4 --envs 4 --set actor_memory=4 --set validate_episodes=1 --quiet");
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  CHECK_THAT(Slurp(out / "config.yaml"), Catch::Contains("actor_memory: 4"));
+  r = Run("eval " + (out / "policy.yaml").string() + " " + kPaper + " --episodes 2 --report " +
+          (Dir() / "eval_gru.json").string() + " --quiet");
+  INFO(r.err);
+  CHECK(r.code == 0);
+  r = Run("export " + (out / "policy.yaml").string() + " --onnx " + (Dir() / "gru.onnx").string());
+  CHECK(r.code == 2);
+  CHECK(r.err == "alight export: " + (out / "policy.yaml").string() +
+                     ": memory (gru, 4 units): ONNX export takes memoryless actors only\n");
+}
+
 TEST_CASE("train and eval refuse bad input in one line", "[apps][learning]") {
   Result r = Run("train " + kPaper + " --out " + (Dir() / "bad").string() + " --set gamma=2");
   CHECK(r.code == 2);
