@@ -56,7 +56,7 @@ int RunTrainBenchCommand(bool json, const std::string& task, const std::string& 
     std::printf("  ]\n}\n");
     return kExitOk;
   }
-  std::printf("training benchmark (default TD3 preset, %d threads)\n", threads);
+  std::printf("training benchmark (the default preset: PPO with the asymmetric critic; %d threads)\n", threads);
   std::printf(
       "speed baseline, same run: the paper's DDPG networks %.0f updates/s, TD3 (64-64) %.0f updates/s (%.1fx)\n",
       r.paper_updates_per_s, r.default_updates_per_s, r.default_updates_per_s / r.paper_updates_per_s);
