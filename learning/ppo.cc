@@ -83,7 +83,8 @@ float GaussianLogProb(const Eigen::VectorXf& a, const Eigen::VectorXf& mean, con
 PpoAgent::PpoAgent(int obs_size, int act_size, const TrainConfig& config, std::uint64_t seed, int critic_extra)
     : config_(config), obs_(obs_size), act_(act_size), extra_(critic_extra), rng_(seed) {
   Validate(config_);
-  actor_ = Mlp(obs_size, Layers(config_.actor_hidden, Activation::kTanh, act_size));
+  // A recurrent actor's layers see [obs; the GRU's state] (actor_memory 0: the observation alone).
+  actor_ = Mlp(obs_size + config_.actor_memory, Layers(config_.actor_hidden, Activation::kTanh, act_size));
   actor_.Init(&rng_);
   critic_ = Mlp(obs_size + critic_extra, Layers(config_.critic_hidden, Activation::kLinear, 1));
   critic_.Init(&rng_, 1.0f / std::sqrt(static_cast<float>(config_.critic_hidden.back())));
@@ -97,16 +98,10 @@ PpoAgent::PpoAgent(int obs_size, int act_size, const TrainConfig& config, std::u
   log_std_grad_.assign(act_size, 0.0f);
   critic_grad_.assign(critic_.param_count(), 0.0f);
   if (config_.actor_memory > 0) {
-    // The actor's layers see [obs; the GRU's state]; memoryless runs draw nothing more (their streams
-    // are unchanged).
-    const int h = config_.actor_memory;
-    memory_ = Gru(obs_size, h);
-    actor_ = Mlp(obs_size + h, Layers(config_.actor_hidden, Activation::kTanh, act_size));
-    actor_.Init(&rng_);
+    // Drawn last: memoryless runs draw nothing more (their streams are unchanged).
+    memory_ = Gru(obs_size, config_.actor_memory);
     memory_.Init(&rng_);
-    actor_opt_ = Adam(actor_.param_count(), actor_adam);
     memory_opt_ = Adam(memory_.param_count(), actor_adam);
-    actor_grad_.assign(actor_.param_count(), 0.0f);
     memory_grad_.assign(memory_.param_count(), 0.0f);
   }
 }
