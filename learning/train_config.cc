@@ -122,6 +122,7 @@ std::string DescribeConfig(const TrainConfig& c) {
     << "demo_episodes: " << c.demo_episodes << "\n"
     << "bc_alpha: " << Num(c.bc_alpha) << "\n"
     << "lost_penalty: " << Num(c.lost_penalty) << "\n"
+    << "landing_bonus: " << Num(c.landing_bonus) << "\n"
     << "n_step: " << c.n_step << "\n"
     << "policy_delay: " << c.policy_delay << "\n"
     << "target_noise: " << Num(c.target_noise) << "\n"
@@ -252,6 +253,8 @@ TrainConfig ParseConfig(const std::string& text, const std::string& source, cons
         c.bc_alpha = v.as<float>();
       else if (key == "lost_penalty")
         c.lost_penalty = v.as<float>();
+      else if (key == "landing_bonus")
+        c.landing_bonus = v.as<float>();
       else if (key == "n_step")
         c.n_step = v.as<int>();
       else if (key == "episodes")
@@ -304,6 +307,8 @@ void Validate(const TrainConfig& c) {
     Fail("observation", c.observation, "must be " + common::AllowedNames(kObservationKindNames));
   if (!(c.lost_penalty >= -1e6f && c.lost_penalty <= 0.0f))
     Fail("lost_penalty", Num(c.lost_penalty), "must be in [-1e6, 0]");
+  if (!(c.landing_bonus >= 0.0f && c.landing_bonus <= 1e6f))
+    Fail("landing_bonus", Num(c.landing_bonus), "must be in [0, 1e6]");
   if (!(c.bc_alpha >= 0.0f && c.bc_alpha <= 1e6f)) Fail("bc_alpha", Num(c.bc_alpha), "must be in [0, 1e6]");
   if (c.n_step < 1 || c.n_step > 100) Fail("n_step", std::to_string(c.n_step), "must be in [1, 100]");
   if (c.demo_episodes < 0) Fail("demo_episodes", std::to_string(c.demo_episodes), "must be >= 0");

@@ -37,6 +37,11 @@ struct TrainConfig {
   /// Eq. (11) is negative near the image edges, so without it ending the episode by losing the pad
   /// is worth more to the learner than staying near an edge (docs/training.md).
   float lost_penalty = 0.0f;
+  /// Added to the learner's reward on its last step when the episode ends in a successful landing
+  /// (>= 0). Eq. (11) pays for keeping the pad centred until the blind height, never for the touchdown
+  /// the hand-off then makes from the state the learner left it; with it the learner is paid for
+  /// arriving where the terminal guidance lands (docs/training.md).
+  float landing_bonus = 0.0f;
   float tau = 0.005f;  ///< target network soft update
   int batch = 128;
   int buffer_capacity = 400000;

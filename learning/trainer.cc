@@ -629,10 +629,12 @@ void Trainer::StepEnvironments() {
 void Trainer::StoreTransitions(int count) {
   for (int i = 0; i < envs_; ++i) {
     if (!active_[i]) continue;
-    // The learner's reward: eq. (11), plus lost_penalty when the pad left the view (the metrics keep
-    // eq. (11)'s return).
+    // The learner's reward: eq. (11), plus lost_penalty when the pad left the view and landing_bonus
+    // when the episode ended in a successful landing (the metrics keep eq. (11)'s return).
     const bool lost = steps_[i].terminal && group_->end(i).reason == engine::EndReason::kTargetLost;
-    const float learner_reward = steps_[i].reward + (lost ? config_.lost_penalty : 0.0f);
+    const bool landed = steps_[i].terminal && group_->end(i).success;
+    const float learner_reward =
+        steps_[i].reward + (lost ? config_.lost_penalty : 0.0f) + (landed ? config_.landing_bonus : 0.0f);
     if (ppo_)
       StoreOnPolicy(i, learner_reward);
     else

@@ -212,6 +212,12 @@ TEST_CASE("During the actor's burn-in only the critics learn", "[learning][agent
                     Catch::Contains("lost_penalty"));
   CHECK_THROWS_WITH(Validate([] {
                       TrainConfig b;
+                      b.landing_bonus = -1;
+                      return b;
+                    }()),
+                    Catch::Contains("landing_bonus"));
+  CHECK_THROWS_WITH(Validate([] {
+                      TrainConfig b;
                       b.base_pilot = "lqr";
                       return b;
                     }()),
@@ -252,6 +258,7 @@ TEST_CASE("During the actor's burn-in only the critics learn", "[learning][agent
   k.base_pilot = "pid";
   k.actor_burn_in = 123;
   k.lost_penalty = -50.0f;
+  k.landing_bonus = 75.0f;
   k.bc_alpha = 2.5f;
   k.demo_episodes = 0;
   k.residual_scale = 0.25f;
@@ -259,6 +266,7 @@ TEST_CASE("During the actor's burn-in only the critics learn", "[learning][agent
   CHECK(back.base_pilot == "pid");
   CHECK(back.actor_burn_in == 123);
   CHECK(back.lost_penalty == -50.0f);
+  CHECK(back.landing_bonus == 75.0f);
   CHECK(back.bc_alpha == 2.5f);
   CHECK(back.demo_episodes == 0);
   TrainConfig d;
