@@ -18,18 +18,18 @@ DeckHeaveFilter::DeckHeaveFilter(const engine::Scenario& s, DeckHeaveParams para
     : DeckHeaveFilter(s.sensors.rangefinder.noise_std, params) {}
 
 DeckHeaveFilter::DeckHeaveFilter(double range_sigma, DeckHeaveParams params)
-    : p_(params), range_sigma_(std::max(range_sigma, params.min_sigma)) {}
+    : p_(params), range_sigma_(std::max(range_sigma, params.min_sigma)), range_noise_(std::max(range_sigma, 0.0)) {}
 
 void DeckHeaveFilter::Update(const engine::Observation& o) {
   // The UAV's own height, dead-reckoned from its climb rate (trapezoids between steps).
   if (stepped_) z_u_ += 0.5 * (last_climb_ + o.climb) * (o.t - last_t_);
   last_climb_ = o.climb;
-  Step(o.t, std::isfinite(o.h) ? z_u_ - o.h : std::nan(""), range_sigma_);
+  Step(o.t, std::isfinite(o.h) ? z_u_ - o.h : std::nan(""), range_sigma_, range_noise_);
 }
 
 void DeckHeaveFilter::UpdateTruth(double t, double uav_z, double deck_z) {
   z_u_ = uav_z;
-  Step(t, deck_z, p_.min_sigma);
+  Step(t, deck_z, p_.min_sigma, 0.0);
 }
 
 Eigen::Matrix2d DeckHeaveFilter::Transition(double dt) const {
@@ -65,7 +65,7 @@ void DeckHeaveFilter::Initialise(double y, double sigma) {
   history_.clear();
 }
 
-void DeckHeaveFilter::Step(double t, double y, double sigma) {
+void DeckHeaveFilter::Step(double t, double y, double sigma, double noise) {
   if (initialised_) Predict(t - last_t_);
   last_t_ = t;
   stepped_ = true;
@@ -74,6 +74,8 @@ void DeckHeaveFilter::Step(double t, double y, double sigma) {
     Initialise(y, sigma);
     last_good_t_ = t;
     history_.push_back({t, y});
+    last_y_ = y;
+    last_y_t_ = t;
     return;
   }
   const Eigen::RowVector3d H(1.0, 1.0, 0.0);
@@ -88,11 +90,20 @@ void DeckHeaveFilter::Step(double t, double y, double sigma) {
       ++resets_;
       last_good_t_ = t;
       history_.push_back({t, y});
+      differences_.clear();
+      last_y_ = y;
+      last_y_t_ = t;
     }
     return;
   }
   above_in_a_row_ = 0;
   last_good_t_ = t;
+  if (t - last_y_t_ <= p_.vibration_gap) {
+    differences_.push_back({t, y - last_y_, t - last_y_t_, 2.0 * noise * noise});
+  }
+  last_y_ = y;
+  last_y_t_ = t;
+  while (!differences_.empty() && differences_.front().t < t - p_.vibration_window) differences_.pop_front();
   const Eigen::Vector3d K = P_ * H.transpose() / S;
   x_ += K * nu;
   const Matrix3d I_KH = Matrix3d::Identity() - K * H;
@@ -100,6 +111,30 @@ void DeckHeaveFilter::Step(double t, double y, double sigma) {
   if (history_.empty() || t - history_.back().t >= kFitSpacing - 1e-9) history_.push_back({t, y});
   while (!history_.empty() && history_.front().t < t - p_.window) history_.pop_front();
   if (t - last_fit_t_ >= p_.refit_every - 1e-9) Refit(t);
+}
+
+double DeckHeaveFilter::VibrationSpeed() const {
+  // A heaving deck's changes are the wave's, which the heave model follows (a boat does not vibrate).
+  if (period_ > 0.0 || differences_.size() < 10) return 0.0;
+  // The changes about the window's mean rate (a deck that climbs or falls steadily does not vibrate).
+  double sum_d = 0.0, sum_dt = 0.0;
+  for (const Difference& d : differences_) {
+    sum_d += d.d;
+    sum_dt += d.dt;
+  }
+  const double rate = sum_dt > 0.0 ? sum_d / sum_dt : 0.0;
+  // The noise's share, sum of 2 sigma^2, has itself a spread: consecutive differences share a sample,
+  // so the sum of their squares varies by 12 sigma^4 per difference. Only the excess over two of its
+  // standard errors is counted (a one-sided 97.7 % test that the deck moves at all).
+  double r2 = 0.0, dt2 = 0.0, noise_var = 0.0;
+  for (const Difference& d : differences_) {
+    const double r = d.d - rate * d.dt;
+    r2 += r * r - d.noise2;
+    dt2 += d.dt * d.dt;
+    noise_var += 3.0 * d.noise2 * d.noise2;
+  }
+  r2 -= 2.0 * std::sqrt(noise_var);
+  return r2 > 0.0 && dt2 > 0.0 ? std::sqrt(r2 / dt2) : 0.0;
 }
 
 void DeckHeaveFilter::Refit(double t) {

@@ -56,6 +56,11 @@ struct DeckHeaveParams {
   double min_cycles = 0.75;
   /// [-] damping ratio of the heave oscillator: a sea's heave is narrow-band, not a pure tone.
   double damping = 0.1;
+  /// The vibration estimate (VibrationSpeed): the spread of the deck's vertical speed about the
+  /// filter's rate, from consecutive heights no more than vibration_gap [s] apart over the last
+  /// vibration_window [s], less what the rangefinder's noise explains.
+  double vibration_window = 20.0;
+  double vibration_gap = 0.1;
 };
 
 class DeckHeaveFilter {
@@ -80,6 +85,14 @@ class DeckHeaveFilter {
   double PredictVelocity(double tau) const;
   /// [s] the dominant heave period in use, 0 without one.
   double Period() const { return period_; }
+  /// [m/s] the RMS of the deck's vertical speed about its mean rate: a road's vibration, too fast for
+  /// the descent to follow (1.5-8 Hz on a truck). From the heights' first differences over the last
+  /// vibration_window: their variance about the mean rate, less the measurement noise's share and two
+  /// standard errors of it (so that noise alone reads 0 but 2.3 % of the time), over the steps' time.
+  /// On truck_50kmh at a 20 Hz pilot step, 2 cm range noise, it reads 0.43 m/s where the deck's true
+  /// RMS is 0.46 (tests/learning/test_deck_vibration.cc). 0 on a deck with a heave period, and until
+  /// the window holds 10 differences.
+  double VibrationSpeed() const;
   /// The state [m, z, v] and its covariance.
   const Vector3d& State() const { return x_; }
   const Matrix3d& Covariance() const { return P_; }
@@ -87,14 +100,15 @@ class DeckHeaveFilter {
   int Resets() const { return resets_; }
 
  private:
-  void Step(double t, double y, double sigma);
+  /// sigma: the height's sigma for the filter; noise: the measurement's own (0 for the truth).
+  void Step(double t, double y, double sigma, double noise);
   void Predict(double dt);
   void Initialise(double y, double sigma);
   void Refit(double t);
   Eigen::Matrix2d Transition(double dt) const;  // of (z, v) over dt
 
   DeckHeaveParams p_;
-  double range_sigma_;
+  double range_sigma_, range_noise_;
   Vector3d x_ = Vector3d::Zero();
   Matrix3d P_ = Matrix3d::Zero();
   bool initialised_ = false, stepped_ = false;
@@ -105,6 +119,11 @@ class DeckHeaveFilter {
     double t, y;
   };
   std::deque<Sample> history_;
+  struct Difference {
+    double t, d, dt, noise2;  // the height's change [m] over dt [s]; twice the measurement's variance
+  };
+  std::deque<Difference> differences_;
+  double last_y_ = 0.0, last_y_t_ = -1e9;
 };
 
 }  // namespace alight::guidance

@@ -16,7 +16,14 @@ HeaveAwareDescent::HeaveAwareDescent(const engine::Scenario& s, DescentParams pa
       descent_rate_(s.episode_spec.descent_rate),
       time_limit_(s.episode_spec.time_limit),
       level_tilt_(std::max(0.0, s.episode_spec.max_tilt_at_touchdown_deg - params.level_margin_deg) * std::numbers::pi /
-                  180.0) {}
+                  180.0),
+      max_vertical_speed_(s.episode_spec.max_vertical_speed) {}
+
+double HeaveAwareDescent::FlareRate(const DeckHeaveFilter& deck) const {
+  const double nominal = std::min(p_.flare_rate, descent_rate_);
+  const double room = max_vertical_speed_ - p_.vibration_sigmas * deck.VibrationSpeed();
+  return std::min(nominal, std::max(room, std::min(p_.flare_rate_min, nominal)));
+}
 
 double HeaveAwareDescent::TiltLimit(const DeckHeaveFilter& deck) const {
   if (!deck.Ready() || deck.Height() > p_.level_height) return std::numeric_limits<double>::infinity();
@@ -29,11 +36,12 @@ double HeaveAwareDescent::ClimbRate(double t, const DeckHeaveFilter& deck, doubl
   const double h = deck.Height();
   if (!committed_ && h > p_.match_height) return matched ? -descent_rate_ : 0.0;
   const double follow = deck.PredictVelocity(p_.lag);
-  const double rate = h < p_.flare_height ? std::min(p_.flare_rate, descent_rate_) : descent_rate_;
+  const double flare = FlareRate(deck);
+  const double rate = h < p_.flare_height ? flare : descent_rate_;
   if (!committed_) {
     // The contact, were the UAV to commit now: the rest of the way at the relative descent rate.
-    const double to_contact = std::max(0.0, h - p_.flare_height) / descent_rate_ +
-                              std::min(h, p_.flare_height) / std::max(1e-3, std::min(p_.flare_rate, descent_rate_));
+    const double to_contact =
+        std::max(0.0, h - p_.flare_height) / descent_rate_ + std::min(h, p_.flare_height) / std::max(1e-3, flare);
     // Over a heaving deck the window is looked for from the hold height only: the prediction's
     // error grows with its horizon (from 3 m the contact would be 6 s ahead).
     const bool at_hold = h <= p_.hold_height + kHoldBand;

@@ -29,6 +29,14 @@ struct DescentParams {
   double lag = 0.25;
   double flare_height = 0.3;  ///< [m] below this the relative descent slows ...
   double flare_rate = 0.2;    ///< [m/s] ... to this (never faster than the task's descent rate)
+  /// The vibration-aware flare: over a deck whose vertical speed spreads by sigma_v about its tracked
+  /// rate (DeckHeaveFilter::VibrationSpeed: a road's vibration, too fast to follow), the flare's rate is
+  /// at most the touchdown's vertical limit less vibration_sigmas sigma_v, and not below
+  /// flare_rate_min. The deck is usually rising when the gear first meets it: at a descent v_u the
+  /// contact speed v_u + v breaks the limit v_max about exp(-(v_max - v_u)^2 / (2 sigma_v^2)) of the
+  /// time (Rice's up-crossings of a Gaussian speed). Too slow a flare costs drift instead.
+  double vibration_sigmas = 3.0;
+  double flare_rate_min = 0.1;
   /// Level-off: below level_height [m] above the deck the tilt is held within the touchdown limit
   /// less level_margin [deg]. The trim that holds a fast deck's airspeed (16 deg at 14 m/s for the
   /// paper quad) would otherwise meet the deck over the limit; levelling for the last ~0.4 s costs
@@ -58,13 +66,15 @@ class HeaveAwareDescent {
   /// [rad] the largest tilt the guidance may command at the deck's estimated height now (infinity
   /// above level_height).
   double TiltLimit(const DeckHeaveFilter& deck) const;
+  /// [m/s] the flare's relative descent rate over this deck now (the vibration-aware flare).
+  double FlareRate(const DeckHeaveFilter& deck) const;
   /// Whether the descent has committed to touchdown (for logs and tests).
   bool Committed() const { return committed_; }
   const DescentParams& params() const { return p_; }
 
  private:
   DescentParams p_;
-  double descent_rate_, time_limit_, level_tilt_;
+  double descent_rate_, time_limit_, level_tilt_, max_vertical_speed_;
   bool committed_ = false;
 };
 

@@ -184,8 +184,14 @@ EvalSummary Summarise(const std::vector<TrialResult>& trials) {
     if (r.success) {
       ++s.successes;
       t_land += r.time;
+    } else {
+      s.failures.push_back(r);
+      s.failures.back().trajectory.clear();
     }
   }
+  std::sort(s.failures.begin(), s.failures.end(), [](const TrialResult& a, const TrialResult& b) {
+    return a.episode != b.episode ? a.episode < b.episode : a.uav < b.uav;
+  });
   s.touchdowns = static_cast<int>(err.size());
   s.success_rate = Wilson(s.successes, s.trials);
   s.target_lost_share = Wilson(lost, s.trials);
@@ -273,7 +279,27 @@ std::string EvalReportJson(const std::vector<ScenarioEval>& scenarios, int episo
             << (*bins)[k].second.second << "]";
         o << "}";
       }
-      o << "}" << (j + 1 < sc.pilots.size() ? "," : "") << "\n";
+      o << ", \"failures\": [";
+      for (size_t k = 0; k < s.failures.size(); ++k) {
+        const TrialResult& f = s.failures[k];
+        o << (k ? ", " : "") << "{\"episode\": " << f.episode << ", \"uav\": " << f.uav << ", \"end\": " << Str(f.end)
+          << ", \"time\": " << Num(f.time) << ", \"target_lost\": " << (f.target_lost ? "true" : "false");
+        if (f.touched_down) {
+          o << ", \"distance_m\": " << Num(f.distance) << ", \"vertical_speed\": " << Num(f.vertical_speed)
+            << ", \"horizontal_speed\": " << Num(f.horizontal_speed) << ", \"tilt_deg\": " << Num(f.tilt_deg)
+            << ", \"missed\": [";
+          const char* names[] = {"radius", "vertical_speed", "horizontal_speed", "tilt"};
+          bool first = true;
+          for (size_t c = 0; c < f.missed.size(); ++c)
+            if (f.missed[c]) {
+              o << (first ? "" : ", ") << Str(names[c]);
+              first = false;
+            }
+          o << "]";
+        }
+        o << "}";
+      }
+      o << "]}" << (j + 1 < sc.pilots.size() ? "," : "") << "\n";
     }
     o << "    ]}" << (i + 1 < scenarios.size() ? "," : "") << "\n";
   }

@@ -90,6 +90,8 @@ struct EvalSummary {
   std::array<int, 4> missed = {0, 0, 0, 0};
   /// Successes and trials by bin: of the camera delay (DelayBin) and of the appearance (AppearanceBin).
   std::vector<std::pair<std::string, std::pair<int, int>>> by_delay, by_appearance;
+  /// The trials that did not succeed, in episode order (replay one with `alight simulate --episode`).
+  std::vector<TrialResult> failures;
 };
 
 /// The bins of the breakdowns: delay [s] in 50 ms bins ("0-50 ms" ... "200+ ms"); appearance as

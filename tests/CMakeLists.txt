@@ -68,7 +68,8 @@ alight_test(test_calibration SOURCES ${ALIGHT_TEST_CALIBRATION_SOURCES} LIBS ali
 
 # Learning: networks, agents, environment, baselines, evaluation, policy files and ONNX export.
 set(ALIGHT_TEST_LEARNING_SOURCES learning/test_mlp.cc learning/test_gru.cc learning/test_agents.cc learning/test_training.cc
-    learning/test_guidance.cc learning/test_pad_filter.cc learning/test_deck_motion.cc learning/test_rotation.cc)
+    learning/test_guidance.cc learning/test_pad_filter.cc learning/test_deck_motion.cc learning/test_deck_vibration.cc
+    learning/test_rotation.cc)
 set(ALIGHT_TEST_LEARNING_ONNX_SOURCES learning/test_onnx.cc)
 alight_test(test_learning SOURCES ${ALIGHT_TEST_LEARNING_SOURCES} ${ALIGHT_TEST_LEARNING_ONNX_SOURCES}
             LIBS alight::learning)

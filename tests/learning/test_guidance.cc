@@ -280,8 +280,24 @@ TEST_CASE("The evaluator counts which touchdown limit each failed landing broke"
   t[0].touched_down = t[1].touched_down = true;
   t[0].missed = {true, false, false, true};
   t[1].missed = {true, false, true, false};
+  t[0].episode = 7;
+  t[1].episode = 3;
+  t[2].episode = 5;
+  t[2].success = true;
+  t[0].end = t[1].end = "touchdown";
   const EvalSummary s = Summarise(t);
   CHECK(s.missed == std::array<int, 4>{2, 0, 1, 1});
+  // The failures, in episode order, and in the report: which episodes to replay, and why they failed.
+  REQUIRE(s.failures.size() == 2);
+  CHECK(s.failures[0].episode == 3);
+  CHECK(s.failures[1].episode == 7);
+  ScenarioEval sc;
+  sc.scenario_name = "x";
+  sc.pilots.emplace_back("hold", s);
+  const std::string json = EvalReportJson({sc}, 3, "test");
+  CHECK_THAT(json, Catch::Contains("\"failures\": [{\"episode\": 3, \"uav\": 0, \"end\": \"touchdown\"") &&
+                       Catch::Contains("\"missed\": [\"radius\", \"horizontal_speed\"]}, {\"episode\": 7") &&
+                       Catch::Contains("\"missed\": [\"radius\", \"tilt\"]}]"));
   // From real episodes: a success breaks no limit, a touchdown that is not a success (with the pad in
   // view throughout) breaks at least one.
   const PilotFactory hold = [](const engine::Scenario& sc, int) {
