@@ -15,7 +15,12 @@ constexpr double kFitSpacing = 0.2;  // [s] the fit uses one height in this inte
 }  // namespace
 
 DeckHeaveFilter::DeckHeaveFilter(const engine::Scenario& s, DeckHeaveParams params)
-    : DeckHeaveFilter(s.sensors.rangefinder.noise_std, params) {}
+    : DeckHeaveFilter(s.sensors.rangefinder.noise_std, [&] {
+        // Two pilot periods at least, whatever the pilot's rate (a step with no range between).
+        if (s.episode_spec.pilot_rate > 0.0)
+          params.vibration_gap = std::max(params.vibration_gap, 2.0 / s.episode_spec.pilot_rate);
+        return params;
+      }()) {}
 
 DeckHeaveFilter::DeckHeaveFilter(double range_sigma, DeckHeaveParams params)
     : p_(params), range_sigma_(std::max(range_sigma, params.min_sigma)), range_noise_(std::max(range_sigma, 0.0)) {}
@@ -69,6 +74,7 @@ void DeckHeaveFilter::Step(double t, double y, double sigma, double noise) {
   if (initialised_) Predict(t - last_t_);
   last_t_ = t;
   stepped_ = true;
+  while (!differences_.empty() && differences_.front().t < t - p_.vibration_window) differences_.pop_front();
   if (!std::isfinite(y)) return;
   if (!initialised_) {
     Initialise(y, sigma);
@@ -98,12 +104,11 @@ void DeckHeaveFilter::Step(double t, double y, double sigma, double noise) {
   }
   above_in_a_row_ = 0;
   last_good_t_ = t;
-  if (t - last_y_t_ <= p_.vibration_gap) {
+  if (t - last_y_t_ <= p_.vibration_gap + 1e-9) {
     differences_.push_back({t, y - last_y_, t - last_y_t_, 2.0 * noise * noise});
   }
   last_y_ = y;
   last_y_t_ = t;
-  while (!differences_.empty() && differences_.front().t < t - p_.vibration_window) differences_.pop_front();
   const Eigen::Vector3d K = P_ * H.transpose() / S;
   x_ += K * nu;
   const Matrix3d I_KH = Matrix3d::Identity() - K * H;

@@ -16,6 +16,8 @@
 // the wave.
 // Ranges that fall far below the deck (the ray missed it: water, road) are rejected; heights that jump
 // up (the deck came under the ray) restart the filter after `reset_after` in a row.
+// The same heights also give the deck's vibration (VibrationSpeed): a road's shaking at 1.5-8 Hz,
+// too fast for any descent to follow, which the flare allows for (guidance/descent.h).
 #pragma once
 
 #include <deque>
@@ -57,8 +59,9 @@ struct DeckHeaveParams {
   /// [-] damping ratio of the heave oscillator: a sea's heave is narrow-band, not a pure tone.
   double damping = 0.1;
   /// The vibration estimate (VibrationSpeed): the spread of the deck's vertical speed about the
-  /// filter's rate, from consecutive heights no more than vibration_gap [s] apart over the last
-  /// vibration_window [s], less what the rangefinder's noise explains.
+  /// window's mean rate, from consecutive heights no more than vibration_gap [s] apart (from a
+  /// scenario: at least two pilot periods) over the last vibration_window [s], less what the
+  /// rangefinder's noise explains.
   double vibration_window = 20.0;
   double vibration_gap = 0.1;
 };

@@ -29,7 +29,7 @@ struct DescentParams {
   double lag = 0.25;
   double flare_height = 0.3;  ///< [m] below this the relative descent slows ...
   double flare_rate = 0.2;    ///< [m/s] ... to this (never faster than the task's descent rate)
-  /// The vibration-aware flare: over a deck whose vertical speed spreads by sigma_v about its tracked
+  /// The vibration-aware flare: over a deck whose vertical speed spreads by sigma_v about its mean
   /// rate (DeckHeaveFilter::VibrationSpeed: a road's vibration, too fast to follow), the flare's rate is
   /// at most the touchdown's vertical limit less vibration_sigmas sigma_v, and not below
   /// flare_rate_min. The deck is usually rising when the gear first meets it: at a descent v_u the

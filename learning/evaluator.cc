@@ -187,6 +187,7 @@ EvalSummary Summarise(const std::vector<TrialResult>& trials) {
     } else {
       s.failures.push_back(r);
       s.failures.back().trajectory.clear();
+      s.failures.back().trajectory.shrink_to_fit();
     }
   }
   std::sort(s.failures.begin(), s.failures.end(), [](const TrialResult& a, const TrialResult& b) {

@@ -5,8 +5,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <utility>
 #include <random>
+#include <utility>
 #include <vector>
 
 #include "engine/episode.h"
@@ -99,11 +99,13 @@ TEST_CASE("The flare slows over a vibrating deck, down to its floor", "[learning
   engine::Scenario s;  // descent 0.5 m/s, touchdown limit 1 m/s
   HeaveAwareDescent descent(s);
   const DescentParams& p = descent.params();
-  DeckHeaveFilter still(kNoise, DeckHeaveParams{});
+  DeckHeaveFilter still(kNoise, DeckHeaveParams{});  // a still deck behind the rangefinder's noise
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> noise(0.0, kNoise);
   for (double t = 0.0; t < 25.0; t += kDt) {
     engine::Observation o;
     o.t = t;
-    o.h = 2.0;
+    o.h = 2.0 + noise(rng);
     still.Update(o);
   }
   CHECK(descent.FlareRate(still) == p.flare_rate);
@@ -115,9 +117,16 @@ TEST_CASE("The flare slows over a vibrating deck, down to its floor", "[learning
     const double sigma = deck.VibrationSpeed();
     CAPTURE(rms, sigma);
     CHECK(sigma == Approx(rms).epsilon(0.15));  // first differences at 20 Hz read a 3 Hz tone a little low
-    const double expected = std::clamp(s.episode_spec.max_vertical_speed - p.vibration_sigmas * sigma,
-                                       p.flare_rate_min, p.flare_rate);
+    const double expected =
+        std::clamp(s.episode_spec.max_vertical_speed - p.vibration_sigmas * sigma, p.flare_rate_min, p.flare_rate);
     CHECK(descent.FlareRate(deck) == Approx(expected));
+    // And the descent flies it in the flare (committed at once: no heave period), relative to the
+    // deck's predicted rate.
+    HeaveAwareDescent flying(s);
+    for (double t = 25.0; t < 25.5; t += kDt) deck.UpdateTruth(t, 0.1 + a * std::sin(w * t), a * std::sin(w * t));
+    const double climb = flying.ClimbRate(25.5, deck, 0.0);
+    CHECK(flying.Committed());
+    CHECK(climb == Approx(deck.PredictVelocity(p.lag) - flying.FlareRate(deck)));
   }
 }
 
