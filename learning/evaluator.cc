@@ -241,6 +241,9 @@ std::string Str(const std::string& s) {
   return o + "\"";
 }
 
+// The touchdown limits, in TrialResult::missed's order, as the report names them.
+constexpr const char* kLimitNames[4] = {"radius", "vertical_speed", "horizontal_speed", "tilt"};
+
 std::string IntervalJson(const Interval& i) {
   return "{\"value\": " + Num(i.value) + ", \"ci95\": [" + Num(i.lo) + ", " + Num(i.hi) + "]}";
 }
@@ -270,8 +273,9 @@ std::string EvalReportJson(const std::vector<ScenarioEval>& scenarios, int episo
         << ", \"ends\": {";
       for (size_t k = 0; k < s.ends.size(); ++k)
         o << (k ? ", " : "") << Str(s.ends[k].first) << ": " << s.ends[k].second;
-      o << "}, \"touchdowns_missing\": {\"radius\": " << s.missed[0] << ", \"vertical_speed\": " << s.missed[1]
-        << ", \"horizontal_speed\": " << s.missed[2] << ", \"tilt\": " << s.missed[3] << "}";
+      o << "}, \"touchdowns_missing\": {";
+      for (size_t c = 0; c < s.missed.size(); ++c) o << (c ? ", " : "") << Str(kLimitNames[c]) << ": " << s.missed[c];
+      o << "}";
       for (const auto& [key, bins] :
            {std::pair{"by_delay", &s.by_delay}, std::pair{"by_appearance", &s.by_appearance}}) {
         o << ", " << Str(key) << ": {";
@@ -289,11 +293,10 @@ std::string EvalReportJson(const std::vector<ScenarioEval>& scenarios, int episo
           o << ", \"distance_m\": " << Num(f.distance) << ", \"vertical_speed\": " << Num(f.vertical_speed)
             << ", \"horizontal_speed\": " << Num(f.horizontal_speed) << ", \"tilt_deg\": " << Num(f.tilt_deg)
             << ", \"missed\": [";
-          const char* names[] = {"radius", "vertical_speed", "horizontal_speed", "tilt"};
           bool first = true;
           for (size_t c = 0; c < f.missed.size(); ++c)
             if (f.missed[c]) {
-              o << (first ? "" : ", ") << Str(names[c]);
+              o << (first ? "" : ", ") << Str(kLimitNames[c]);
               first = false;
             }
           o << "]";
