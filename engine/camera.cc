@@ -82,6 +82,7 @@ void OracleCamera::TakeFrame(double t, const Eigen::Vector3d& pad_W, const Eigen
                              const Eigen::Vector3d& cam_W, double yaw) {
   const CameraSpec& s = model_.spec();
   ++next_frame_;
+  ++frames_;
   PadMeasurement m;
   m.t_frame = t;
   Eigen::Vector2d px;
@@ -125,6 +126,7 @@ void OracleCamera::TakeFrame(double t, const Eigen::Vector3d& pad_W, const Eigen
 void OracleCamera::TakeProcessedFrame(double t, const Eigen::Vector3d& pad_W, const Eigen::Vector3d& cam_W, double yaw,
                                       const PadFix& fix, double processing_time) {
   ++next_frame_;
+  ++frames_;
   Eigen::Vector2d truth;
   in_view_ = model_.Project(pad_W, cam_W, yaw, &truth);
   true_px_ = in_view_ ? truth : Eigen::Vector2d(std::nan(""), std::nan(""));

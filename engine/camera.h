@@ -3,6 +3,8 @@
 // frame rate, latency, pixel noise and dropouts.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -78,6 +80,10 @@ class OracleCamera {
 
   /// Whether a frame is due at time t [s] (one at each k / rate).
   bool FrameDue(double t) const { return t + 1e-9 >= double(next_frame_) / model_.spec().rate; }
+  /// Takes no frame before t (a waiting UAV's camera is off): the next is the first k / rate at or after t.
+  void StartAt(double t) {
+    next_frame_ = std::max(next_frame_, static_cast<long long>(std::ceil(t * model_.spec().rate - 1e-9)));
+  }
   /// Takes the due frame at t from the truth: the pad centre and axes (R_WP), the camera position, heading.
   void TakeFrame(double t, const Eigen::Vector3d& pad_W, const Eigen::Matrix3d& R_WP, const Eigen::Vector3d& cam_W,
                  double yaw);
@@ -101,7 +107,7 @@ class OracleCamera {
   /// Whether the pad centre was inside the image at the newest frame (truth: no noise, no dropout,
   /// no latency), and whether any frame has been taken.
   bool InViewAtLastFrame() const { return in_view_; }
-  bool HasFrame() const { return next_frame_ > 0; }
+  bool HasFrame() const { return frames_ > 0; }
   const CameraModel& model() const { return model_; }
 
  private:
@@ -111,6 +117,7 @@ class OracleCamera {
   std::vector<PadMeasurement> queue_;  // ring buffer of frames in flight
   size_t head_ = 0, size_ = 0;
   long long next_frame_ = 0;
+  long long frames_ = 0;  // taken
   void Push(const PadMeasurement& m);
   PadMeasurement latest_;
   bool in_view_ = false;

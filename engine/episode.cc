@@ -246,7 +246,7 @@ void Episode::StepPhysics() {
   const double t = time();
   for (int i = 0; i < UavCount(); ++i) {
     if (outcomes_[i].reason != EndReason::kRunning) continue;
-    TakeCameraFrame(i, t);
+    if (impl_->uavs[i].started) TakeCameraFrame(i, t);  // a waiting UAV's camera is off (StartWaitingUavs)
     JudgeEnd(i, t);
   }
 }
@@ -261,7 +261,9 @@ void Episode::AdvancePilotPeriod(int watch, const StepHooks& hooks) {
   }
 }
 
-// UAVs that wait for their start hold position over the deck, asked at the pilot rate.
+// UAVs that wait for their start hold position over the deck, asked at the pilot rate. The hold flies
+// on the carrier's broadcast position (the truth), so a waiting UAV's camera is off: its first frame is
+// the first one due at or after its start (nothing is rendered for it before).
 void Episode::StartWaitingUavs() {
   Impl& m = *impl_;
   for (int i = 0; i < UavCount(); ++i) {
@@ -269,6 +271,7 @@ void Episode::StartWaitingUavs() {
     if (u.started || outcomes_[i].reason != EndReason::kRunning) continue;
     if (time() + 1e-9 >= scenario_.uavs[i].start_time) {
       u.started = true;
+      u.camera.StartAt(time());
     } else if (m.steps % m.pilot_every == 0) {
       const Observation o = Observe(i);
       SetAction(

@@ -47,13 +47,17 @@ layout(location = 2) in vec2 a_uv;
 uniform mat4 u_model;      // model -> camera-relative W
 uniform mat3 u_rotation;   // model axes -> W (normals; the scale is diagonal, so it keeps face normals)
 uniform mat4 u_view_proj;  // camera-relative W -> clip
+uniform vec3 u_sun;        // toward the sun, unit
+uniform float u_light;
+uniform float u_ambient;
 out vec3 v_pos;
-out vec3 v_normal;
+flat out float v_shade;    // every surface is flat: its light is the face's, lit once per vertex
 out vec2 v_uv;
 void main() {
   vec4 p = u_model * vec4(a_pos, 1.0);
   v_pos = p.xyz;
-  v_normal = u_rotation * a_normal;
+  float diffuse = max(dot(normalize(u_rotation * a_normal), u_sun), 0.0);
+  v_shade = u_light * (u_ambient + (1.0 - u_ambient) * diffuse);
   v_uv = a_uv;
   gl_Position = u_view_proj * p;
 }
@@ -65,7 +69,7 @@ void main() {
 // footprint is isotropic and the same over the surface, and its mip level is computed on the CPU.
 const char* kFragmentShader = R"(
 in vec3 v_pos;
-in vec3 v_normal;
+flat in float v_shade;
 in vec2 v_uv;
 uniform vec3 u_colour;
 uniform sampler2D u_texture;
@@ -73,9 +77,7 @@ uniform vec2 u_tex_origin;   // [m] camera position modulo the ground texture's 
 uniform float u_tile;        // [m] ground texture period
 uniform float u_lod;         // mip level (from the camera height: the ground is seen face on)
 uniform float u_margin;      // [uv] how far the pad quad reaches beyond the pad
-uniform vec3 u_sun;          // toward the sun, unit
 uniform float u_light;
-uniform float u_ambient;
 uniform float u_haze;        // 1 / [m]
 uniform vec3 u_fog;
 uniform float u_glare;
@@ -97,8 +99,7 @@ void main() {
   float alpha = cover.x * cover.y;
   vec3 albedo = textureLod(u_texture, clamp(uv, 0.0, 1.0), u_lod).rgb;
 #endif
-  float diffuse = max(dot(normalize(v_normal), u_sun), 0.0);
-  vec3 c = albedo * u_light * (u_ambient + (1.0 - u_ambient) * diffuse);
+  vec3 c = albedo * v_shade;
 #ifdef HAZE
   float fog = 1.0 - exp(-u_haze * length(v_pos));
   c = mix(c, u_fog * u_light, fog);
@@ -699,7 +700,8 @@ struct Renderer::Impl {
                                      float(std::fmod(s.camera_W.y(), kGroundTile)));
 
     UseProgram(solid, view_proj, glare_px, tex_origin);
-    // The carrier, in the deck frame C (origin: deck top centre).
+    // The carrier, in the deck frame C (origin: deck top centre), the deck first: the depth test then
+    // drops the hull and chassis below it before shading (as the ground after them).
     const Eigen::Vector3d deck_rel = s.deck_W - s.camera_W;
     const Eigen::Matrix3d R_WC = s.q_WC.normalized().toRotationMatrix();
     const double L = s.deck_size.x(), B = s.deck_size.y(), t = std::max(1e-3, s.deck_thickness);
@@ -721,12 +723,12 @@ struct Renderer::Impl {
         const double hull_depth = height - t + 1.0;  // reaches 1 m below the mean sea level
         const double hull_len = 1.15 * L, hull_beam = 1.12 * B;
         const Eigen::Vector3f hull_colour(0.48f, 0.49f, 0.52f);
+        DrawBox(deck_rel, R_WC, {0, 0, -t / 2}, {L, B, t}, {0.55f, 0.50f, 0.42f});
         DrawBox(deck_rel, R_WC, {0, 0, -t - hull_depth / 2}, {hull_len, hull_beam, hull_depth}, hull_colour);
         // The bow: a square turned 45 degrees, its point ahead of the hull.
         const double side = hull_beam / std::sqrt(2.0);
         DrawBox(deck_rel, R_WC, {hull_len / 2, 0, -t - hull_depth / 2}, {side, side, hull_depth}, hull_colour,
                 M_PI / 4);
-        DrawBox(deck_rel, R_WC, {0, 0, -t / 2}, {L, B, t}, {0.55f, 0.50f, 0.42f});
         break;
       }
     }

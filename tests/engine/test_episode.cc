@@ -3,8 +3,10 @@
 
 #include <cmath>
 #include <cstring>
+#include <vector>
 
 #include "engine/episode.h"
+#include "engine/frame_source.h"
 #include "guidance/pilot_loop.h"
 
 using namespace alight;
@@ -233,6 +235,38 @@ TEST_CASE("two UAVs land one after the other - the waiting one follows the deck"
   CHECK(ep.outcome(0).t_end < 10.0);
   CHECK(ep.outcome(1).t_end > 10.0);
   CHECK(ep.outcome(1).touchdown.distance < 0.5);
+}
+
+TEST_CASE("a waiting UAV's camera is off until its start, then takes frames at the camera rate", "[engine][episode]") {
+  // The hold flies on the carrier's broadcast position, so nothing is rendered for a waiting UAV.
+  class Counting : public engine::FrameSource {
+   public:
+    engine::FrameResult Process(const engine::FrameRequest& r) override {
+      times.push_back(r.t);
+      return {};
+    }
+    std::vector<double> times;
+  };
+  engine::Scenario s = Base();
+  engine::UavSpec second = s.uavs[0];
+  second.position = {-2.0, 2.0, 8.0};
+  second.start_time = 2.0;
+  s.uavs.push_back(second);
+  engine::Episode ep(s);
+  Counting first_camera, second_camera;
+  ep.SetFrameSource(0, &first_camera);
+  ep.SetFrameSource(1, &second_camera);
+  while (ep.time() < 3.0 && !ep.Done()) ep.StepPhysics();
+  REQUIRE(ep.outcome(1).reason == EndReason::kRunning);
+  const double rate = s.camera.rate;
+  CHECK(first_camera.times.size() ==
+        static_cast<size_t>(std::floor(ep.time() * rate + 1e-9)) + 1);  // k / rate, k = 0..
+  REQUIRE(!second_camera.times.empty());
+  CHECK(second_camera.times.front() >= 2.0);
+  CHECK(second_camera.times.front() < 2.0 + 1.0 / rate);
+  CHECK(second_camera.times.size() == static_cast<size_t>(std::floor((ep.time() - 2.0) * rate + 1e-9)) + 1);
+  // Nothing judged on the waiting camera: the UAV is not lost for having no frame.
+  CHECK(!ep.outcome(1).target_ever_lost);
 }
 
 TEST_CASE("a non-finite state ends the episode with its reason", "[engine][episode]") {
