@@ -27,13 +27,15 @@
 namespace alight::render {
 namespace {
 
-constexpr double kNear = 0.05;                    // [m] near plane
-constexpr double kFar = 2000.0;                   // [m] far plane
-constexpr double kGroundHalfSize = 1500.0;        // [m] the ground quad's half side, centred under the camera
-constexpr double kHazeDistance = 30.0;            // [m] at haze 1, 1 - 1/e of the fog colour at this distance
-constexpr double kAmbient = 0.35;                 // [-] share of light that is ambient
-constexpr double kGroundTile = 16.0;              // [m] the ground texture's period
-constexpr int kGroundTexSize = 1024;              // [px] (1.6 cm a texel)
+constexpr double kNear = 0.05;              // [m] near plane
+constexpr double kFar = 2000.0;             // [m] far plane
+constexpr double kGroundHalfSize = 1500.0;  // [m] the ground quad's half side, centred under the camera
+constexpr double kHazeDistance = 30.0;      // [m] at haze 1, 1 - 1/e of the fog colour at this distance
+constexpr double kAmbient = 0.35;           // [-] share of light that is ambient
+constexpr double kGroundTile = 16.0;        // [m] the ground texture's period
+constexpr int kGroundTexSize = 1024;        // [px] (1.6 cm a texel)
+constexpr int kGroundTexLevels = 11;        // its mip levels, 1024 px to 1 px
+static_assert(1 << (kGroundTexLevels - 1) == kGroundTexSize);
 constexpr int kNoiseTileMargin = 64;              // [px] the noise tile's extra rows/columns (per-frame offsets)
 const cv::Vec3f kFogColour(0.78f, 0.82f, 0.86f);  // RGB
 
@@ -88,8 +90,9 @@ void main() {
 #if defined(MODE_SOLID)
   vec3 albedo = u_colour;
 #elif defined(MODE_GROUND)
-  // One bilinear fetch at a level set per frame: llvmpipe's per-pixel LOD and trilinear cost ~2x.
-  vec3 albedo = textureLod(u_texture, (v_pos.xy + u_tex_origin) / u_tile, u_lod).rgb;
+  // One bilinear fetch from the one level bound per frame: llvmpipe's per-pixel LOD and trilinear
+  // cost ~2x.
+  vec3 albedo = textureLod(u_texture, (v_pos.xy + u_tex_origin) / u_tile, 0.0).rgb;
 #else
   // The quad reaches u_margin (uv) beyond the pad; its edge is antialiased with the coverage of the
   // pixel (a one-pixel ramp centred on the edge), so resampling keeps edges where they belong.
@@ -569,8 +572,8 @@ struct Renderer::Impl {
 
     glActiveTexture(GL_TEXTURE0);
     // Ground: the nearest mip level, bilinear (GL_LINEAR_MIPMAP_NEAREST); the pad: trilinear.
-    ground_tex =
-        UploadTexture(BuildGroundTexture(appearance.ground, appearance.seed), GL_REPEAT, GL_LINEAR_MIPMAP_NEAREST);
+    ground_tex = UploadTexture(BuildGroundTexture(appearance.ground, appearance.seed), GL_REPEAT,
+                               GL_LINEAR);  // one level bound per frame (DrawScene)
     solid = MakeProgram("MODE_SOLID");
     ground = MakeProgram("MODE_GROUND");
     pad = MakeProgram("MODE_PAD");
@@ -743,7 +746,12 @@ struct Renderer::Impl {
       m.translate(Eigen::Vector3d(0, 0, -s.camera_W.z()));
       m.scale(Eigen::Vector3d(kGroundHalfSize, kGroundHalfSize, 1.0));
       SetModel(ground, m, Eigen::Matrix3d::Identity());
-      glUniform1f(ground.u_lod, float(MipLevel(s.camera_W.z(), kGroundTile / kGroundTexSize)));
+      // The level GL_LINEAR_MIPMAP_NEAREST would pick (the same image, bit for bit), bound as the
+      // texture's only level: llvmpipe then samples one level, not the chain (+16 % render fps).
+      const double lod = MipLevel(s.camera_W.z(), kGroundTile / kGroundTexSize);
+      const int level = lod <= 0.5 ? 0 : std::min(kGroundTexLevels - 1, int(std::ceil(lod + 0.5)) - 1);
+      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_BASE_LEVEL, level);
+      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, level);
       glDrawArrays(GL_TRIANGLES, meshes.ground_first, meshes.ground_count);
     }
 
