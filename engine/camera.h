@@ -82,7 +82,7 @@ class OracleCamera {
   bool FrameDue(double t) const { return t + 1e-9 >= double(next_frame_) / model_.spec().rate; }
   /// Takes no frame before t (a waiting UAV's camera is off): the next is the first k / rate at or after t.
   void StartAt(double t) {
-    next_frame_ = std::max(next_frame_, static_cast<long long>(std::ceil(t * model_.spec().rate - 1e-9)));
+    next_frame_ = std::max(next_frame_, static_cast<long long>(std::ceil((t - 1e-9) * model_.spec().rate)));
   }
   /// Takes the due frame at t from the truth: the pad centre and axes (R_WP), the camera position, heading.
   void TakeFrame(double t, const Eigen::Vector3d& pad_W, const Eigen::Matrix3d& R_WP, const Eigen::Vector3d& cam_W,

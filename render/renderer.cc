@@ -50,16 +50,15 @@ uniform mat4 u_model;      // model -> camera-relative W
 uniform mat3 u_rotation;   // model axes -> W (normals; the scale is diagonal, so it keeps face normals)
 uniform mat4 u_view_proj;  // camera-relative W -> clip
 uniform vec3 u_sun;        // toward the sun, unit
-uniform float u_light;
 uniform float u_ambient;
 out vec3 v_pos;
-flat out float v_shade;    // every surface is flat: its light is the face's, lit once per vertex
+flat out float v_shade;    // every surface is flat: its shading is the face's, computed per vertex
 out vec2 v_uv;
 void main() {
   vec4 p = u_model * vec4(a_pos, 1.0);
   v_pos = p.xyz;
   float diffuse = max(dot(normalize(u_rotation * a_normal), u_sun), 0.0);
-  v_shade = u_light * (u_ambient + (1.0 - u_ambient) * diffuse);
+  v_shade = u_ambient + (1.0 - u_ambient) * diffuse;
   v_uv = a_uv;
   gl_Position = u_view_proj * p;
 }
@@ -77,7 +76,7 @@ uniform vec3 u_colour;
 uniform sampler2D u_texture;
 uniform vec2 u_tex_origin;   // [m] camera position modulo the ground texture's period
 uniform float u_tile;        // [m] ground texture period
-uniform float u_lod;         // mip level (from the camera height: the ground is seen face on)
+uniform float u_lod;         // the pad's mip level (from its distance: it is seen nearly face on)
 uniform float u_margin;      // [uv] how far the pad quad reaches beyond the pad
 uniform float u_light;
 uniform float u_haze;        // 1 / [m]
@@ -102,7 +101,7 @@ void main() {
   float alpha = cover.x * cover.y;
   vec3 albedo = textureLod(u_texture, clamp(uv, 0.0, 1.0), u_lod).rgb;
 #endif
-  vec3 c = albedo * v_shade;
+  vec3 c = albedo * u_light * v_shade;
 #ifdef HAZE
   float fog = 1.0 - exp(-u_haze * length(v_pos));
   c = mix(c, u_fog * u_light, fog);
@@ -571,7 +570,7 @@ struct Renderer::Impl {
     CheckGl("Renderer: vertex buffer");
 
     glActiveTexture(GL_TEXTURE0);
-    // Ground: the nearest mip level, bilinear (GL_LINEAR_MIPMAP_NEAREST); the pad: trilinear.
+    // Ground: the nearest mip level, bilinear (that level alone is bound per frame); the pad: trilinear.
     ground_tex = UploadTexture(BuildGroundTexture(appearance.ground, appearance.seed), GL_REPEAT,
                                GL_LINEAR);  // one level bound per frame (DrawScene)
     solid = MakeProgram("MODE_SOLID");
@@ -746,10 +745,11 @@ struct Renderer::Impl {
       m.translate(Eigen::Vector3d(0, 0, -s.camera_W.z()));
       m.scale(Eigen::Vector3d(kGroundHalfSize, kGroundHalfSize, 1.0));
       SetModel(ground, m, Eigen::Matrix3d::Identity());
-      // The level GL_LINEAR_MIPMAP_NEAREST would pick (the same image, bit for bit), bound as the
-      // texture's only level: llvmpipe then samples one level, not the chain (+16 % render fps).
-      const double lod = MipLevel(s.camera_W.z(), kGroundTile / kGroundTexSize);
-      const int level = lod <= 0.5 ? 0 : std::min(kGroundTexLevels - 1, int(std::ceil(lod + 0.5)) - 1);
+      // The level GL_LINEAR_MIPMAP_NEAREST picks, bound as the texture's only level: llvmpipe then
+      // samples one level, not the chain (+16 % render fps), the same image bit for bit. Its rule:
+      // the float lod rounded to the nearest level, halves to even (GL's rounds halves down).
+      const float lod = float(MipLevel(s.camera_W.z(), kGroundTile / kGroundTexSize));
+      const int level = std::clamp(int(std::nearbyint(lod)), 0, kGroundTexLevels - 1);
       glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_BASE_LEVEL, level);
       glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, level);
       glDrawArrays(GL_TRIANGLES, meshes.ground_first, meshes.ground_count);
