@@ -91,7 +91,9 @@ pid_t Spawn(const std::vector<std::string>& args, const std::vector<std::string>
   for (const auto& e : env) envp.push_back(const_cast<char*>(e.c_str()));
   envp.push_back(nullptr);
   pid_t pid = -1;
-  const int rc = posix_spawn(&pid, args[0].c_str(), nullptr, nullptr, argv.data(), envp.data());
+  // This very program, not the file now at its path: a rebuild during a long run would leave the path
+  // deleted (ENOENT) or pointing at another build. /proc/self/exe keeps the running image's file.
+  const int rc = posix_spawn(&pid, "/proc/self/exe", nullptr, nullptr, argv.data(), envp.data());
   if (rc != 0)
     throw std::runtime_error("rendered evaluation: cannot start a worker: " + std::string(std::strerror(rc)));
   return pid;

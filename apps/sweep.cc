@@ -69,7 +69,7 @@ int RunPoint(const std::string& self, const SweepPoint& p) {
   if (pid == 0) {
     if (std::freopen(log.c_str(), "w", stdout) == nullptr) _exit(126);
     dup2(fileno(stdout), fileno(stderr));
-    execve(self.c_str(), argv.data(), envp.data());
+    execve("/proc/self/exe", argv.data(), envp.data());  // this build, even if its file was replaced since
     _exit(127);
   }
   int status = 0;
