@@ -123,6 +123,8 @@ std::string DescribeConfig(const TrainConfig& c) {
     << "bc_alpha: " << Num(c.bc_alpha) << "\n"
     << "lost_penalty: " << Num(c.lost_penalty) << "\n"
     << "landing_bonus: " << Num(c.landing_bonus) << "\n"
+    << "action_penalty: " << Num(c.action_penalty) << "\n"
+    << "action_rate_penalty: " << Num(c.action_rate_penalty) << "\n"
     << "n_step: " << c.n_step << "\n"
     << "policy_delay: " << c.policy_delay << "\n"
     << "target_noise: " << Num(c.target_noise) << "\n"
@@ -255,6 +257,10 @@ TrainConfig ParseConfig(const std::string& text, const std::string& source, cons
         c.lost_penalty = v.as<float>();
       else if (key == "landing_bonus")
         c.landing_bonus = v.as<float>();
+      else if (key == "action_penalty")
+        c.action_penalty = v.as<float>();
+      else if (key == "action_rate_penalty")
+        c.action_rate_penalty = v.as<float>();
       else if (key == "n_step")
         c.n_step = v.as<int>();
       else if (key == "episodes")
@@ -309,6 +315,10 @@ void Validate(const TrainConfig& c) {
     Fail("lost_penalty", Num(c.lost_penalty), "must be in [-1e6, 0]");
   if (!(c.landing_bonus >= 0.0f && c.landing_bonus <= 1e6f))
     Fail("landing_bonus", Num(c.landing_bonus), "must be in [0, 1e6]");
+  if (!(c.action_penalty >= 0.0f && c.action_penalty <= 1e3f))
+    Fail("action_penalty", Num(c.action_penalty), "must be in [0, 1000]");
+  if (!(c.action_rate_penalty >= 0.0f && c.action_rate_penalty <= 1e3f))
+    Fail("action_rate_penalty", Num(c.action_rate_penalty), "must be in [0, 1000]");
   if (!(c.bc_alpha >= 0.0f && c.bc_alpha <= 1e6f)) Fail("bc_alpha", Num(c.bc_alpha), "must be in [0, 1e6]");
   if (c.n_step < 1 || c.n_step > 100) Fail("n_step", std::to_string(c.n_step), "must be in [1, 100]");
   if (c.demo_episodes < 0) Fail("demo_episodes", std::to_string(c.demo_episodes), "must be >= 0");

@@ -11,6 +11,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <type_traits>
 #include <utility>
@@ -269,6 +270,7 @@ class Trainer {
   void ActOnPolicy(const Eigen::MatrixXf& normed);
   void ActRecurrent(const Eigen::MatrixXf& normed);
   void StoreOnPolicy(int i, float learner_reward);
+  float ActionCost(int i);
   /// Calls f on the run's agent (Agent for DDPG and TD3, PpoAgent for PPO).
   template <typename F>
   decltype(auto) WithAgent(F&& f) const {
@@ -322,8 +324,9 @@ class Trainer {
   std::vector<NStepWindow> windows_;
   std::vector<double> returns_;
   std::vector<int> pilot_steps_;
-  std::vector<int> column_;            ///< the active environment's column in obs_batch_ and actions_
-  std::vector<Eigen::Vector2f> demo_;  ///< the demonstrator's actions
+  std::vector<int> column_;                   ///< the active environment's column in obs_batch_ and actions_
+  std::vector<Eigen::Vector2f> demo_;         ///< the demonstrator's actions
+  std::vector<Eigen::Vector2f> last_action_;  ///< the command of each environment's previous step (NaN: none)
   std::vector<Eigen::VectorXf> prev_normed_, prev_extra_, sampled_;  ///< PPO: what each action answered
   std::vector<float> logp_;                                          ///< PPO: the sampled action's log-probability
   Eigen::MatrixXf memory_;                    ///< PPO's recurrent actor: each environment's GRU state (a column)
@@ -368,6 +371,7 @@ Trainer::Trainer(const TrainConfig& config, const TrainOptions& options)
       pilot_steps_(envs_),
       column_(envs_),
       demo_(envs_),
+      last_action_(envs_),
       prev_normed_(envs_),
       prev_extra_(envs_),
       sampled_(envs_),
@@ -502,6 +506,7 @@ void Trainer::ResetRound() {
     returns_[i] = 0.0;
     windows_[i].Clear();
     pilot_steps_[i] = 0;
+    last_action_[i].setConstant(std::numeric_limits<float>::quiet_NaN());
   }
   rollout_.Clear(envs_);
   memory_.setZero(config_.actor_memory, envs_);
@@ -630,11 +635,12 @@ void Trainer::StoreTransitions(int count) {
   for (int i = 0; i < envs_; ++i) {
     if (!active_[i]) continue;
     // The learner's reward: eq. (11), plus lost_penalty when the pad left the view and landing_bonus
-    // when the episode ended in a successful landing (the metrics keep eq. (11)'s return).
+    // when the episode ended in a successful landing, less the action's costs (the metrics keep
+    // eq. (11)'s return).
     const bool lost = steps_[i].terminal && group_->end(i).reason == engine::EndReason::kTargetLost;
     const bool landed = steps_[i].terminal && group_->end(i).success;
-    const float learner_reward =
-        steps_[i].reward + (lost ? config_.lost_penalty : 0.0f) + (landed ? config_.landing_bonus : 0.0f);
+    const float learner_reward = steps_[i].reward + (lost ? config_.lost_penalty : 0.0f) +
+                                 (landed ? config_.landing_bonus : 0.0f) - ActionCost(i);
     if (ppo_)
       StoreOnPolicy(i, learner_reward);
     else
@@ -646,6 +652,16 @@ void Trainer::StoreTransitions(int count) {
     if (steps_[i].done()) active_[i] = 0;
   }
   state_.env_steps += count;
+}
+
+/// action_penalty |a|^2 + action_rate_penalty |a - a_prev|^2 of environment i's command this step (the
+/// rate term from its second step on); remembers the command for the next step.
+float Trainer::ActionCost(int i) {
+  const Eigen::Vector2f a = actions_.col(column_[i]);
+  float cost = config_.action_penalty * a.squaredNorm();
+  if (last_action_[i].allFinite()) cost += config_.action_rate_penalty * (a - last_action_[i]).squaredNorm();
+  last_action_[i] = a;
+  return cost;
 }
 
 /// PPO: environment i's step into the round's rollout (a truncated step keeps the next inputs, to

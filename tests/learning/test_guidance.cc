@@ -218,6 +218,18 @@ TEST_CASE("During the actor's burn-in only the critics learn", "[learning][agent
                     Catch::Contains("landing_bonus"));
   CHECK_THROWS_WITH(Validate([] {
                       TrainConfig b;
+                      b.action_penalty = -0.5f;
+                      return b;
+                    }()),
+                    Catch::Contains("action_penalty (-0.5) must be in [0, 1000]"));
+  CHECK_THROWS_WITH(Validate([] {
+                      TrainConfig b;
+                      b.action_rate_penalty = std::nanf("");
+                      return b;
+                    }()),
+                    Catch::Contains("action_rate_penalty"));
+  CHECK_THROWS_WITH(Validate([] {
+                      TrainConfig b;
                       b.base_pilot = "lqr";
                       return b;
                     }()),
@@ -259,6 +271,8 @@ TEST_CASE("During the actor's burn-in only the critics learn", "[learning][agent
   k.actor_burn_in = 123;
   k.lost_penalty = -50.0f;
   k.landing_bonus = 75.0f;
+  k.action_penalty = 0.125f;
+  k.action_rate_penalty = 0.25f;
   k.bc_alpha = 2.5f;
   k.demo_episodes = 0;
   k.residual_scale = 0.25f;
@@ -267,6 +281,8 @@ TEST_CASE("During the actor's burn-in only the critics learn", "[learning][agent
   CHECK(back.actor_burn_in == 123);
   CHECK(back.lost_penalty == -50.0f);
   CHECK(back.landing_bonus == 75.0f);
+  CHECK(back.action_penalty == 0.125f);
+  CHECK(back.action_rate_penalty == 0.25f);
   CHECK(back.bc_alpha == 2.5f);
   CHECK(back.demo_episodes == 0);
   TrainConfig d;

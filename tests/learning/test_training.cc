@@ -237,7 +237,8 @@ TEST_CASE("PPO with the asymmetric critic trains bit-identically for any thread 
   CHECK_THROWS_WITH(Validate(bad), Catch::Contains("ppo_sequence (0) must be in [1, 4096]"));
 }
 
-TEST_CASE("The landing bonus reaches the learner's reward, not the metrics' return", "[learning][train][ppo]") {
+TEST_CASE("The landing bonus and the action costs reach the learner's reward, not the metrics' return",
+          "[learning][train][ppo]") {
   TrainConfig c = SmallConfig();
   c.algo = Algo::kPpo;
   c.start_steps = 0;
@@ -246,24 +247,35 @@ TEST_CASE("The landing bonus reaches the learner's reward, not the metrics' retu
   // A small residual over the PID: the first round's episodes land on the fixed pad.
   c.base_pilot = "pid";
   c.residual_scale = 0.1f;
-  const fs::path plain = TempDir("bonus0"), paid = TempDir("bonus50");
+  const fs::path plain = TempDir("reward_plain");
   const TrainResult r0 = RunSmall(c, plain, 2);
-  c.landing_bonus = 50.0f;
-  const TrainResult r1 = RunSmall(c, paid, 2);
-  // The first round's episodes fly the same initial actor.
-  REQUIRE(r0.episodes.size() == r1.episodes.size());
+  const Policy p0 = LoadPolicy((plain / "last.yaml").string());
   int landed = 0;
-  for (int i = 0; i < c.envs; ++i) {
-    landed += r0.episodes[i].success;
-    CHECK(r0.episodes[i].episode_return == r1.episodes[i].episode_return);  // eq. (11)'s alone
-  }
+  for (int i = 0; i < c.envs; ++i) landed += r0.episodes[i].success;
   REQUIRE(landed > 0);
-  // The bonus on those landings changed the update, so the actor differs (its weights: the files'
-  // configs differ anyway).
-  const Policy p0 = LoadPolicy((plain / "last.yaml").string()), p1 = LoadPolicy((paid / "last.yaml").string());
-  const Eigen::VectorXf probe = Eigen::VectorXf::LinSpaced(p0.obs_mean.size(), -0.5f, 0.5f);
-  CHECK(p0.obs_mean == p1.obs_mean);
-  CHECK(p0.Act(probe) != p1.Act(probe));
+  auto check_changed = [&](const TrainConfig& changed, const std::string& name) {
+    INFO(name);
+    const fs::path dir = TempDir("reward_" + name);
+    const TrainResult r1 = RunSmall(changed, dir, 2);
+    // The first round's episodes fly the same initial actor, and the metrics keep eq. (11)'s return.
+    REQUIRE(r0.episodes.size() == r1.episodes.size());
+    for (int i = 0; i < c.envs; ++i) CHECK(r0.episodes[i].episode_return == r1.episodes[i].episode_return);
+    // The changed reward changed the update, so the actor differs (its weights: the files' configs
+    // differ anyway).
+    const Policy p1 = LoadPolicy((dir / "last.yaml").string());
+    const Eigen::VectorXf probe = Eigen::VectorXf::LinSpaced(p0.obs_mean.size(), -0.5f, 0.5f);
+    CHECK(p0.obs_mean == p1.obs_mean);
+    CHECK(p0.Act(probe) != p1.Act(probe));
+  };
+  TrainConfig bonus = c;
+  bonus.landing_bonus = 50.0f;
+  check_changed(bonus, "bonus");
+  TrainConfig tilt = c;
+  tilt.action_penalty = 0.5f;
+  check_changed(tilt, "action");
+  TrainConfig rate = c;
+  rate.action_rate_penalty = 0.5f;
+  check_changed(rate, "action_rate");
 }
 
 TEST_CASE("The curriculum rises with the training success, the same for any thread count and on resume",
