@@ -6,6 +6,7 @@ add_library(alight_render
   egl_context.cc
   aruco_dictionary.cc
   renderer.cc
+  textures.cc
   tracker.cc
   rendered_source.cc
   tracker_model.cc
