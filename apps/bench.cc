@@ -158,7 +158,7 @@ int RunBench(int argc, char** argv) {
   VisionBenchArgs vision;
   app.add_option("scenarios", vision.scenarios, "vision: scenario files (default: scenarios/library/truck_gusts.yaml)");
   app.add_option("--pilot", vision.pilots,
-                 "vision: a camera pilot (repeatable; default: policies/randomized.yaml, pid)");
+                 "vision: a camera pilot (repeatable; default: policies/ppo_residual.yaml, the demo's, and pid)");
   app.add_option("--episodes", vision.episodes, "vision: episodes per scenario and pilot")
       ->capture_default_str()
       ->check(CLI::Range(1, 1000000));

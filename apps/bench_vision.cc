@@ -85,7 +85,7 @@ int RunVisionBench(const VisionBenchArgs& a) {
   const std::string source = ALIGHT_SOURCE_DIR;
   std::vector<std::string> scenarios = a.scenarios, pilots = a.pilots;
   if (scenarios.empty()) scenarios = {source + "/scenarios/library/truck_gusts.yaml"};
-  if (pilots.empty()) pilots = {source + "/policies/randomized.yaml", "pid"};
+  if (pilots.empty()) pilots = {source + "/policies/ppo_residual.yaml", "pid"};
   std::vector<learning::PilotFactory> factories;
   for (const auto& p : pilots) factories.push_back(MakePilotFactory(p));
   for (const auto& path : scenarios)  // every file checked before anything flies

@@ -14,6 +14,7 @@ set(ALIGHT_LEARNING_SOURCES
   checkpoint.cc
   policy_file.cc
   trainer.cc
+  metrics_file.cc
   evaluator.cc
   trial_line.cc
   plots.cc

@@ -87,110 +87,13 @@ std::string FirstDifference(const std::string& a, const std::string& b) {
   return "the scenario list";
 }
 
-/// Visits a record's fields with an archive that only reads them. Serialize is non-const so that the
-/// one field list serves the readers too (Drake's YamlWriteArchive casts the same way).
-template <class Archive>
-void VisitForWriting(const EpisodeRecord& r, Archive* a) {
-  const_cast<EpisodeRecord&>(r).Serialize(a);
-}
-
-/// Counts a record's fields (the columns of a metrics row).
-class FieldCounter {
- public:
-  template <typename T>
-  void Visit(const char* /*name*/, T* /*value*/) {
-    ++count_;
-  }
-  size_t count() const { return count_; }
-
- private:
-  size_t count_ = 0;
-};
-
-/// Writes metrics.csv's header line: the field names, comma-separated.
-class CsvHeaderWriter {
- public:
-  template <typename T>
-  void Visit(const char* name, T* /*value*/) {
-    if (!first_) line_ += ',';
-    first_ = false;
-    line_ += name;
-  }
-  const std::string& line() const { return line_; }
-
- private:
-  std::string line_;
-  bool first_ = true;
-};
-
-/// Writes one metrics.csv row: integers in full, bools as 1/0, strings as they are, floating-point
-/// values by engine::AppendNumber (a float as the double it widens to, as the file always had).
-class CsvRowWriter {
- public:
-  template <typename T>
-  void Visit(const char* /*name*/, const T* v) {
-    if (!first_) line_ += ',';
-    first_ = false;
-    if constexpr (std::is_same_v<T, std::string>)
-      line_ += *v;
-    else if constexpr (std::is_same_v<T, bool>)
-      line_ += *v ? "1" : "0";
-    else if constexpr (std::is_floating_point_v<T>)
-      engine::AppendNumber(&line_, *v);
-    else
-      line_ += std::to_string(*v);
-  }
-  const std::string& line() const { return line_; }
-
- private:
-  std::string line_;
-  bool first_ = true;
-};
-
-/// Reads one metrics.csv row (split into fields, as many as the record has): strings as they are,
-/// anything else parsed as a double and converted (a bool: nonzero). Throws common::InputError.
-class CsvRowReader {
- public:
-  /// `fields`: at least as many as the record has (ReadMetrics checks); `where`: "path:line" for messages.
-  CsvRowReader(const std::vector<std::string>& fields, std::string where) : fields_(fields), where_(std::move(where)) {}
-
-  template <typename T>
-  void Visit(const char* /*name*/, T* v) {
-    const std::string& f = fields_[k_++];
-    if constexpr (std::is_same_v<T, std::string>) {
-      *v = f;
-    } else {
-      double x;
-      if (!common::ParseDouble(f, &x))
-        throw common::InputError(where_ + ": field " + std::to_string(k_) + " (" + f + ") must be a number");
-      if constexpr (std::is_same_v<T, bool>)
-        *v = x != 0.0;
-      else
-        *v = static_cast<T>(x);
-    }
-  }
-
- private:
-  const std::vector<std::string>& fields_;
-  std::string where_;
-  size_t k_ = 0;
-};
-
-void WriteMetrics(const std::string& path, const std::vector<EpisodeRecord>& rows, const TrainConfig& c,
-                  const TrainOptions& o) {
+/// metrics.csv's first line: what made the run.
+std::string MetricsComment(const TrainConfig& c, const TrainOptions& o) {
   std::ostringstream s;
-  s << "# alight train metrics: seed " << c.seed << ", revision " << o.revision << ", preset " << c.preset << ", algo "
+  s << "alight train metrics: seed " << c.seed << ", revision " << o.revision << ", preset " << c.preset << ", algo "
     << AlgoName(c.algo) << ", envs " << c.envs << ", scenarios";
   for (const auto& p : o.scenarios) s << " " << p;
-  CsvHeaderWriter header;
-  EpisodeRecord().Serialize(&header);
-  s << "\n" << header.line() << "\n";
-  for (const auto& r : rows) {
-    CsvRowWriter row;
-    VisitForWriting(r, &row);
-    s << row.line() << "\n";
-  }
-  common::WriteFileAtomic(path, s.str());
+  return s.str();
 }
 
 /// Writes Rng::State as the checkpoint has it: the struct's bytes, with its 7 padding bytes (after
@@ -751,7 +654,7 @@ std::string Trainer::Checkpoint() {
   if (config_.validate_episodes > 0) best = ValidateLatest(latest, &validation);
   if (best) SavePolicy(latest, policy_path_);
   SaveCheckpoint();
-  WriteMetrics(metrics_path_, state_.records, config_, options_);
+  WriteMetrics(metrics_path_, state_.records, MetricsComment(config_, options_));
   return validation;
 }
 
@@ -882,34 +785,6 @@ TrainResult Train(const TrainConfig& config, const TrainOptions& options) {
   Trainer trainer(config, options);
   trainer.SetUp();
   return trainer.Run();
-}
-
-std::vector<EpisodeRecord> ReadMetrics(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw common::InputError(path + ": cannot read the metrics file");
-  FieldCounter fields;
-  EpisodeRecord().Serialize(&fields);
-  std::vector<EpisodeRecord> rows;
-  std::string line;
-  int lineno = 0;
-  bool header = false;
-  while (std::getline(in, line)) {
-    ++lineno;
-    if (line.empty() || line[0] == '#') continue;
-    if (!header) {
-      header = true;
-      continue;
-    }
-    const std::string where = path + ":" + std::to_string(lineno);
-    const auto f = common::SplitCsvLine(line);
-    if (f.size() != fields.count())
-      throw common::InputError(where + ": a row needs " + std::to_string(fields.count()) + " fields");
-    EpisodeRecord r;
-    CsvRowReader reader(f, where);
-    r.Serialize(&reader);
-    rows.push_back(r);
-  }
-  return rows;
 }
 
 }  // namespace alight::learning

@@ -11,6 +11,7 @@
 
 #include "engine/episode.h"
 #include "learning/env_group.h"
+#include "learning/metrics_file.h"
 #include "learning/train_config.h"
 
 namespace alight::learning {
@@ -36,39 +37,6 @@ struct TrainOptions {
   std::function<void(const std::string&)> progress;
 };
 
-/// One finished training episode (a row of metrics.csv, a record of checkpoint.bin).
-struct EpisodeRecord {
-  /// The one list of the fields, in file order, with metrics.csv's column names: the CSV header, row
-  /// writer and reader and the checkpoint's record writer and reader all visit it, so a new field is
-  /// one line here (appended to the binary records it changes the checkpoint layout: bump its version).
-  template <class Archive>
-  void Serialize(Archive* a) {
-    a->Visit("episode", &episode);
-    a->Visit("scenario", &scenario);
-    a->Visit("return", &episode_return);
-    a->Visit("steps", &steps);
-    a->Visit("end", &end);
-    a->Visit("success", &success);
-    a->Visit("touchdown_distance", &touchdown_distance);
-    a->Visit("env_steps", &env_steps);
-    a->Visit("updates", &updates);
-    a->Visit("wall_s", &wall_s);
-    a->Visit("critic_loss", &critic_loss);
-  }
-
-  long long episode = 0;
-  int scenario = 0;
-  double episode_return = 0.0;       ///< sum of eq. (11) rewards
-  int steps = 0;                     ///< pilot steps
-  std::string end;                   ///< engine::EndReasonName
-  bool success = false;              ///< touchdown success (docs/training.md)
-  double touchdown_distance = -1.0;  ///< [m], -1 when no touchdown
-  long long env_steps = 0;           ///< pilot steps of all environments so far
-  long long updates = 0;             ///< gradient steps so far
-  double wall_s = 0.0;               ///< [s] training wall time so far (across resumes)
-  float critic_loss = 0.0f;          ///< mean over this round's updates
-};
-
 struct TrainResult {
   std::vector<EpisodeRecord> episodes;  ///< every episode, including those before a resume
   double wall_s = 0.0;
@@ -90,8 +58,5 @@ TrainResult Train(const TrainConfig& config, const TrainOptions& options);
 /// The environments a run of `config` steps (what MakeEnvGroup gets; the MPI ranks serving a run
 /// build their blocks of it).
 EnvGroupSpec TrainEnvSpec(const TrainConfig& config, const TrainOptions& options);
-
-/// Reads the metrics file's rows (for plots and resume checks).
-std::vector<EpisodeRecord> ReadMetrics(const std::string& path);
 
 }  // namespace alight::learning
