@@ -10,17 +10,13 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <limits>
 #include <sstream>
-#include <type_traits>
 #include <utility>
 
 #include "common/atomic_file.h"
-#include "common/csv.h"
 #include "common/input_error.h"
 #include "common/seeds.h"
-#include "engine/flight_log.h"
 #include "learning/agent.h"
 #include "learning/checkpoint.h"
 #include "learning/curriculum.h"
