@@ -31,7 +31,7 @@ int RunTrainBenchCommand(bool json, const std::string& task, const std::string& 
 /// `bench vision` (bench_vision.cc): each pilot through the oracle and the rendered camera.
 struct VisionBenchArgs {
   std::vector<std::string> scenarios;  ///< default: the demo's truck_gusts
-  std::vector<std::string> pilots;     ///< default: policies/randomized.yaml and pid
+  std::vector<std::string> pilots;     ///< default: policies/ppo_residual.yaml (the demo's) and pid
   int episodes = 200, threads = 2;
   double processing = 0.01;  ///< [s] the rendered run's fixed processing latency
   std::string report;        ///< JSON rewritten after every row (atomically), if set

@@ -42,13 +42,15 @@ struct TrainConfig {
   /// the hand-off then makes from the state the learner left it; with it the learner is paid for
   /// arriving where the terminal guidance lands (docs/training.md).
   float landing_bonus = 0.0f;
-  /// Subtracted from the learner's reward at each step, times |a|^2 of the command sent (the actor's
-  /// clipped output, roll and pitch in [-1, 1]): a tilt held at the limit costs this much per step.
+  /// Subtracted from the learner's reward at each step, times |a|^2 of the actor's clipped output
+  /// (roll and pitch in [-1, 1]; without a base pilot that is the command flown, with one it is the
+  /// residual over the base's command): a tilt held at the limit costs this much per axis and step.
   /// 0: none. The spatial half of smoothness regularisation (Mysore et al. 2021, CAPS).
   float action_penalty = 0.0f;
-  /// Subtracted from the learner's reward at each step after the first, times |a_t - a_{t-1}|^2: a
-  /// switch from one tilt limit to the other costs 4 times this. 0: none. The temporal half (the
-  /// `estimated` and `extended` observations carry a_{t-1}, so the reward stays a function of them).
+  /// Subtracted from the learner's reward at each step after the first, times |a_t - a_{t-1}|^2 of the
+  /// same output: a switch from one limit to the other costs 4 times this. 0: none. The temporal half
+  /// (without a base pilot the `estimated` and `extended` observations carry a_{t-1}, so the reward
+  /// stays a function of them).
   float action_rate_penalty = 0.0f;
   float tau = 0.005f;  ///< target network soft update
   int batch = 128;

@@ -290,10 +290,12 @@ void Trainer::SetUp() {
 void Trainer::LoadCheckpoint() {
   const std::string& path = checkpoint_path_;
   BinaryReader r(path, kCheckpointVersion);
-  const std::string described = r.String();
-  if (WithoutEpisodes(described) != WithoutEpisodes(DescribeConfig(config_)))
-    throw common::InputError(path + ": --resume with a different training config: " +
-                             FirstDifference(WithoutEpisodes(described), WithoutEpisodes(DescribeConfig(config_))));
+  // The checkpoint's config read back over the defaults, so that a key added since it was written
+  // (whose default keeps the old behaviour) does not count as a difference.
+  const std::string saved = WithoutEpisodes(DescribeConfig(ParseConfig(r.String(), path)));
+  const std::string now = WithoutEpisodes(DescribeConfig(config_));
+  if (saved != now)
+    throw common::InputError(path + ": --resume with a different training config: " + FirstDifference(saved, now));
   const auto n_scen = r.Pod<std::uint64_t>();
   std::vector<std::string> scen;
   for (std::uint64_t i = 0; i < n_scen && i < 4096; ++i) scen.push_back(r.String());
@@ -553,8 +555,8 @@ void Trainer::StoreTransitions(int count) {
   state_.env_steps += count;
 }
 
-/// action_penalty |a|^2 + action_rate_penalty |a - a_prev|^2 of environment i's command this step (the
-/// rate term from its second step on); remembers the command for the next step.
+/// action_penalty |a|^2 + action_rate_penalty |a - a_prev|^2 of environment i's actor output this step
+/// (the residual, with a base pilot; the rate term from its second step on); remembers it for the next.
 float Trainer::ActionCost(int i) {
   const Eigen::Vector2f a = actions_.col(column_[i]);
   float cost = config_.action_penalty * a.squaredNorm();
