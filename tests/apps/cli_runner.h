@@ -11,6 +11,8 @@
 #include <sstream>
 #include <string>
 
+#include "tests/common/temp_dir.h"
+
 namespace alight_test {
 
 namespace fs = std::filesystem;
@@ -28,13 +30,10 @@ inline std::string Slurp(const fs::path& p) {
   return s.str();
 }
 
+// This process's scratch folder, removed when the process exits.
 inline const fs::path& Dir() {
-  static const fs::path d = [] {
-    fs::path p = fs::temp_directory_path() / ("alight_test_cli_" + std::to_string(::getpid()));
-    fs::create_directories(p);
-    return p;
-  }();
-  return d;
+  static const alight::testing::TempDir d("cli");
+  return d.path();
 }
 
 inline Result Run(const std::string& args) {

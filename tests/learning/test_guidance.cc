@@ -15,6 +15,7 @@
 #include "learning/policy_file.h"
 #include "learning/train_config.h"
 #include "scenarios/scenario_file.h"
+#include "tests/common/temp_dir.h"
 
 using namespace alight;
 using namespace alight::learning;
@@ -156,8 +157,8 @@ TEST_CASE("A residual policy adds its output to the PID's command", "[learning][
   zero.actor = Mlp(11, {{4, Activation::kRelu}, {2, Activation::kTanh}});
   zero.obs_mean = Eigen::VectorXf::Zero(11);
   zero.obs_scale = Eigen::VectorXf::Ones(11);
-  const fs::path dir = fs::temp_directory_path() / ("alight_test_guidance_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
+  const alight::testing::TempDir scratch("guidance");
+  const fs::path& dir = scratch.path();
   SavePolicy(zero, (dir / "zero.yaml").string());
   const auto loaded = std::make_shared<const Policy>(LoadPolicy((dir / "zero.yaml").string()));
   CHECK(loaded->base == BaseSpec{BasePilot::kPid, 0.25f});

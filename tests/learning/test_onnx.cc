@@ -17,6 +17,7 @@
 #include "learning/mlp.h"
 #include "learning/onnx_export.h"
 #include "learning/rng.h"
+#include "tests/common/temp_dir.h"
 
 namespace {
 
@@ -27,21 +28,7 @@ using alight::learning::LayerShape;
 using alight::learning::Mlp;
 using alight::learning::Rng;
 
-// A temporary directory removed at the end of the test.
-struct TempDir {
-  std::filesystem::path path;
-  TempDir() {
-    static int count = 0;
-    path = std::filesystem::temp_directory_path() /
-           ("alight_onnx_" + std::to_string(::getpid()) + "_" + std::to_string(count++));
-    std::filesystem::create_directories(path);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    std::filesystem::remove_all(path, ec);
-  }
-  std::string File(const std::string& name) const { return (path / name).string(); }
-};
+using alight::testing::TempDir;
 
 Eigen::VectorXf Uniform(Rng* rng, int n, double lo, double hi) {
   Eigen::VectorXf v(n);
@@ -178,7 +165,7 @@ TEST_CASE("ONNX actor export matches Mlp through OpenCV dnn", "[onnx]") {
       {"7-32-3 linear out, no clip, unit scale", 7, {{32, Activation::kRelu}, {3, Activation::kLinear}}, 0.0f, false},
       {"4-1 single linear layer", 4, {{1, Activation::kLinear}}, 2.0f, true},
   };
-  TempDir dir;
+  const TempDir dir("onnx");
   std::uint64_t seed = 1;
   for (const Case& c : cases) {
     DYNAMIC_SECTION(c.name) {
@@ -233,7 +220,7 @@ TEST_CASE("ONNX export: the clip is in the graph", "[onnx]") {
   a.obs_scale = Eigen::VectorXf::Constant(1, 0.5f);
   a.obs_clip = 3.0f;
   a.action_scale = Eigen::VectorXf::Constant(1, 10.0f);
-  TempDir dir;
+  const TempDir dir("onnx");
   const std::string path = dir.File("identity.onnx");
   alight::learning::ExportActorOnnx(a, path);
   cv::dnn::Net net = cv::dnn::readNetFromONNX(path);
@@ -250,7 +237,7 @@ TEST_CASE("ONNX export: the clip is in the graph", "[onnx]") {
 TEST_CASE("ONNX export errors name the path and the field", "[onnx]") {
   Mlp mlp;
   ActorExport a = MakeActor(9, {{16, Activation::kRelu}, {2, Activation::kTanh}}, 5.0f, true, 7, &mlp);
-  TempDir dir;
+  const TempDir dir("onnx");
 
   SECTION("a directory that does not exist") {
     const std::string bad = dir.File("no/such/dir/actor.onnx");

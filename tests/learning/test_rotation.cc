@@ -14,6 +14,7 @@
 #include "learning/env.h"
 #include "learning/evaluator.h"
 #include "learning/policy_file.h"
+#include "tests/common/temp_dir.h"
 
 using namespace alight;
 using namespace alight::learning;
@@ -26,8 +27,8 @@ std::string Source(const std::string& rel) { return std::string(ALIGHT_SOURCE_DI
 /// truck_straight at 5 m/s with a fixed start (1.2 m behind, 0.6 m left of the pad in the road's
 /// axes), everything turned by `deg` about the vertical.
 std::string TurnedTruck(double deg) {
-  const fs::path dir = fs::temp_directory_path() / ("alight_test_rotation_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
+  static const alight::testing::TempDir scratch("rotation");
+  const fs::path& dir = scratch.path();
   const double a = deg * std::numbers::pi / 180.0, x = -1.2, y = 0.6;
   const fs::path p = dir / ("truck_" + std::to_string(static_cast<int>(deg)) + ".yaml");
   std::ofstream f(p);

@@ -18,6 +18,7 @@
 #include "learning/trainer.h"
 #include "learning/trial_line.h"
 #include "scenarios/scenario_file.h"
+#include "tests/common/temp_dir.h"
 
 using namespace alight;
 using namespace alight::learning;
@@ -28,8 +29,10 @@ namespace {
 
 std::string Library(const std::string& name) { return std::string(ALIGHT_SOURCE_DIR) + "/scenarios/library/" + name; }
 
+// A fresh folder `name` inside this process's scratch folder (removed when the process exits).
 fs::path TempDir(const std::string& name) {
-  fs::path p = fs::temp_directory_path() / ("alight_test_training_" + std::to_string(::getpid())) / name;
+  static const alight::testing::TempDir root("training");
+  fs::path p = root.path() / name;
   fs::remove_all(p);
   fs::create_directories(p);
   return p;

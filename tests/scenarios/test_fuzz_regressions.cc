@@ -13,6 +13,7 @@
 #include "scenarios/scenario_file.h"
 #include "scenarios/scenario_spec.h"
 #include "scenarios/vehicle_file.h"
+#include "tests/common/temp_dir.h"
 #include "vehicles/carrier_motion.h"
 
 using namespace alight;
@@ -51,19 +52,7 @@ double Seconds(std::chrono::steady_clock::time_point since) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
 }
 
-// A scratch folder under the system's temporary directory, removed at the end of the test.
-struct TempDir {
-  fs::path path;
-  explicit TempDir(const std::string& name) : path(fs::temp_directory_path() / name) {
-    fs::remove_all(path);
-    fs::create_directories(path);
-  }
-  ~TempDir() { fs::remove_all(path); }
-  std::string Write(const std::string& file, const std::string& text) const {
-    std::ofstream(path / file) << text;
-    return (path / file).string();
-  }
-};
+using alight::testing::TempDir;
 
 }  // namespace
 
@@ -227,7 +216,7 @@ TEST_CASE("fuzz: huge lists and files fail fast", "[scenarios][fuzz]") {
   for (int i = 0; i < 65; ++i) many += "  - {vehicle: paper-quad}\n";
   CHECK(Error(many) == "fz.yaml:4: uavs (a list of 65) must be a list of 1 to 64 UAVs");
   // A file over the limit, through the file loaders.
-  TempDir dir("alight-fuzz-big");
+  const TempDir dir("fuzz_big");
   const std::string big = dir.Write("big.yaml", block);
   CHECK_THROWS_WITH(scenarios::LoadScenarioSpec(big),
                     big + ": cannot open the scenario file (it is larger than 1 MiB)");
@@ -273,24 +262,24 @@ carrier: {type: pad}
 }
 
 TEST_CASE("fuzz: extends cycles, devices and missing files end as InputError", "[scenarios][fuzz]") {
-  TempDir dir("alight-fuzz-extends");
+  const TempDir dir("fuzz_extends");
   const std::string self = dir.Write("self.yaml", "extends: self.yaml\nname: x\n");
   CHECK_THROWS_WITH(scenarios::LoadScenarioSpec(self),
                     self + ":1: extends (self.yaml) makes a cycle of extends (or more than 16 levels)");
   dir.Write("a.yaml", "extends: b.yaml\nname: a\n");
   dir.Write("b.yaml", "name: b\nextends: a.yaml\n");
-  CHECK_THROWS_WITH(scenarios::LoadScenarioSpec((dir.path / "a.yaml").string()),
+  CHECK_THROWS_WITH(scenarios::LoadScenarioSpec((dir.path() / "a.yaml").string()),
                     Catch::Contains("makes a cycle of extends"));
   // The same file through another spelling of its path is still a cycle.
   CHECK_THROWS_WITH(
-      scenarios::ParseScenarioSpec("extends: ./self.yaml\n", (dir.path / "self.yaml").string(), dir.path.string()),
+      scenarios::ParseScenarioSpec("extends: ./self.yaml\n", (dir.path() / "self.yaml").string(), dir.path().string()),
       Catch::Contains("makes a cycle of extends"));
   // 20 files in a chain: more than 16 levels.
   for (int i = 0; i < 20; ++i) {
     const std::string n = std::to_string(i), next = std::to_string(i + 1);
     dir.Write("c" + n + ".yaml", "extends: c" + next + ".yaml\n");
   }
-  CHECK_THROWS_WITH(scenarios::LoadScenarioSpec((dir.path / "c0.yaml").string()),
+  CHECK_THROWS_WITH(scenarios::LoadScenarioSpec((dir.path() / "c0.yaml").string()),
                     Catch::Contains("or more than 16 levels"));
   // Was: /dev/zero was read until memory ran out; a FIFO or /dev/stdin would block.
   CHECK(Error("extends: /dev/zero\nname: x\n") ==
@@ -310,10 +299,10 @@ TEST_CASE("fuzz: keys that are lists or maps are rejected, in the file and in wh
   CHECK(Error("name: x\n? [a, b]\n: 1\n") == "fz.yaml:2: document (a non-scalar key) keys must be plain names");
   CHECK(Error(kMinimal + "  {a: 1}: 2\n") == "fz.yaml:6: carrier (a non-scalar key) keys must be plain names");
   CHECK(Error("name: x\nuavs: [{? [1]: 2}]\n") == "fz.yaml:2: uavs[0] (a non-scalar key) keys must be plain names");
-  TempDir dir("alight-fuzz-keys");
+  const TempDir dir("fuzz_keys");
   dir.Write("base.yaml", "name: b\n[1, 2]: x\n");
-  CHECK(Error("extends: base.yaml\n", dir.path.string()) ==
-        (dir.path / "base.yaml").string() + ":2: document (a non-scalar key) keys must be plain names");
+  CHECK(Error("extends: base.yaml\n", dir.path().string()) ==
+        (dir.path() / "base.yaml").string() + ":2: document (a non-scalar key) keys must be plain names");
 }
 
 TEST_CASE("fuzz: NaN and infinity are not numbers here", "[scenarios][fuzz]") {
