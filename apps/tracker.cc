@@ -22,6 +22,9 @@ int RunTracker(int argc, char** argv) {
   std::vector<std::string> logs;
   app.add_option("action", action, "fit")->required()->check(CLI::IsMember({"fit"}));
   app.add_option("logs", logs, "log.csv files written by alight render")->required();
+  std::vector<std::string> miss_only;
+  app.add_option("--miss-only", miss_only,
+                 "log.csv files whose frames count toward the miss rates only, not the error law (repeatable)");
   app.add_option("--out", out, "the model file to write (YAML, atomically)")->required();
   std::string made_by;
   app.add_option("--made-by", made_by, "what made the logs, recorded in the file (default: this command line)");
@@ -31,6 +34,11 @@ int RunTracker(int argc, char** argv) {
     const auto s = render::ReadTrackerSamples(path);
     samples.insert(samples.end(), s.begin(), s.end());
   }
+  for (const auto& path : miss_only)
+    for (render::TrackerSample s : render::ReadTrackerSamples(path)) {
+      s.in_law = false;
+      samples.push_back(s);
+    }
   const render::TrackerFit fit = render::FitTrackerError(samples);
   if (fit.error_frames < 10)
     throw common::InputError("the logs hold " + std::to_string(fit.error_frames) +
@@ -38,6 +46,7 @@ int RunTracker(int argc, char** argv) {
   if (made_by.empty()) {
     made_by = "alight tracker fit";
     for (const auto& path : logs) made_by += " " + path;
+    for (const auto& path : miss_only) made_by += " --miss-only " + path;
   }
   common::WriteFileAtomic(out, render::TrackerErrorYaml(fit, made_by));
   const engine::TrackerErrorModel& m = fit.model;

@@ -94,9 +94,11 @@ struct TrackerErrorModel {
   double base_px = 0.0;   ///< [px]
   double size_px = 0.0;   ///< [px] at a 12 px marker
   double angle_px = 0.0;  ///< [px] per unit tan(view angle)
-  std::array<double, 4> miss_side_px = {12, 16, 24, 48};  ///< [px] lower edges of the side bins
-  std::array<double, 4> miss_rate = {0, 0, 0, 0};         ///< [-] per bin
-  double Sigma(double side_px, double tan_view) const;    ///< [px]
+  /// [px] lower edges of the side bins: 1 px wide near the rule's 12 px floor, where the tracker's
+  /// reading of a 4x4 marker goes from none to all (docs/tracker.md), then everything from 16 px up.
+  std::array<double, 4> miss_side_px = {12, 13, 14, 16};
+  std::array<double, 4> miss_rate = {0, 0, 0, 0};       ///< [-] per bin
+  double Sigma(double side_px, double tan_view) const;  ///< [px]
   double MissRate(double side_px) const;
 };
 /// The shipped fit (models/tracker_error.yaml), the default of every camera.

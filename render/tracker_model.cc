@@ -86,7 +86,8 @@ TrackerFit FitTrackerError(const std::vector<TrackerSample>& samples) {
       ++fit.bin_frames[bin];
       misses[bin] += !s.tracked_marker;
     }
-    if (!s.tracked_marker || !(s.error_px.cwiseAbs().maxCoeff() <= kMaxErrorPx) || s.side_px <= 0) continue;
+    if (!s.in_law || !s.tracked_marker || !(s.error_px.cwiseAbs().maxCoeff() <= kMaxErrorPx) || s.side_px <= 0)
+      continue;
     ++fit.error_frames;
     fit.max_px = std::max(fit.max_px, s.error_px.cwiseAbs().maxCoeff());
     const Eigen::Vector3d x(1.0, std::pow(kModelSidePx / s.side_px, 2), s.tan_view * s.tan_view);

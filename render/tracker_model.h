@@ -22,6 +22,9 @@ struct TrackerSample {
   bool oracle_marker = false;
   bool tracked_marker = false;
   Eigen::Vector2d error_px = Eigen::Vector2d::Zero();
+  /// false: the frame counts toward the miss rates only, not the error law (`alight tracker fit
+  /// --miss-only`: flights chosen for the states they reach, not for their share of appearances).
+  bool in_law = true;
 };
 
 /// The frames of an `alight render` log.csv (each frame once). Throws common::InputError naming the

@@ -9,19 +9,22 @@
 using namespace alight;
 
 TEST_CASE("the error model's fit recovers a known synthetic error law", "[render][tracker_model]") {
-  // sigma^2 = 0.2^2 + (0.6 x 12/side)^2 + (0.3 tan view)^2; misses 20 %, 5 %, 1 %, 0 % by side bin.
+  // sigma^2 = 0.2^2 + (0.6 x 12/side)^2 + (0.3 tan view)^2; misses 20 %, 5 %, 1 %, 0 % by side bin (the default edges).
   const double base = 0.2, size = 0.6, angle = 0.3;
   const std::array<double, 4> miss = {0.2, 0.05, 0.01, 0.0};
+  const std::array<double, 4> edges = engine::TrackerErrorModel{}.miss_side_px;  // the fit's bins
   std::mt19937_64 rng(3);
   std::uniform_real_distribution<double> u(0, 1);
   std::normal_distribution<double> n(0, 1);
   std::vector<render::TrackerSample> samples;
-  for (int i = 0; i < 40000; ++i) {
+  for (int i = 0; i < 200000; ++i) {
     render::TrackerSample s;
     s.side_px = 12.0 * std::pow(20.0, u(rng));  // 12 to 240 px
     s.tan_view = std::tan(0.7 * u(rng));
     s.oracle_marker = true;
-    const int bin = s.side_px < 16 ? 0 : s.side_px < 24 ? 1 : s.side_px < 48 ? 2 : 3;
+    int bin = 0;
+    for (int k = 0; k < 4; ++k)
+      if (s.side_px >= edges[k]) bin = k;
     s.tracked_marker = u(rng) >= miss[bin];
     const double sigma =
         std::sqrt(base * base + std::pow(size * 12.0 / s.side_px, 2) + std::pow(angle * s.tan_view, 2));
@@ -31,14 +34,17 @@ TEST_CASE("the error model's fit recovers a known synthetic error law", "[render
   // Frames the rule did not count readable take no part.
   for (int i = 0; i < 1000; ++i) samples.push_back(render::TrackerSample{});
   const render::TrackerFit fit = render::FitTrackerError(samples);
-  CHECK(fit.frames == 41000);
+  CHECK(fit.frames == 201000);
   CHECK(fit.model.base_px == Approx(base).epsilon(0.1));
   CHECK(fit.model.size_px == Approx(size).epsilon(0.1));
   CHECK(fit.model.angle_px == Approx(angle).epsilon(0.1));
-  for (int k = 0; k < 4; ++k) CHECK(fit.model.miss_rate[k] == Approx(miss[k]).margin(0.015));
+  for (int k = 0; k < 4; ++k) {  // within four standard errors of a binomial share
+    REQUIRE(fit.bin_frames[k] > 1000);
+    CHECK(fit.model.miss_rate[k] == Approx(miss[k]).margin(4.0 * std::sqrt(0.25 / fit.bin_frames[k])));
+  }
   // The model it describes gives those sigmas back.
   CHECK(fit.model.Sigma(12.0, 0.0) == Approx(std::hypot(base, size)).epsilon(0.1));
-  CHECK(fit.model.MissRate(13.0) == Approx(0.2).margin(0.015));
+  CHECK(fit.model.MissRate(12.5) == Approx(0.2).margin(0.05));
   CHECK(fit.model.MissRate(100.0) == Approx(0.0).margin(0.015));
 }
 
@@ -61,4 +67,32 @@ TEST_CASE("the error model's fit keeps its coefficients non-negative", "[render]
   // One marker size: base and size terms are one column; their sum is the mean error (0.2-0.5 px).
   CHECK(fit.model.Sigma(50, 0.0) > 0.2);
   CHECK(fit.model.Sigma(50, 0.0) < 0.5);
+}
+
+TEST_CASE("frames marked miss-only count toward the miss rates and not the error law", "[render][tracker_model]") {
+  std::vector<render::TrackerSample> samples;
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> n(0, 1);
+  for (int i = 0; i < 4000; ++i) {  // the law's flights: 0.3 px, every 50 px marker read
+    render::TrackerSample s;
+    s.side_px = 50;
+    s.oracle_marker = s.tracked_marker = true;
+    s.error_px = {0.3 * n(rng), 0.3 * n(rng)};
+    samples.push_back(s);
+  }
+  for (int i = 0; i < 1000; ++i) {  // miss-only flights: 2 px errors, and every 12.5 px marker missed
+    render::TrackerSample s;
+    s.side_px = i % 2 ? 50 : 12.5;
+    s.oracle_marker = true;
+    s.tracked_marker = s.side_px > 20;
+    s.error_px = {2.0 * n(rng), 2.0 * n(rng)};
+    s.in_law = false;
+    samples.push_back(s);
+  }
+  const render::TrackerFit fit = render::FitTrackerError(samples);
+  CHECK(fit.error_frames == 4000);
+  CHECK(fit.model.base_px == Approx(0.3).epsilon(0.05));
+  CHECK(fit.model.MissRate(12.5) == 1.0);
+  CHECK(fit.bin_frames[0] == 500);
+  CHECK(fit.model.MissRate(50.0) == 0.0);
 }

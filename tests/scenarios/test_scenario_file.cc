@@ -168,7 +168,7 @@ TEST_CASE("the camera's tracker error model: the shipped fit, none, or given", "
   CHECK_FALSE(Parse(kMinimal + "camera: {tracker_error: none}\n").camera.tracker_error.enabled);
   const engine::Scenario s = Parse(kMinimal + "camera: {tracker_error: {base_px: 0.3, miss_rate: [0.5, 0.1, 0, 0]}}\n");
   CHECK(s.camera.tracker_error.base_px == 0.3);
-  CHECK(s.camera.tracker_error.MissRate(13) == 0.5);
+  CHECK(s.camera.tracker_error.MissRate(12.5) == 0.5);
   CHECK(Error(kMinimal + "camera: {tracker_error: {miss_rate: [2, 0, 0, 0]}}\n") ==
         "s.yaml:6: camera.tracker_error.miss_rate[0] (2) must be in [0, 1]");
 }
