@@ -28,6 +28,7 @@ namespace {
 
 constexpr double kNear = 0.05;                    // [m] near plane
 constexpr double kFar = 2000.0;                   // [m] far plane
+constexpr double kSeaBelowDeck = 0.3;             // [m] the sea under a boat's deck in a trough (below)
 constexpr double kGroundHalfSize = 1500.0;        // [m] the ground quad's half side, centred under the camera
 constexpr double kHazeDistance = 30.0;            // [m] at haze 1, 1 - 1/e of the fog colour at this distance
 constexpr double kAmbient = 0.35;                 // [-] share of light that is ambient
@@ -575,18 +576,27 @@ struct Renderer::Impl {
 
     // Ground (z = 0), centred under the camera: after the carrier, so that the depth test drops the
     // ground hidden under it before shading (llvmpipe tests depth first; near touchdown the deck fills
-    // the view).
+    // the view). The sea is flat here but the boat rides its waves: in a deep trough the deck's lowest
+    // corner falls below z = 0, where the flat sea would cut the deck and the pad off (the sea around
+    // the boat is in the trough too), so the sea is drawn below that corner then.
+    double ground_z = 0.0;
+    if (s.carrier == Kind::kBoat) {
+      double lowest = s.deck_W.z();
+      for (double x : {-L / 2, L / 2})
+        for (double y : {-B / 2, B / 2}) lowest = std::min(lowest, (s.deck_W + R_WC * Eigen::Vector3d(x, y, 0)).z());
+      ground_z = std::min(0.0, lowest - kSeaBelowDeck);
+    }
     UseProgram(ground, view_proj, glare_px, tex_origin);
     glBindTexture(GL_TEXTURE_2D, ground_tex);
     {
       Eigen::Affine3d m = Eigen::Affine3d::Identity();
-      m.translate(Eigen::Vector3d(0, 0, -s.camera_W.z()));
+      m.translate(Eigen::Vector3d(0, 0, ground_z - s.camera_W.z()));
       m.scale(Eigen::Vector3d(kGroundHalfSize, kGroundHalfSize, 1.0));
       SetModel(ground, m, Eigen::Matrix3d::Identity());
       // The level GL_LINEAR_MIPMAP_NEAREST picks, bound as the texture's only level: llvmpipe then
       // samples one level, not the chain (+16 % render fps), the same image bit for bit. Its rule:
       // the float lod rounded to the nearest level, halves to even (GL's rounds halves down).
-      const float lod = float(MipLevel(s.camera_W.z(), kGroundTile / kGroundTexSize));
+      const float lod = float(MipLevel(s.camera_W.z() - ground_z, kGroundTile / kGroundTexSize));
       const int level = std::clamp(int(std::nearbyint(lod)), 0, kGroundTexLevels - 1);
       glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_BASE_LEVEL, level);
       glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, level);

@@ -350,6 +350,29 @@ TEST_CASE("ground variants and carriers render", "[render]") {
   }
 }
 
+TEST_CASE("a boat's deck in a wave's trough stays above the drawn sea", "[render]") {
+  // The sea is a flat plane at z = 0 while the boat heaves and rolls with the waves: in sea state 5 its
+  // deck top fell to -0.4 m, and the flat sea cut the deck and the pad off for 1.4 s of an episode.
+  const CameraSpec spec = Camera(320, 240, true);
+  Appearance a;
+  a.ground = Appearance::Ground::kWater;
+  Renderer r(&Context(), spec, a);
+  auto boat = [](double deck_z) {  // the camera 5 m above the deck, the deck rolled 9 degrees
+    RenderScene s = PadScene({0.3, 0.2, deck_z + 5.0}, 0.3, {0, 0, deck_z}, 0.4);
+    s.carrier = CarrierSpec::Kind::kBoat;
+    s.q_WC = s.q_WC * Eigen::Quaterniond(Eigen::AngleAxisd(0.15, Eigen::Vector3d::UnitX()));
+    s.deck_size = {4.0, 2.4};
+    s.deck_thickness = 0.15;
+    return s;
+  };
+  const double riding = cv::countNonZero(PadMask(r.Render(boat(2.0)), nullptr));
+  REQUIRE(riding > 100);
+  for (double z : {0.1, -0.4, -1.5}) {
+    CAPTURE(z);
+    CHECK(cv::countNonZero(PadMask(r.Render(boat(z)), nullptr)) == Approx(riding).epsilon(0.02));
+  }
+}
+
 TEST_CASE("a pad half out of the frame and a camera right above it render", "[render]") {
   const CameraSpec spec = Camera(320, 240, true);
   const CameraModel model(spec);
