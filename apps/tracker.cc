@@ -41,8 +41,9 @@ int RunTracker(int argc, char** argv) {
     }
   const render::TrackerFit fit = render::FitTrackerError(samples);
   if (fit.error_frames < 10)
-    throw common::InputError("the logs hold " + std::to_string(fit.error_frames) +
-                             " frames with a readable and a read marker: at least 10 are needed to fit");
+    throw common::InputError(
+        "the logs hold " + std::to_string(fit.error_frames) +
+        " frames with a readable and a read marker outside --miss-only: at least 10 are needed to fit");
   if (made_by.empty()) {
     made_by = "alight tracker fit";
     for (const auto& path : logs) made_by += " " + path;
@@ -50,8 +51,9 @@ int RunTracker(int argc, char** argv) {
   }
   common::WriteFileAtomic(out, render::TrackerErrorYaml(fit, made_by));
   const engine::TrackerErrorModel& m = fit.model;
-  std::printf("frames       %d (%d with a readable and a read marker), RMS %.3f px per axis\n", fit.frames,
-              fit.error_frames, fit.rms_px);
+  std::printf(
+      "frames       %d (%d in the error law: a readable and a read marker, not --miss-only), RMS %.3f px per axis\n",
+      fit.frames, fit.error_frames, fit.rms_px);
   std::printf("error law    sigma^2 = %.4f^2 + (%.4f x 12/side)^2 + (%.4f x tan view)^2 [px]\n", m.base_px, m.size_px,
               m.angle_px);
   std::printf("miss rate    %.4f %.4f %.4f %.4f for sides from %g, %g, %g, %g px (%d, %d, %d, %d frames)\n",

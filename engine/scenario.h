@@ -84,10 +84,10 @@ struct CarrierSpec {
 };
 
 /// The oracle's model of the rendered tracker's error, fitted to rendered flights by `alight tracker
-/// fit` (docs/tracker.md; the shipped fit: models/tracker_error.yaml, whose numbers are these
-/// defaults). A marker fix's pixel error per axis has sigma^2 = base^2 + (size x 12 px / side)^2 +
-/// (angle x tan(view angle))^2, side the largest whole marker's shortest side [px], view the angle of
-/// the pad off the optical axis; the tracker misses a marker the visibility rule counts as readable
+/// fit` (docs/tracker.md; the shipped fit: models/tracker_error.yaml, whose numbers
+/// ShippedTrackerError() holds; the side bins below are the fit's). A marker fix's pixel error per axis has sigma^2 =
+/// base^2 + (size x 12 px / side)^2 + (angle x tan(view angle))^2, side the largest whole marker's shortest side [px],
+/// view the angle of the pad off the optical axis; the tracker misses a marker the visibility rule counts as readable
 /// in miss_rate[k] of the frames whose side is in [miss_side_px[k], miss_side_px[k + 1]).
 struct TrackerErrorModel {
   bool enabled = true;    ///< false (`tracker_error: none`): the configured pixel noise only
