@@ -2,6 +2,7 @@
 #include "engine/episode.h"
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <stdexcept>
 
@@ -57,6 +58,7 @@ double PaperReward(const Eigen::Vector2d& d) {
 }
 
 struct Episode::Impl {
+  explicit Impl(const WorldConfig& config) : world(config) {}
   struct Uav {
     WindModel wind;
     OracleCamera camera;
@@ -100,6 +102,11 @@ struct Episode::Impl {
   Eigen::Vector3d PadAt(const vehicles::CarrierPose& deck_pose, const Scenario& s) const {
     return deck_pose.p_W + deck_pose.q_WC * Eigen::Vector3d(s.carrier.pad.offset.x(), s.carrier.pad.offset.y(), 0.0);
   }
+  // [m] the sea's height under p_W at t; -inf on land.
+  double SeaUnder(const Eigen::Vector3d& p_W, double t) const {
+    const vehicles::SeaSurface* sea = carrier->sea();
+    return sea ? sea->Height(p_W.head<2>(), t) : -std::numeric_limits<double>::infinity();
+  }
   void PlaceDeck(const vehicles::CarrierPose& pose, double thickness) {
     world.SetKinematicPose(deck, pose.p_W - pose.q_WC * Eigen::Vector3d(0, 0, thickness / 2), pose.q_WC);
   }
@@ -107,7 +114,11 @@ struct Episode::Impl {
 
 Episode::Episode(const Scenario& s) : scenario_(s), outcomes_(s.uavs.size()) {
   if (auto e = Validate(s)) throw std::invalid_argument(e->Message());
-  impl_ = std::make_unique<Impl>();
+  // Land carriers stand on the ground plane z = 0; a boat's world has none: the sea is the carrier's
+  // wave field (Impl::SeaUnder), met by the rangefinder's ray and ending a flight that touches it.
+  WorldConfig config;
+  config.ground_plane = s.carrier.kind != CarrierSpec::Kind::kBoat;
+  impl_ = std::make_unique<Impl>(config);
   Impl& m = *impl_;
   m.pilot_every = std::max(1LL, std::llround(1.0 / (s.episode_spec.pilot_rate * m.world.config().dt)));
   m.carrier = MakeCarrier(s);
@@ -171,12 +182,12 @@ Observation Episode::Observe(int i) {
   o.climb = s.v_W.z() + sensors.velocity_noise * u.climb_rng.Normal();
   o.euler = s.euler;
   if (m.deck_awake) {
-    o.h = m.world.Range(i, sensors.rangefinder, &u.sensor_rng).range;
+    o.h = m.world.Range(i, sensors.rangefinder, &u.sensor_rng, m.SeaUnder(s.p_W, o.t)).range;
   } else {
     // The sleeping deck is still "whatever is below": put it in place for the ray.
     m.PlaceDeck(m.DeckAt(o.t), scenario_.carrier.deck_thickness);
     m.world.SetKinematicAwake(m.deck, true);
-    o.h = m.world.Range(i, sensors.rangefinder, &u.sensor_rng).range;
+    o.h = m.world.Range(i, sensors.rangefinder, &u.sensor_rng, m.SeaUnder(s.p_W, o.t)).range;
     m.world.SetKinematicAwake(m.deck, false);
   }
   const PadMeasurement& pm = u.camera.Latest();
@@ -392,6 +403,13 @@ void Episode::JudgeEnd(int i, double t) {
   if (m.world.TouchesGround(i)) {
     end(EndReason::kGroundContact);
     return;
+  }
+  if (const vehicles::SeaSurface* sea = m.carrier->sea()) {
+    const double lowest = m.world.LowestPoint(i);
+    if (lowest <= sea->MaxHeight() && lowest <= sea->Height(s.p_W.head<2>(), t)) {
+      end(EndReason::kSeaContact);
+      return;
+    }
   }
   if (u.started && u.camera.HasFrame() && !u.camera.InViewAtLastFrame() &&
       s.p_W.z() - m.PadAt(m.DeckAt(t), scenario_).z() > e.blind_height) {

@@ -17,14 +17,16 @@
 
 namespace alight::engine {
 
-enum class EndReason { kRunning, kTouchdown, kTargetLost, kGroundContact, kTimeLimit, kNonFinite };
+/// kSeaContact: a UAV met the sea around a boat (the waves' surface, vehicles::SeaSurface).
+enum class EndReason { kRunning, kTouchdown, kTargetLost, kGroundContact, kTimeLimit, kNonFinite, kSeaContact };
 inline constexpr auto kEndReasonNames =
     std::to_array<common::EnumName<EndReason>>({{EndReason::kRunning, "running"},
                                                 {EndReason::kTouchdown, "touchdown"},
                                                 {EndReason::kTargetLost, "target_lost"},
                                                 {EndReason::kGroundContact, "ground_contact"},
                                                 {EndReason::kTimeLimit, "time_limit"},
-                                                {EndReason::kNonFinite, "non_finite"}});
+                                                {EndReason::kNonFinite, "non_finite"},
+                                                {EndReason::kSeaContact, "sea_contact"}});
 std::string EndReasonName(EndReason reason);  ///< NameOf(kEndReasonNames, reason)
 
 /// What touchdown (the first Bullet contact of the UAV with the deck) looked like.

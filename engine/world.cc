@@ -316,7 +316,7 @@ World::Motion World::UavMotion(int uav) const {
   return {ToEigen(pose.getOrigin()), ToEigen(s.body->getLinearVelocity()), ToEigen(pose.getBasis())};
 }
 
-RangeReading World::Range(int uav, const RangefinderParams& params, common::Random* rng) const {
+RangeReading World::Range(int uav, const RangefinderParams& params, common::Random* rng, double surface_z) const {
   const UavSlot& s = impl_->uavs.at(uav);
   const btVector3 from = s.body->getWorldTransform().getOrigin();
   const btVector3 to = from - btVector3(0, 0, btScalar(params.max_range));
@@ -324,13 +324,26 @@ RangeReading World::Range(int uav, const RangefinderParams& params, common::Rand
   impl_->bullet.world->rayTest(from, to, ray);
   RangeReading r;
   r.range = std::numeric_limits<double>::quiet_NaN();
-  if (!ray.hasHit()) return r;
-  double range = double(ray.m_closestHitFraction) * params.max_range;
+  // The ray is vertical: the surface's height under the UAV is where it meets it.
+  const double to_surface = double(from.z()) - surface_z;
+  const bool surface = to_surface >= 0.0 && to_surface <= params.max_range;
+  if (!ray.hasHit() && !surface) return r;
+  double range = ray.hasHit() ? double(ray.m_closestHitFraction) * params.max_range : to_surface;
+  if (surface) range = std::min(range, to_surface);
   if (params.noise_std > 0.0 && rng != nullptr) range += rng->Normal(0.0, params.noise_std);
   if (range < params.min_range || range > params.max_range) return r;
   r.valid = true;
   r.range = range;
   return r;
+}
+
+double World::LowestPoint(int uav) const {
+  const UavSlot& s = impl_->uavs.at(uav);
+  const btTransform& pose = s.body->getWorldTransform();
+  const btVector3 half = static_cast<const btBoxShape*>(s.shape.get())->getHalfExtentsWithMargin();
+  const btVector3 row = pose.getBasis().getRow(2);  // z of each body axis
+  return double(pose.getOrigin().z()) - (std::abs(double(row.x()) * half.x()) + std::abs(double(row.y()) * half.y()) +
+                                         std::abs(double(row.z()) * half.z()));
 }
 
 int World::UavCount() const { return static_cast<int>(impl_->uavs.size()); }

@@ -2,6 +2,7 @@
 // loop, gyroscopic terms and ground contact. Bullet stays behind this interface.
 #pragma once
 
+#include <limits>
 #include <memory>
 #include <string>
 
@@ -123,7 +124,12 @@ class World {
     Eigen::Matrix3d R_WB;
   };
   Motion UavMotion(int uav) const;
-  RangeReading Range(int uav, const RangefinderParams& params, common::Random* rng) const;
+  /// The rangefinder's reading. surface_z [m]: the height under the UAV of a surface that is not a body of
+  /// the world (the sea around a boat), which the ray meets unless a body is nearer; -inf: none.
+  RangeReading Range(int uav, const RangefinderParams& params, common::Random* rng,
+                     double surface_z = -std::numeric_limits<double>::infinity()) const;
+  /// [m] the height of the UAV's lowest point: the lowest corner of its collision box.
+  double LowestPoint(int uav) const;
   int UavCount() const;
   double time() const;  ///< [s]
   const RunStatus& status() const;

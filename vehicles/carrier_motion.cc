@@ -514,11 +514,13 @@ class BoatMotion final : public CarrierMotion {
     const double beta = direction - yaw_;
     const double cb = std::cos(beta), sb = std::sin(beta);
     common::Random gen(seed);
+    std::vector<SeaSurface::Wave> waves;
     for (int i = 0; i < n; ++i) {
       const double w = lo + (i + gen.Uniform()) * bin;  // uniform inside its bin: no repeat period
       const double eps = 2.0 * kPi * gen.Uniform();
       const double a = std::sqrt(2.0 * energy[i] * norm);
       const double k = w * w / kGravity;
+      waves.push_back({w, k, a, eps});
       WaveComponent c;
       // The hull centre moves at speed U along the heading: phase w_e t + eps - k d.start.
       c.omega_e = w - k * speed_ * cb;
@@ -533,7 +535,10 @@ class BoatMotion final : public CarrierMotion {
       c.pitch = -p.pitch_gain * slope_fwd;
       components_.push_back(c);
     }
+    sea_ = SeaSurface(sea.direction_deg, std::move(waves));
   }
+
+  const SeaSurface* sea() const override { return &sea_; }
 
   CarrierPose At(double t) const override {
     t = std::max(t, 0.0);
@@ -570,9 +575,23 @@ class BoatMotion final : public CarrierMotion {
   Eigen::Vector2d heading_;
   double speed_, yaw_, deck_height_;
   std::vector<WaveComponent> components_;
+  SeaSurface sea_;
 };
 
 }  // namespace
+
+SeaSurface::SeaSurface(double direction_deg, std::vector<Wave> waves)
+    : direction_(std::cos(direction_deg * kDegToRad), std::sin(direction_deg * kDegToRad)), waves_(std::move(waves)) {
+  for (const Wave& w : waves_) max_height_ += std::abs(w.amplitude);
+}
+
+double SeaSurface::Height(const Eigen::Vector2d& xy_W, double t) const {
+  t = std::max(t, 0.0);
+  const double along = direction_.dot(xy_W);
+  double eta = 0.0;
+  for (const Wave& w : waves_) eta += w.amplitude * std::cos(w.omega * t - w.k * along + w.phase);
+  return eta;
+}
 
 // ---------------------------------------------------------------------------------------------
 // Validation.

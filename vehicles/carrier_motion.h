@@ -100,6 +100,30 @@ struct PadMotionParams {
   Eigen::Vector2d velocity = Eigen::Vector2d::Zero();  ///< [m/s] ground velocity (zero: fixed)
 };
 
+/// The sea a boat rides on: the long-crested waves whose hull-filtered sum moves the deck, as a
+/// height field. eta(x, t) = sum a_i cos(w_i t - k_i d.x + eps_i) about the mean level z = 0.
+class SeaSurface {
+ public:
+  struct Wave {
+    double omega = 0.0;      ///< [rad/s] w_i
+    double k = 0.0;          ///< [rad/m] wave number, w_i^2 / g (deep water)
+    double amplitude = 0.0;  ///< [m] a_i
+    double phase = 0.0;      ///< [rad] eps_i
+  };
+  SeaSurface() = default;
+  /// `direction_deg`: where the waves travel toward in W.
+  SeaSurface(double direction_deg, std::vector<Wave> waves);
+  /// [m] the surface's height at xy_W at time t (t < 0 as t = 0, like the deck).
+  double Height(const Eigen::Vector2d& xy_W, double t) const;
+  /// [m] no crest is higher than this (the sum of the amplitudes): a cheap test before Height().
+  double MaxHeight() const { return max_height_; }
+
+ private:
+  Eigen::Vector2d direction_ = Eigen::Vector2d::UnitX();
+  std::vector<Wave> waves_;
+  double max_height_ = 0.0;
+};
+
 /// A carrier's motion, compiled once (spline tables, drawn phases) and then read-only: At(t) is a pure
 /// function of t, safe to call from many threads.
 class CarrierMotion {
@@ -107,6 +131,9 @@ class CarrierMotion {
   virtual ~CarrierMotion() = default;
   /// The deck pose and its velocities at time t >= 0 [s].
   virtual CarrierPose At(double t) const = 0;
+  /// The sea under a floating carrier (the waves that move it); nullptr on land, where the ground is
+  /// the plane z = 0.
+  virtual const SeaSurface* sea() const { return nullptr; }
 };
 
 /// The first rule the parameters break ("field (value) rule"), or nullopt. The Make* functions

@@ -5,9 +5,11 @@
 #include <cstring>
 #include <vector>
 
+#include "common/seeds.h"
 #include "engine/episode.h"
 #include "engine/frame_source.h"
 #include "guidance/pilot_loop.h"
+#include "vehicles/carrier_motion.h"
 
 using namespace alight;
 using engine::EndReason;
@@ -133,6 +135,50 @@ TEST_CASE("time limit and ground contact end episodes", "[engine][episode]") {
   guidance::RunEpisode(&ep, {&down}, nullptr);
   CHECK(ep.outcome(0).reason == EndReason::kGroundContact);
   CHECK_FALSE(ep.outcome(0).touched_down);
+}
+
+TEST_CASE("beside a boat the rangefinder reads the waves and a descent ends in the sea, not at z = 0",
+          "[engine][episode]") {
+  engine::Scenario s = Base();
+  s.carrier.kind = engine::CarrierSpec::Kind::kBoat;
+  s.carrier.deck_size = {8.0, 6.0};
+  s.carrier.deck_thickness = 0.2;
+  s.carrier.boat.speed = 0.0;
+  s.carrier.boat.sea.significant_wave_height = 4.0;
+  s.carrier.boat.sea.peak_period = 10.0;
+  s.uavs[0].position = {12.0, 0.0, 1.5};  // 8 m off the deck's edge, 1.5 m above the deck top
+  s.sensors.rangefinder.noise_std = 0.0;
+  s.episode_spec.end_on_target_lost = false;
+  s.episode_spec.descent_rate = 1.0;
+  // The same sea the episode draws (the carrier's seed stream).
+  const auto boat =
+      vehicles::MakeBoatMotion(s.carrier.boat, common::StreamSeed(s.seed, s.episode, common::Stream::kCarrier));
+  const vehicles::SeaSurface& sea = *boat->sea();
+
+  engine::Episode ep(s);
+  const engine::UavSnapshot start = ep.Snapshot(0);
+  const double eta0 = sea.Height(start.p_W.head<2>(), 0.0);
+  INFO("sea at the start " << eta0 << " m, UAV at " << start.p_W.z() << " m");
+  REQUIRE(std::abs(eta0) > 0.2);  // far enough from z = 0 to tell the sea from a flat plane
+  CHECK(ep.Observe(0).h == Approx(start.p_W.z() - eta0).margin(1e-9));
+
+  struct Down : guidance::Pilot {
+    engine::PilotAction Act(const engine::Observation&) override { return {}; }
+    std::string Name() const override { return "down"; }
+  } down;
+  guidance::RunEpisode(&ep, {&down}, nullptr);
+  const engine::UavOutcome& o = ep.outcome(0);
+  REQUIRE(o.reason == EndReason::kSeaContact);
+  CHECK(engine::EndReasonName(o.reason) == "sea_contact");
+  CHECK_FALSE(o.touched_down);
+  // It ended where its box's lowest corner met the surface: the centre 0.3 arm lengths above it (level
+  // flight), plus what the last 1 ms step and a small tilt add.
+  const engine::UavSnapshot end = ep.Snapshot(0);
+  const double eta = sea.Height(end.p_W.head<2>(), o.t_end), half = 0.3 * Quad()->params.arm_length;
+  INFO("ended at t " << o.t_end << " s, centre " << end.p_W.z() << " m, sea " << eta << " m");
+  CHECK(std::abs(eta) > 0.2);
+  CHECK(end.p_W.z() - eta > half - 0.01);
+  CHECK(end.p_W.z() - eta < half + 0.03);
 }
 
 TEST_CASE("observations follow equation (9) and the reward equation (11)", "[engine][episode]") {

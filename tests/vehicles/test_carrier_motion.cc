@@ -540,6 +540,49 @@ TEST_CASE("a boat rolls in beam seas, pitches in head seas, and its deck leans w
   CHECK(Correlation(beam.normal_y, beam.heave_dot) > 0.8);
 }
 
+TEST_CASE("the sea under a boat: its height at a point-like hull is the heave, its Hs the spectrum's",
+          "[vehicles][carrier]") {
+  // A hull of 1 cm filters nothing (Sinc(k L / 2) = 1 - 1e-9): the deck rises and falls with the
+  // surface under its centre, wherever the boat steers, so the sea's height field and the encounter
+  // frequencies of the heave must agree to rounding.
+  BoatParams boat = ShortHull(3.25, 9.7);
+  boat.length = boat.beam = 0.01;
+  boat.speed = 5.0;
+  boat.heading_deg = 30.0;
+  boat.sea.direction_deg = 200.0;
+  boat.start = {12.0, -7.0};
+  const auto motion = MakeBoatMotion(boat, 9);
+  const SeaSurface* sea = motion->sea();
+  REQUIRE(sea != nullptr);
+  double worst = 0.0;
+  for (double t = 0.0; t < 600.0; t += 0.37) {
+    const CarrierPose pose = motion->At(t);
+    worst = std::max(worst, std::abs(pose.p_W.z() - boat.deck_height - sea->Height(pose.p_W.head<2>(), t)));
+  }
+  CHECK(worst < 1e-6);
+
+  // At a fixed point: 4 std of the height is Hs (10 %, as the heave above), never above MaxHeight(), and
+  // a crest moves toward direction_deg: the height at x + d dx, t + dx / c is the height at x, t for a
+  // single wave of phase speed c = w / k = g / w.
+  std::vector<double> eta;
+  for (double t = 0.0; t < 3600.0; t += 0.1) {
+    eta.push_back(sea->Height({3.0, 4.0}, t));
+    CHECK(std::abs(eta.back()) <= sea->MaxHeight());
+  }
+  CHECK(4.0 * Rms(eta) == Approx(3.25).epsilon(0.10));
+  const double w = 2 * kPi / 9.7, c = kG / w, dx = 15.0, d = 200.0 * kDeg;
+  const SeaSurface one(200.0, {SeaSurface::Wave{w, w * w / kG, 1.0, 0.3}});
+  for (double t : {0.0, 2.0, 5.5}) {
+    const Eigen::Vector2d x(1.0, 2.0), moved = x + dx * Eigen::Vector2d(std::cos(d), std::sin(d));
+    CHECK(one.Height(moved, t + dx / c) == Approx(one.Height(x, t)).margin(1e-12));
+  }
+  CHECK(one.MaxHeight() == 1.0);
+
+  // Land carriers have no sea.
+  CHECK(MakePadMotion(PadMotionParams{})->sea() == nullptr);
+  CHECK(MakeTruckMotion(TruckParams{}, 1)->sea() == nullptr);
+}
+
 TEST_CASE("boat velocities and angular velocities match finite differences of the pose", "[vehicles][carrier]") {
   BoatParams boat;
   boat.sea.significant_wave_height = 3.25;
