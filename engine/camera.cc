@@ -87,12 +87,8 @@ void OracleCamera::TakeFrame(double t, const Eigen::Vector3d& pad_W, const Eigen
   m.t_frame = t;
   Eigen::Vector2d px;
   in_view_ = model_.Project(pad_W, cam_W, yaw, &px);
-  // Noise and dropouts are drawn every frame so the stream does not depend on visibility.
-  const double n_x = rng_.Normal(), n_y = rng_.Normal();
-  const Eigen::Vector2d n(n_x, n_y);
-  const double n_z = rng_.Normal();
-  const bool dropped = rng_.Uniform() < s.dropout;
-  const double miss_draw = rng_.Uniform();
+  const auto [n, n_z, dropped, miss_draw] = Draw();
+  const double n_x = n.x(), n_y = n.y();
   const PadVisibility seen = in_view_ ? VisiblePad(model_, pad_, pad_W, R_WP, cam_W, yaw) : PadVisibility{};
   // The tracker's own misses and error (the fitted model), beside the configured noise and dropouts.
   const Eigen::Vector3d ray_I = CameraModel::CameraToWorld(yaw).transpose() * (pad_W - cam_W);
@@ -127,14 +123,44 @@ void OracleCamera::TakeProcessedFrame(double t, const Eigen::Vector3d& pad_W, co
                                       const PadFix& fix, double processing_time) {
   ++next_frame_;
   ++frames_;
+  const CameraSpec& s = model_.spec();
   Eigen::Vector2d truth;
   in_view_ = model_.Project(pad_W, cam_W, yaw, &truth);
   true_px_ = in_view_ ? truth : Eigen::Vector2d(std::nan(""), std::nan(""));
   PadMeasurement m;
   m.t_frame = t;
-  m.t_ready = t + model_.spec().latency + std::max(0.0, processing_time);
-  m.fix = fix;
+  m.t_ready = t + s.latency + std::max(0.0, processing_time);
+  // The configured noise and dropouts are the camera's, whatever made the fix: the same draws as the
+  // oracle's frame would take (frame k of either source sees the same noise and drops).
+  const FrameDraws d = Draw();
+  if (fix.found() && !d.dropped) {
+    m.fix = fix;
+    if (s.pixel_noise > 0.0) {
+      PadFix& f = m.fix;
+      f.px += s.pixel_noise * d.n;
+      f.px_sigma = std::hypot(fix.px_sigma, s.pixel_noise);
+      if (f.has_pose) {
+        // The pixel error carried to metres at the fix's depth, as the oracle's is.
+        const double z = f.pad_I.z(), ex = s.pixel_noise * z / s.fx, ey = s.pixel_noise * z / s.fy;
+        f.pad_I.x() += ex * d.n.x();
+        f.pad_I.y() += ey * d.n.y();
+        f.cov_I(0, 0) += ex * ex;
+        f.cov_I(1, 1) += ey * ey;
+      }
+    }
+  }
   Push(m);
+}
+
+OracleCamera::FrameDraws OracleCamera::Draw() {
+  // Drawn every frame, in this order, so the stream depends neither on visibility nor on the source.
+  FrameDraws d;
+  d.n.x() = rng_.Normal();
+  d.n.y() = rng_.Normal();
+  d.n_z = rng_.Normal();
+  d.dropped = rng_.Uniform() < model_.spec().dropout;
+  d.miss_draw = rng_.Uniform();
+  return d;
 }
 
 void OracleCamera::Push(const PadMeasurement& m) {

@@ -89,7 +89,8 @@ class OracleCamera {
                  double yaw);
   /// Records the due frame at t from a frame source's result instead of the oracle projection (the
   /// `rendered` source): the truth still decides InViewAtLastFrame(); processing_time [s] adds to the
-  /// configured latency.
+  /// configured latency. The configured pixel noise and dropouts apply to the fix as to the oracle's,
+  /// from the same draws (the tracker's own error and misses are in the fix already).
   void TakeProcessedFrame(double t, const Eigen::Vector3d& pad_W, const Eigen::Vector3d& cam_W, double yaw,
                           const PadFix& fix, double processing_time);
   /// The true (noise-free) pixel of the pad centre at the newest frame, when in view.
@@ -119,6 +120,15 @@ class OracleCamera {
   long long next_frame_ = 0;
   long long frames_ = 0;  // taken
   void Push(const PadMeasurement& m);
+  // One frame's random numbers: the pixel noise (per axis, unit), the depth noise, the configured
+  // dropout, the tracker-model miss.
+  struct FrameDraws {
+    Eigen::Vector2d n = Eigen::Vector2d::Zero();
+    double n_z = 0.0;
+    bool dropped = false;
+    double miss_draw = 0.0;
+  };
+  FrameDraws Draw();
   PadMeasurement latest_;
   bool in_view_ = false;
   Eigen::Vector2d true_px_ = Eigen::Vector2d::Zero();

@@ -103,3 +103,50 @@ TEST_CASE("the oracle delivers frames at the frame rate, after the latency, with
   CHECK(double(seen) / delivered == Approx(0.8).margin(0.02));
   CHECK(std::sqrt(sum2 / seen - (sum / seen) * (sum / seen)) == Approx(2.0).epsilon(0.05));
 }
+
+TEST_CASE("a frame source's fixes get the camera's configured noise and dropouts, the oracle's draws",
+          "[engine][camera]") {
+  // The tracker's own error is in a source's fix; the scenario's pixel noise and dropouts are the
+  // camera's and apply to either source, frame k of both seeing the same draws.
+  engine::CameraSpec spec = Spec();
+  spec.distortion = {0, 0, 0, 0, 0};
+  spec.latency = 0.0;
+  spec.pixel_noise = 1.5;
+  spec.dropout = 0.25;
+  spec.tracker_error.enabled = false;  // the oracle's error is then the configured noise alone
+  engine::PadSpec pad;
+  pad.markers = {engine::MarkerSpec{10, 0.8}};
+  engine::OracleCamera oracle(spec, pad, 21), processed(spec, pad, 21);
+  const Eigen::Vector3d pad_W(0.3, -0.2, 0.0), cam_W(0.0, 0.0, 8.0);
+  int frames = 0, dropped = 0;
+  for (int k = 0; k < 400; ++k) {
+    const double t = k / spec.rate;
+    oracle.TakeFrame(t, pad_W, Eigen::Matrix3d::Identity(), cam_W, 0.3);
+    oracle.Deliver(t);
+    // An exact fix from the source, with an exact pose and a small tracker sigma of its own.
+    engine::PadFix exact;
+    exact.kind = engine::FixKind::kMarker;
+    REQUIRE(processed.model().Project(pad_W, cam_W, 0.3, &exact.px));
+    exact.px_sigma = 0.2;
+    exact.has_pose = true;
+    exact.pad_I = engine::CameraModel::CameraToWorld(0.3).transpose() * (pad_W - cam_W);
+    exact.cov_I = Eigen::Matrix3d::Identity() * 1e-6;
+    processed.TakeProcessedFrame(t, pad_W, cam_W, 0.3, exact, 0.0);
+    processed.Deliver(t);
+    const engine::PadMeasurement &a = oracle.Latest(), &b = processed.Latest();
+    ++frames;
+    REQUIRE(a.seen() == b.seen());
+    if (!b.seen()) {
+      ++dropped;
+      continue;
+    }
+    CHECK((b.fix.px - a.fix.px).norm() < 1e-9);  // the same noise draw
+    CHECK(b.fix.px_sigma == Approx(std::hypot(0.2, 1.5)));
+    // The pose moves with the pixel: x by 1.5 n_x z / fx at the 8 m depth.
+    const Eigen::Vector2d n = (b.fix.px - exact.px) / 1.5;
+    CHECK(b.fix.pad_I.x() - exact.pad_I.x() == Approx(1.5 * n.x() * 8.0 / spec.fx).margin(1e-9));
+    CHECK(b.fix.pad_I.y() - exact.pad_I.y() == Approx(1.5 * n.y() * 8.0 / spec.fy).margin(1e-9));
+    CHECK(b.fix.cov_I(0, 0) == Approx(1e-6 + std::pow(1.5 * 8.0 / spec.fx, 2)));
+  }
+  CHECK(double(dropped) / frames == Approx(0.25).margin(0.06));
+}
