@@ -1,7 +1,9 @@
 // alight bench: benchmarks that print their figures beside a baseline measured in the same run.
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
+#include <vector>
 
 #include "apps/cli.h"
 #include "apps/commands.h"
@@ -104,20 +106,71 @@ void PrintRender(const render::RenderBenchResult& r, bool json) {
 
 }  // namespace
 
+// Where the tracker stops reading a marker, by dictionary and margin, against the share of frames the
+// oracle reads there (the shipped tracker model: its rule's 12 px floor less the fitted misses).
+void PrintReadLimit(const std::vector<render::ReadLimitRow>& rows, bool json) {
+  const engine::TrackerErrorModel model = engine::ShippedTrackerError();
+  using Row = render::ReadLimitRow;
+  auto modelled = [&](size_t b) { return 1.0 - model.MissRate(0.5 * (Row::kEdges[b] + Row::kEdges[b + 1])); };
+  if (json) {
+    std::printf(",\n  \"read_limit\": {\n    \"side_edges_px\": [");
+    for (size_t b = 0; b < Row::kEdges.size(); ++b) std::printf("%s%g", b ? ", " : "", Row::kEdges[b]);
+    std::printf("],\n    \"oracle_read_share\": [");
+    for (size_t b = 0; b + 1 < Row::kEdges.size(); ++b) std::printf("%s%.4f", b ? ", " : "", modelled(b));
+    std::printf("],\n    \"rows\": [\n");
+    for (size_t i = 0; i < rows.size(); ++i) {
+      const Row& r = rows[i];
+      std::printf("      {\"dictionary\": \"%s\", \"marker_m\": %g, \"margin_cells\": %.2f, \"views\": [",
+                  r.dictionary.c_str(), r.marker_m, r.margin_cells);
+      for (size_t b = 0; b < r.views.size(); ++b) std::printf("%s%d", b ? ", " : "", r.views[b]);
+      std::printf("], \"read\": [");
+      for (size_t b = 0; b < r.read.size(); ++b) std::printf("%s%d", b ? ", " : "", r.read[b]);
+      std::printf("]}%s\n", i + 1 < rows.size() ? "," : "");
+    }
+    std::printf("    ]\n  }");
+    return;
+  }
+  std::printf(
+      "\nread limit: one marker on a 1 m pad, a fresh tracker, the share of views read by the marker's side "
+      "[px]; baseline: the oracle's (the shipped tracker model's) share in the same bins\n");
+  std::printf("%-14s %8s %8s", "dictionary", "marker", "margin");
+  for (size_t b = 0; b + 1 < Row::kEdges.size(); ++b)
+    std::printf("   %2.0f-%2.0f px", Row::kEdges[b], Row::kEdges[b + 1]);
+  std::printf("\n");
+  for (const Row& r : rows) {
+    std::printf("%-14s %7.2fm %6.2f c", r.dictionary.c_str(), r.marker_m, r.margin_cells);
+    for (size_t b = 0; b < r.views.size(); ++b)
+      std::printf("  %4.0f %% /%2d", r.views[b] ? 100.0 * r.read[b] / r.views[b] : NAN, r.views[b]);
+    std::printf("\n");
+  }
+  std::printf("%-14s %8s %8s", "oracle (model)", "", "");
+  for (size_t b = 0; b + 1 < Row::kEdges.size(); ++b) std::printf("  %4.0f %%    ", 100.0 * modelled(b));
+  std::printf("\n");
+}
+
 // The tracker's accuracy by height against the 2 cm target, beside the single-marker baseline.
-void PrintTracker(const render::TrackerBenchResult& r, bool json) {
+void PrintTracker(const render::TrackerBenchResult& r, const std::vector<render::ReadLimitRow>& limits, bool json) {
   constexpr double kTargetM = 0.02;
   if (json) {
     std::printf("{\n  \"benchmark\": \"tracker\",\n  \"platform\": \"%s\",\n  \"rows\": [\n", r.platform.c_str());
     for (size_t i = 0; i < r.rows.size(); ++i) {
       const auto& x = r.rows[i];
+      // A height with no fix has no error: null (JSON has no NaN).
+      auto num = [](double v, const char* format) {
+        char b[32];
+        std::snprintf(b, sizeof b, format, v);
+        return std::isfinite(v) ? std::string(b) : std::string("null");
+      };
       std::printf(
-          "    {\"height_m\": %g, \"views\": %d, \"fixes\": %d, \"poses\": %d, \"rms_m\": %.4f, \"p95_m\": %.4f, "
-          "\"rms_px\": %.3f, \"rms_depth_m\": %.4f, \"baseline_fixes\": %d, \"baseline_rms_px\": %.3f}%s\n",
-          x.height, x.views, x.fixes, x.poses, x.rms_m, x.p95_m, x.rms_px, x.rms_depth, x.baseline_fixes,
-          x.baseline_rms_px, i + 1 < r.rows.size() ? "," : "");
+          "    {\"height_m\": %g, \"views\": %d, \"fixes\": %d, \"poses\": %d, \"rms_m\": %s, \"p95_m\": %s, "
+          "\"rms_px\": %s, \"rms_depth_m\": %s, \"baseline_fixes\": %d, \"baseline_rms_px\": %s}%s\n",
+          x.height, x.views, x.fixes, x.poses, num(x.rms_m, "%.4f").c_str(), num(x.p95_m, "%.4f").c_str(),
+          num(x.rms_px, "%.3f").c_str(), num(x.rms_depth, "%.4f").c_str(), x.baseline_fixes,
+          num(x.baseline_rms_px, "%.3f").c_str(), i + 1 < r.rows.size() ? "," : "");
     }
-    std::printf("  ]\n}\n");
+    std::printf("  ]");
+    if (!limits.empty()) PrintReadLimit(limits, true);
+    std::printf("\n}\n");
     return;
   }
   std::printf(
@@ -130,6 +183,7 @@ void PrintTracker(const render::TrackerBenchResult& r, bool json) {
     std::printf("%7.1fm %6d %6d %6d %10.4f %10.4f %9.3f %10.4f %10d %12.3f  %s\n", x.height, x.views, x.fixes, x.poses,
                 x.rms_m, x.p95_m, x.rms_px, x.rms_depth, x.baseline_fixes, x.baseline_rms_px,
                 x.poses > 0 && x.rms_m <= kTargetM ? "met" : "NOT met");
+  if (!limits.empty()) PrintReadLimit(limits, false);
 }
 
 /// `bench python`: python/benchmarks/bench_vector.py against the module of this build (docs/python.md).
@@ -172,6 +226,10 @@ int RunBench(int argc, char** argv) {
   app.add_option("--views", views, "tracker: random views per height")
       ->capture_default_str()
       ->check(CLI::Range(1, 10000));
+  int read_limit = 0;
+  app.add_option("--read-limit", read_limit,
+                 "tracker: also measure where markers stop reading (this many views per dictionary and margin)")
+      ->check(CLI::Range(0, 100000));
   app.add_flag("--json", json, "print JSON instead of a table");
   app.add_option("--vehicle", vehicle, "vehicle file or shipped name")->capture_default_str();
   app.add_option("--seconds", seconds, "[s] stepping per measurement")
@@ -204,7 +262,9 @@ int RunBench(int argc, char** argv) {
   if (which == "train") return RunTrainBenchCommand(json, task, train_out, eval_episodes);
 
   if (which == "tracker") {
-    PrintTracker(render::RunTrackerBench(views), json);
+    const auto accuracy = render::RunTrackerBench(views);
+    PrintTracker(accuracy, read_limit > 0 ? render::RunReadLimitBench(read_limit) : std::vector<render::ReadLimitRow>{},
+                 json);
     return kExitOk;
   }
   if (which == "render") {

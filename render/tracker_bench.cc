@@ -96,4 +96,50 @@ TrackerBenchResult RunTrackerBench(int views, std::uint64_t seed) {
   return result;
 }
 
+std::vector<ReadLimitRow> RunReadLimitBench(int views, std::uint64_t seed) {
+  cv::setNumThreads(1);
+  engine::CameraSpec camera;  // scenarios/library/base.yaml
+  camera.fx = camera.fy = 320.0 / std::tan(39.0 * M_PI / 180.0);
+  camera.cx = 319.5;
+  camera.cy = 239.5;
+  const engine::CameraModel model(camera);
+  EglContext context;
+  Renderer renderer(&context, camera, Appearance{});
+  std::vector<ReadLimitRow> rows;
+  std::mt19937_64 rng(seed);
+  for (const char* dictionary : {"DICT_4X4_50", "DICT_5X5_50", "DICT_6X6_50", "DICT_7X7_50"}) {
+    // The shipped layouts' large marker (0.8 of the pad: a margin of 0.04 m) and a smaller one with the
+    // renderer's full one-cell margin.
+    for (double marker : {0.8, 0.5}) {
+      engine::PadSpec pad;
+      pad.size = 1.0;
+      pad.dictionary = dictionary;
+      pad.markers = {engine::MarkerSpec{3, marker}};
+      ReadLimitRow row;
+      row.dictionary = dictionary;
+      row.marker_m = marker;
+      const double cell = marker / (engine::MarkerBits(dictionary) + 2);
+      row.margin_cells = std::min(cell, pad.size / 2 - pad.RingWidth() - marker / 2) / cell;
+      PadTracker tracker(pad, camera);
+      std::uniform_real_distribution<double> side(ReadLimitRow::kEdges.front(), ReadLimitRow::kEdges.back());
+      for (int k = 0; k < views; ++k) {
+        const PadView v = RandomPadView(camera.fx * marker / side(rng), 0.6, camera, pad, rng);
+        const engine::PadVisibility seen =
+            engine::VisiblePad(model, v.scene.pad, v.pad_W, v.R_WP, v.scene.camera_W, v.scene.yaw);
+        if (seen.kind != engine::FixKind::kMarker) continue;
+        const auto bin =
+            std::upper_bound(ReadLimitRow::kEdges.begin(), ReadLimitRow::kEdges.end(), seen.marker_side_px) -
+            ReadLimitRow::kEdges.begin() - 1;
+        if (bin < 0 || bin >= static_cast<long>(row.views.size())) continue;
+        tracker.Reset();
+        const Detection d = tracker.Track(renderer.Render(v.scene));
+        ++row.views[bin];
+        row.read[bin] += d.found && d.method == Detection::Method::kMarker;
+      }
+      rows.push_back(row);
+    }
+  }
+  return rows;
+}
+
 }  // namespace alight::render

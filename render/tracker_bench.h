@@ -3,6 +3,7 @@
 // the single-marker pad (the baseline: the first layout) on the same views.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <random>
 #include <string>
@@ -48,5 +49,19 @@ struct TrackerBenchResult {
 /// `views` random views per height (the pad centre within half the half-image of the centre), the
 /// shipped camera (640x480, 78 deg) and appearance defaults. Sets cv::setNumThreads(1).
 TrackerBenchResult RunTrackerBench(int views, std::uint64_t seed = 1);
+
+/// Where the tracker stops reading a marker: one marker on a 1 m pad, seen from a fresh start at the
+/// height that makes its side a given number of pixels, by dictionary and by the white margin around
+/// it (in cells of the marker: the renderer draws one cell, clipped by the pad's ring).
+struct ReadLimitRow {
+  std::string dictionary;
+  double marker_m = 0.0;      ///< [m] the marker's side on the 1 m pad
+  double margin_cells = 0.0;  ///< the white margin between the marker and the ring, in its cells
+  static constexpr std::array<double, 7> kEdges = {12, 13, 14, 15, 16, 17, 18};  ///< [px] side bins
+  std::array<int, 6> views{}, read{};
+};
+/// `views` per row, sides uniform in [12, 18) px as the oracle's rule measures them (views it does not
+/// count as readable are skipped); the shipped camera; a fresh tracker on each view.
+std::vector<ReadLimitRow> RunReadLimitBench(int views, std::uint64_t seed = 2);
 
 }  // namespace alight::render

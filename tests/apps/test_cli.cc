@@ -121,3 +121,16 @@ TEST_CASE("a scenario episode is logged beside its concrete scenario, which re-r
   CHECK_THAT(r.err, Catch::StartsWith("alight simulate: pilot (genius) must be one of: hold, follow ("));
   CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
 }
+
+TEST_CASE("bench tracker --json is JSON (no NaN where a height has no fix), with the read limit", "[apps]") {
+  const Result r = Run("bench tracker --views 1 --read-limit 4 --json");
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  CHECK(r.out.find("nan") == std::string::npos);
+  CHECK_THAT(r.out, Catch::Contains("\"baseline_rms_px\": null"));  // the single marker is lost at 0.3 m
+  CHECK_THAT(r.out, Catch::Contains("\"read_limit\"") && Catch::Contains("\"oracle_read_share\""));
+  size_t rows = 0;
+  for (size_t at = r.out.find("\"dictionary\""); at != std::string::npos; at = r.out.find("\"dictionary\"", at + 1))
+    ++rows;
+  CHECK(rows == 8);  // four dictionaries, two margins
+}
