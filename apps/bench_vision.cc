@@ -99,11 +99,15 @@ int RunVisionBench(const VisionBenchArgs& a) {
   learning::EvalOptions oracle;
   oracle.episodes = a.episodes;
   oracle.threads = a.threads;
+  // The oracle flies with the rendered loop's render+track time added to its latency: the two cameras
+  // are paired at the same total delay, so the gap is the vision's alone.
+  learning::EvalOptions oracle_delayed = oracle;
+  oracle_delayed.added_latency = a.processing;
 
   if (!a.json) {
     std::printf(
         "vision parity on EGL %s: %d episodes per scenario, %d threads, processing latency %.3f s; baseline: the "
-        "oracle camera on the same episodes\n",
+        "oracle camera on the same episodes, the processing latency added to its own\n",
         platform.c_str(), a.episodes, a.threads, a.processing);
     std::printf("%-26s %-22s %8s %8s %-23s %-11s %8s %9s %8s %11s  target\n", "scenario", "pilot", "oracle", "rendered",
                 "gap [pp] (95 % CI)", "o-only/r-only", "oracle", "rendered", "x oracle", "200 rendered");
@@ -118,7 +122,7 @@ int RunVisionBench(const VisionBenchArgs& a) {
       r.pilot = PilotDisplayName(pilots[i]);
       r.episodes = a.episodes;
       auto start = std::chrono::steady_clock::now();
-      const auto by_oracle = learning::Evaluate(path, factories[i], oracle);
+      const auto by_oracle = learning::Evaluate(path, factories[i], oracle_delayed);
       r.oracle_s = Seconds(start);
       start = std::chrono::steady_clock::now();
       const auto by_render = EvaluateRendered(path, pilots[i], oracle, a.processing);

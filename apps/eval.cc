@@ -39,6 +39,7 @@ struct EvalArgs {
   bool baselines = false, quiet = false;
   std::string camera = "oracle";
   double processing = 0.01;
+  bool processing_given = false;  ///< --processing-latency was on the command line
 };
 
 /// Parses argv into *a and checks it. Returns -1 to go on, or the exit code to return now (0 after --help).
@@ -66,12 +67,16 @@ int ParseEvalArgs(int argc, char** argv, EvalArgs* a) {
                  "CPU-seconds per simulated 10 s on llvmpipe)")
       ->capture_default_str()
       ->check(CLI::IsMember({"oracle", "rendered"}));
-  app.add_option("--processing-latency", a->processing,
-                 "rendered: [s] render+track time added to the camera latency (fixed, so that runs are reproducible)")
-      ->capture_default_str()
-      ->check(CLI::Range(0.0, 2.0));
+  CLI::Option* processing =
+      app.add_option("--processing-latency", a->processing,
+                     "[s] render+track time added to the camera latency (fixed, so that runs are reproducible); "
+                     "rendered: 0.01 unless given; oracle: 0 unless given (give the same to compare the two at "
+                     "one total delay)")
+          ->capture_default_str()
+          ->check(CLI::Range(0.0, 2.0));
   app.add_flag("--quiet", a->quiet, "print only errors and the table");
   if (int rc = ParseArgs(app, argc, argv); rc >= 0) return rc;
+  a->processing_given = processing->count() > 0;
   if (a->episodes < 1 || a->episodes > 1000000)
     throw common::InputError("--episodes (" + std::to_string(a->episodes) + ") must be in [1, 1000000]");
   if (a->threads < 1 || a->threads > 256)
@@ -97,6 +102,8 @@ learning::EvalOptions MakeEvalOptions(const EvalArgs& a) {
   options.first_episode = a.first_episode;
   options.threads = a.threads;
   options.trajectories = a.plots_dir.empty() ? 0 : a.trajectories;
+  // The oracle takes a processing time only when asked: it stands in for the rendered loop's then.
+  if (a.camera == "oracle" && a.processing_given) options.added_latency = a.processing;
   return options;
 }
 

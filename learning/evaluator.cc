@@ -37,7 +37,8 @@ std::vector<TrialResult> Evaluate(const std::string& path, const PilotFactory& f
       // result depends on its index only, so the split does not change the report.
       for (int k = next.fetch_add(1); k < n; k = next.fetch_add(1)) {
         const std::uint64_t episode = indices[k];
-        const engine::Scenario s = scenarios::ParseScenario(scenarios::Sample(spec, seed, episode));
+        engine::Scenario s = scenarios::ParseScenario(scenarios::Sample(spec, seed, episode));
+        s.camera.latency += o.added_latency;
         engine::Episode ep(s);
         const std::shared_ptr<void> attached = o.attach ? o.attach(ep, s) : nullptr;
         std::vector<std::unique_ptr<guidance::Pilot>> pilots;

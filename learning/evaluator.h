@@ -35,6 +35,9 @@ struct EvalOptions {
   std::function<std::shared_ptr<void>(engine::Episode&, const engine::Scenario&)> attach;
   /// [s] processing delay the attached sources add to the camera latency (reported with each trial's delay).
   double processing_delay = 0.0;
+  /// [s] added to each episode's camera latency before the episode is built: the oracle camera taking
+  /// the time a frame source's processing would (so that the two cameras fly at the same total delay).
+  double added_latency = 0.0;
   /// When not empty, these episode indices are flown instead of first_episode + [0, episodes)
   /// (trajectories are still kept for indices below first_episode + trajectories).
   std::vector<std::uint64_t> episode_list;

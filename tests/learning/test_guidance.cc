@@ -328,3 +328,19 @@ TEST_CASE("The evaluator counts which touchdown limit each failed landing broke"
     if (r.touched_down && !r.success && !r.target_lost) CHECK(any);
   }
 }
+
+TEST_CASE("Evaluate's added latency makes the oracle's frames later, and the trials report it", "[learning]") {
+  const PilotFactory pid = [](const engine::Scenario& sc, int) { return std::make_unique<PidGuidancePilot>(sc); };
+  EvalOptions eo;
+  eo.episodes = 3;
+  const auto plain = Evaluate(Library("paper_moving_target.yaml"), pid, eo);
+  eo.added_latency = 0.05;
+  const auto later = Evaluate(Library("paper_moving_target.yaml"), pid, eo);
+  REQUIRE(plain.size() == later.size());
+  int differ = 0;
+  for (size_t i = 0; i < plain.size(); ++i) {
+    CHECK(later[i].delay == Approx(plain[i].delay + 0.05));
+    differ += later[i].distance != plain[i].distance || later[i].time != plain[i].time;
+  }
+  CHECK(differ > 0);  // the flights themselves see the later frames
+}
