@@ -381,7 +381,7 @@ void Episode::TakeCameraFrame(int i, double t) {
   u.camera.Deliver(t);
 }
 
-// Touchdown on the deck, ground contact, the pad lost from view above the blind height, the time limit.
+// Touchdown on the deck, ground or sea contact, the pad lost from view above the blind height, the time limit.
 void Episode::JudgeEnd(int i, double t) {
   Impl& m = *impl_;
   Impl::Uav& u = m.uavs[i];

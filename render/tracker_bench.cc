@@ -46,7 +46,7 @@ TrackerBenchResult RunTrackerBench(int views, std::uint64_t seed) {
   engine::PadSpec nested, single;
   nested.markers = {engine::MarkerSpec{10, 0.8}, engine::MarkerSpec{20, 0.08}};
   single.markers = {engine::MarkerSpec{10, 0.8}};
-  EglContext context;
+  EglContext& context = *ThreadEglContext();  // kept to the end (LeakSanitizer, docs/testing.md)
   Renderer renderer(&context, camera, Appearance{}), baseline_renderer(&context, camera, Appearance{});
   PadTracker tracker(nested, camera), baseline(single, camera);
   const engine::CameraModel model(camera);
@@ -103,7 +103,7 @@ std::vector<ReadLimitRow> RunReadLimitBench(int views, std::uint64_t seed) {
   camera.cx = 319.5;
   camera.cy = 239.5;
   const engine::CameraModel model(camera);
-  EglContext context;
+  EglContext& context = *ThreadEglContext();  // kept to the end (LeakSanitizer, docs/testing.md)
   Renderer renderer(&context, camera, Appearance{});
   std::vector<ReadLimitRow> rows;
   std::mt19937_64 rng(seed);

@@ -122,7 +122,7 @@ TEST_CASE("a scenario episode is logged beside its concrete scenario, which re-r
   CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
 }
 
-TEST_CASE("bench tracker --json is JSON (no NaN where a height has no fix), with the read limit", "[apps]") {
+TEST_CASE("bench tracker --json is JSON (no NaN where a height has no fix), with the read limit", "[apps][render]") {
   const Result r = Run("bench tracker --views 1 --read-limit 4 --json");
   INFO(r.err);
   REQUIRE(r.code == 0);
