@@ -1,4 +1,6 @@
-// alight tracker fit LOG.csv... --out FILE: the oracle's tracker error model from rendered flights.
+// alight tracker fit LOG.csv... --out FILE: the oracle's tracker error model from rendered flights;
+// alight tracker error LOG.csv... [--band M] [--json]: the tracker's error by depth in those flights.
+#include <cmath>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -6,8 +8,10 @@
 #include "apps/cli.h"
 #include "apps/commands.h"
 #include "common/atomic_file.h"
+#include "common/field_error.h"
 #include "common/input_error.h"
 #include "render/tracker_model.h"
+#include "render/tracker_report.h"
 
 namespace alight::apps {
 
@@ -16,23 +20,36 @@ int RunTracker(int argc, char** argv) {
       "The tracker's error model (docs/tracker.md): `fit` reads the log.csv files of `alight render` (the tracked "
       "fix beside the truth and the oracle's visibility rule, frame by frame) and writes the pixel error law "
       "and the miss rates that the oracle camera uses (camera.tracker_error; the shipped fit is "
-      "models/tracker_error.yaml).",
+      "models/tracker_error.yaml). `error` reports, by depth band, what the tracker fixed against what the "
+      "oracle's rule counted readable, its pixel error against the true projection and its pose's error "
+      "against the true pad centre.",
       "tracker");
   std::string action, out;
   std::vector<std::string> logs;
-  app.add_option("action", action, "fit")->required()->check(CLI::IsMember({"fit"}));
+  app.add_option("action", action, "fit or error")->required()->check(CLI::IsMember({"fit", "error"}));
   app.add_option("logs", logs, "log.csv files written by alight render")->required();
   std::vector<std::string> miss_only;
   app.add_option("--miss-only", miss_only,
                  "log.csv files whose frames count toward the miss rates only, not the error law (repeatable)");
-  app.add_option("--out", out, "the model file to write (YAML, atomically)")->required();
+  app.add_option("--out", out, "fit: the model file to write (YAML, atomically)");
   std::string made_by;
-  app.add_option("--made-by", made_by, "what made the logs, recorded in the file (default: this command line)");
+  app.add_option("--made-by", made_by, "fit: what made the logs, recorded in the file (default: this command line)");
+  double band = 1.0;
+  app.add_option("--band", band, "error: the depth bands' width [m]")->capture_default_str();
+  bool json = false;
+  app.add_flag("--json", json, "error: print the bands as JSON");
   if (int rc = ParseArgs(app, argc, argv); rc >= 0) return rc;
+  if (action == "error" && (!(band > 0.0) || !std::isfinite(band)))
+    throw common::InputError("--band (" + common::FormatValue(band) + ") must be a positive number of metres");
+  if (action == "fit" && out.empty()) throw common::InputError("tracker fit: --out FILE is required");
   std::vector<render::TrackerSample> samples;
   for (const auto& path : logs) {
     const auto s = render::ReadTrackerSamples(path);
     samples.insert(samples.end(), s.begin(), s.end());
+  }
+  if (action == "error") {
+    std::fputs(render::TrackerErrorTable(render::TrackerErrorByDepth(samples, band), json).c_str(), stdout);
+    return kExitOk;
   }
   for (const auto& path : miss_only)
     for (render::TrackerSample s : render::ReadTrackerSamples(path)) {

@@ -10,6 +10,7 @@ add_library(alight_render
   tracker.cc
   rendered_source.cc
   tracker_model.cc
+  tracker_report.cc
   tracker_bench.cc
   render_bench.cc)
 add_library(alight::render ALIAS alight_render)

@@ -18,8 +18,9 @@ namespace {
 
 constexpr double kModelSidePx = 12.0;  // the size term is given at a 12 px marker (TrackerErrorModel)
 constexpr double kMaxErrorPx = 10.0;   // larger errors are mismatches, not noise: left out of the law
-const char* const kColumns[] = {"oracle_dx_px", "oracle_dy_px", "track_dx_px",    "track_dy_px",
-                                "track_fix",    "oracle_fix",   "marker_side_px", "view_angle_deg"};
+const char* const kColumns[] = {"oracle_dx_px", "oracle_dy_px",   "track_dx_px",    "track_dy_px", "track_fix",
+                                "oracle_fix",   "marker_side_px", "view_angle_deg", "true_x_m",    "true_y_m",
+                                "true_z_m",     "track_x_m",      "track_y_m",      "track_z_m"};
 
 }  // namespace
 
@@ -52,6 +53,10 @@ std::vector<TrackerSample> ReadTrackerSamples(const std::string& path) {
     }
     // A frame lasts several log rows: count it once (the first row with no frame yet has NaN fixes).
     if (std::isnan(v[4]) || std::isnan(v[5])) continue;
+    for (int k : {4, 5})
+      if (v[k] != 0.0 && v[k] != 1.0 && v[k] != 2.0)
+        throw common::InputError(path + ":" + std::to_string(row) + ": " + kColumns[k] + " (" +
+                                 common::Trim(cells[at[k]]) + ") must be 0 (none), 1 (marker) or 2 (colour)");
     bool same = last.size() == v.size();
     for (size_t k = 0; same && k < v.size(); ++k) same = v[k] == last[k] || (std::isnan(v[k]) && std::isnan(last[k]));
     last = v;
@@ -61,7 +66,12 @@ std::vector<TrackerSample> ReadTrackerSamples(const std::string& path) {
     s.tracked_marker = v[4] == 1.0;
     s.side_px = std::isnan(v[6]) ? 0.0 : v[6];
     s.tan_view = std::isnan(v[7]) ? 0.0 : std::tan(v[7] * M_PI / 180.0);
-    if (s.tracked_marker && !std::isnan(v[0]) && !std::isnan(v[2])) s.error_px = {v[2] - v[0], v[3] - v[1]};
+    s.oracle_kind = static_cast<engine::FixKind>(static_cast<int>(v[5]));
+    s.tracked_kind = static_cast<engine::FixKind>(static_cast<int>(v[4]));
+    if (s.tracked_kind != engine::FixKind::kNone && !std::isnan(v[0]) && !std::isnan(v[2]))
+      s.error_px = {v[2] - v[0], v[3] - v[1]};
+    if (v[10] > 0) s.depth_m = v[10];
+    s.pose_error_m = Eigen::Vector3d(v[11] - v[8], v[12] - v[9], v[13] - v[10]);  // NaN without a pose
     samples.push_back(s);
   }
   return samples;

@@ -4,24 +4,33 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <string>
 #include <vector>
 
 #include <Eigen/Core>
 
+#include "engine/pad_fix.h"
 #include "engine/scenario.h"
 
 namespace alight::render {
 
 /// One rendered frame: the largest whole marker's side by the visibility rule, the view angle's
 /// tangent, whether the rule counts a marker readable and whether the tracker read one, and the
-/// tracker's pixel error against the truth (when it read one).
+/// tracker's pixel error against the truth (when it fixed the pad, by a marker or the colour).
 struct TrackerSample {
   double side_px = 0.0;
   double tan_view = 0.0;
   bool oracle_marker = false;
   bool tracked_marker = false;
   Eigen::Vector2d error_px = Eigen::Vector2d::Zero();
+  /// The rule's and the tracker's kind of fix (engine::FixKind), the pad's true depth along the
+  /// optical axis [m] (NaN: behind the camera or not logged), and the tracked pose's error against
+  /// the true pad centre in the camera frame [m] (NaN without a pose).
+  engine::FixKind oracle_kind = engine::FixKind::kNone;
+  engine::FixKind tracked_kind = engine::FixKind::kNone;
+  double depth_m = std::nan("");
+  Eigen::Vector3d pose_error_m = Eigen::Vector3d::Constant(std::nan(""));
   /// false: the frame counts toward the miss rates only, not the error law (`alight tracker fit
   /// --miss-only`: flights chosen for the states they reach, not for their share of appearances).
   bool in_law = true;

@@ -134,3 +134,24 @@ TEST_CASE("bench tracker --json is JSON (no NaN where a height has no fix), with
     ++rows;
   CHECK(rows == 8);  // four dictionaries, two margins
 }
+
+TEST_CASE("tracker error reports a render log by depth; its bad options get one line", "[apps]") {
+  const fs::path log = Write("tracker_log.csv",
+                             "t,oracle_dx_px,oracle_dy_px,track_dx_px,track_dy_px,track_fix,oracle_fix,marker_side_px,"
+                             "view_angle_deg,true_x_m,true_y_m,true_z_m,track_x_m,track_y_m,track_z_m\n"
+                             "0.001,1,2,1.5,2,1,1,40,10,0.1,0.2,3.5,0.11,0.2,3.55\n"
+                             "0.034,1,2,nan,nan,0,1,20,10,0.1,0.2,0.5,nan,nan,nan\n");
+  Result r = Run("tracker error " + log.string());
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  CHECK_THAT(r.out, Catch::Contains("0.0-1.0") && Catch::Contains("3.0-4.0") && Catch::Contains("all"));
+  r = Run("tracker error " + log.string() + " --band 2 --json");
+  REQUIRE(r.code == 0);
+  CHECK_THAT(r.out, Catch::Contains("\"from_m\": 2, \"to_m\": 4.0000, \"frames\": 1"));
+  r = Run("tracker error " + log.string() + " --band 0");
+  CHECK(r.code == 2);
+  CHECK(r.err == "alight tracker: --band (0) must be a positive number of metres\n");
+  r = Run("tracker fit " + log.string());
+  CHECK(r.code == 2);
+  CHECK(r.err == "alight tracker: tracker fit: --out FILE is required\n");
+}

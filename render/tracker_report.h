@@ -1,0 +1,34 @@
+// The tracker's error by depth from rendered flights (`alight tracker error`, docs/tracker.md): what
+// the tracker fixed against what the oracle's visibility rule counted readable, its pixel error
+// against the true projection and its pose's error against the true pad centre, per depth band.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "render/tracker_model.h"
+
+namespace alight::render {
+
+/// One depth band [from_m, to_m) of the pad along the camera's optical axis (about the height over a
+/// level pad under a level camera), or the whole log (from 0 to infinity).
+struct TrackerErrorBand {
+  double from_m = 0.0, to_m = 0.0;
+  int frames = 0;                          ///< frames with the pad in front of the camera
+  int rule_marker = 0, rule_colour = 0;    ///< the oracle's rule: a readable marker, the outline only
+  int marker = 0, colour = 0, refused = 0; ///< the tracker: a marker read, a colour fix, no fix
+  int agree = 0;                           ///< frames whose tracker fix is of the rule's kind
+  int px_frames = 0;                       ///< marker fixes with the truth in the image
+  double px_rms = 0.0, px_median = 0.0, px_p90 = 0.0, px_max = 0.0;  ///< [px] |tracked - true| of those
+  int pose_frames = 0;                     ///< marker fixes with a pose
+  double xy_rms_m = 0.0, z_rms_m = 0.0;    ///< [m] the pose's lateral (x, y) and depth error, RMS
+};
+
+/// Bands of band_m from 0 up to the deepest frame's band (empty bands are left out), then the whole
+/// log as the last row (to_m infinite). band_m > 0.
+std::vector<TrackerErrorBand> TrackerErrorByDepth(const std::vector<TrackerSample>& samples, double band_m);
+
+/// The table, one band a line, with a header; or (json) an array of objects.
+std::string TrackerErrorTable(const std::vector<TrackerErrorBand>& bands, bool json);
+
+}  // namespace alight::render
