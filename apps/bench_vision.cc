@@ -1,11 +1,14 @@
 // alight bench vision: every camera pilot on the same episodes through the oracle camera (the
 // baseline) and through the renderer and tracker, trial by trial; the success gap and the rendered
 // run's cost against the oracle's, measured in the same run (docs/benchmarks.md, docs/eval.md).
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "apps/commands.h"
@@ -25,12 +28,48 @@ constexpr double kTargetGapPoints = 3.0;       // [percentage points] rendered w
 constexpr double kTargetMinutesPer200 = 10.0;  // [min] 200 rendered episodes, per scenario and pilot
 constexpr int kTargetEpisodes = 200;
 
+// A trial that one camera landed and the other did not: how each ended (for `alight render --episode`).
+struct Differ {
+  std::uint64_t episode = 0;
+  int uav = 0;
+  std::string oracle, rendered;
+};
+
 struct Row {
   std::string scenario, pilot;
   int episodes = 0;
   learning::PairedSuccess paired;
   double oracle_s = 0.0, rendered_s = 0.0;  // [s] wall time of each run
+  std::vector<Differ> differ;
 };
+
+// "success", the end reason, or for a touchdown outside the task's limits the limits it broke.
+std::string Outcome(const learning::TrialResult& t) {
+  if (t.success) return "success";
+  if (!t.touched_down) return t.end;
+  static const char* const kLimits[] = {"radius", "vertical_speed", "horizontal_speed", "tilt"};
+  std::string s = t.end + ":";
+  for (int k = 0; k < 4; ++k)
+    if (t.missed[k]) s += std::string(s.back() == ':' ? "" : "+") + kLimits[k];
+  if (s.back() == ':') s += t.target_lost ? "target_lost" : "?";
+  return s;
+}
+
+// The trials whose success differs between the runs, paired by (episode, uav) as CompareSuccess pairs them.
+std::vector<Differ> Differing(const std::vector<learning::TrialResult>& oracle,
+                              const std::vector<learning::TrialResult>& rendered) {
+  std::map<std::pair<std::uint64_t, int>, const learning::TrialResult*> by_key;
+  for (const auto& t : rendered) by_key[{t.episode, t.uav}] = &t;
+  std::vector<Differ> out;
+  for (const auto& t : oracle) {
+    const auto it = by_key.find({t.episode, t.uav});
+    if (it == by_key.end() || it->second->success == t.success) continue;
+    out.push_back({t.episode, t.uav, Outcome(t), Outcome(*it->second)});
+  }
+  std::sort(out.begin(), out.end(),
+            [](const Differ& a, const Differ& b) { return std::tie(a.episode, a.uav) < std::tie(b.episode, b.uav); });
+  return out;
+}
 
 double Seconds(std::chrono::steady_clock::time_point since) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
@@ -70,11 +109,19 @@ std::string Json(const std::vector<Row>& rows, const std::string& platform, int 
                   "    {\"scenario\": \"%s\", \"pilot\": \"%s\", \"trials\": %d, \"oracle_success\": %.4f, "
                   "\"rendered_success\": %.4f, \"gap\": %.4f, \"gap_lo\": %.4f, \"gap_hi\": %.4f, "
                   "\"oracle_only\": %d, \"rendered_only\": %d, \"oracle_s\": %.3f, \"rendered_s\": %.3f, "
-                  "\"gap_met\": %s}%s\n",
+                  "\"gap_met\": %s, \"differ\": [",
                   r.scenario.c_str(), r.pilot.c_str(), p.pairs, p.first.value, p.second.value, p.difference.value,
                   p.difference.lo, p.difference.hi, p.first_only, p.second_only, r.oracle_s, r.rendered_s,
-                  GapMet(r) ? "true" : "false", i + 1 < rows.size() ? "," : "");
+                  GapMet(r) ? "true" : "false");
     out += buf;
+    for (size_t k = 0; k < r.differ.size(); ++k) {
+      const Differ& d = r.differ[k];
+      std::snprintf(buf, sizeof buf, "%s{\"episode\": %llu, \"uav\": %d, \"oracle\": \"%s\", \"rendered\": \"%s\"}",
+                    k ? ", " : "", static_cast<unsigned long long>(d.episode), d.uav, d.oracle.c_str(),
+                    d.rendered.c_str());
+      out += buf;
+    }
+    out += std::string("]}") + (i + 1 < rows.size() ? "," : "") + "\n";
   }
   return out + "  ]\n}\n";
 }
@@ -128,6 +175,7 @@ int RunVisionBench(const VisionBenchArgs& a) {
       const auto by_render = EvaluateRendered(path, pilots[i], oracle, a.processing);
       r.rendered_s = Seconds(start);
       r.paired = learning::CompareSuccess(by_oracle, by_render);
+      r.differ = Differing(by_oracle, by_render);
       if (!a.json) PrintRow(r);
       rows.push_back(r);
       if (!a.report.empty()) common::WriteFileAtomic(a.report, Json(rows, platform, a.threads));

@@ -109,9 +109,8 @@ std::string TrackerErrorTable(const std::vector<TrackerErrorBand>& bands, bool j
                     "\"xy_rms_m\": %s, \"z_rms_m\": %s}%s\n",
                     r.from_m, whole ? "null" : num(true, r.to_m).c_str(), r.frames, r.rule_marker, r.rule_colour,
                     r.marker, r.colour, r.refused, r.agree, r.px_frames, num(px, r.px_rms).c_str(),
-                    num(px, r.px_median).c_str(), num(px, r.px_p90).c_str(), num(px, r.px_max).c_str(),
-                    r.pose_frames, num(pose, r.xy_rms_m).c_str(), num(pose, r.z_rms_m).c_str(),
-                    i + 1 < bands.size() ? "," : "");
+                    num(px, r.px_median).c_str(), num(px, r.px_p90).c_str(), num(px, r.px_max).c_str(), r.pose_frames,
+                    num(pose, r.xy_rms_m).c_str(), num(pose, r.z_rms_m).c_str(), i + 1 < bands.size() ? "," : "");
       s += b;
       continue;
     }
@@ -124,8 +123,8 @@ std::string TrackerErrorTable(const std::vector<TrackerErrorBand>& bands, bool j
     if (r.px_frames > 0)
       std::snprintf(px, sizeof(px), "%7.2f %6.2f %6.2f %6.2f", r.px_rms, r.px_median, r.px_p90, r.px_max);
     if (r.pose_frames > 0) std::snprintf(pose, sizeof(pose), "%9.2f %6.2f", 100 * r.xy_rms_m, 100 * r.z_rms_m);
-    std::snprintf(b, sizeof(b), "%-12s %7d  %12d %6d  %15d %6d %7d  %5.1f %%       %s         %s\n", range,
-                  r.frames, r.rule_marker, r.rule_colour, r.marker, r.colour, r.refused, agree, px, pose);
+    std::snprintf(b, sizeof(b), "%-12s %7d  %12d %6d  %15d %6d %7d  %5.1f %%       %s         %s\n", range, r.frames,
+                  r.rule_marker, r.rule_colour, r.marker, r.colour, r.refused, agree, px, pose);
     s += b;
   }
   if (json) s += "]\n";

@@ -14,14 +14,14 @@ namespace alight::render {
 /// level pad under a level camera), or the whole log (from 0 to infinity).
 struct TrackerErrorBand {
   double from_m = 0.0, to_m = 0.0;
-  int frames = 0;                          ///< frames with the pad in front of the camera
-  int rule_marker = 0, rule_colour = 0;    ///< the oracle's rule: a readable marker, the outline only
-  int marker = 0, colour = 0, refused = 0; ///< the tracker: a marker read, a colour fix, no fix
-  int agree = 0;                           ///< frames whose tracker fix is of the rule's kind
-  int px_frames = 0;                       ///< marker fixes with the truth in the image
+  int frames = 0;                           ///< frames with the pad in front of the camera
+  int rule_marker = 0, rule_colour = 0;     ///< the oracle's rule: a readable marker, the outline only
+  int marker = 0, colour = 0, refused = 0;  ///< the tracker: a marker read, a colour fix, no fix
+  int agree = 0;                            ///< frames whose tracker fix is of the rule's kind
+  int px_frames = 0;                        ///< marker fixes with the truth in the image
   double px_rms = 0.0, px_median = 0.0, px_p90 = 0.0, px_max = 0.0;  ///< [px] |tracked - true| of those
-  int pose_frames = 0;                     ///< marker fixes with a pose
-  double xy_rms_m = 0.0, z_rms_m = 0.0;    ///< [m] the pose's lateral (x, y) and depth error, RMS
+  int pose_frames = 0;                                               ///< marker fixes with a pose
+  double xy_rms_m = 0.0, z_rms_m = 0.0;  ///< [m] the pose's lateral (x, y) and depth error, RMS
 };
 
 /// Bands of band_m from 0 up to the deepest frame's band (empty bands are left out), then the whole

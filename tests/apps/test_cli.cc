@@ -155,3 +155,19 @@ TEST_CASE("tracker error reports a render log by depth; its bad options get one 
   CHECK(r.code == 2);
   CHECK(r.err == "alight tracker: tracker fit: --out FILE is required\n");
 }
+
+TEST_CASE("bench vision pairs the two cameras and lists the trials whose outcome differs", "[apps][render]") {
+  const fs::path report = Dir() / "vision.json";
+  const Result r =
+      Run("bench vision " + kSource + "/scenarios/library/paper_fixed_target.yaml --pilot pid --episodes 2 " +
+          "--threads 1 --report " + report.string());
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  CHECK_THAT(r.out, Catch::Contains("paper_fixed_target") && Catch::Contains("target: rendered success within 3"));
+  const std::string json = Slurp(report);
+  CHECK_THAT(json, Catch::Contains("\"trials\": 2") && Catch::Contains("\"differ\": ["));
+  // Each differing trial names its episode and how each camera's flight ended.
+  const size_t differ = json.find("\"differ\": [") + 11;
+  if (json[differ] != ']') CHECK_THAT(json.substr(differ), Catch::StartsWith("{\"episode\": "));
+  CHECK(json.find("nan") == std::string::npos);
+}
