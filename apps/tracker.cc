@@ -1,5 +1,5 @@
 // alight tracker fit LOG.csv... --out FILE: the oracle's tracker error model from rendered flights;
-// alight tracker error LOG.csv... [--band M] [--json]: the tracker's error by depth in those flights.
+// alight tracker error LOG.csv... [--by depth|side] [--band W] [--json]: the tracker's error in those flights.
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -34,13 +34,19 @@ int RunTracker(int argc, char** argv) {
   app.add_option("--out", out, "fit: the model file to write (YAML, atomically)");
   std::string made_by;
   app.add_option("--made-by", made_by, "fit: what made the logs, recorded in the file (default: this command line)");
-  double band = 1.0;
-  app.add_option("--band", band, "error: the depth bands' width [m]")->capture_default_str();
+  std::string by = "depth";
+  app.add_option("--by", by, "error: band by the pad's depth [m] or by the largest whole marker's side [px]")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"depth", "side"}));
+  double band = 0.0;
+  app.add_option("--band", band, "error: the bands' width (default: 1 m by depth, 1 px by side)");
   bool json = false;
   app.add_flag("--json", json, "error: print the bands as JSON");
   if (int rc = ParseArgs(app, argc, argv); rc >= 0) return rc;
+  const render::BandBy band_by = by == "side" ? render::BandBy::kSide : render::BandBy::kDepth;
+  if (app.count("--band") == 0) band = 1.0;
   if (action == "error" && (!(band > 0.0) || !std::isfinite(band)))
-    throw common::InputError("--band (" + common::FormatValue(band) + ") must be a positive number of metres");
+    throw common::InputError("--band (" + common::FormatValue(band) + ") must be a positive width");
   if (action == "fit" && out.empty()) throw common::InputError("tracker fit: --out FILE is required");
   std::vector<render::TrackerSample> samples;
   for (const auto& path : logs) {
@@ -48,7 +54,8 @@ int RunTracker(int argc, char** argv) {
     samples.insert(samples.end(), s.begin(), s.end());
   }
   if (action == "error") {
-    std::fputs(render::TrackerErrorTable(render::TrackerErrorByDepth(samples, band), json).c_str(), stdout);
+    std::fputs(render::TrackerErrorTable(render::TrackerErrorBands(samples, band_by, band), band_by, json).c_str(),
+               stdout);
     return kExitOk;
   }
   for (const auto& path : miss_only)

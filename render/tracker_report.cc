@@ -64,35 +64,38 @@ struct BandSums {
 
 }  // namespace
 
-std::vector<TrackerErrorBand> TrackerErrorByDepth(const std::vector<TrackerSample>& samples, double band_m) {
+std::vector<TrackerErrorBand> TrackerErrorBands(const std::vector<TrackerSample>& samples, BandBy by, double width) {
   std::map<double, BandSums> bands;  // by the band's index
   BandSums all;
-  all.band.to_m = std::numeric_limits<double>::infinity();
+  all.band.to = std::numeric_limits<double>::infinity();
   for (const TrackerSample& s : samples) {
-    if (!(s.depth_m > 0.0) || !std::isfinite(s.depth_m)) continue;
-    bands[std::floor(s.depth_m / band_m)].Add(s);
+    if (!(s.depth_m > 0.0) || !std::isfinite(s.depth_m)) continue;  // behind the camera
+    const double key = by == BandBy::kDepth ? s.depth_m : s.oracle_kind == FixKind::kMarker ? s.side_px : 0.0;
+    if (!(key > 0.0) || !std::isfinite(key)) continue;
+    bands[std::floor(key / width)].Add(s);
     all.Add(s);
   }
   std::vector<TrackerErrorBand> out;
   for (auto& [k, sums] : bands) {
     TrackerErrorBand b = sums.Finish();
-    b.from_m = k * band_m;
-    b.to_m = (k + 1) * band_m;
+    b.from = k * width;
+    b.to = (k + 1) * width;
     out.push_back(b);
   }
   out.push_back(all.Finish());
   return out;
 }
 
-std::string TrackerErrorTable(const std::vector<TrackerErrorBand>& bands, bool json) {
+std::string TrackerErrorTable(const std::vector<TrackerErrorBand>& bands, BandBy by, bool json) {
   std::string s = json ? "[\n" : "";
   if (!json)
-    s += "depth [m]     frames  rule: marker colour  tracker: marker colour refused  agree    "
+    s += std::string(by == BandBy::kDepth ? "depth [m] " : "side [px] ") +
+         "    frames  rule: marker colour  tracker: marker colour refused  agree    "
          "px error: rms median  p90    max   pose [cm]: xy rms  z rms\n";
   char b[512];
   for (size_t i = 0; i < bands.size(); ++i) {
     const TrackerErrorBand& r = bands[i];
-    const bool whole = std::isinf(r.to_m);
+    const bool whole = std::isinf(r.to);
     const double agree = r.frames ? 100.0 * r.agree / r.frames : 0.0;
     if (json) {
       // No NaN in JSON: a band without marker fixes has null errors.
@@ -103,14 +106,15 @@ std::string TrackerErrorTable(const std::vector<TrackerErrorBand>& bands, bool j
       };
       const bool px = r.px_frames > 0, pose = r.pose_frames > 0;
       std::snprintf(b, sizeof(b),
-                    "  {\"from_m\": %g, \"to_m\": %s, \"frames\": %d, \"rule_marker\": %d, \"rule_colour\": %d, "
+                    "  {\"%s\": %g, \"%s\": %s, \"frames\": %d, \"rule_marker\": %d, \"rule_colour\": %d, "
                     "\"marker\": %d, \"colour\": %d, \"refused\": %d, \"agree\": %d, \"px_frames\": %d, "
                     "\"px_rms\": %s, \"px_median\": %s, \"px_p90\": %s, \"px_max\": %s, \"pose_frames\": %d, "
                     "\"xy_rms_m\": %s, \"z_rms_m\": %s}%s\n",
-                    r.from_m, whole ? "null" : num(true, r.to_m).c_str(), r.frames, r.rule_marker, r.rule_colour,
-                    r.marker, r.colour, r.refused, r.agree, r.px_frames, num(px, r.px_rms).c_str(),
-                    num(px, r.px_median).c_str(), num(px, r.px_p90).c_str(), num(px, r.px_max).c_str(), r.pose_frames,
-                    num(pose, r.xy_rms_m).c_str(), num(pose, r.z_rms_m).c_str(), i + 1 < bands.size() ? "," : "");
+                    by == BandBy::kDepth ? "from_m" : "from_px", r.from, by == BandBy::kDepth ? "to_m" : "to_px",
+                    whole ? "null" : num(true, r.to).c_str(), r.frames, r.rule_marker, r.rule_colour, r.marker,
+                    r.colour, r.refused, r.agree, r.px_frames, num(px, r.px_rms).c_str(), num(px, r.px_median).c_str(),
+                    num(px, r.px_p90).c_str(), num(px, r.px_max).c_str(), r.pose_frames, num(pose, r.xy_rms_m).c_str(),
+                    num(pose, r.z_rms_m).c_str(), i + 1 < bands.size() ? "," : "");
       s += b;
       continue;
     }
@@ -118,7 +122,7 @@ std::string TrackerErrorTable(const std::vector<TrackerErrorBand>& bands, bool j
     if (whole)
       std::snprintf(range, sizeof(range), "all");
     else
-      std::snprintf(range, sizeof(range), "%.1f-%.1f", r.from_m, r.to_m);
+      std::snprintf(range, sizeof(range), "%.1f-%.1f", r.from, r.to);
     char px[64] = "       -      -      -      -", pose[48] = "        -      -";
     if (r.px_frames > 0)
       std::snprintf(px, sizeof(px), "%7.2f %6.2f %6.2f %6.2f", r.px_rms, r.px_median, r.px_p90, r.px_max);

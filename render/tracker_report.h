@@ -1,6 +1,6 @@
-// The tracker's error by depth from rendered flights (`alight tracker error`, docs/tracker.md): what
+// The tracker's error by depth or marker size from rendered flights (`alight tracker error`, docs/tracker.md): what
 // the tracker fixed against what the oracle's visibility rule counted readable, its pixel error
-// against the true projection and its pose's error against the true pad centre, per depth band.
+// against the true projection and its pose's error against the true pad centre, per band.
 #pragma once
 
 #include <string>
@@ -10,10 +10,14 @@
 
 namespace alight::render {
 
-/// One depth band [from_m, to_m) of the pad along the camera's optical axis (about the height over a
-/// level pad under a level camera), or the whole log (from 0 to infinity).
+/// What the bands divide: the pad's depth along the camera's optical axis [m] (about the height over a
+/// level pad under a level camera), or the largest whole marker's side by the visibility rule [px]
+/// (frames where the rule sees no whole marker are left out).
+enum class BandBy { kDepth, kSide };
+
+/// One band [from, to) of depth [m] or side [px], or the whole log (from 0 to infinity).
 struct TrackerErrorBand {
-  double from_m = 0.0, to_m = 0.0;
+  double from = 0.0, to = 0.0;
   int frames = 0;                           ///< frames with the pad in front of the camera
   int rule_marker = 0, rule_colour = 0;     ///< the oracle's rule: a readable marker, the outline only
   int marker = 0, colour = 0, refused = 0;  ///< the tracker: a marker read, a colour fix, no fix
@@ -24,11 +28,11 @@ struct TrackerErrorBand {
   double xy_rms_m = 0.0, z_rms_m = 0.0;  ///< [m] the pose's lateral (x, y) and depth error, RMS
 };
 
-/// Bands of band_m from 0 up to the deepest frame's band (empty bands are left out), then the whole
-/// log as the last row (to_m infinite). band_m > 0.
-std::vector<TrackerErrorBand> TrackerErrorByDepth(const std::vector<TrackerSample>& samples, double band_m);
+/// Bands of `width` (m or px) from 0 up to the last frame's band (empty bands are left out), then the
+/// whole log as the last row (`to` infinite). width > 0.
+std::vector<TrackerErrorBand> TrackerErrorBands(const std::vector<TrackerSample>& samples, BandBy by, double width);
 
 /// The table, one band a line, with a header; or (json) an array of objects.
-std::string TrackerErrorTable(const std::vector<TrackerErrorBand>& bands, bool json);
+std::string TrackerErrorTable(const std::vector<TrackerErrorBand>& bands, BandBy by, bool json);
 
 }  // namespace alight::render

@@ -150,7 +150,10 @@ TEST_CASE("tracker error reports a render log by depth; its bad options get one 
   CHECK_THAT(r.out, Catch::Contains("\"from_m\": 2, \"to_m\": 4.0000, \"frames\": 1"));
   r = Run("tracker error " + log.string() + " --band 0");
   CHECK(r.code == 2);
-  CHECK(r.err == "alight tracker: --band (0) must be a positive number of metres\n");
+  CHECK(r.err == "alight tracker: --band (0) must be a positive width\n");
+  r = Run("tracker error " + log.string() + " --by side --band 5");
+  REQUIRE(r.code == 0);
+  CHECK_THAT(r.out, Catch::StartsWith("side [px]") && Catch::Contains("20.0-25.0") && Catch::Contains("40.0-45.0"));
   r = Run("tracker fit " + log.string());
   CHECK(r.code == 2);
   CHECK(r.err == "alight tracker: tracker fit: --out FILE is required\n");

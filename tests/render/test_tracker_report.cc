@@ -18,6 +18,7 @@ render::TrackerSample Frame(double depth, FixKind rule, FixKind tracked, double 
                             Eigen::Vector3d pose_error = Eigen::Vector3d::Constant(NAN)) {
   render::TrackerSample s;
   s.depth_m = depth;
+  s.side_px = rule == FixKind::kMarker ? 80.0 / depth : 0.0;  // the rule's largest whole marker
   s.oracle_kind = rule;
   s.tracked_kind = tracked;
   s.error_px = {px_error * 0.6, px_error * 0.8};  // |e| = px_error
@@ -41,11 +42,11 @@ TEST_CASE("the tracker's error by depth counts fixes against the rule and takes 
   samples.push_back(Frame(NAN, FixKind::kMarker, FixKind::kMarker, 1.0));
   samples.push_back(Frame(-1.0, FixKind::kMarker, FixKind::kMarker, 1.0));
 
-  const auto bands = render::TrackerErrorByDepth(samples, 1.0);
+  const auto bands = render::TrackerErrorBands(samples, render::BandBy::kDepth, 1.0);
   REQUIRE(bands.size() == 3);  // 0-1, 2-3 (1-2 is empty) and the whole log
   const render::TrackerErrorBand& near = bands[0];
-  CHECK(near.from_m == 0.0);
-  CHECK(near.to_m == 1.0);
+  CHECK(near.from == 0.0);
+  CHECK(near.to == 1.0);
   CHECK(near.frames == 3);
   CHECK(near.rule_marker == 1);
   CHECK(near.refused == 2);
@@ -53,7 +54,7 @@ TEST_CASE("the tracker's error by depth counts fixes against the rule and takes 
   CHECK(near.agree == 1);
   CHECK(near.px_frames == 0);  // a colour fix is not a marker's error
   const render::TrackerErrorBand& mid = bands[1];
-  CHECK(mid.from_m == 2.0);
+  CHECK(mid.from == 2.0);
   CHECK(mid.frames == 10);
   CHECK(mid.agree == 10);
   CHECK(mid.px_frames == 10);
@@ -65,20 +66,31 @@ TEST_CASE("the tracker's error by depth counts fixes against the rule and takes 
   CHECK(mid.xy_rms_m == Approx(0.03));
   CHECK(mid.z_rms_m == Approx(0.04));
   const render::TrackerErrorBand& all = bands[2];
-  CHECK(std::isinf(all.to_m));
+  CHECK(std::isinf(all.to));
   CHECK(all.frames == 13);
   CHECK(all.agree == 11);
 
-  const std::string table = render::TrackerErrorTable(bands, false);
+  const std::string table = render::TrackerErrorTable(bands, render::BandBy::kDepth, false);
   CHECK_THAT(table, Catch::Contains("2.0-3.0") && Catch::Contains("all"));
-  const std::string json = render::TrackerErrorTable(bands, true);
+  const std::string json = render::TrackerErrorTable(bands, render::BandBy::kDepth, true);
   CHECK(json.find("nan") == std::string::npos);
   CHECK_THAT(json, Catch::Contains("\"px_rms\": null") && Catch::Contains("\"to_m\": null"));
 
   // Bands of 5 m hold the same frames in one band below the whole log.
-  const auto wide = render::TrackerErrorByDepth(samples, 5.0);
+  const auto wide = render::TrackerErrorBands(samples, render::BandBy::kDepth, 5.0);
   REQUIRE(wide.size() == 2);
   CHECK(wide[0].frames == 13);
+
+  // By the marker's side: the ten at 2.5 m (32 px) and the refused one at 0.5 m (160 px); frames
+  // whose rule sees no whole marker are left out.
+  const auto by_side = render::TrackerErrorBands(samples, render::BandBy::kSide, 10.0);
+  REQUIRE(by_side.size() == 3);
+  CHECK(by_side[0].from == 30.0);
+  CHECK(by_side[0].frames == 10);
+  CHECK(by_side[1].from == 160.0);
+  CHECK(by_side[1].refused == 1);
+  CHECK(by_side[2].frames == 11);
+  CHECK_THAT(render::TrackerErrorTable(by_side, render::BandBy::kSide, true), Catch::Contains("\"from_px\": 30"));
 }
 
 TEST_CASE("a render log's frames are read once each, with their kinds, depth and pose error",

@@ -30,6 +30,19 @@ TEST_CASE("every shipped scenario passes check", "[scenarios][shipped]") {
   }
 }
 
+TEST_CASE("every probe scenario passes check", "[scenarios][shipped]") {
+  int probes = 0;
+  for (const auto& entry : fs::directory_iterator(std::string(ALIGHT_SOURCE_DIR) + "/scenarios/probes")) {
+    if (entry.path().extension() != ".yaml") continue;
+    INFO(entry.path().string());
+    ++probes;
+    const auto spec = scenarios::LoadScenarioSpec(entry.path().string());
+    CHECK(scenarios::CheckScenario(spec, 8).corners >= 2);
+    CHECK(scenarios::ParseScenario(scenarios::Sample(spec, spec.seed, 0)).name == entry.path().stem().string());
+  }
+  CHECK(probes >= 1);
+}
+
 TEST_CASE("every shipped scenario flies 3 s of an episode with finite states", "[scenarios][shipped]") {
   for (const auto& name : kShipped) {
     INFO(name);
