@@ -135,7 +135,7 @@ TEST_CASE("bench tracker --json is JSON (no NaN where a height has no fix), with
   CHECK(rows == 8);  // four dictionaries, two margins
 }
 
-TEST_CASE("tracker error reports a render log by depth; its bad options get one line", "[apps]") {
+TEST_CASE("tracker error reports a render log by depth and by side, and its bad options get one line", "[apps]") {
   const fs::path log = Write("tracker_log.csv",
                              "t,oracle_dx_px,oracle_dy_px,track_dx_px,track_dy_px,track_fix,oracle_fix,marker_side_px,"
                              "view_angle_deg,true_x_m,true_y_m,true_z_m,track_x_m,track_y_m,track_z_m\n"
