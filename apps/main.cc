@@ -30,7 +30,7 @@ void Usage(FILE* out) {
       "  plot       the learning curve of a training run (metrics.csv -> PNG)\n"
       "  render     a scenario episode through the renderer and tracker: video, frames, log\n"
       "  tracker    tracker fit LOG.csv... --out FILE: the oracle's tracker error model from render logs;\n"
-      "             tracker error LOG.csv...: the tracker's error by depth in them\n"
+      "             tracker error LOG.csv... [--by depth|side]: the tracker's error in them\n"
       "  bench      benchmarks: bench physics|render|tracker|train|calibrate|vision|python [--json]\n"
       "  log        log info FILE: a flight log's topics, rates and what calibration can use\n"
       "  calibrate  fit a vehicle file to a flight log (--log, --vehicle, --out; writes a report beside it)\n"

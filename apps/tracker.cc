@@ -20,7 +20,8 @@ int RunTracker(int argc, char** argv) {
       "The tracker's error model (docs/tracker.md): `fit` reads the log.csv files of `alight render` (the tracked "
       "fix beside the truth and the oracle's visibility rule, frame by frame) and writes the pixel error law "
       "and the miss rates that the oracle camera uses (camera.tracker_error; the shipped fit is "
-      "models/tracker_error.yaml). `error` reports, by depth band, what the tracker fixed against what the "
+      "models/tracker_error.yaml). `error` reports, by band of the pad's depth or of the marker's side, what the "
+      "tracker fixed against what the "
       "oracle's rule counted readable, its pixel error against the true projection and its pose's error "
       "against the true pad centre.",
       "tracker");
@@ -47,7 +48,13 @@ int RunTracker(int argc, char** argv) {
   if (app.count("--band") == 0) band = 1.0;
   if (action == "error" && (!(band > 0.0) || !std::isfinite(band)))
     throw common::InputError("--band (" + common::FormatValue(band) + ") must be a positive width");
-  if (action == "fit" && out.empty()) throw common::InputError("tracker fit: --out FILE is required");
+  if (action == "fit" && out.empty()) throw common::InputError("--out FILE is required for fit");
+  for (const char* option : {"--miss-only", "--out", "--made-by"})
+    if (action == "error" && app.count(option) > 0)
+      throw common::InputError(std::string(option) + " is for tracker fit, not tracker error");
+  for (const char* option : {"--by", "--band", "--json"})
+    if (action == "fit" && app.count(option) > 0)
+      throw common::InputError(std::string(option) + " is for tracker error, not tracker fit");
   std::vector<render::TrackerSample> samples;
   for (const auto& path : logs) {
     const auto s = render::ReadTrackerSamples(path);

@@ -23,7 +23,7 @@ struct TrackerSample {
   double tan_view = 0.0;
   bool oracle_marker = false;
   bool tracked_marker = false;
-  Eigen::Vector2d error_px = Eigen::Vector2d::Zero();
+  Eigen::Vector2d error_px = Eigen::Vector2d::Constant(std::nan(""));  ///< NaN: no fix, or no truth in the image
   /// The rule's and the tracker's kind of fix (engine::FixKind), the pad's true depth along the
   /// optical axis [m] (NaN: behind the camera or not logged), and the tracked pose's error against
   /// the true pad centre in the camera frame [m] (NaN without a pose).

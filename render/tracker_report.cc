@@ -100,29 +100,32 @@ std::string TrackerErrorTable(const std::vector<TrackerErrorBand>& bands, BandBy
     if (json) {
       // No NaN in JSON: a band without marker fixes has null errors.
       auto num = [](bool have, double v) {
-        char t[32];
-        std::snprintf(t, sizeof(t), "%.4f", v);
+        char t[40];
+        std::snprintf(t, sizeof(t), "%.6g", v);
         return have ? std::string(t) : std::string("null");
       };
       const bool px = r.px_frames > 0, pose = r.pose_frames > 0;
       std::snprintf(b, sizeof(b),
-                    "  {\"%s\": %g, \"%s\": %s, \"frames\": %d, \"rule_marker\": %d, \"rule_colour\": %d, "
+                    "  {\"%s\": %s, \"%s\": %s, \"frames\": %d, \"rule_marker\": %d, \"rule_colour\": %d, "
                     "\"marker\": %d, \"colour\": %d, \"refused\": %d, \"agree\": %d, \"px_frames\": %d, "
                     "\"px_rms\": %s, \"px_median\": %s, \"px_p90\": %s, \"px_max\": %s, \"pose_frames\": %d, "
                     "\"xy_rms_m\": %s, \"z_rms_m\": %s}%s\n",
-                    by == BandBy::kDepth ? "from_m" : "from_px", r.from, by == BandBy::kDepth ? "to_m" : "to_px",
-                    whole ? "null" : num(true, r.to).c_str(), r.frames, r.rule_marker, r.rule_colour, r.marker,
-                    r.colour, r.refused, r.agree, r.px_frames, num(px, r.px_rms).c_str(), num(px, r.px_median).c_str(),
-                    num(px, r.px_p90).c_str(), num(px, r.px_max).c_str(), r.pose_frames, num(pose, r.xy_rms_m).c_str(),
+                    by == BandBy::kDepth ? "from_m" : "from_px", num(true, r.from).c_str(),
+                    by == BandBy::kDepth ? "to_m" : "to_px", whole ? "null" : num(true, r.to).c_str(), r.frames,
+                    r.rule_marker, r.rule_colour, r.marker, r.colour, r.refused, r.agree, r.px_frames,
+                    num(px, r.px_rms).c_str(), num(px, r.px_median).c_str(), num(px, r.px_p90).c_str(),
+                    num(px, r.px_max).c_str(), r.pose_frames, num(pose, r.xy_rms_m).c_str(),
                     num(pose, r.z_rms_m).c_str(), i + 1 < bands.size() ? "," : "");
       s += b;
       continue;
     }
-    char range[32];
+    char range[64];
+    const double width = r.to - r.from;
+    const int decimals = whole || width >= 0.1 ? 1 : width >= 0.01 ? 2 : 3;  // labels that do not overlap
     if (whole)
       std::snprintf(range, sizeof(range), "all");
     else
-      std::snprintf(range, sizeof(range), "%.1f-%.1f", r.from, r.to);
+      std::snprintf(range, sizeof(range), "%.*f-%.*f", decimals, r.from, decimals, r.to);
     char px[64] = "       -      -      -      -", pose[48] = "        -      -";
     if (r.px_frames > 0)
       std::snprintf(px, sizeof(px), "%7.2f %6.2f %6.2f %6.2f", r.px_rms, r.px_median, r.px_p90, r.px_max);

@@ -23,8 +23,10 @@ struct TrackerErrorBand {
   int marker = 0, colour = 0, refused = 0;  ///< the tracker: a marker read, a colour fix, no fix
   int agree = 0;                            ///< frames whose tracker fix is of the rule's kind
   int px_frames = 0;                        ///< marker fixes with the truth in the image
-  double px_rms = 0.0, px_median = 0.0, px_p90 = 0.0, px_max = 0.0;  ///< [px] |tracked - true| of those
-  int pose_frames = 0;                                               ///< marker fixes with a pose
+  /// [px] the size of the 2-D error |tracked - true| of those (not per axis: an error of sigma per
+  /// axis has an RMS size of sqrt(2) sigma); median and p90 by nearest rank
+  double px_rms = 0.0, px_median = 0.0, px_p90 = 0.0, px_max = 0.0;
+  int pose_frames = 0;                   ///< marker fixes with a pose
   double xy_rms_m = 0.0, z_rms_m = 0.0;  ///< [m] the pose's lateral (x, y) and depth error, RMS
 };
 

@@ -147,7 +147,7 @@ TEST_CASE("tracker error reports a render log by depth and by side, and its bad 
   CHECK_THAT(r.out, Catch::Contains("0.0-1.0") && Catch::Contains("3.0-4.0") && Catch::Contains("all"));
   r = Run("tracker error " + log.string() + " --band 2 --json");
   REQUIRE(r.code == 0);
-  CHECK_THAT(r.out, Catch::Contains("\"from_m\": 2, \"to_m\": 4.0000, \"frames\": 1"));
+  CHECK_THAT(r.out, Catch::Contains("\"from_m\": 2, \"to_m\": 4, \"frames\": 1"));
   r = Run("tracker error " + log.string() + " --band 0");
   CHECK(r.code == 2);
   CHECK(r.err == "alight tracker: --band (0) must be a positive width\n");
@@ -156,7 +156,10 @@ TEST_CASE("tracker error reports a render log by depth and by side, and its bad 
   CHECK_THAT(r.out, Catch::StartsWith("side [px]") && Catch::Contains("20.0-25.0") && Catch::Contains("40.0-45.0"));
   r = Run("tracker fit " + log.string());
   CHECK(r.code == 2);
-  CHECK(r.err == "alight tracker: tracker fit: --out FILE is required\n");
+  CHECK(r.err == "alight tracker: --out FILE is required for fit\n");
+  r = Run("tracker error " + log.string() + " --miss-only " + log.string());
+  CHECK(r.code == 2);
+  CHECK(r.err == "alight tracker: --miss-only is for tracker fit, not tracker error\n");
 }
 
 TEST_CASE("bench vision pairs the two cameras and lists the trials whose outcome differs", "[apps][render]") {
@@ -170,7 +173,9 @@ TEST_CASE("bench vision pairs the two cameras and lists the trials whose outcome
   const std::string json = Slurp(report);
   CHECK_THAT(json, Catch::Contains("\"trials\": 2") && Catch::Contains("\"differ\": ["));
   // Each differing trial names its episode and how each camera's flight ended.
-  const size_t differ = json.find("\"differ\": [") + 11;
+  const size_t key = json.find("\"differ\": [");
+  REQUIRE(key != std::string::npos);
+  const size_t differ = key + 11;
   if (json[differ] != ']') CHECK_THAT(json.substr(differ), Catch::StartsWith("{\"episode\": "));
   CHECK(json.find("nan") == std::string::npos);
 }

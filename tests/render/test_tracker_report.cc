@@ -34,6 +34,9 @@ TEST_CASE("the tracker's error by depth counts fixes against the rule and takes 
   // 2-3 m: ten read markers with errors 1..10 px and poses 3 cm off sideways and 4 cm in depth.
   for (int i = 1; i <= 10; ++i)
     samples.push_back(Frame(2.5, FixKind::kMarker, FixKind::kMarker, i, Eigen::Vector3d(0.03, 0.0, -0.04)));
+  // ... and one read marker whose true centre is out of the image: no pixel error to count.
+  samples.push_back(Frame(2.5, FixKind::kMarker, FixKind::kMarker, 0.0, Eigen::Vector3d(0.03, 0.0, -0.04)));
+  samples.back().error_px = Eigen::Vector2d::Constant(NAN);
   // 0-1 m: a readable marker refused, a cut pad refused (agreement), a colour fix where the rule saw none.
   samples.push_back(Frame(0.5, FixKind::kMarker, FixKind::kNone));
   samples.push_back(Frame(0.4, FixKind::kNone, FixKind::kNone));
@@ -55,20 +58,20 @@ TEST_CASE("the tracker's error by depth counts fixes against the rule and takes 
   CHECK(near.px_frames == 0);  // a colour fix is not a marker's error
   const render::TrackerErrorBand& mid = bands[1];
   CHECK(mid.from == 2.0);
-  CHECK(mid.frames == 10);
-  CHECK(mid.agree == 10);
+  CHECK(mid.frames == 11);
+  CHECK(mid.agree == 11);
   CHECK(mid.px_frames == 10);
   CHECK(mid.px_median == Approx(5.0));
   CHECK(mid.px_p90 == Approx(9.0));
   CHECK(mid.px_max == Approx(10.0));
   CHECK(mid.px_rms == Approx(std::sqrt(385.0 / 10)));  // 1^2 + ... + 10^2 = 385
-  CHECK(mid.pose_frames == 10);
+  CHECK(mid.pose_frames == 11);
   CHECK(mid.xy_rms_m == Approx(0.03));
   CHECK(mid.z_rms_m == Approx(0.04));
   const render::TrackerErrorBand& all = bands[2];
   CHECK(std::isinf(all.to));
-  CHECK(all.frames == 13);
-  CHECK(all.agree == 11);
+  CHECK(all.frames == 14);
+  CHECK(all.agree == 12);
 
   const std::string table = render::TrackerErrorTable(bands, render::BandBy::kDepth, false);
   CHECK_THAT(table, Catch::Contains("2.0-3.0") && Catch::Contains("all"));
@@ -79,17 +82,17 @@ TEST_CASE("the tracker's error by depth counts fixes against the rule and takes 
   // Bands of 5 m hold the same frames in one band below the whole log.
   const auto wide = render::TrackerErrorBands(samples, render::BandBy::kDepth, 5.0);
   REQUIRE(wide.size() == 2);
-  CHECK(wide[0].frames == 13);
+  CHECK(wide[0].frames == 14);
 
-  // By the marker's side: the ten at 2.5 m (32 px) and the refused one at 0.5 m (160 px); frames
+  // By the marker's side: the eleven at 2.5 m (32 px) and the refused one at 0.5 m (160 px); frames
   // whose rule sees no whole marker are left out.
   const auto by_side = render::TrackerErrorBands(samples, render::BandBy::kSide, 10.0);
   REQUIRE(by_side.size() == 3);
   CHECK(by_side[0].from == 30.0);
-  CHECK(by_side[0].frames == 10);
+  CHECK(by_side[0].frames == 11);
   CHECK(by_side[1].from == 160.0);
   CHECK(by_side[1].refused == 1);
-  CHECK(by_side[2].frames == 11);
+  CHECK(by_side[2].frames == 12);
   CHECK_THAT(render::TrackerErrorTable(by_side, render::BandBy::kSide, true), Catch::Contains("\"from_px\": 30"));
 }
 
