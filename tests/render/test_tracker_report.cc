@@ -3,11 +3,10 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
-#include <filesystem>
 #include <fstream>
 
-#include "common/input_error.h"
 #include "render/tracker_report.h"
+#include "tests/common/temp_dir.h"
 
 using namespace alight;
 using engine::FixKind;
@@ -98,9 +97,8 @@ TEST_CASE("the tracker's error by depth counts fixes against the rule and takes 
 
 TEST_CASE("a render log's frames are read once each, with their kinds, depth and pose error",
           "[render][tracker_report]") {
-  const auto dir = std::filesystem::temp_directory_path() / "alight_test_tracker_report";
-  std::filesystem::create_directories(dir);
-  const std::string path = (dir / "log.csv").string();
+  const testing::TempDir dir("tracker_report");
+  const std::string path = dir.File("log.csv");
   const std::string header =
       "t,oracle_dx_px,oracle_dy_px,track_dx_px,track_dy_px,track_fix,oracle_fix,marker_side_px,view_angle_deg,"
       "true_x_m,true_y_m,true_z_m,track_x_m,track_y_m,track_z_m\n";
@@ -129,5 +127,4 @@ TEST_CASE("a render log's frames are read once each, with their kinds, depth and
   }
   CHECK_THROWS_WITH(render::ReadTrackerSamples(path),
                     path + ":2: track_fix (7) must be 0 (none), 1 (marker) or 2 (colour)");
-  std::filesystem::remove_all(dir);
 }
