@@ -62,8 +62,6 @@ std::vector<TrackerSample> ReadTrackerSamples(const std::string& path) {
     last = v;
     if (same) continue;
     TrackerSample s;
-    s.oracle_marker = v[5] == static_cast<double>(engine::FixKind::kMarker);
-    s.tracked_marker = v[4] == 1.0;
     s.side_px = std::isnan(v[6]) ? 0.0 : v[6];
     s.tan_view = std::isnan(v[7]) ? 0.0 : std::tan(v[7] * M_PI / 180.0);
     s.oracle_kind = static_cast<engine::FixKind>(static_cast<int>(v[5]));
@@ -88,15 +86,15 @@ TrackerFit FitTrackerError(const std::vector<TrackerSample>& samples) {
   double sum2 = 0.0;
   std::array<int, 4> misses{};
   for (const TrackerSample& s : samples) {
-    if (!s.oracle_marker) continue;
+    if (!s.oracle_marker()) continue;
     int bin = -1;
     for (int k = 0; k < 4; ++k)
       if (s.side_px >= m.miss_side_px[k]) bin = k;
     if (bin >= 0) {
       ++fit.bin_frames[bin];
-      misses[bin] += !s.tracked_marker;
+      misses[bin] += !s.tracked_marker();
     }
-    if (!s.in_law || !s.tracked_marker || !(s.error_px.cwiseAbs().maxCoeff() <= kMaxErrorPx) || s.side_px <= 0)
+    if (!s.in_law || !s.tracked_marker() || !(s.error_px.cwiseAbs().maxCoeff() <= kMaxErrorPx) || s.side_px <= 0)
       continue;
     ++fit.error_frames;
     fit.max_px = std::max(fit.max_px, s.error_px.cwiseAbs().maxCoeff());

@@ -16,19 +16,19 @@
 namespace alight::render {
 
 /// One rendered frame: the largest whole marker's side by the visibility rule, the view angle's
-/// tangent, whether the rule counts a marker readable and whether the tracker read one, and the
+/// tangent, the kinds of fix of the rule and of the tracker, and the
 /// tracker's pixel error against the truth (when it fixed the pad, by a marker or the colour).
 struct TrackerSample {
   double side_px = 0.0;
   double tan_view = 0.0;
-  bool oracle_marker = false;
-  bool tracked_marker = false;
   Eigen::Vector2d error_px = Eigen::Vector2d::Constant(std::nan(""));  ///< NaN: no fix, or no truth in the image
   /// The rule's and the tracker's kind of fix (engine::FixKind), the pad's true depth along the
   /// optical axis [m] (NaN: behind the camera or not logged), and the tracked pose's error against
   /// the true pad centre in the camera frame [m] (NaN without a pose).
   engine::FixKind oracle_kind = engine::FixKind::kNone;
   engine::FixKind tracked_kind = engine::FixKind::kNone;
+  bool oracle_marker() const { return oracle_kind == engine::FixKind::kMarker; }
+  bool tracked_marker() const { return tracked_kind == engine::FixKind::kMarker; }
   double depth_m = std::nan("");
   Eigen::Vector3d pose_error_m = Eigen::Vector3d::Constant(std::nan(""));
   /// false: the frame counts toward the miss rates only, not the error law (`alight tracker fit

@@ -21,14 +21,14 @@ TEST_CASE("the error model's fit recovers a known synthetic error law", "[render
     render::TrackerSample s;
     s.side_px = 12.0 * std::pow(20.0, u(rng));  // 12 to 240 px
     s.tan_view = std::tan(0.7 * u(rng));
-    s.oracle_marker = true;
+    s.oracle_kind = engine::FixKind::kMarker;
     int bin = 0;
     for (int k = 0; k < 4; ++k)
       if (s.side_px >= edges[k]) bin = k;
-    s.tracked_marker = u(rng) >= miss[bin];
+    s.tracked_kind = u(rng) >= miss[bin] ? engine::FixKind::kMarker : engine::FixKind::kNone;
     const double sigma =
         std::sqrt(base * base + std::pow(size * 12.0 / s.side_px, 2) + std::pow(angle * s.tan_view, 2));
-    if (s.tracked_marker) s.error_px = {sigma * n(rng), sigma * n(rng)};
+    if (s.tracked_marker()) s.error_px = {sigma * n(rng), sigma * n(rng)};
     samples.push_back(s);
   }
   // Frames the rule did not count readable take no part.
@@ -57,7 +57,7 @@ TEST_CASE("the error model's fit keeps its coefficients non-negative", "[render]
     render::TrackerSample s;
     s.side_px = 50;
     s.tan_view = (i % 10) * 0.1;
-    s.oracle_marker = s.tracked_marker = true;
+    s.oracle_kind = s.tracked_kind = engine::FixKind::kMarker;
     const double sigma = 0.5 - 0.3 * s.tan_view;
     s.error_px = {sigma * n(rng), sigma * n(rng)};
     samples.push_back(s);
@@ -76,15 +76,15 @@ TEST_CASE("frames marked miss-only count toward the miss rates and not the error
   for (int i = 0; i < 4000; ++i) {  // the law's flights: 0.3 px, every 50 px marker read
     render::TrackerSample s;
     s.side_px = 50;
-    s.oracle_marker = s.tracked_marker = true;
+    s.oracle_kind = s.tracked_kind = engine::FixKind::kMarker;
     s.error_px = {0.3 * n(rng), 0.3 * n(rng)};
     samples.push_back(s);
   }
   for (int i = 0; i < 1000; ++i) {  // miss-only flights: 2 px errors, and every 12.5 px marker missed
     render::TrackerSample s;
     s.side_px = i % 2 ? 50 : 12.5;
-    s.oracle_marker = true;
-    s.tracked_marker = s.side_px > 20;
+    s.oracle_kind = engine::FixKind::kMarker;
+    s.tracked_kind = s.side_px > 20 ? engine::FixKind::kMarker : engine::FixKind::kNone;
     s.error_px = {2.0 * n(rng), 2.0 * n(rng)};
     s.in_law = false;
     samples.push_back(s);
