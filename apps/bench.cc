@@ -222,6 +222,11 @@ int RunBench(int argc, char** argv) {
       ->capture_default_str()
       ->check(CLI::Range(0.0, 2.0));
   app.add_option("--report", vision.report, "vision: JSON report, rewritten after every row");
+  app.add_option("--null-draws", vision.null_draws,
+                 "vision: oracle runs under this many other draws of the tracker model's error, each paired with "
+                 "the oracle's (the gap without vision; 0: none)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 100));
   int views = 40;
   app.add_option("--views", views, "tracker: random views per height")
       ->capture_default_str()

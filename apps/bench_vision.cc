@@ -41,16 +41,51 @@ struct Row {
   learning::PairedSuccess paired;
   double oracle_s = 0.0, rendered_s = 0.0;  // [s] wall time of each run
   std::vector<Differ> differ;
+  std::vector<learning::PairedSuccess> nulls;  // the oracle against itself under other tracker-error draws
 };
+
+// What the null draws say of a row: the range of their gaps [pp], the mean of |gap| and of the trials
+// that differ, and how many are at least as far from zero as the rendered gap.
+struct NullSummary {
+  double lo = 0.0, hi = 0.0, mean_abs = 0.0, differ = 0.0, first_only = 0.0, second_only = 0.0;
+  int as_far = 0;
+};
+
+NullSummary Summarise(const Row& r) {
+  NullSummary n;
+  if (r.nulls.empty()) return n;
+  const double rendered = std::abs(100.0 * r.paired.difference.value);
+  n.lo = n.hi = 100.0 * r.nulls[0].difference.value;
+  for (const auto& p : r.nulls) {
+    const double gap = 100.0 * p.difference.value;
+    n.lo = std::min(n.lo, gap);
+    n.hi = std::max(n.hi, gap);
+    n.mean_abs += std::abs(gap) / r.nulls.size();
+    n.first_only += double(p.first_only) / r.nulls.size();
+    n.second_only += double(p.second_only) / r.nulls.size();
+    n.as_far += std::abs(gap) >= rendered - 1e-9;
+  }
+  n.differ = n.first_only + n.second_only;
+  return n;
+}
+
+// Two-sided sign test: the chance of a split at least as uneven as k against n - k with even odds.
+double SignTestP(int k, int n) {
+  if (n == 0) return 1.0;
+  const int low = std::min(k, n - k);
+  double tail = 0.0;
+  for (int i = 0; i <= low; ++i)
+    tail += std::exp(std::lgamma(n + 1.0) - std::lgamma(i + 1.0) - std::lgamma(n - i + 1.0) - n * std::log(2.0));
+  return std::min(1.0, 2.0 * tail);
+}
 
 // "success", the end reason, or for a touchdown outside the task's limits the limits it broke.
 std::string Outcome(const learning::TrialResult& t) {
   if (t.success) return "success";
   if (!t.touched_down) return t.end;
-  static const char* const kLimits[] = {"radius", "vertical_speed", "horizontal_speed", "tilt"};
   std::string s = t.end + ":";
-  for (int k = 0; k < 4; ++k)
-    if (t.missed[k]) s += std::string(s.back() == ':' ? "" : "+") + kLimits[k];
+  for (size_t k = 0; k < t.missed.size(); ++k)
+    if (t.missed[k]) s += std::string(s.back() == ':' ? "" : "+") + learning::kTouchdownLimitNames[k];
   if (s.back() == ':') s += t.target_lost ? "target_lost" : "?";
   return s;
 }
@@ -94,6 +129,13 @@ void PrintRow(const Row& r) {
               100 * p.difference.lo, 100 * p.difference.hi, p.first_only, p.second_only, r.oracle_s / r.episodes,
               r.rendered_s / r.episodes, r.rendered_s / std::max(1e-9, r.oracle_s), MinutesPer200(r),
               GapMet(r) ? "met" : "NOT met");
+  if (!r.nulls.empty()) {
+    const NullSummary n = Summarise(r);
+    std::printf(
+        "%-26s   the oracle against itself, %zu other draws of its tracker error: gap %+.1f to %+.1f pp (mean |gap| "
+        "%.1f), %.1f trials differ; %d of %zu as far from 0 as the rendered gap\n",
+        "", r.nulls.size(), n.lo, n.hi, n.mean_abs, n.differ, n.as_far, r.nulls.size());
+  }
   std::fflush(stdout);
 }
 
@@ -105,15 +147,23 @@ std::string Json(const std::vector<Row>& rows, const std::string& platform, int 
   for (size_t i = 0; i < rows.size(); ++i) {
     const Row& r = rows[i];
     const auto& p = r.paired;
+    out += "    {\"scenario\": \"" + r.scenario + "\", \"pilot\": \"" + r.pilot + "\", ";
     std::snprintf(buf, sizeof buf,
-                  "    {\"scenario\": \"%s\", \"pilot\": \"%s\", \"trials\": %d, \"oracle_success\": %.4f, "
-                  "\"rendered_success\": %.4f, \"gap\": %.4f, \"gap_lo\": %.4f, \"gap_hi\": %.4f, "
-                  "\"oracle_only\": %d, \"rendered_only\": %d, \"oracle_s\": %.3f, \"rendered_s\": %.3f, "
-                  "\"gap_met\": %s, \"differ\": [",
-                  r.scenario.c_str(), r.pilot.c_str(), p.pairs, p.first.value, p.second.value, p.difference.value,
-                  p.difference.lo, p.difference.hi, p.first_only, p.second_only, r.oracle_s, r.rendered_s,
-                  GapMet(r) ? "true" : "false");
+                  "\"trials\": %d, \"oracle_success\": %.4f, \"rendered_success\": %.4f, \"gap\": %.4f, "
+                  "\"gap_lo\": %.4f, \"gap_hi\": %.4f, \"oracle_only\": %d, \"rendered_only\": %d, "
+                  "\"oracle_s\": %.3f, \"rendered_s\": %.3f, \"gap_met\": %s, ",
+                  p.pairs, p.first.value, p.second.value, p.difference.value, p.difference.lo, p.difference.hi,
+                  p.first_only, p.second_only, r.oracle_s, r.rendered_s, GapMet(r) ? "true" : "false");
     out += buf;
+    // The null draws: each one's gap and its trials landed by the oracle only and by the redrawn oracle only.
+    out += "\"null\": [";
+    for (size_t k = 0; k < r.nulls.size(); ++k) {
+      const auto& n = r.nulls[k];
+      std::snprintf(buf, sizeof buf, "%s{\"gap\": %.4f, \"oracle_only\": %d, \"redrawn_only\": %d}", k ? ", " : "",
+                    n.difference.value, n.first_only, n.second_only);
+      out += buf;
+    }
+    out += "], \"differ\": [";
     for (size_t k = 0; k < r.differ.size(); ++k) {
       const Differ& d = r.differ[k];
       std::snprintf(buf, sizeof buf, "%s{\"episode\": %llu, \"uav\": %d, \"oracle\": \"%s\", \"rendered\": \"%s\"}",
@@ -176,6 +226,11 @@ int RunVisionBench(const VisionBenchArgs& a) {
       r.rendered_s = Seconds(start);
       r.paired = learning::CompareSuccess(by_oracle, by_render);
       r.differ = Differing(by_oracle, by_render);
+      for (int k = 1; k <= a.null_draws; ++k) {
+        learning::EvalOptions redrawn = oracle_delayed;
+        redrawn.tracker_error_stream = k;
+        r.nulls.push_back(learning::CompareSuccess(by_oracle, learning::Evaluate(path, factories[i], redrawn)));
+      }
       if (!a.json) PrintRow(r);
       rows.push_back(r);
       if (!a.report.empty()) common::WriteFileAtomic(a.report, Json(rows, platform, a.threads));
@@ -185,14 +240,30 @@ int RunVisionBench(const VisionBenchArgs& a) {
     std::printf("%s", Json(rows, platform, a.threads).c_str());
     return kExitOk;
   }
-  int gap_met = 0;
-  double worst_minutes = 0.0;
+  int gap_met = 0, oracle_only = 0, rendered_only = 0, trials = 0;
+  double worst_minutes = 0.0, null_first = 0.0, null_second = 0.0;
   for (const Row& r : rows) {
     gap_met += GapMet(r);
     worst_minutes = std::max(worst_minutes, MinutesPer200(r));
+    oracle_only += r.paired.first_only;
+    rendered_only += r.paired.second_only;
+    trials += r.paired.pairs;
+    const NullSummary n = Summarise(r);
+    null_first += n.first_only;
+    null_second += n.second_only;
   }
+  std::printf(
+      "trials that differ, all rows: %d landed by the oracle only, %d rendered only, of %d (sign test p = %.2f)",
+      oracle_only, rendered_only, trials, SignTestP(rendered_only, oracle_only + rendered_only));
+  if (a.null_draws > 0) std::printf("; the oracle against itself: %.1f / %.1f a draw", null_first, null_second);
+  std::printf("\n");
   std::printf("target: rendered success within %.0f points of the oracle's: %d of %zu rows (%s)\n", kTargetGapPoints,
               gap_met, rows.size(), gap_met == static_cast<int>(rows.size()) ? "met" : "NOT met");
+  for (const Row& r : rows)
+    if (!GapMet(r) && !r.nulls.empty())
+      std::printf("  %s, %s: %+.1f pp; the oracle against itself as far from 0 in %d of %zu draws\n",
+                  r.scenario.c_str(), r.pilot.c_str(), 100.0 * r.paired.difference.value, Summarise(r).as_far,
+                  r.nulls.size());
   std::printf(
       "target: %d rendered episodes in under %.0f min per scenario and pilot on %d threads: at most %.1f min "
       "(%s)\n",

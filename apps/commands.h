@@ -35,6 +35,9 @@ struct VisionBenchArgs {
   int episodes = 200, threads = 2;
   double processing = 0.01;  ///< [s] the rendered run's fixed processing latency
   std::string report;        ///< JSON rewritten after every row (atomically), if set
+  /// Oracle runs under this many other draws of the tracker model's error, each paired with the
+  /// oracle's: the gap that the flights' sensitivity to a fraction of a pixel makes without any vision.
+  int null_draws = 8;
   bool json = false;
 };
 int RunVisionBench(const VisionBenchArgs& args);

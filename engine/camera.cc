@@ -74,7 +74,11 @@ PadVisibility VisiblePad(const CameraModel& camera, const PadSpec& pad, const Ei
 }
 
 OracleCamera::OracleCamera(const CameraSpec& spec, const PadSpec& pad, std::uint64_t seed)
-    : model_(spec), pad_(pad), rng_(seed) {
+    : model_(spec),
+      pad_(pad),
+      rng_(seed),
+      own_rng_(
+          common::Mix64(seed ^ common::Mix64(static_cast<std::uint64_t>(std::max(0, spec.tracker_error.stream))))) {
   queue_.resize(static_cast<size_t>(std::ceil(spec.latency * spec.rate)) + 2);
 }
 
@@ -87,20 +91,24 @@ void OracleCamera::TakeFrame(double t, const Eigen::Vector3d& pad_W, const Eigen
   m.t_frame = t;
   Eigen::Vector2d px;
   in_view_ = model_.Project(pad_W, cam_W, yaw, &px);
-  const auto [n, n_z, dropped, miss_draw] = Draw();
-  const double n_x = n.x(), n_y = n.y();
+  const FrameDraws d = Draw();
+  // The tracker model's draws: the camera's own (stream 0), or its own stream's (TrackerErrorModel::stream).
+  const bool apart = s.tracker_error.stream > 0;
+  const FrameDraws own = apart ? DrawOwn() : d;
   const PadVisibility seen = in_view_ ? VisiblePad(model_, pad_, pad_W, R_WP, cam_W, yaw) : PadVisibility{};
   // The tracker's own misses and error (the fitted model), beside the configured noise and dropouts.
   const Eigen::Vector3d ray_I = CameraModel::CameraToWorld(yaw).transpose() * (pad_W - cam_W);
   const double tan_view = ray_I.z() > 0 ? ray_I.head<2>().norm() / ray_I.z() : 0.0;
-  const bool missed = seen.kind == FixKind::kMarker && miss_draw < s.tracker_error.MissRate(seen.marker_side_px);
-  if (seen.kind != FixKind::kNone && !dropped && !missed) {
+  const bool missed = seen.kind == FixKind::kMarker && own.miss_draw < s.tracker_error.MissRate(seen.marker_side_px);
+  if (seen.kind != FixKind::kNone && !d.dropped && !missed) {
     PadFix& f = m.fix;
     f.kind = seen.kind;
     const double base =
         seen.kind == FixKind::kColour ? kOutlineSigmaPx : s.tracker_error.Sigma(seen.marker_side_px, tan_view);
     f.px_sigma = std::hypot(base, s.pixel_noise);
-    f.px = px + f.px_sigma * n;
+    // [px] the error: of the combined sigma from one draw, or the pixel noise and the tracker's apart.
+    const Eigen::Vector2d e = apart ? Eigen::Vector2d(s.pixel_noise * d.n + base * own.n) : f.px_sigma * d.n;
+    f.px = px + e;
     if (seen.kind == FixKind::kMarker) {
       // The marker's pose: the pad centre in I with the pixel error carried to metres at its depth,
       // and a depth error from the marker's apparent size (a side's two edges, each to the pixel noise).
@@ -108,7 +116,7 @@ void OracleCamera::TakeFrame(double t, const Eigen::Vector3d& pad_W, const Eigen
       const double z = p_I.z();
       const double sigma_z = z * std::max(f.px_sigma, 0.05) * std::sqrt(2.0) / seen.marker_side_px;
       f.has_pose = true;
-      f.pad_I = p_I + Eigen::Vector3d(f.px_sigma * n_x * z / s.fx, f.px_sigma * n_y * z / s.fy, sigma_z * n_z);
+      f.pad_I = p_I + Eigen::Vector3d(e.x() * z / s.fx, e.y() * z / s.fy, sigma_z * own.n_z);
       f.cov_I =
           Eigen::Vector3d(std::pow(f.px_sigma * z / s.fx, 2), std::pow(f.px_sigma * z / s.fy, 2), sigma_z * sigma_z)
               .asDiagonal();
@@ -160,6 +168,15 @@ OracleCamera::FrameDraws OracleCamera::Draw() {
   d.n_z = rng_.Normal();
   d.dropped = rng_.Uniform() < model_.spec().dropout;
   d.miss_draw = rng_.Uniform();
+  return d;
+}
+
+OracleCamera::FrameDraws OracleCamera::DrawOwn() {
+  FrameDraws d;
+  d.n.x() = own_rng_.Normal();
+  d.n.y() = own_rng_.Normal();
+  d.n_z = own_rng_.Normal();
+  d.miss_draw = own_rng_.Uniform();
   return d;
 }
 

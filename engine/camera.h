@@ -129,6 +129,10 @@ class OracleCamera {
     double miss_draw = 0.0;
   };
   FrameDraws Draw();
+  FrameDraws DrawOwn();
+  // The tracker model's own draws (TrackerErrorModel::stream >= 1): n, n_z and miss_draw as in
+  // FrameDraws, drawn every frame; unused (and not drawn) with stream 0.
+  common::Random own_rng_;
   PadMeasurement latest_;
   bool in_view_ = false;
   Eigen::Vector2d true_px_ = Eigen::Vector2d::Zero();

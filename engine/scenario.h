@@ -97,7 +97,13 @@ struct TrackerErrorModel {
   /// [px] lower edges of the side bins: 1 px wide near the rule's 12 px floor, where the tracker's
   /// reading of a 4x4 marker goes from none to all (docs/tracker.md), then everything from 16 px up.
   std::array<double, 4> miss_side_px = {12, 13, 14, 16};
-  std::array<double, 4> miss_rate = {0, 0, 0, 0};       ///< [-] per bin
+  std::array<double, 4> miss_rate = {0, 0, 0, 0};  ///< [-] per bin
+  /// Where the oracle draws this error from (set by an evaluation, never read from a file). 0: with the
+  /// configured pixel noise, one Gaussian of their combined sigma from the camera's draws. k >= 1:
+  /// apart from it, from its own stream k (the error, the depth error, the misses), while the pixel
+  /// noise and the dropouts keep the camera's draws, as a frame source's fix has them
+  /// (OracleCamera::TakeProcessedFrame): `bench vision`'s oracle against itself under other draws.
+  int stream = 0;
   double Sigma(double side_px, double tan_view) const;  ///< [px]
   double MissRate(double side_px) const;
 };

@@ -39,6 +39,7 @@ std::vector<TrialResult> Evaluate(const std::string& path, const PilotFactory& f
         const std::uint64_t episode = indices[k];
         engine::Scenario s = scenarios::ParseScenario(scenarios::Sample(spec, seed, episode));
         s.camera.latency += o.added_latency;
+        s.camera.tracker_error.stream = o.tracker_error_stream;
         engine::Episode ep(s);
         const std::shared_ptr<void> attached = o.attach ? o.attach(ep, s) : nullptr;
         std::vector<std::unique_ptr<guidance::Pilot>> pilots;
@@ -242,9 +243,6 @@ std::string Str(const std::string& s) {
   return o + "\"";
 }
 
-// The touchdown limits, in TrialResult::missed's order, as the report names them.
-constexpr const char* kLimitNames[4] = {"radius", "vertical_speed", "horizontal_speed", "tilt"};
-
 std::string IntervalJson(const Interval& i) {
   return "{\"value\": " + Num(i.value) + ", \"ci95\": [" + Num(i.lo) + ", " + Num(i.hi) + "]}";
 }
@@ -275,7 +273,8 @@ std::string EvalReportJson(const std::vector<ScenarioEval>& scenarios, int episo
       for (size_t k = 0; k < s.ends.size(); ++k)
         o << (k ? ", " : "") << Str(s.ends[k].first) << ": " << s.ends[k].second;
       o << "}, \"touchdowns_missing\": {";
-      for (size_t c = 0; c < s.missed.size(); ++c) o << (c ? ", " : "") << Str(kLimitNames[c]) << ": " << s.missed[c];
+      for (size_t c = 0; c < s.missed.size(); ++c)
+        o << (c ? ", " : "") << Str(kTouchdownLimitNames[c]) << ": " << s.missed[c];
       o << "}";
       for (const auto& [key, bins] :
            {std::pair{"by_delay", &s.by_delay}, std::pair{"by_appearance", &s.by_appearance}}) {
@@ -297,7 +296,7 @@ std::string EvalReportJson(const std::vector<ScenarioEval>& scenarios, int episo
           bool first = true;
           for (size_t c = 0; c < f.missed.size(); ++c)
             if (f.missed[c]) {
-              o << (first ? "" : ", ") << Str(kLimitNames[c]);
+              o << (first ? "" : ", ") << Str(kTouchdownLimitNames[c]);
               first = false;
             }
           o << "]";

@@ -38,6 +38,10 @@ struct EvalOptions {
   /// [s] added to each episode's camera latency before the episode is built: the oracle camera taking
   /// the time a frame source's processing would (so that the two cameras fly at the same total delay).
   double added_latency = 0.0;
+  /// The oracle's tracker-error stream (engine::TrackerErrorModel::stream) for every episode: 0 the
+  /// oracle's own draws; k >= 1 the tracker model's error from its own stream k, the camera's noise
+  /// unchanged (`bench vision`'s oracle against itself).
+  int tracker_error_stream = 0;
   /// When not empty, these episode indices are flown instead of first_episode + [0, episodes)
   /// (trajectories are still kept for indices below first_episode + trajectories).
   std::vector<std::uint64_t> episode_list;
@@ -45,6 +49,10 @@ struct EvalOptions {
   /// threads > 1, from several threads at once).
   std::function<void(const std::vector<TrialResult>&)> on_episode;
 };
+
+/// The task's touchdown limits, in TrialResult::missed's order, as the reports name them.
+inline constexpr std::array<const char*, 4> kTouchdownLimitNames = {"radius", "vertical_speed", "horizontal_speed",
+                                                                    "tilt"};
 
 /// One UAV's landing attempt.
 struct TrialResult {

@@ -162,16 +162,23 @@ TEST_CASE("tracker error reports a render log by depth and by side, and its bad 
   CHECK(r.err == "alight tracker: --miss-only is for tracker fit, not tracker error\n");
 }
 
-TEST_CASE("bench vision pairs the two cameras and lists the trials whose outcome differs", "[apps][render]") {
+TEST_CASE("bench vision pairs the two cameras, lists the trials whose outcome differs and redraws the oracle",
+          "[apps][render]") {
   const fs::path report = Dir() / "vision.json";
   const Result r =
       Run("bench vision " + kSource + "/scenarios/library/paper_fixed_target.yaml --pilot pid --episodes 2 " +
-          "--threads 1 --report " + report.string());
+          "--threads 1 --null-draws 2 --report " + report.string());
   INFO(r.err);
   REQUIRE(r.code == 0);
   CHECK_THAT(r.out, Catch::Contains("paper_fixed_target") && Catch::Contains("target: rendered success within 3"));
+  // The oracle against itself under two other draws of its tracker error, each paired with the oracle.
+  CHECK_THAT(r.out, Catch::Contains("the oracle against itself, 2 other draws") &&
+                        Catch::Contains("trials that differ, all rows:"));
   const std::string json = Slurp(report);
   CHECK_THAT(json, Catch::Contains("\"trials\": 2") && Catch::Contains("\"differ\": ["));
+  const size_t null = json.find("\"null\": [{\"gap\": ");
+  REQUIRE(null != std::string::npos);
+  CHECK(json.find("{\"gap\": ", json.find("}, ", null)) != std::string::npos);  // a second draw
   // Each differing trial names its episode and how each camera's flight ended.
   const size_t key = json.find("\"differ\": [");
   REQUIRE(key != std::string::npos);

@@ -150,3 +150,60 @@ TEST_CASE("a frame source's fixes get the camera's configured noise and dropouts
   }
   CHECK(double(dropped) / frames == Approx(0.25).margin(0.06));
 }
+
+TEST_CASE("a redrawn tracker error keeps the camera's noise and dropouts and draws the model's error apart",
+          "[engine][camera]") {
+  // TrackerErrorModel::stream >= 1 (bench vision's oracle against itself): the pixel noise and the
+  // dropouts are frame k's draws of the camera, as a frame source's fix gets them; the model's error
+  // and misses come from the stream's own draws.
+  engine::CameraSpec spec = Spec();
+  spec.distortion = {0, 0, 0, 0, 0};
+  spec.latency = 0.0;
+  spec.pixel_noise = 0.5;
+  spec.dropout = 0.2;
+  spec.tracker_error.base_px = 0.3;
+  spec.tracker_error.size_px = spec.tracker_error.angle_px = 0.0;
+  spec.tracker_error.miss_rate = {0, 0, 0, 0};
+  engine::PadSpec pad;
+  pad.markers = {engine::MarkerSpec{10, 0.8}};
+  engine::CameraSpec redrawn_spec = spec, other_spec = spec;
+  redrawn_spec.tracker_error.stream = 1;
+  other_spec.tracker_error.stream = 2;
+  engine::OracleCamera oracle(spec, pad, 21), redrawn(redrawn_spec, pad, 21), other(other_spec, pad, 21);
+  // With the noise alone (no model error) the redrawn stream flies exactly the oracle's fixes.
+  engine::CameraSpec plain = spec, plain_redrawn = redrawn_spec;
+  plain.tracker_error.base_px = plain_redrawn.tracker_error.base_px = 0.0;
+  engine::OracleCamera noise(plain, pad, 21), noise_redrawn(plain_redrawn, pad, 21);
+  const Eigen::Vector3d pad_W(0.3, -0.2, 0.0), cam_W(0.0, 0.0, 8.0);
+  int frames = 0, seen = 0;
+  double d2 = 0.0, cross = 0.0, e2 = 0.0;
+  for (int k = 0; k < 4000; ++k) {
+    const double t = k / spec.rate;
+    for (engine::OracleCamera* c : {&oracle, &redrawn, &other, &noise, &noise_redrawn}) {
+      c->TakeFrame(t, pad_W, Eigen::Matrix3d::Identity(), cam_W, 0.3);
+      c->Deliver(t);
+    }
+    ++frames;
+    const auto &a = oracle.Latest(), &b = redrawn.Latest(), &c = other.Latest();
+    REQUIRE(a.seen() == b.seen());  // the camera's dropouts
+    REQUIRE(a.seen() == c.seen());
+    REQUIRE(noise.Latest().seen() == a.seen());
+    if (!a.seen()) continue;
+    ++seen;
+    CHECK((noise_redrawn.Latest().fix.px - noise.Latest().fix.px).norm() < 1e-12);
+    CHECK(b.fix.px_sigma == Approx(a.fix.px_sigma));  // the same reported sigma, hypot(0.3, 0.5)
+    // Streams 1 and 2 share the camera's 0.5 px noise: their difference is the model's error twice.
+    const Eigen::Vector2d diff = b.fix.px - c.fix.px;
+    d2 += diff.squaredNorm() / 2.0;
+    // Each redrawn error has the oracle's total sigma.
+    Eigen::Vector2d truth_px;
+    REQUIRE(oracle.model().Project(pad_W, cam_W, 0.3, &truth_px));
+    e2 += (b.fix.px - truth_px).squaredNorm() / 2.0;
+    cross += (b.fix.px - truth_px).dot(a.fix.px - truth_px) / 2.0;
+  }
+  CHECK(double(seen) / frames == Approx(0.8).margin(0.03));
+  CHECK(std::sqrt(d2 / seen) == Approx(std::sqrt(2.0) * 0.3).epsilon(0.05));
+  CHECK(std::sqrt(e2 / seen) == Approx(std::hypot(0.3, 0.5)).epsilon(0.05));
+  // The redrawn error shares the pixel noise with the oracle's one draw (0.583 n): covariance 0.5 * 0.583.
+  CHECK(cross / seen == Approx(0.5 * std::hypot(0.3, 0.5)).epsilon(0.1));
+}
