@@ -45,9 +45,11 @@ struct Row {
 };
 
 // What the null draws say of a row: the range of their gaps [pp], the mean of |gap| and of the trials
-// that differ, and how many are at least as far from zero as the rendered gap.
+// that differ, how many are at least as far from zero as the rendered gap, and their mean success (the
+// oracle's success over draws of its tracker error, not only the one draw the pilots were measured on).
 struct NullSummary {
   double lo = 0.0, hi = 0.0, mean_abs = 0.0, differ = 0.0, first_only = 0.0, second_only = 0.0;
+  double mean_success = 0.0;  // [-] the redrawn oracles' mean success
   int as_far = 0;
 };
 
@@ -64,6 +66,7 @@ NullSummary Summarise(const Row& r) {
     n.first_only += double(p.first_only) / r.nulls.size();
     n.second_only += double(p.second_only) / r.nulls.size();
     n.as_far += std::abs(gap) >= rendered - 1e-9;
+    n.mean_success += p.second.value / r.nulls.size();
   }
   n.differ = n.first_only + n.second_only;
   return n;
@@ -133,8 +136,10 @@ void PrintRow(const Row& r) {
     const NullSummary n = Summarise(r);
     std::printf(
         "%-26s   the oracle against itself, %zu other draws of its tracker error: gap %+.1f to %+.1f pp (mean |gap| "
-        "%.1f), %.1f trials differ; %d of %zu as far from 0 as the rendered gap\n",
-        "", r.nulls.size(), n.lo, n.hi, n.mean_abs, n.differ, n.as_far, r.nulls.size());
+        "%.1f), %.1f trials differ; %d of %zu as far from 0 as the rendered gap; their mean success %.1f %%, "
+        "rendered %+.1f from it\n",
+        "", r.nulls.size(), n.lo, n.hi, n.mean_abs, n.differ, n.as_far, r.nulls.size(), 100.0 * n.mean_success,
+        100.0 * (r.paired.second.value - n.mean_success));
   }
   std::fflush(stdout);
 }
@@ -163,7 +168,8 @@ std::string Json(const std::vector<Row>& rows, const std::string& platform, int 
                     n.difference.value, n.first_only, n.second_only);
       out += buf;
     }
-    out += "], \"differ\": [";
+    std::snprintf(buf, sizeof buf, "], \"null_mean_success\": %.4f, \"differ\": [", Summarise(r).mean_success);
+    out += buf;
     for (size_t k = 0; k < r.differ.size(); ++k) {
       const Differ& d = r.differ[k];
       std::snprintf(buf, sizeof buf, "%s{\"episode\": %llu, \"uav\": %d, \"oracle\": \"%s\", \"rendered\": \"%s\"}",
@@ -259,6 +265,13 @@ int RunVisionBench(const VisionBenchArgs& a) {
   std::printf("\n");
   std::printf("target: rendered success within %.0f points of the oracle's: %d of %zu rows (%s)\n", kTargetGapPoints,
               gap_met, rows.size(), gap_met == static_cast<int>(rows.size()) ? "met" : "NOT met");
+  if (a.null_draws > 0) {
+    int met = 0;
+    for (const Row& r : rows)
+      met += std::abs(100.0 * (r.paired.second.value - Summarise(r).mean_success)) <= kTargetGapPoints;
+    std::printf("against the redrawn oracles' mean success: rendered within %.0f points in %d of %zu rows\n",
+                kTargetGapPoints, met, rows.size());
+  }
   for (const Row& r : rows)
     if (!GapMet(r) && !r.nulls.empty())
       std::printf("  %s, %s: %+.1f pp; the oracle against itself as far from 0 in %d of %zu draws\n",

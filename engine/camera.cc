@@ -110,16 +110,18 @@ void OracleCamera::TakeFrame(double t, const Eigen::Vector3d& pad_W, const Eigen
     const Eigen::Vector2d e = apart ? Eigen::Vector2d(s.pixel_noise * d.n + base * own.n) : f.px_sigma * d.n;
     f.px = px + e;
     if (seen.kind == FixKind::kMarker) {
-      // The marker's pose: the pad centre in I with the pixel error carried to metres at its depth,
-      // and a depth error from the marker's apparent size (a side's two edges, each to the pixel noise).
+      // The marker's pose, a monocular one: the ray of the fix's pixel times a depth read from the
+      // marker's apparent size (TrackerErrorModel::DepthSigma), so that the depth's error moves the pad
+      // along the ray: sideways by the ray's slope of it, as the tracker's pose does.
       const Eigen::Vector3d p_I = CameraModel::CameraToWorld(yaw).transpose() * (pad_W - cam_W);
       const double z = p_I.z();
-      const double sigma_z = z * std::max(f.px_sigma, 0.05) * std::sqrt(2.0) / seen.marker_side_px;
+      const double sigma_z = s.tracker_error.DepthSigma(z, seen.marker_side_px, f.px_sigma);
+      const Eigen::Vector3d ray(p_I.x() / z + e.x() / s.fx, p_I.y() / z + e.y() / s.fy, 1.0);
       f.has_pose = true;
-      f.pad_I = p_I + Eigen::Vector3d(e.x() * z / s.fx, e.y() * z / s.fy, sigma_z * own.n_z);
-      f.cov_I =
-          Eigen::Vector3d(std::pow(f.px_sigma * z / s.fx, 2), std::pow(f.px_sigma * z / s.fy, 2), sigma_z * sigma_z)
-              .asDiagonal();
+      f.pad_I = (z + sigma_z * own.n_z) * ray;
+      // Its covariance to first order: the pixel's error across the ray at the depth, the depth's along it.
+      const Eigen::Vector3d across(std::pow(f.px_sigma * z / s.fx, 2), std::pow(f.px_sigma * z / s.fy, 2), 0.0);
+      f.cov_I = Eigen::Matrix3d(across.asDiagonal()) + sigma_z * sigma_z * ray * ray.transpose();
     }
   }
   true_px_ = in_view_ ? px : Eigen::Vector2d(std::nan(""), std::nan(""));

@@ -172,6 +172,7 @@ TrackerErrorModel ShippedTrackerError() {
   m.base_px = 0.1386;
   m.size_px = 0.0;
   m.angle_px = 0.0;
+  m.depth_px = 0.3619;
   m.miss_rate = {1.0, 0.6385, 0.0157, 0.0006};
   return m;
 }
@@ -243,6 +244,11 @@ double TrackerErrorModel::Sigma(double side_px, double tan_view) const {
   return std::sqrt(base_px * base_px + s * s + a * a);
 }
 
+double TrackerErrorModel::DepthSigma(double z, double side_px, double px_sigma) const {
+  const double side_error = enabled && depth_px > 0.0 ? depth_px : std::sqrt(2.0) * std::max(px_sigma, 0.05);
+  return z * side_error / std::max(side_px, 1.0);
+}
+
 double TrackerErrorModel::MissRate(double side_px) const {
   if (!enabled) return 0.0;
   double rate = 0.0;
@@ -255,6 +261,7 @@ std::optional<FieldError> Validate(const TrackerErrorModel& m) {
   if (auto e = InRange("base_px", m.base_px, 0, 100)) return e;
   if (auto e = InRange("size_px", m.size_px, 0, 100)) return e;
   if (auto e = InRange("angle_px", m.angle_px, 0, 100)) return e;
+  if (auto e = InRange("depth_px", m.depth_px, 0, 100)) return e;
   if (auto e = EachInRange("miss_rate", m.miss_rate, 0, 1)) return e;
   return std::nullopt;
 }

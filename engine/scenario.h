@@ -98,6 +98,10 @@ struct TrackerErrorModel {
   /// reading of a 4x4 marker goes from none to all (docs/tracker.md), then everything from 16 px up.
   std::array<double, 4> miss_side_px = {12, 13, 14, 16};
   std::array<double, 4> miss_rate = {0, 0, 0, 0};  ///< [-] per bin
+  /// [px] the marker pose's depth error as an error of the marker's side: sigma_z = z depth_px / side
+  /// (depth from the apparent size). 0 (a model file without it): z sqrt(2) max(sigma, 0.05) / side, a
+  /// side's two edges each to the fix's pixel sigma. The pose's lateral error follows it along the ray.
+  double depth_px = 0.0;
   /// Where the oracle draws this error from (set by an evaluation, never read from a file). 0: with the
   /// configured pixel noise, one Gaussian of their combined sigma from the camera's draws. k >= 1:
   /// apart from it, from its own stream k (the error, the depth error, the misses), while the pixel
@@ -106,6 +110,9 @@ struct TrackerErrorModel {
   int stream = 0;
   double Sigma(double side_px, double tan_view) const;  ///< [px]
   double MissRate(double side_px) const;
+  /// [m] sigma_z of a marker pose at depth z [m] from a marker side_px [px] a side, whose fix has the
+  /// pixel sigma px_sigma [px].
+  double DepthSigma(double z, double side_px, double px_sigma) const;
 };
 /// The shipped fit (models/tracker_error.yaml), the default of every camera.
 TrackerErrorModel ShippedTrackerError();

@@ -83,7 +83,7 @@ TrackerFit FitTrackerError(const std::vector<TrackerSample>& samples) {
   // The law: rows (1, (12/side)^2, tan^2) against e^2, one row per axis.
   std::vector<Eigen::Vector3d> rows;
   std::vector<double> targets;
-  double sum2 = 0.0;
+  double sum2 = 0.0, depth2 = 0.0;
   std::array<int, 4> misses{};
   for (const TrackerSample& s : samples) {
     if (!s.oracle_marker()) continue;
@@ -104,7 +104,14 @@ TrackerFit FitTrackerError(const std::vector<TrackerSample>& samples) {
       targets.push_back(s.error_px[a] * s.error_px[a]);
       sum2 += s.error_px[a] * s.error_px[a];
     }
+    // The depth's error as an error of the marker's side (depth from the apparent size).
+    const double side_error = s.pose_error_m.z() * s.side_px / s.depth_m;
+    if (std::isfinite(side_error) && s.depth_m > 0 && std::abs(side_error) <= kMaxErrorPx) {
+      ++fit.depth_frames;
+      depth2 += side_error * side_error;
+    }
   }
+  if (fit.depth_frames > 0) m.depth_px = std::sqrt(depth2 / fit.depth_frames);
   for (int k = 0; k < 4; ++k) m.miss_rate[k] = fit.bin_frames[k] > 0 ? double(misses[k]) / fit.bin_frames[k] : 0.0;
   if (rows.empty()) return fit;
   fit.rms_px = std::sqrt(sum2 / rows.size());
@@ -140,24 +147,34 @@ std::string TrackerErrorYaml(const TrackerFit& fit, const std::string& made_by) 
   char b[1024];
   std::snprintf(b, sizeof(b),
                 "# The oracle's model of the rendered tracker's error (docs/tracker.md): pixel sigma per axis\n"
-                "# sqrt(base^2 + (size x 12 px / side)^2 + (angle x tan(view))^2) and the share of frames whose\n"
-                "# readable marker (side in [miss_side_px[k], miss_side_px[k+1]) px) the tracker missed.\n"
+                "# sqrt(base^2 + (size x 12 px / side)^2 + (angle x tan(view))^2), the pose's depth sigma\n"
+                "# z depth_px / side, and the share of frames whose readable marker (side in\n"
+                "# [miss_side_px[k], miss_side_px[k+1]) px) the tracker missed.\n"
                 "# %d frames, %d in the error law (a readable and a read marker, not --miss-only; RMS %.3f px per "
-                "axis, largest %.2f px);\n"
-                "# frames per side bin: %d, %d, %d, %d.\n"
-                "made_by: \"%s\"\n"
+                "axis, largest %.2f px), %d with a pose in the depth law;\n"
+                "# frames per side bin: %d, %d, %d, %d.\n",
+                fit.frames, fit.error_frames, fit.rms_px, fit.max_px, fit.depth_frames, fit.bin_frames[0],
+                fit.bin_frames[1], fit.bin_frames[2], fit.bin_frames[3]);
+  std::string out = b;
+  // made_by may be long (every log's path) and hold quotes: a YAML double-quoted string of any length.
+  out += "made_by: \"";
+  for (const char c : made_by) {
+    if (c == '"' || c == '\\') out += '\\';
+    out += c;
+  }
+  out += "\"\n";
+  std::snprintf(b, sizeof(b),
                 "frames: %d\n"
                 "tracker_error:\n"
                 "  base_px: %.4f\n"
                 "  size_px: %.4f\n"
                 "  angle_px: %.4f\n"
+                "  depth_px: %.4f\n"
                 "  miss_side_px: [%g, %g, %g, %g]\n"
                 "  miss_rate: [%.4f, %.4f, %.4f, %.4f]\n",
-                fit.frames, fit.error_frames, fit.rms_px, fit.max_px, fit.bin_frames[0], fit.bin_frames[1],
-                fit.bin_frames[2], fit.bin_frames[3], made_by.c_str(), fit.frames, m.base_px, m.size_px, m.angle_px,
-                m.miss_side_px[0], m.miss_side_px[1], m.miss_side_px[2], m.miss_side_px[3], m.miss_rate[0],
-                m.miss_rate[1], m.miss_rate[2], m.miss_rate[3]);
-  return b;
+                fit.frames, m.base_px, m.size_px, m.angle_px, m.depth_px, m.miss_side_px[0], m.miss_side_px[1],
+                m.miss_side_px[2], m.miss_side_px[3], m.miss_rate[0], m.miss_rate[1], m.miss_rate[2], m.miss_rate[3]);
+  return out + b;
 }
 
 }  // namespace alight::render

@@ -47,12 +47,14 @@ struct TrackerFit {
   std::array<int, 4> bin_frames{};  ///< frames the rule counted readable, per side bin (the miss rates' data)
   double rms_px = 0.0;              ///< RMS pixel error per axis over error_frames
   double max_px = 0.0;              ///< the largest error (either axis)
+  int depth_frames = 0;             ///< error_frames with a pose: the depth law's data
 };
 
 /// The least-squares fit of E[e^2] = base^2 + size^2 (12 / side)^2 + angle^2 tan^2(view) to the
 /// squared per-axis errors, the three squared coefficients kept non-negative (the best of the
 /// non-negative subsets), and the miss share per side bin. Errors beyond 10 px are left out of the
-/// law (the rule and the tracker disagreed on which marker is which, a handful of frames).
+/// law (the rule and the tracker disagreed on which marker is which, a handful of frames). The depth
+/// law: depth_px^2 = the mean of (e_z side / z)^2 over those frames' poses (the same 10 px bound).
 TrackerFit FitTrackerError(const std::vector<TrackerSample>& samples);
 
 /// The model file: what made it, the frames, and the `tracker_error` map (scenarios::LoadTrackerError).

@@ -1,6 +1,7 @@
 // The alight binary end to end: the default flight, determinism of logs, one-line errors.
 #include <catch2/catch.hpp>
 
+#include "scenarios/scenario_file.h"
 #include "tests/apps/cli_runner.h"
 
 using namespace alight_test;
@@ -179,10 +180,36 @@ TEST_CASE("bench vision pairs the two cameras, lists the trials whose outcome di
   const size_t null = json.find("\"null\": [{\"gap\": ");
   REQUIRE(null != std::string::npos);
   CHECK(json.find("{\"gap\": ", json.find("}, ", null)) != std::string::npos);  // a second draw
+  CHECK_THAT(json, Catch::Contains("\"null_mean_success\": 1.0000"));           // both land every trial
   // Each differing trial names its episode and how each camera's flight ended.
   const size_t key = json.find("\"differ\": [");
   REQUIRE(key != std::string::npos);
   const size_t differ = key + 11;
   if (json[differ] != ']') CHECK_THAT(json.substr(differ), Catch::StartsWith("{\"episode\": "));
   CHECK(json.find("nan") == std::string::npos);
+}
+
+TEST_CASE("tracker fit writes a model file that loads, whatever its made_by holds", "[apps]") {
+  // Twelve frames of a 40 px marker at 3.5 m, 0.1-0.2 px off, the depth 2-5 cm off.
+  std::string csv =
+      "t,oracle_dx_px,oracle_dy_px,track_dx_px,track_dy_px,track_fix,oracle_fix,marker_side_px,"
+      "view_angle_deg,true_x_m,true_y_m,true_z_m,track_x_m,track_y_m,track_z_m\n";
+  for (int k = 0; k < 12; ++k) {
+    const double e = (k % 2 ? 0.1 : -0.2), ez = (k % 3 ? 0.02 : -0.05);
+    csv += std::to_string(0.033 * k) + "," + std::to_string(k) + ",2," + std::to_string(k + e) +
+           ",2,1,1,40,10,0.1,0.2,3.5,0.1,0.2," + std::to_string(3.5 + ez) + "\n";
+  }
+  const fs::path log = Write("fit_log.csv", csv);
+  const fs::path model = Dir() / "model.yaml";
+  const std::string made_by(600, 'x');  // longer than any fixed buffer, with quotes and a backslash
+  const Result r =
+      Run("tracker fit " + log.string() + " --out " + model.string() + " --made-by '" + made_by + " \"q\" \\ end'");
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  CHECK_THAT(r.out, Catch::Contains("depth law"));
+  const alight::engine::TrackerErrorModel m = alight::scenarios::LoadTrackerError(model.string());
+  // The depth's error as a side's: sqrt(mean (e_z 40 / 3.5)^2) over 8 of 0.02 and 4 of 0.05.
+  CHECK(m.depth_px == Approx(std::sqrt((8 * 0.02 * 0.02 + 4 * 0.05 * 0.05) / 12.0) * 40 / 3.5).epsilon(0.01));
+  CHECK(m.miss_rate[3] == 0.0);
+  CHECK_THAT(Slurp(model), Catch::Contains(made_by + " \\\"q\\\" \\\\ end\""));
 }

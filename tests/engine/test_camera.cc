@@ -207,3 +207,38 @@ TEST_CASE("a redrawn tracker error keeps the camera's noise and dropouts and dra
   // The redrawn error shares the pixel noise with the oracle's one draw (0.583 n): covariance 0.5 * 0.583.
   CHECK(cross / seen == Approx(0.5 * std::hypot(0.3, 0.5)).epsilon(0.1));
 }
+
+TEST_CASE("the oracle's marker pose errs in depth by its law and along the ray, as a monocular pose does",
+          "[engine][camera]") {
+  engine::CameraSpec spec = Spec();
+  spec.distortion = {0, 0, 0, 0, 0};
+  spec.latency = 0.0;
+  spec.tracker_error.base_px = 0.0;  // no pixel error: what errs is the depth alone
+  spec.tracker_error.size_px = spec.tracker_error.angle_px = 0.0;
+  spec.tracker_error.miss_rate = {0, 0, 0, 0};
+  spec.tracker_error.depth_px = 0.4;
+  engine::PadSpec pad;
+  pad.markers = {engine::MarkerSpec{10, 0.8}};
+  engine::OracleCamera oracle(spec, pad, 5);
+  const Eigen::Vector3d pad_W(1.5, -1.0, 0.0), cam_W(0.0, 0.0, 6.0);
+  const Eigen::Vector3d p_I = engine::CameraModel::CameraToWorld(0.2).transpose() * (pad_W - cam_W);
+  const engine::PadVisibility v =
+      engine::VisiblePad(oracle.model(), pad, pad_W, Eigen::Matrix3d::Identity(), cam_W, 0.2);
+  REQUIRE(v.kind == engine::FixKind::kMarker);
+  const double sigma_z = p_I.z() * 0.4 / v.marker_side_px;
+  double ez2 = 0.0;
+  int n = 0;
+  for (int k = 0; k < 3000; ++k) {
+    oracle.TakeFrame(k / spec.rate, pad_W, Eigen::Matrix3d::Identity(), cam_W, 0.2);
+    oracle.Deliver(k / spec.rate);
+    const engine::PadFix& f = oracle.Latest().fix;
+    REQUIRE(f.has_pose);
+    const Eigen::Vector3d e = f.pad_I - p_I;
+    CHECK(e.cross(p_I).norm() < 1e-9 * p_I.norm());  // along the ray: sideways by its slope
+    ez2 += e.z() * e.z();
+    ++n;
+    CHECK(f.cov_I(0, 2) == Approx(p_I.x() / p_I.z() * sigma_z * sigma_z));
+    CHECK(f.cov_I(2, 2) == Approx(sigma_z * sigma_z));
+  }
+  CHECK(std::sqrt(ez2 / n) == Approx(sigma_z).epsilon(0.05));
+}

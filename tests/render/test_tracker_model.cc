@@ -10,7 +10,7 @@ using namespace alight;
 
 TEST_CASE("the error model's fit recovers a known synthetic error law", "[render][tracker_model]") {
   // sigma^2 = 0.2^2 + (0.6 x 12/side)^2 + (0.3 tan view)^2; misses 20 %, 5 %, 1 %, 0 % by side bin (the default edges).
-  const double base = 0.2, size = 0.6, angle = 0.3;
+  const double base = 0.2, size = 0.6, angle = 0.3, depth = 0.35;
   const std::array<double, 4> miss = {0.2, 0.05, 0.01, 0.0};
   const std::array<double, 4> edges = engine::TrackerErrorModel{}.miss_side_px;  // the fit's bins
   std::mt19937_64 rng(3);
@@ -28,7 +28,12 @@ TEST_CASE("the error model's fit recovers a known synthetic error law", "[render
     s.tracked_kind = u(rng) >= miss[bin] ? engine::FixKind::kMarker : engine::FixKind::kNone;
     const double sigma =
         std::sqrt(base * base + std::pow(size * 12.0 / s.side_px, 2) + std::pow(angle * s.tan_view, 2));
-    if (s.tracked_marker()) s.error_px = {sigma * n(rng), sigma * n(rng)};
+    if (s.tracked_marker()) {
+      s.error_px = {sigma * n(rng), sigma * n(rng)};
+      // The depth from the apparent size: a side 0.35 px off, at 1-12 m.
+      s.depth_m = 1.0 + 11.0 * u(rng);
+      s.pose_error_m = Eigen::Vector3d(0.0, 0.0, s.depth_m * depth * n(rng) / s.side_px);
+    }
     samples.push_back(s);
   }
   // Frames the rule did not count readable take no part.
@@ -38,6 +43,9 @@ TEST_CASE("the error model's fit recovers a known synthetic error law", "[render
   CHECK(fit.model.base_px == Approx(base).epsilon(0.1));
   CHECK(fit.model.size_px == Approx(size).epsilon(0.1));
   CHECK(fit.model.angle_px == Approx(angle).epsilon(0.1));
+  CHECK(fit.model.depth_px == Approx(depth).epsilon(0.02));
+  CHECK(fit.depth_frames > 150000);
+  CHECK(fit.model.DepthSigma(6.0, 30.0, 0.5) == Approx(6.0 * depth / 30.0).epsilon(0.02));
   for (int k = 0; k < 4; ++k) {  // within four standard errors of a binomial share
     REQUIRE(fit.bin_frames[k] > 1000);
     CHECK(fit.model.miss_rate[k] == Approx(miss[k]).margin(4.0 * std::sqrt(0.25 / fit.bin_frames[k])));
