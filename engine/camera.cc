@@ -113,7 +113,7 @@ void OracleCamera::TakeFrame(double t, const Eigen::Vector3d& pad_W, const Eigen
       // The marker's pose, a monocular one: the ray of the fix's pixel times a depth read from the
       // marker's apparent size (TrackerErrorModel::DepthSigma), so that the depth's error moves the pad
       // along the ray: sideways by the ray's slope of it, as the tracker's pose does.
-      const Eigen::Vector3d p_I = CameraModel::CameraToWorld(yaw).transpose() * (pad_W - cam_W);
+      const Eigen::Vector3d& p_I = ray_I;  // the true pad centre in I
       const double z = p_I.z();
       const double sigma_z = s.tracker_error.DepthSigma(z, seen.marker_side_px, f.px_sigma);
       const Eigen::Vector3d ray(p_I.x() / z + e.x() / s.fx, p_I.y() / z + e.y() / s.fy, 1.0);
