@@ -168,8 +168,12 @@ std::string Json(const std::vector<Row>& rows, const std::string& platform, int 
                     n.difference.value, n.first_only, n.second_only);
       out += buf;
     }
-    std::snprintf(buf, sizeof buf, "], \"null_mean_success\": %.4f, \"differ\": [", Summarise(r).mean_success);
-    out += buf;
+    if (r.nulls.empty()) {
+      out += "], \"null_mean_success\": null, \"differ\": [";
+    } else {
+      std::snprintf(buf, sizeof buf, "], \"null_mean_success\": %.4f, \"differ\": [", Summarise(r).mean_success);
+      out += buf;
+    }
     for (size_t k = 0; k < r.differ.size(); ++k) {
       const Differ& d = r.differ[k];
       std::snprintf(buf, sizeof buf, "%s{\"episode\": %llu, \"uav\": %d, \"oracle\": \"%s\", \"rendered\": \"%s\"}",

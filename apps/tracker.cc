@@ -87,7 +87,10 @@ int RunTracker(int argc, char** argv) {
       fit.frames, fit.error_frames, fit.rms_px);
   std::printf("error law    sigma^2 = %.4f^2 + (%.4f x 12/side)^2 + (%.4f x tan view)^2 [px]\n", m.base_px, m.size_px,
               m.angle_px);
-  std::printf("depth law    sigma_z = z x %.4f / side [m] (%d frames with a pose)\n", m.depth_px, fit.depth_frames);
+  if (fit.depth_frames > 0)
+    std::printf("depth law    sigma_z = z x %.4f / side [m] (%d frames with a pose)\n", m.depth_px, fit.depth_frames);
+  else
+    std::printf("depth law    none fitted (no frame with a pose): depth_px 0, the oracle keeps the older law\n");
   std::printf("miss rate    %.4f %.4f %.4f %.4f for sides from %g, %g, %g, %g px (%d, %d, %d, %d frames)\n",
               m.miss_rate[0], m.miss_rate[1], m.miss_rate[2], m.miss_rate[3], m.miss_side_px[0], m.miss_side_px[1],
               m.miss_side_px[2], m.miss_side_px[3], fit.bin_frames[0], fit.bin_frames[1], fit.bin_frames[2],

@@ -9,6 +9,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include <Eigen/Core>
@@ -70,6 +71,7 @@ struct TrialResult {
   /// Which of the task's touchdown limits this touchdown broke (all false without a touchdown):
   /// radius, vertical speed, horizontal speed, tilt.
   std::array<bool, 4> missed = {false, false, false, false};
+  static_assert(kTouchdownLimitNames.size() == std::tuple_size_v<decltype(TrialResult::missed)>);
   double episode_return = 0.0;  ///< sum of eq. (11)
   double delay = 0.0;           ///< [s] camera-to-pilot delay: the latency drawn plus the processing delay
   std::string appearance;       ///< "GROUND/LIGHT" (AppearanceBin): what the rendered camera saw

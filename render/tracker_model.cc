@@ -159,6 +159,12 @@ std::string TrackerErrorYaml(const TrackerFit& fit, const std::string& made_by) 
   // made_by may be long (every log's path) and hold quotes: a YAML double-quoted string of any length.
   out += "made_by: \"";
   for (const char c : made_by) {
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) {  // control characters as YAML's \xNN
+      char hex[8];
+      std::snprintf(hex, sizeof hex, "\\x%02x", static_cast<unsigned char>(c));
+      out += hex;
+      continue;
+    }
     if (c == '"' || c == '\\') out += '\\';
     out += c;
   }

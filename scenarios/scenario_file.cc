@@ -389,7 +389,9 @@ void ParseTrackerError(Fields& f, const YAML::Node& n, const std::string& path, 
     m->enabled = false;
     return;
   }
-  if (!n.IsMap()) f.r().Fail(n, path, common::Describe(n), "must be none or {base_px, size_px, angle_px, miss_rate}");
+  if (!n.IsMap())
+    f.r().Fail(n, path, common::Describe(n),
+               "must be none or {base_px, size_px, angle_px, depth_px, miss_side_px, miss_rate}");
   f.r().RequireMap(n, path, {"base_px", "size_px", "angle_px", "depth_px", "miss_side_px", "miss_rate"});
   *m = engine::TrackerErrorModel{};
   f.Num(n, path, "base_px", &m->base_px);

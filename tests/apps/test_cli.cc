@@ -203,7 +203,7 @@ TEST_CASE("tracker fit writes a model file that loads, whatever its made_by hold
   const fs::path model = Dir() / "model.yaml";
   const std::string made_by(600, 'x');  // longer than any fixed buffer, with quotes and a backslash
   const Result r =
-      Run("tracker fit " + log.string() + " --out " + model.string() + " --made-by '" + made_by + " \"q\" \\ end'");
+      Run("tracker fit " + log.string() + " --out " + model.string() + " --made-by '" + made_by + " \"q\" \\ end\tx'");
   INFO(r.err);
   REQUIRE(r.code == 0);
   CHECK_THAT(r.out, Catch::Contains("depth law"));
@@ -211,5 +211,5 @@ TEST_CASE("tracker fit writes a model file that loads, whatever its made_by hold
   // The depth's error as a side's: sqrt(mean (e_z 40 / 3.5)^2) over 8 of 0.02 and 4 of 0.05.
   CHECK(m.depth_px == Approx(std::sqrt((8 * 0.02 * 0.02 + 4 * 0.05 * 0.05) / 12.0) * 40 / 3.5).epsilon(0.01));
   CHECK(m.miss_rate[3] == 0.0);
-  CHECK_THAT(Slurp(model), Catch::Contains(made_by + " \\\"q\\\" \\\\ end\""));
+  CHECK_THAT(Slurp(model), Catch::Contains(made_by + " \\\"q\\\" \\\\ end\\x09x\""));  // a tab as \x09
 }

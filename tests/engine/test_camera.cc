@@ -191,7 +191,7 @@ TEST_CASE("a redrawn tracker error keeps the camera's noise and dropouts and dra
     if (!a.seen()) continue;
     ++seen;
     CHECK((noise_redrawn.Latest().fix.px - noise.Latest().fix.px).norm() < 1e-12);
-    CHECK(b.fix.px_sigma == Approx(a.fix.px_sigma));  // the same reported sigma, hypot(0.3, 0.5)
+    CHECK(b.fix.px_sigma == Approx(0.5830952));  // the reported sigma is the combined one, hypot(0.3, 0.5)
     // Streams 1 and 2 share the camera's 0.5 px noise: their difference is the model's error twice.
     const Eigen::Vector2d diff = b.fix.px - c.fix.px;
     d2 += diff.squaredNorm() / 2.0;
@@ -241,4 +241,14 @@ TEST_CASE("the oracle's marker pose errs in depth by its law and along the ray, 
     CHECK(f.cov_I(2, 2) == Approx(sigma_z * sigma_z));
   }
   CHECK(std::sqrt(ez2 / n) == Approx(sigma_z).epsilon(0.05));
+}
+
+TEST_CASE("without a fitted depth law the oracle's depth sigma is the older one", "[engine][camera]") {
+  engine::TrackerErrorModel m;  // depth_px 0: a model file from before the depth law
+  CHECK(m.DepthSigma(6.0, 30.0, 0.52) == Approx(6.0 * std::sqrt(2.0) * 0.52 / 30.0));
+  CHECK(m.DepthSigma(6.0, 30.0, 0.01) == Approx(6.0 * std::sqrt(2.0) * 0.05 / 30.0));  // floored at 0.05 px
+  m.depth_px = 0.36;
+  CHECK(m.DepthSigma(6.0, 30.0, 0.52) == Approx(6.0 * 0.36 / 30.0));
+  m.enabled = false;  // `tracker_error: none`: the pixel noise alone, the older law
+  CHECK(m.DepthSigma(6.0, 30.0, 0.52) == Approx(6.0 * std::sqrt(2.0) * 0.52 / 30.0));
 }
