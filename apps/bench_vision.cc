@@ -44,43 +44,8 @@ struct Row {
   std::vector<learning::PairedSuccess> nulls;  // the oracle against itself under other tracker-error draws
 };
 
-// What the null draws say of a row: the range of their gaps [pp], the mean of |gap| and of the trials
-// that differ, how many are at least as far from zero as the rendered gap, and their mean success (the
-// oracle's success over draws of its tracker error, not only the one draw the pilots were measured on).
-struct NullSummary {
-  double lo = 0.0, hi = 0.0, mean_abs = 0.0, differ = 0.0, first_only = 0.0, second_only = 0.0;
-  double mean_success = 0.0;  // [-] the redrawn oracles' mean success
-  int as_far = 0;
-};
-
-NullSummary Summarise(const Row& r) {
-  NullSummary n;
-  if (r.nulls.empty()) return n;
-  const double rendered = std::abs(100.0 * r.paired.difference.value);
-  n.lo = n.hi = 100.0 * r.nulls[0].difference.value;
-  for (const auto& p : r.nulls) {
-    const double gap = 100.0 * p.difference.value;
-    n.lo = std::min(n.lo, gap);
-    n.hi = std::max(n.hi, gap);
-    n.mean_abs += std::abs(gap) / r.nulls.size();
-    n.first_only += double(p.first_only) / r.nulls.size();
-    n.second_only += double(p.second_only) / r.nulls.size();
-    n.as_far += std::abs(gap) >= rendered - 1e-9;
-    n.mean_success += p.second.value / r.nulls.size();
-  }
-  n.differ = n.first_only + n.second_only;
-  return n;
-}
-
-// Two-sided sign test: the chance of a split at least as uneven as k against n - k with even odds.
-double SignTestP(int k, int n) {
-  if (n == 0) return 1.0;
-  const int low = std::min(k, n - k);
-  double tail = 0.0;
-  for (int i = 0; i <= low; ++i)
-    tail += std::exp(std::lgamma(n + 1.0) - std::lgamma(i + 1.0) - std::lgamma(n - i + 1.0) - n * std::log(2.0));
-  return std::min(1.0, 2.0 * tail);
-}
+// What the null draws say of a row (learning::SummariseNulls).
+learning::NullSummary Summarise(const Row& r) { return learning::SummariseNulls(r.paired.difference.value, r.nulls); }
 
 // "success", the end reason, or for a touchdown outside the task's limits the limits it broke.
 std::string Outcome(const learning::TrialResult& t) {
@@ -133,7 +98,7 @@ void PrintRow(const Row& r) {
               r.rendered_s / r.episodes, r.rendered_s / std::max(1e-9, r.oracle_s), MinutesPer200(r),
               GapMet(r) ? "met" : "NOT met");
   if (!r.nulls.empty()) {
-    const NullSummary n = Summarise(r);
+    const learning::NullSummary n = Summarise(r);
     std::printf(
         "%-26s   the oracle against itself, %zu other draws of its tracker error: gap %+.1f to %+.1f pp (mean |gap| "
         "%.1f), %.1f trials differ; %d of %zu as far from 0 as the rendered gap; their mean success %.1f %%, "
@@ -258,13 +223,13 @@ int RunVisionBench(const VisionBenchArgs& a) {
     oracle_only += r.paired.first_only;
     rendered_only += r.paired.second_only;
     trials += r.paired.pairs;
-    const NullSummary n = Summarise(r);
+    const learning::NullSummary n = Summarise(r);
     null_first += n.first_only;
     null_second += n.second_only;
   }
   std::printf(
       "trials that differ, all rows: %d landed by the oracle only, %d rendered only, of %d (sign test p = %.2f)",
-      oracle_only, rendered_only, trials, SignTestP(rendered_only, oracle_only + rendered_only));
+      oracle_only, rendered_only, trials, learning::SignTestP(rendered_only, oracle_only + rendered_only));
   if (a.null_draws > 0) std::printf("; the oracle against itself: %.1f / %.1f a draw", null_first, null_second);
   std::printf("\n");
   std::printf("target: rendered success within %.0f points of the oracle's: %d of %zu rows (%s)\n", kTargetGapPoints,

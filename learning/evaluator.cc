@@ -145,6 +145,35 @@ PairedSuccess CompareSuccess(const std::vector<TrialResult>& first, const std::v
   return p;
 }
 
+double SignTestP(int k, int n) {
+  if (n <= 0) return 1.0;
+  const int low = std::min(k, n - k);
+  double tail = 0.0;
+  for (int i = 0; i <= low; ++i)
+    tail += std::exp(std::lgamma(n + 1.0) - std::lgamma(i + 1.0) - std::lgamma(n - i + 1.0) - n * std::log(2.0));
+  return std::min(1.0, 2.0 * tail);
+}
+
+NullSummary SummariseNulls(double observed_gap, const std::vector<PairedSuccess>& nulls) {
+  NullSummary s;
+  if (nulls.empty()) return s;
+  const double observed = std::abs(100.0 * observed_gap);
+  const double each = 1.0 / nulls.size();
+  s.lo = s.hi = 100.0 * nulls[0].difference.value;
+  for (const auto& p : nulls) {
+    const double gap = 100.0 * p.difference.value;
+    s.lo = std::min(s.lo, gap);
+    s.hi = std::max(s.hi, gap);
+    s.mean_abs += std::abs(gap) * each;
+    s.first_only += p.first_only * each;
+    s.second_only += p.second_only * each;
+    s.as_far += std::abs(gap) >= observed - 1e-9;
+    s.mean_success += p.second.value * each;
+  }
+  s.differ = s.first_only + s.second_only;
+  return s;
+}
+
 std::string DelayBin(double delay) {
   const int ms = static_cast<int>(std::floor(delay * 1000.0 / 50.0)) * 50;
   if (ms >= 200) return "200+ ms";

@@ -131,6 +131,22 @@ struct PairedSuccess {
 /// Pairs the trials by (episode, uav). Throws std::invalid_argument when the runs' trials differ.
 PairedSuccess CompareSuccess(const std::vector<TrialResult>& first, const std::vector<TrialResult>& second);
 
+/// Two-sided sign test: the chance, with even odds, of a split at least as uneven as k against n - k
+/// (1 for n = 0; at most 1).
+double SignTestP(int k, int n);
+
+/// What repeated pairings of a run against itself under other random draws (the "null": e.g. the
+/// oracle camera with its tracker error redrawn) say of one observed gap: the range of their gaps
+/// [pp], the mean |gap| and the mean trials each way, how many are at least as far from zero as the
+/// observed gap, and the redrawn runs' mean success rate.
+struct NullSummary {
+  double lo = 0.0, hi = 0.0, mean_abs = 0.0, differ = 0.0, first_only = 0.0, second_only = 0.0;
+  double mean_success = 0.0;  ///< [-] the mean of the nulls' second success rate
+  int as_far = 0;
+};
+/// observed_gap: a success difference [-] (PairedSuccess::difference.value); all zero for no nulls.
+NullSummary SummariseNulls(double observed_gap, const std::vector<PairedSuccess>& nulls);
+
 /// One scenario's results for several pilots, for the report.
 struct ScenarioEval {
   std::string scenario_path, scenario_name;

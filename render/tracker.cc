@@ -28,10 +28,12 @@ constexpr double kEdgeSpanStart = 0.15;   // edge samples from 15 % to 85 % of e
 constexpr double kEdgeSearchCells = 0.6;  // [cells] searched across the edge, each way
 constexpr double kEdgeSearchMinPx = 1.5;  // [px] its bounds
 constexpr double kEdgeSearchMaxPx = 16.0;
-constexpr double kEdgeStepPx = 0.25;         // [px] sampling step across the edge
-constexpr double kEdgeMinContrast = 12.0;    // [grey levels per px] weaker edge samples are dropped
-constexpr int kEdgeMinSamples = 5;           // per side, else cv::cornerSubPix ...
-constexpr double kCornerWindowCells = 0.25;  // ... with a half-window of this many cells (2-5 px)
+constexpr double kEdgeStepPx = 0.25;              // [px] sampling step across the edge
+constexpr double kEdgeMinContrast = 12.0;         // [grey levels per px] weaker edge samples are dropped
+constexpr double kEdgeCentroidFloor = 0.1;        // the step's centroid: over the differences above this x its peak,
+constexpr double kEdgeCentroidMinMarginPx = 2.5;  // [px] where the marker's white margin is at least this wide
+constexpr int kEdgeMinSamples = 5;                // per side, else cv::cornerSubPix ...
+constexpr double kCornerWindowCells = 0.25;       // ... with a half-window of this many cells (2-5 px)
 
 // Continuity: the search region around the previous box.
 constexpr double kRoiScale = 2.5;             // region side over the previous box side
@@ -102,17 +104,59 @@ double SampleGrey(const cv::Mat& g, double x, double y) {
   return (1 - fy) * ((1 - fx) * r0[x0] + fx * r0[x1]) + fy * ((1 - fx) * r1[x0] + fx * r1[x1]);
 }
 
+// The black-to-white step across an edge near base along the outward normal n, searched steps x
+// kEdgeStepPx each way: its offset along n [px]. With reach_px > 0, the centroid of the rising grey
+// differences above kEdgeCentroidFloor x their peak, contiguous with it and within reach_px of it,
+// less that floor; else (a margin too thin for a centroid) the vertex of a parabola through the peak.
+// None when the largest difference is at the search's end or below kEdgeMinContrast. diff: scratch of
+// 2 steps + 1.
+std::optional<double> EdgeStep(const cv::Mat& grey, const cv::Point2d& base, const cv::Point2d& n, int steps,
+                               double reach_px, std::vector<double>* diff_out) {
+  std::vector<double>& diff = *diff_out;
+  int best = -1;
+  for (int j = -steps; j <= steps; ++j) {
+    const cv::Point2d q = base + n * (j * kEdgeStepPx);
+    diff[j + steps] =
+        SampleGrey(grey, q.x + 0.5 * n.x, q.y + 0.5 * n.y) - SampleGrey(grey, q.x - 0.5 * n.x, q.y - 0.5 * n.y);
+    if (best < 0 || diff[j + steps] > diff[best]) best = j + steps;
+  }
+  if (best <= 0 || best >= 2 * steps || diff[best] < kEdgeMinContrast) return std::nullopt;
+  if (reach_px <= 0.0) {
+    const double dm = diff[best - 1], d0 = diff[best], dp = diff[best + 1];
+    const double curvature = dm - 2 * d0 + dp;
+    return (best - steps + (curvature < 0 ? 0.5 * (dm - dp) / curvature : 0.0)) * kEdgeStepPx;
+  }
+  const int reach = static_cast<int>(reach_px / kEdgeStepPx);
+  const double floor = kEdgeCentroidFloor * diff[best];
+  int lo = best, hi = best;
+  while (lo > std::max(0, best - reach) && diff[lo - 1] > floor) --lo;
+  while (hi < std::min(2 * steps, best + reach) && diff[hi + 1] > floor) ++hi;
+  double weight = 0.0, moment = 0.0;
+  for (int j = lo; j <= hi; ++j) {
+    weight += diff[j] - floor;
+    moment += (diff[j] - floor) * j;
+  }
+  return (moment / weight - steps) * kEdgeStepPx;
+}
+
 // Sub-pixel corners of a marker: along each side (away from the corners) the black-to-white step of
-// the marker's outer edge is found across the side (the largest rising grey difference, refined by a
-// parabola), a line is fitted to those points, and the corners are the intersections of adjacent lines.
+// the marker's outer edge is found across the side (the centroid of the rising grey differences around
+// their peak), a line is fitted to those points, and the corners are the intersections of adjacent lines.
+// The centroid, not a parabola through the peak: the differences of a bilinear profile are piecewise
+// linear between pixel centres, and a parabola's vertex on them locks toward the pixel grid (up to
+// 0.35 px off on an edge along a pixel row or column, where every sample of a side errs alike; a side
+// across the grid averages it out). The centroid of an area-sampled step is its position.
 // An edge is straight over its whole length, so this uses many pixels and none of the marker's inner
 // cells or of the pad's ring beyond the thin white margin (which pull a corner detector's window).
 // Returns false (corners unchanged) where a side has too few clear edge samples.
-bool RefineCornersByEdges(const cv::Mat& grey, double cell, std::array<cv::Point2f, 4>* corners) {
+bool RefineCornersByEdges(const cv::Mat& grey, double cell, double margin_px, std::array<cv::Point2f, 4>* corners) {
   const std::array<cv::Point2f, 4>& c = *corners;
   const cv::Point2d centre = cv::Point2d(c[0] + c[1] + c[2] + c[3]) * 0.25;
   const double range = std::clamp(kEdgeSearchCells * cell, kEdgeSearchMinPx, kEdgeSearchMaxPx);
   const int steps = static_cast<int>(std::ceil(range / kEdgeStepPx));
+  // Half the white margin: the centroid's window stops short of the margin's far edge (white to the
+  // ring or to another marker's cells), whose falling step would pull it inward.
+  const double reach = margin_px >= kEdgeCentroidMinMarginPx ? 0.5 * margin_px : 0.0;
   std::array<cv::Point2d, 4> line_point, line_dir;
   std::vector<cv::Point2f> edge;
   std::vector<double> diff(2 * steps + 1);
@@ -128,18 +172,13 @@ bool RefineCornersByEdges(const cv::Mat& grey, double cell, std::array<cv::Point
     for (int i = 0; i < samples; ++i) {
       const double t = kEdgeSpanStart + (1.0 - 2.0 * kEdgeSpanStart) * i / (samples - 1);
       const cv::Point2d base = a + (b - a) * t;
-      int best = -1;
-      for (int j = -steps; j <= steps; ++j) {
-        const cv::Point2d q = base + n * (j * kEdgeStepPx);
-        diff[j + steps] =
-            SampleGrey(grey, q.x + 0.5 * n.x, q.y + 0.5 * n.y) - SampleGrey(grey, q.x - 0.5 * n.x, q.y - 0.5 * n.y);
-        if (best < 0 || diff[j + steps] > diff[best]) best = j + steps;
-      }
-      if (best <= 0 || best >= 2 * steps || diff[best] < kEdgeMinContrast) continue;  // no clear step inside
-      const double dm = diff[best - 1], d0 = diff[best], dp = diff[best + 1];
-      const double curvature = dm - 2 * d0 + dp;
-      const double offset = curvature < 0 ? 0.5 * (dm - dp) / curvature : 0.0;
-      const cv::Point2d q = base + n * ((best - steps + offset) * kEdgeStepPx);
+      const std::optional<double> first = EdgeStep(grey, base, n, steps, reach, &diff);
+      if (!first) continue;  // no clear step inside
+      // The centroid twice: the second search centred on the first, so that it holds the whole step (a
+      // step cut by the search's end pulls its centroid toward the search's centre).
+      const std::optional<double> second =
+          reach > 0.0 ? EdgeStep(grey, base + n * *first, n, steps, reach, &diff) : std::nullopt;
+      const cv::Point2d q = base + n * (*first + second.value_or(0.0));
       edge.emplace_back(static_cast<float>(q.x), static_cast<float>(q.y));
     }
     if (static_cast<int>(edge.size()) < kEdgeMinSamples) return false;
@@ -235,6 +274,7 @@ Detection ColourDetection(const RingCandidate& ring, const cv::Point2d& centre) 
 struct LayoutMarker {
   int id = 0;
   double size = 1.0;
+  double margin = 0.0;  // [m] the white around it: one cell, or less where the pad's field ends sooner
   std::array<cv::Point3d, 4> corners;
 };
 
@@ -342,7 +382,8 @@ std::optional<MarkerHit> PadTracker::Impl::RefineHit(int index, const std::vecto
   for (const auto& [perimeter, i] : ours) {
     for (int k = 0; k < 4; ++k) p[k] = corners[i][k];
     hit.side = perimeter / 4.0;
-    refined = RefineCornersByEdges(gray, hit.side / marker_cells, &p);
+    refined =
+        RefineCornersByEdges(gray, hit.side / marker_cells, hit.side / layout[index].size * layout[index].margin, &p);
     if (refined) break;
   }
   hit.edge_refined = refined;
@@ -606,6 +647,10 @@ PadTracker::PadTracker(const engine::PadSpec& pad, const engine::CameraSpec& cam
     lm.size = pad.markers[i].size;
     const auto corners = pad.MarkerCorners(i);
     for (int k = 0; k < 4; ++k) lm.corners[k] = cv::Point3d(corners[k].x(), corners[k].y(), 0.0);
+    // BuildPadTexture's white: a cell around the marker, cut by the field inside the ring.
+    const Eigen::Vector2d& o = pad.markers[i].offset;
+    const double field = pad.size / 2 - pad.RingWidth();
+    lm.margin = std::min(lm.size / m.marker_cells, field - std::max(std::abs(o.x()), std::abs(o.y())) - lm.size / 2);
     m.layout.push_back(lm);
   }
   m.smallest = pad.SmallestMarker();
@@ -629,9 +674,10 @@ PadTracker::PadTracker(const std::string& dictionary, int marker_id) : impl_(std
   lm.size = 1.0;
   lm.corners = {cv::Point3d(-0.5, 0.5, 0), cv::Point3d(0.5, 0.5, 0), cv::Point3d(0.5, -0.5, 0),
                 cv::Point3d(-0.5, -0.5, 0)};
+  m.pad_size = 1.25;
+  lm.margin = (m.pad_size - lm.size) / 2;  // a printed marker's quiet zone
   m.layout.push_back(lm);
   m.smallest = 1.0;
-  m.pad_size = 1.25;
 }
 
 PadTracker::~PadTracker() = default;

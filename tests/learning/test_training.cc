@@ -445,6 +445,42 @@ TEST_CASE("Paired success: two runs on the same episodes, trial by trial", "[lea
   CHECK_THROWS_WITH(CompareSuccess(first, second), Catch::Contains("episode 99"));
 }
 
+TEST_CASE("The sign test's p value is the exact binomial tail", "[learning][eval]") {
+  // 6 against 14 of 20: 2 * (C(20,0) + ... + C(20,6)) / 2^20 = 2 * 60460 / 1048576 (math.comb).
+  CHECK(SignTestP(14, 20) == Approx(2.0 * 60460.0 / 1048576.0).epsilon(1e-12));
+  CHECK(SignTestP(6, 20) == SignTestP(14, 20));  // two-sided: either way round
+  CHECK(SignTestP(0, 5) == Approx(2.0 / 32.0).epsilon(1e-12));
+  CHECK(SignTestP(80, 160) == 1.0);  // an even split: the tail sums past 1/2, capped
+  CHECK(SignTestP(0, 0) == 1.0);
+  // 13 against 40 of 53: 2 * sum_{i<=13} C(53,i) / 2^53 = 2 * 1209397179048 / 2^53 (Python's math.comb), 0.00027.
+  CHECK(SignTestP(13, 53) == Approx(2.0 * 1209397179048.0 / 9007199254740992.0).epsilon(1e-9));
+}
+
+TEST_CASE("The null draws' summary: range, mean, and how many are as far as the observed gap", "[learning][eval]") {
+  CHECK(SummariseNulls(0.05, {}).as_far == 0);
+  CHECK(SummariseNulls(0.05, {}).mean_success == 0.0);
+  auto null = [](int first_only, int second_only, double second) {
+    PairedSuccess p;
+    p.pairs = 200;
+    p.first_only = first_only;
+    p.second_only = second_only;
+    p.difference.value = (second_only - first_only) / 200.0;
+    p.second.value = second;
+    return p;
+  };
+  // Gaps -2, +1, +3.5 and -3.5 pp against an observed -3.5 pp: two are as far from zero.
+  const NullSummary s =
+      SummariseNulls(-0.035, {null(5, 1, 0.80), null(1, 3, 0.83), null(0, 7, 0.855), null(9, 2, 0.785)});
+  CHECK(s.lo == Approx(-3.5));
+  CHECK(s.hi == Approx(3.5));
+  CHECK(s.mean_abs == Approx((2.0 + 1.0 + 3.5 + 3.5) / 4));
+  CHECK(s.first_only == Approx(15.0 / 4));
+  CHECK(s.second_only == Approx(13.0 / 4));
+  CHECK(s.differ == Approx(28.0 / 4));
+  CHECK(s.as_far == 2);
+  CHECK(s.mean_success == Approx((0.80 + 0.83 + 0.855 + 0.785) / 4));
+}
+
 TEST_CASE("A trial survives its line exactly - bad lines name the field", "[learning][eval]") {
   TrialResult t;
   t.episode = 12345678901ull;

@@ -285,6 +285,32 @@ TEST_CASE("the marker path is sub-pixel accurate over random poses", "[tracker]"
   CHECK(Percentile(errors, 0.95) < 0.8);
 }
 
+TEST_CASE("an upright marker's centre is not locked to the pixel grid", "[tracker]") {
+  // A marker square to the pixel grid, at random sub-pixel positions: every sample along a side sees
+  // the edge at the same phase, so an estimator biased toward pixel centres errs alike all along it
+  // instead of averaging out. A parabola through the largest grey difference: 0.25 px RMS here (p95
+  // 0.42); the step's centroid 0.044 (p95 0.07), the rest the test image's own 2x area sampling.
+  cv::setNumThreads(1);
+  std::mt19937_64 rng(11);
+  PadTracker tracker("DICT_4X4_50", 0);
+  std::uniform_real_distribution<double> side(60.0, 300.0), shift(-0.5, 0.5);
+  std::vector<double> errors;
+  for (int i = 0; i < 60; ++i) {
+    Pose pose;
+    pose.marker_px = side(rng);
+    pose.centre = {320.0 + shift(rng), 240.0 + shift(rng)};
+    const Frame f = MakeFrame({}, &pose, {}, rng);
+    tracker.Reset();
+    const Detection d = tracker.Track(f.bgr);
+    REQUIRE(d.found);
+    REQUIRE(d.method == Method::kMarker);
+    errors.push_back(Error(d, f));
+  }
+  INFO("RMS " << Rms(errors) << " px, p95 " << Percentile(errors, 0.95) << " px");
+  CHECK(Rms(errors) < 0.08);
+  CHECK(Percentile(errors, 0.95) < 0.15);
+}
+
 TEST_CASE("the marker is found from 10 m down to 1 m, clean and with noise and blur", "[tracker]") {
   cv::setNumThreads(1);
   std::mt19937_64 rng(2);
