@@ -169,11 +169,11 @@ TrackerErrorModel ShippedTrackerError() {
   // models/tracker_error.yaml (alight tracker fit; how it was made: docs/tracker.md). Keep in step:
   // tests/scenarios/test_tracker_error.cc compares the two.
   TrackerErrorModel m;
-  m.base_px = 0.1386;
-  m.size_px = 0.0;
+  m.base_px = 0.0592;
+  m.size_px = 0.1937;
   m.angle_px = 0.0;
-  m.depth_px = 0.3619;
-  m.miss_rate = {1.0, 0.6385, 0.0157, 0.0006};
+  m.depth_px = 0.3696;
+  m.miss_rate = {0.9583, 0.6356, 0.0157, 0.0007};
   return m;
 }
 

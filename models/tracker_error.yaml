@@ -2,14 +2,14 @@
 # sqrt(base^2 + (size x 12 px / side)^2 + (angle x tan(view))^2), the pose's depth sigma
 # z depth_px / side, and the share of frames whose readable marker (side in
 # [miss_side_px[k], miss_side_px[k+1]) px) the tracker missed.
-# 23745 frames, 7190 in the error law (a readable and a read marker, not --miss-only; RMS 0.139 px per axis, largest 1.50 px), 7152 with a pose in the depth law;
-# frames per side bin: 24, 675, 1081, 21390.
+# 23744 frames, 7190 in the error law (a readable and a read marker, not --miss-only; RMS 0.070 px per axis, largest 1.24 px), 7189 with a pose in the depth law;
+# frames per side bin: 24, 675, 1081, 21386.
 made_by: "scripts/fit-tracker-model 12: alight render --episode 0..11 --processing-latency 0.01 of scenarios/library/train_randomized.yaml --pilot pid and (--miss-only) of scenarios/library/paper_moving_target.yaml --pilot policies/paper.yaml and of scenarios/probes/small_pad.yaml --pilot pid, then alight tracker fit"
-frames: 23745
+frames: 23744
 tracker_error:
-  base_px: 0.1386
-  size_px: 0.0000
+  base_px: 0.0592
+  size_px: 0.1937
   angle_px: 0.0000
-  depth_px: 0.3619
+  depth_px: 0.3696
   miss_side_px: [12, 13, 14, 16]
-  miss_rate: [1.0000, 0.6385, 0.0157, 0.0006]
+  miss_rate: [0.9583, 0.6356, 0.0157, 0.0007]
