@@ -157,6 +157,8 @@ bool RefineCornersByEdges(const cv::Mat& grey, double cell, double margin_px, st
   // Half the white margin: the centroid's window stops short of the margin's far edge (white to the
   // ring or to another marker's cells), whose falling step would pull it inward.
   const double reach = margin_px >= kEdgeCentroidMinMarginPx ? 0.5 * margin_px : 0.0;
+  // The second, centred search needs only the window and a pixel more.
+  const int recentred_steps = std::min(steps, static_cast<int>(std::ceil((reach + 1.0) / kEdgeStepPx)));
   std::array<cv::Point2d, 4> line_point, line_dir;
   std::vector<cv::Point2f> edge;
   std::vector<double> diff(2 * steps + 1);
@@ -177,7 +179,7 @@ bool RefineCornersByEdges(const cv::Mat& grey, double cell, double margin_px, st
       // The centroid twice: the second search centred on the first, so that it holds the whole step (a
       // step cut by the search's end pulls its centroid toward the search's centre).
       const std::optional<double> second =
-          reach > 0.0 ? EdgeStep(grey, base + n * *first, n, steps, reach, &diff) : std::nullopt;
+          reach > 0.0 ? EdgeStep(grey, base + n * *first, n, recentred_steps, reach, &diff) : std::nullopt;
       const cv::Point2d q = base + n * (*first + second.value_or(0.0));
       edge.emplace_back(static_cast<float>(q.x), static_cast<float>(q.y));
     }
