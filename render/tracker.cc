@@ -30,8 +30,8 @@ constexpr double kEdgeSearchMinPx = 1.5;  // [px] its bounds
 constexpr double kEdgeSearchMaxPx = 16.0;
 constexpr double kEdgeStepPx = 0.25;              // [px] sampling step across the edge
 constexpr double kEdgeMinContrast = 12.0;         // [grey levels per px] weaker edge samples are dropped
-constexpr double kEdgeCentroidFloor = 0.1;        // the step's centroid: over the differences above this x its peak,
-constexpr double kEdgeCentroidMinMarginPx = 2.5;  // [px] where the marker's white margin is at least this wide
+constexpr double kEdgeCentroidFloor = 0.1;        // the step's centroid: the differences above this x their peak
+constexpr double kEdgeCentroidMinMarginPx = 2.5;  // [px] the thinnest white margin for a centroid (else a parabola)
 constexpr int kEdgeMinSamples = 5;                // per side, else cv::cornerSubPix ...
 constexpr double kCornerWindowCells = 0.25;       // ... with a half-window of this many cells (2-5 px)
 
