@@ -158,17 +158,17 @@ NullSummary SummariseNulls(double observed_gap, const std::vector<PairedSuccess>
   NullSummary s;
   if (nulls.empty()) return s;
   const double observed = std::abs(100.0 * observed_gap);
-  const double each = 1.0 / nulls.size();
+  const double count = static_cast<double>(nulls.size());
   s.lo = s.hi = 100.0 * nulls[0].difference.value;
   for (const auto& p : nulls) {
     const double gap = 100.0 * p.difference.value;
     s.lo = std::min(s.lo, gap);
     s.hi = std::max(s.hi, gap);
-    s.mean_abs += std::abs(gap) * each;
-    s.first_only += p.first_only * each;
-    s.second_only += p.second_only * each;
+    s.mean_abs += std::abs(gap) / count;
+    s.first_only += p.first_only / count;
+    s.second_only += p.second_only / count;
     s.as_far += std::abs(gap) >= observed - 1e-9;
-    s.mean_success += p.second.value * each;
+    s.mean_success += p.second.value / count;
   }
   s.differ = s.first_only + s.second_only;
   return s;

@@ -109,7 +109,7 @@ double SampleGrey(const cv::Mat& g, double x, double y) {
 // differences above kEdgeCentroidFloor x their peak, contiguous with it and within reach_px of it,
 // less that floor; else (a margin too thin for a centroid) the vertex of a parabola through the peak.
 // None when the largest difference is at the search's end or below kEdgeMinContrast. diff: scratch of
-// 2 steps + 1.
+// at least 2 steps + 1.
 std::optional<double> EdgeStep(const cv::Mat& grey, const cv::Point2d& base, const cv::Point2d& n, int steps,
                                double reach_px, std::vector<double>* diff_out) {
   std::vector<double>& diff = *diff_out;
@@ -121,12 +121,12 @@ std::optional<double> EdgeStep(const cv::Mat& grey, const cv::Point2d& base, con
     if (best < 0 || diff[j + steps] > diff[best]) best = j + steps;
   }
   if (best <= 0 || best >= 2 * steps || diff[best] < kEdgeMinContrast) return std::nullopt;
-  if (reach_px <= 0.0) {
+  const int reach = static_cast<int>(reach_px / kEdgeStepPx);
+  if (reach < 1) {
     const double dm = diff[best - 1], d0 = diff[best], dp = diff[best + 1];
     const double curvature = dm - 2 * d0 + dp;
     return (best - steps + (curvature < 0 ? 0.5 * (dm - dp) / curvature : 0.0)) * kEdgeStepPx;
   }
-  const int reach = static_cast<int>(reach_px / kEdgeStepPx);
   const double floor = kEdgeCentroidFloor * diff[best];
   int lo = best, hi = best;
   while (lo > std::max(0, best - reach) && diff[lo - 1] > floor) --lo;
@@ -178,8 +178,12 @@ bool RefineCornersByEdges(const cv::Mat& grey, double cell, double margin_px, st
       if (!first) continue;  // no clear step inside
       // The centroid twice: the second search centred on the first, so that it holds the whole step (a
       // step cut by the search's end pulls its centroid toward the search's centre).
-      const std::optional<double> second =
-          reach > 0.0 ? EdgeStep(grey, base + n * *first, n, recentred_steps, reach, &diff) : std::nullopt;
+      // It stays inside the pixels read around the search region (kRoiReadMarginPx).
+      const int room = static_cast<int>((kRoiReadMarginPx - 1.5 - std::abs(*first)) / kEdgeStepPx);
+      const int second_steps = std::min(recentred_steps, room);
+      const std::optional<double> second = reach > 0.0 && second_steps >= 2
+                                               ? EdgeStep(grey, base + n * *first, n, second_steps, reach, &diff)
+                                               : std::nullopt;
       const cv::Point2d q = base + n * (*first + second.value_or(0.0));
       edge.emplace_back(static_cast<float>(q.x), static_cast<float>(q.y));
     }
@@ -677,7 +681,8 @@ PadTracker::PadTracker(const std::string& dictionary, int marker_id) : impl_(std
   lm.corners = {cv::Point3d(-0.5, 0.5, 0), cv::Point3d(0.5, 0.5, 0), cv::Point3d(0.5, -0.5, 0),
                 cv::Point3d(-0.5, -0.5, 0)};
   m.pad_size = 1.25;
-  lm.margin = (m.pad_size - lm.size) / 2;  // a printed marker's quiet zone
+  // The white inside the ring, as the PadSpec constructor reads a pad of this size and this marker.
+  lm.margin = std::min(lm.size / m.marker_cells, m.pad_size / 2 - 0.3 * (m.pad_size - lm.size) - lm.size / 2);
   m.layout.push_back(lm);
   m.smallest = 1.0;
 }
