@@ -284,6 +284,14 @@ struct LayoutMarker {
   std::array<cv::Point3d, 4> corners;
 };
 
+// [m] the white around marker i as BuildPadTexture paints it: a cell, cut by the field inside the ring
+// (the side nearest the field's edge, for all four).
+double WhiteMargin(const engine::PadSpec& pad, int i, int cells) {
+  const engine::MarkerSpec& k = pad.markers[i];
+  const double field = pad.size / 2 - pad.RingWidth();
+  return std::min(k.size / cells, field - std::max(std::abs(k.offset.x()), std::abs(k.offset.y())) - k.size / 2);
+}
+
 // A marker of the layout read in the image: its sub-pixel corners and side [px].
 struct MarkerHit {
   int index = 0;  // into the layout
@@ -653,10 +661,7 @@ PadTracker::PadTracker(const engine::PadSpec& pad, const engine::CameraSpec& cam
     lm.size = pad.markers[i].size;
     const auto corners = pad.MarkerCorners(i);
     for (int k = 0; k < 4; ++k) lm.corners[k] = cv::Point3d(corners[k].x(), corners[k].y(), 0.0);
-    // BuildPadTexture's white: a cell around the marker, cut by the field inside the ring.
-    const Eigen::Vector2d& o = pad.markers[i].offset;
-    const double field = pad.size / 2 - pad.RingWidth();
-    lm.margin = std::min(lm.size / m.marker_cells, field - std::max(std::abs(o.x()), std::abs(o.y())) - lm.size / 2);
+    lm.margin = WhiteMargin(pad, i, m.marker_cells);
     m.layout.push_back(lm);
   }
   m.smallest = pad.SmallestMarker();
@@ -681,8 +686,10 @@ PadTracker::PadTracker(const std::string& dictionary, int marker_id) : impl_(std
   lm.corners = {cv::Point3d(-0.5, 0.5, 0), cv::Point3d(0.5, 0.5, 0), cv::Point3d(0.5, -0.5, 0),
                 cv::Point3d(-0.5, -0.5, 0)};
   m.pad_size = 1.25;
-  // The white inside the ring, as the PadSpec constructor reads a pad of this size and this marker.
-  lm.margin = std::min(lm.size / m.marker_cells, m.pad_size / 2 - 0.3 * (m.pad_size - lm.size) - lm.size / 2);
+  engine::PadSpec pad;  // the pad this marker is drawn on: for its white margin
+  pad.size = m.pad_size;
+  pad.markers = {engine::MarkerSpec{marker_id, lm.size, Eigen::Vector2d::Zero()}};
+  lm.margin = WhiteMargin(pad, 0, m.marker_cells);
   m.layout.push_back(lm);
   m.smallest = 1.0;
 }
