@@ -19,6 +19,7 @@
 #include "common/atomic_file.h"
 #include "common/csv.h"
 #include "common/input_error.h"
+#include "engine/appearance.h"
 #include "engine/camera.h"
 #include "engine/episode.h"
 #include "guidance/pilot_loop.h"
@@ -35,17 +36,20 @@ namespace {
 class FrameRecorder {
  public:
   /// The per-frame columns after the pixels (FrameColumns): what the tracker fixed and what the oracle's
-  /// visibility rule says of the same frame, the view angle, and the pad centre in I, true and tracked.
+  /// visibility rule says of the same frame, the view angle, the pad centre in I, true and tracked, and
+  /// the grey level of the pad's white as rendered (engine::WhiteLevel; 1: 255 before the clip).
   static std::vector<std::string> FrameColumns() {
     return {"track_fix", "track_markers", "oracle_fix", "marker_side_px", "view_angle_deg", "true_x_m",
-            "true_y_m",  "true_z_m",      "track_x_m",  "track_y_m",      "track_z_m"};
+            "true_y_m",  "true_z_m",      "track_x_m",  "track_y_m",      "track_z_m",      "pad_white"};
   }
 
-  FrameRecorder(const std::string& out_dir, const engine::CameraSpec& camera, const engine::PadSpec& pad, int png_every)
+  FrameRecorder(const std::string& out_dir, const engine::CameraSpec& camera, const engine::PadSpec& pad,
+                const engine::AppearanceSpec& appearance, int png_every)
       : out_dir_(out_dir),
         camera_(camera),
         model_(camera),
         pad_(pad),
+        appearance_(appearance),
         png_every_(png_every),
         video_path_((fs::path(out_dir) / "camera.avi").string()),
         video_tmp_(video_path_ + ".tmp.avi"),
@@ -118,13 +122,15 @@ class FrameRecorder {
                      p_I.z(),
                      t.x(),
                      t.y(),
-                     t.z()};
+                     t.z(),
+                     engine::WhiteLevel(camera_, appearance_, R_WP.col(2), pad_W, r.camera_W, r.yaw)};
   }
 
   std::string out_dir_;
   engine::CameraSpec camera_;
   engine::CameraModel model_;
   engine::PadSpec pad_;
+  engine::AppearanceSpec appearance_;
   std::vector<double> frame_values_ = std::vector<double>(FrameColumns().size(), NAN);
   int png_every_;
   std::string video_path_, video_tmp_;
@@ -251,7 +257,7 @@ int RunRender(int argc, char** argv) {
   for (const std::string& c : FrameRecorder::FrameColumns()) columns.push_back(c);
   const std::string log_path = (fs::path(a.out_dir) / "log.csv").string();
   engine::FlightLogWriter log(log_path, ep.MaxRotors(), columns);
-  FrameRecorder frames(a.out_dir, scenario.camera, scenario.carrier.pad, a.png_every);
+  FrameRecorder frames(a.out_dir, scenario.camera, scenario.carrier.pad, scenario.appearance, a.png_every);
   const double wall = RunRenderedEpisode(&ep, pilots, source, &frames, &log);
   frames.Finish();
   common::WriteFileAtomic((fs::path(a.out_dir) / "log.scenario.yaml").string(), scenarios::EmitConcrete(concrete));

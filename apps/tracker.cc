@@ -88,7 +88,10 @@ int RunTracker(int argc, char** argv) {
   std::printf("error law    sigma^2 = %.4f^2 + (%.4f x 12/side)^2 + (%.4f x tan view)^2 [px]\n", m.base_px, m.size_px,
               m.angle_px);
   if (fit.depth_frames > 0)
-    std::printf("depth law    sigma_z = z x %.4f / side [m] (%d frames with a pose)\n", m.depth_px, fit.depth_frames);
+    std::printf(
+        "depth law    z error = z x (%.4f + %.4f x clip share of the white) / side, sigma z x %.4f / side [m] (%d "
+        "frames with a pose)\n",
+        m.depth_bias_px, m.depth_clip_px, m.depth_px, fit.depth_frames);
   else
     std::printf("depth law    none fitted (no frame with a pose): depth_px 0, the oracle keeps the older law\n");
   std::printf("miss rate    %.4f %.4f %.4f %.4f for sides from %g, %g, %g, %g px (%d, %d, %d, %d frames)\n",

@@ -1,6 +1,7 @@
 # alight::engine: the Bullet world, sensors, command scripts, flight logs and the physics benchmark.
 add_library(alight_engine
   bullet_util.cc
+  appearance.cc
   camera.cc
   world.cc
   command_script.cc

@@ -5,6 +5,8 @@
 #include <array>
 #include <cmath>
 
+#include "engine/appearance.h"
+
 namespace alight::engine {
 
 CameraModel::CameraModel(const CameraSpec& spec) : spec_(spec) {}
@@ -73,9 +75,11 @@ PadVisibility VisiblePad(const CameraModel& camera, const PadSpec& pad, const Ei
   return v;
 }
 
-OracleCamera::OracleCamera(const CameraSpec& spec, const PadSpec& pad, std::uint64_t seed)
+OracleCamera::OracleCamera(const CameraSpec& spec, const PadSpec& pad, std::uint64_t seed,
+                           const AppearanceSpec& appearance)
     : model_(spec),
       pad_(pad),
+      appearance_(appearance),
       rng_(seed),
       own_rng_(
           common::Mix64(seed ^ common::Mix64(static_cast<std::uint64_t>(std::max(0, spec.tracker_error.stream))))) {
@@ -116,9 +120,12 @@ void OracleCamera::TakeFrame(double t, const Eigen::Vector3d& pad_W, const Eigen
       const Eigen::Vector3d& p_I = ray_I;  // the true pad centre in I
       const double z = p_I.z();
       const double sigma_z = s.tracker_error.DepthSigma(z, seen.marker_side_px, f.px_sigma);
+      // Its mean: the light's (a clipped white shrinks the marker), from the pad's white as rendered.
+      const double white = WhiteLevel(s, appearance_, R_WP.col(2), pad_W, cam_W, yaw);
+      const double bias_z = s.tracker_error.DepthBias(z, seen.marker_side_px, white);
       const Eigen::Vector3d ray(p_I.x() / z + e.x() / s.fx, p_I.y() / z + e.y() / s.fy, 1.0);
       f.has_pose = true;
-      f.pad_I = (z + sigma_z * own.n_z) * ray;
+      f.pad_I = (z + bias_z + sigma_z * own.n_z) * ray;
       // Its covariance to first order: the pixel's error across the ray at the depth, the depth's along it.
       const Eigen::Vector3d across(std::pow(f.px_sigma * z / s.fx, 2), std::pow(f.px_sigma * z / s.fy, 2), 0.0);
       f.cov_I = Eigen::Matrix3d(across.asDiagonal()) + sigma_z * sigma_z * ray * ray.transpose();

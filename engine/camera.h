@@ -76,7 +76,9 @@ struct PadMeasurement {
 /// the pad only where the tracker could (VisiblePad), with the configured pixel noise.
 class OracleCamera {
  public:
-  OracleCamera(const CameraSpec& spec, const PadSpec& pad, std::uint64_t seed);
+  /// appearance: how the rendered images look, of which the oracle reads the pad white's level (the
+  /// tracker error model's depth bias, TrackerErrorModel::DepthBias).
+  OracleCamera(const CameraSpec& spec, const PadSpec& pad, std::uint64_t seed, const AppearanceSpec& appearance = {});
 
   /// Whether a frame is due at time t [s] (one at each k / rate).
   bool FrameDue(double t) const { return t + 1e-9 >= double(next_frame_) / model_.spec().rate; }
@@ -114,6 +116,7 @@ class OracleCamera {
  private:
   CameraModel model_;
   PadSpec pad_;
+  AppearanceSpec appearance_;
   common::Random rng_;
   std::vector<PadMeasurement> queue_;  // ring buffer of frames in flight
   size_t head_ = 0, size_ = 0;

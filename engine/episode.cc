@@ -138,7 +138,8 @@ Episode::Episode(const Scenario& s) : scenario_(s), outcomes_(s.uavs.size()) {
     m.world.SetExternalForce(static_cast<int>(i), u.external_force);
     m.uavs.push_back(Impl::Uav{
         WindModel(s.wind, common::StreamSeed(s.seed, s.episode, common::Stream::kWind, i), s.episode_spec.time_limit),
-        OracleCamera(s.camera, s.carrier.pad, common::StreamSeed(s.seed, s.episode, common::Stream::kCamera, i)),
+        OracleCamera(s.camera, s.carrier.pad, common::StreamSeed(s.seed, s.episode, common::Stream::kCamera, i),
+                     s.appearance),
         common::Random(common::StreamSeed(s.seed, s.episode, common::Stream::kSensors, i)),
         common::Random(common::StreamSeed(s.seed, s.episode, common::Stream::kClimbSensor, i)), init.p_W,
         init.euler[2]});

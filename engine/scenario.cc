@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "engine/appearance.h"
+
 namespace alight::engine {
 namespace {
 
@@ -172,7 +174,9 @@ TrackerErrorModel ShippedTrackerError() {
   m.base_px = 0.0592;
   m.size_px = 0.1937;
   m.angle_px = 0.0;
-  m.depth_px = 0.3696;
+  m.depth_px = 0.1376;
+  m.depth_bias_px = 0.0570;
+  m.depth_clip_px = 1.8676;
   m.miss_rate = {0.9583, 0.6356, 0.0157, 0.0007};
   return m;
 }
@@ -249,6 +253,11 @@ double TrackerErrorModel::DepthSigma(double z, double side_px, double px_sigma) 
   return z * side_error / std::max(side_px, 1.0);
 }
 
+double TrackerErrorModel::DepthBias(double z, double side_px, double white) const {
+  if (!enabled) return 0.0;
+  return z * (depth_bias_px + depth_clip_px * ClipShare(white)) / std::max(side_px, 1.0);
+}
+
 double TrackerErrorModel::MissRate(double side_px) const {
   if (!enabled) return 0.0;
   double rate = 0.0;
@@ -262,6 +271,8 @@ std::optional<FieldError> Validate(const TrackerErrorModel& m) {
   if (auto e = InRange("size_px", m.size_px, 0, 100)) return e;
   if (auto e = InRange("angle_px", m.angle_px, 0, 100)) return e;
   if (auto e = InRange("depth_px", m.depth_px, 0, 100)) return e;
+  if (auto e = InRange("depth_bias_px", m.depth_bias_px, -100, 100)) return e;
+  if (auto e = InRange("depth_clip_px", m.depth_clip_px, 0, 100)) return e;
   if (auto e = EachInRange("miss_rate", m.miss_rate, 0, 1)) return e;
   return std::nullopt;
 }

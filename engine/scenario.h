@@ -102,6 +102,13 @@ struct TrackerErrorModel {
   /// (depth from the apparent size). 0 (a model file without it): z sqrt(2) max(sigma, 0.05) / side, a
   /// side's two edges each to the fix's pixel sigma. The pose's lateral error follows it along the ray.
   double depth_px = 0.0;
+  /// [px] the side's mean error (read short: the depth long), depth_bias_px + depth_clip_px x the
+  /// pad white's share above the 8-bit clip (engine::ClipShare of engine::WhiteLevel, which the
+  /// oracle computes from the scenario's appearance): a clipped edge reads toward its dark side, so
+  /// bright light shrinks the marker. depth_px is then the scatter about it. 0 and 0 (a model file
+  /// without them): none.
+  double depth_bias_px = 0.0;
+  double depth_clip_px = 0.0;
   /// Where the oracle draws this error from (set by an evaluation, never read from a file). 0: with the
   /// configured pixel noise, one Gaussian of their combined sigma from the camera's draws. k >= 1:
   /// apart from it, from its own stream k (the error, the depth error, the misses), while the pixel
@@ -113,6 +120,9 @@ struct TrackerErrorModel {
   /// [m] sigma_z of a marker pose at depth z [m] from a marker side_px [px] a side, whose fix has the
   /// pixel sigma px_sigma [px].
   double DepthSigma(double z, double side_px, double px_sigma) const;
+  /// [m] the mean depth error of that pose when the pad's white is at grey level white (1: 255):
+  /// z (depth_bias_px + depth_clip_px ClipShare(white)) / side.
+  double DepthBias(double z, double side_px, double white) const;
 };
 /// The shipped fit (models/tracker_error.yaml), the default of every camera.
 TrackerErrorModel ShippedTrackerError();

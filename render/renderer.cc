@@ -18,6 +18,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "common/random.h"
+#include "engine/appearance.h"
 #include "engine/camera.h"
 
 #include "render/gl_lock.h"
@@ -26,14 +27,17 @@
 namespace alight::render {
 namespace {
 
-constexpr double kNear = 0.05;                    // [m] near plane
-constexpr double kFar = 2000.0;                   // [m] far plane
-constexpr double kSeaBelowDeck = 0.3;             // [m] the sea under a boat's deck in a trough (below)
-constexpr double kGroundHalfSize = 1500.0;        // [m] the ground quad's half side, centred under the camera
-constexpr double kHazeDistance = 30.0;            // [m] at haze 1, 1 - 1/e of the fog colour at this distance
-constexpr double kAmbient = 0.35;                 // [-] share of light that is ambient
-constexpr int kNoiseTileMargin = 64;              // [px] the noise tile's extra rows/columns (per-frame offsets)
-const cv::Vec3f kFogColour(0.78f, 0.82f, 0.86f);  // RGB
+constexpr double kNear = 0.05;              // [m] near plane
+constexpr double kFar = 2000.0;             // [m] far plane
+constexpr double kSeaBelowDeck = 0.3;       // [m] the sea under a boat's deck in a trough (below)
+constexpr double kGroundHalfSize = 1500.0;  // [m] the ground quad's half side, centred under the camera
+constexpr int kNoiseTileMargin = 64;        // [px] the noise tile's extra rows/columns (per-frame offsets)
+// The light model's constants (kAmbientLight, kHazeDistance, kFogColour, kGlareRadiusShare) are the
+// engine's (engine/appearance.h): the oracle computes the pad's white from them.
+using engine::kAmbientLight;
+using engine::kFogColour;
+using engine::kGlareRadiusShare;
+using engine::kHazeDistance;
 
 // --- Shaders ---------------------------------------------------------------------------------------
 
@@ -345,11 +349,11 @@ struct Renderer::Impl {
     sun = sun.norm() > 0 ? sun.normalized() : Eigen::Vector3d::UnitZ();
     glUniform3f(loc("u_sun"), float(sun.x()), float(sun.y()), float(sun.z()));
     glUniform1f(loc("u_light"), float(appearance.light_intensity));
-    glUniform1f(loc("u_ambient"), float(kAmbient));
+    glUniform1f(loc("u_ambient"), float(kAmbientLight));
     glUniform1f(loc("u_haze"), float(std::max(0.0, appearance.haze) / kHazeDistance));
     glUniform3f(loc("u_fog"), kFogColour[0], kFogColour[1], kFogColour[2]);
     glUniform1f(loc("u_glare"), float(std::max(0.0, appearance.glare)));
-    glUniform1f(loc("u_glare_radius"), float(0.35 * std::max(camera.width, camera.height)));
+    glUniform1f(loc("u_glare_radius"), float(kGlareRadiusShare * std::max(camera.width, camera.height)));
     CheckGl(("Renderer: program " + std::string(mode)).c_str());
     return p;
   }

@@ -11,6 +11,7 @@
 
 #include "common/csv.h"
 #include "common/input_error.h"
+#include "engine/appearance.h"
 #include "engine/pad_fix.h"
 
 namespace alight::render {
@@ -21,6 +22,24 @@ constexpr double kMaxErrorPx = 10.0;   // larger errors are mismatches, not nois
 const char* const kColumns[] = {"oracle_dx_px", "oracle_dy_px",   "track_dx_px",    "track_dy_px", "track_fix",
                                 "oracle_fix",   "marker_side_px", "view_angle_deg", "true_x_m",    "true_y_m",
                                 "true_z_m",     "track_x_m",      "track_y_m",      "track_z_m"};
+
+// The depth law: the side's error against (1, clip share) by least squares, the clip's coefficient
+// kept non-negative (else the mean alone), and the RMS of the residual as depth_px.
+void FitDepthLaw(const std::vector<Eigen::Vector2d>& rows, engine::TrackerErrorModel* m) {
+  if (rows.empty()) return;
+  const double n = static_cast<double>(rows.size());
+  double sc = 0, se = 0, scc = 0, sce = 0;
+  for (const Eigen::Vector2d& r : rows) sc += r[0], se += r[1], scc += r[0] * r[0], sce += r[0] * r[1];
+  const double var_c = scc - sc * sc / n;
+  double slope = var_c > 1e-12 * n ? (sce - sc * se / n) / var_c : 0.0;
+  if (slope < 0) slope = 0;
+  const double bias = (se - slope * sc) / n;
+  double res2 = 0;
+  for (const Eigen::Vector2d& r : rows) res2 += std::pow(r[1] - bias - slope * r[0], 2);
+  m->depth_bias_px = bias;
+  m->depth_clip_px = slope;
+  m->depth_px = std::sqrt(res2 / n);
+}
 
 }  // namespace
 
@@ -38,6 +57,8 @@ std::vector<TrackerSample> ReadTrackerSamples(const std::string& path) {
       throw common::InputError(path + ": column " + c + " is missing (a log.csv of `alight render` is expected)");
     at.push_back(column[c]);
   }
+  // The pad's white (from alight render of 2026-12 on): optional, older logs read as unclipped.
+  const auto white_at = column.find("pad_white");
   std::vector<TrackerSample> samples;
   std::vector<double> v(at.size()), last;
   for (int row = 2; std::getline(in, line); ++row) {
@@ -70,6 +91,11 @@ std::vector<TrackerSample> ReadTrackerSamples(const std::string& path) {
       s.error_px = {v[2] - v[0], v[3] - v[1]};
     if (v[10] > 0) s.depth_m = v[10];
     s.pose_error_m = Eigen::Vector3d(v[11] - v[8], v[12] - v[9], v[13] - v[10]);  // NaN without a pose
+    if (white_at != column.end() && white_at->second < cells.size()) {
+      const std::string cell = common::Trim(cells[white_at->second]);
+      if (!cell.empty() && cell != "nan" && !common::ParseDouble(cell, &s.white))
+        throw common::InputError(path + ":" + std::to_string(row) + ": pad_white (" + cell + ") is not a number");
+    }
     samples.push_back(s);
   }
   return samples;
@@ -83,7 +109,8 @@ TrackerFit FitTrackerError(const std::vector<TrackerSample>& samples) {
   // The law: rows (1, (12/side)^2, tan^2) against e^2, one row per axis.
   std::vector<Eigen::Vector3d> rows;
   std::vector<double> targets;
-  double sum2 = 0.0, depth2 = 0.0;
+  double sum2 = 0.0;
+  std::vector<Eigen::Vector2d> depth_rows;  // (clip share, the side's error)
   std::array<int, 4> misses{};
   for (const TrackerSample& s : samples) {
     if (!s.oracle_marker()) continue;
@@ -106,12 +133,11 @@ TrackerFit FitTrackerError(const std::vector<TrackerSample>& samples) {
     }
     // The depth's error as an error of the marker's side (depth from the apparent size).
     const double side_error = s.pose_error_m.z() * s.side_px / s.depth_m;
-    if (std::isfinite(side_error) && s.depth_m > 0 && std::abs(side_error) <= kMaxErrorPx) {
-      ++fit.depth_frames;
-      depth2 += side_error * side_error;
-    }
+    if (std::isfinite(side_error) && s.depth_m > 0 && std::abs(side_error) <= kMaxErrorPx)
+      depth_rows.emplace_back(std::isnan(s.white) ? 0.0 : engine::ClipShare(s.white), side_error);
   }
-  if (fit.depth_frames > 0) m.depth_px = std::sqrt(depth2 / fit.depth_frames);
+  fit.depth_frames = static_cast<int>(depth_rows.size());
+  FitDepthLaw(depth_rows, &m);
   for (int k = 0; k < 4; ++k) m.miss_rate[k] = fit.bin_frames[k] > 0 ? double(misses[k]) / fit.bin_frames[k] : 0.0;
   if (rows.empty()) return fit;
   fit.rms_px = std::sqrt(sum2 / rows.size());
@@ -145,16 +171,18 @@ TrackerFit FitTrackerError(const std::vector<TrackerSample>& samples) {
 std::string TrackerErrorYaml(const TrackerFit& fit, const std::string& made_by) {
   const engine::TrackerErrorModel& m = fit.model;
   char b[1024];
-  std::snprintf(b, sizeof(b),
-                "# The oracle's model of the rendered tracker's error (docs/tracker.md): pixel sigma per axis\n"
-                "# sqrt(base^2 + (size x 12 px / side)^2 + (angle x tan(view))^2), the pose's depth sigma\n"
-                "# z depth_px / side, and the share of frames whose readable marker (side in\n"
-                "# [miss_side_px[k], miss_side_px[k+1]) px) the tracker missed.\n"
-                "# %d frames, %d in the error law (a readable and a read marker, not --miss-only; RMS %.3f px per "
-                "axis, largest %.2f px), %d with a pose in the depth law;\n"
-                "# frames per side bin: %d, %d, %d, %d.\n",
-                fit.frames, fit.error_frames, fit.rms_px, fit.max_px, fit.depth_frames, fit.bin_frames[0],
-                fit.bin_frames[1], fit.bin_frames[2], fit.bin_frames[3]);
+  std::snprintf(
+      b, sizeof(b),
+      "# The oracle's model of the rendered tracker's error (docs/tracker.md): pixel sigma per axis\n"
+      "# sqrt(base^2 + (size x 12 px / side)^2 + (angle x tan(view))^2), the pose's depth error\n"
+      "# z (depth_bias_px + depth_clip_px x the pad white's clip share) / side with sigma z depth_px / side,\n"
+      "# and the share of frames whose readable marker (side in\n"
+      "# [miss_side_px[k], miss_side_px[k+1]) px) the tracker missed.\n"
+      "# %d frames, %d in the error law (a readable and a read marker, not --miss-only; RMS %.3f px per "
+      "axis, largest %.2f px), %d with a pose in the depth law;\n"
+      "# frames per side bin: %d, %d, %d, %d.\n",
+      fit.frames, fit.error_frames, fit.rms_px, fit.max_px, fit.depth_frames, fit.bin_frames[0], fit.bin_frames[1],
+      fit.bin_frames[2], fit.bin_frames[3]);
   std::string out = b;
   // made_by may be long (every log's path) and hold quotes: a YAML double-quoted string of any length.
   out += "made_by: \"";
@@ -176,10 +204,13 @@ std::string TrackerErrorYaml(const TrackerFit& fit, const std::string& made_by) 
                 "  size_px: %.4f\n"
                 "  angle_px: %.4f\n"
                 "  depth_px: %.4f\n"
+                "  depth_bias_px: %.4f\n"
+                "  depth_clip_px: %.4f\n"
                 "  miss_side_px: [%g, %g, %g, %g]\n"
                 "  miss_rate: [%.4f, %.4f, %.4f, %.4f]\n",
-                fit.frames, m.base_px, m.size_px, m.angle_px, m.depth_px, m.miss_side_px[0], m.miss_side_px[1],
-                m.miss_side_px[2], m.miss_side_px[3], m.miss_rate[0], m.miss_rate[1], m.miss_rate[2], m.miss_rate[3]);
+                fit.frames, m.base_px, m.size_px, m.angle_px, m.depth_px, m.depth_bias_px, m.depth_clip_px,
+                m.miss_side_px[0], m.miss_side_px[1], m.miss_side_px[2], m.miss_side_px[3], m.miss_rate[0],
+                m.miss_rate[1], m.miss_rate[2], m.miss_rate[3]);
   return out + b;
 }
 

@@ -31,6 +31,9 @@ struct TrackerSample {
   bool tracked_marker() const { return tracked_kind == engine::FixKind::kMarker; }
   double depth_m = std::nan("");
   Eigen::Vector3d pose_error_m = Eigen::Vector3d::Constant(std::nan(""));
+  /// [-] the pad white's grey level as rendered (engine::WhiteLevel; NaN: a log without pad_white,
+  /// read as unclipped).
+  double white = std::nan("");
   /// false: the frame counts toward the miss rates only, not the error law (`alight tracker fit
   /// --miss-only`: flights chosen for the states they reach, not for their share of appearances).
   bool in_law = true;
@@ -54,7 +57,9 @@ struct TrackerFit {
 /// squared per-axis errors, the three squared coefficients kept non-negative (the best of the
 /// non-negative subsets), and the miss share per side bin. Errors beyond 10 px are left out of the
 /// law (the rule and the tracker disagreed on which marker is which, a handful of frames). The depth
-/// law: depth_px^2 = the mean of (e_z side / z)^2 over those frames' poses (the same 10 px bound).
+/// law, on those frames' poses (the same 10 px bound): the side's error e_z side / z fitted by least
+/// squares as depth_bias_px + depth_clip_px x ClipShare(white) (depth_clip_px >= 0, else the mean
+/// alone), and depth_px the RMS of what is left.
 TrackerFit FitTrackerError(const std::vector<TrackerSample>& samples);
 
 /// The model file: what made it, the frames, and the `tracker_error` map (scenarios::LoadTrackerError).

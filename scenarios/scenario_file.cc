@@ -391,13 +391,18 @@ void ParseTrackerError(Fields& f, const YAML::Node& n, const std::string& path, 
   }
   if (!n.IsMap())
     f.r().Fail(n, path, common::Describe(n),
-               "must be none or {base_px, size_px, angle_px, depth_px, miss_side_px, miss_rate}");
-  f.r().RequireMap(n, path, {"base_px", "size_px", "angle_px", "depth_px", "miss_side_px", "miss_rate"});
+               "must be none or {base_px, size_px, angle_px, depth_px, depth_bias_px, depth_clip_px, miss_side_px, "
+               "miss_rate}");
+  f.r().RequireMap(
+      n, path,
+      {"base_px", "size_px", "angle_px", "depth_px", "depth_bias_px", "depth_clip_px", "miss_side_px", "miss_rate"});
   *m = engine::TrackerErrorModel{};
   f.Num(n, path, "base_px", &m->base_px);
   f.Num(n, path, "size_px", &m->size_px);
   f.Num(n, path, "angle_px", &m->angle_px);
   f.Num(n, path, "depth_px", &m->depth_px);
+  f.Num(n, path, "depth_bias_px", &m->depth_bias_px);
+  f.Num(n, path, "depth_clip_px", &m->depth_clip_px);
   for (const char* key : {"miss_side_px", "miss_rate"}) {
     const YAML::Node v = n[key];
     if (!v) continue;

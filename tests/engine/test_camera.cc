@@ -6,6 +6,7 @@
 
 #include <opencv2/calib3d.hpp>
 
+#include "engine/appearance.h"
 #include "engine/camera.h"
 
 using namespace alight;
@@ -241,6 +242,49 @@ TEST_CASE("the oracle's marker pose errs in depth by its law and along the ray, 
     CHECK(f.cov_I(2, 2) == Approx(sigma_z * sigma_z));
   }
   CHECK(std::sqrt(ez2 / n) == Approx(sigma_z).epsilon(0.05));
+}
+
+TEST_CASE("the oracle's marker pose reads long under a light that clips the pad's white", "[engine][camera]") {
+  engine::CameraSpec spec = Spec();
+  spec.distortion = {0, 0, 0, 0, 0};
+  spec.latency = 0.0;
+  spec.tracker_error.base_px = spec.tracker_error.size_px = spec.tracker_error.angle_px = 0.0;
+  spec.tracker_error.miss_rate = {0, 0, 0, 0};
+  spec.tracker_error.depth_px = 0.1;
+  spec.tracker_error.depth_bias_px = 0.05;
+  spec.tracker_error.depth_clip_px = 2.0;
+  engine::PadSpec pad;
+  pad.markers = {engine::MarkerSpec{10, 0.8}};
+  const Eigen::Vector3d pad_W(0.5, -0.3, 0.0), cam_W(0.0, 0.0, 5.0);
+  const Eigen::Matrix3d R_WP = Eigen::Matrix3d::Identity();
+  const double yaw = 0.2;
+  const Eigen::Vector3d p_I = engine::CameraModel::CameraToWorld(yaw).transpose() * (pad_W - cam_W);
+  for (const double light : {0.7, 1.0, 1.4}) {
+    engine::AppearanceSpec look;
+    look.light = light;
+    engine::OracleCamera oracle(spec, pad, 9, look);
+    const engine::PadVisibility v = engine::VisiblePad(oracle.model(), pad, pad_W, R_WP, cam_W, yaw);
+    REQUIRE(v.kind == engine::FixKind::kMarker);
+    const double white = engine::WhiteLevel(spec, look, R_WP.col(2), pad_W, cam_W, yaw);
+    CHECK(white == Approx(light * (0.35 + 0.65 * Eigen::Vector3d(0.3, 0.2, 1.0).normalized().z())));
+    double ez = 0.0;
+    const int n = 2000;
+    for (int k = 0; k < n; ++k) {
+      oracle.TakeFrame(k / spec.rate, pad_W, R_WP, cam_W, yaw);
+      oracle.Deliver(k / spec.rate);
+      ez += oracle.Latest().fix.pad_I.z() - p_I.z();
+    }
+    // The mean: z (bias + clip x ClipShare) / side, 0 clip share up to a white of 1; the scatter's
+    // standard error is z 0.1 / side / sqrt(n).
+    const double expected = p_I.z() * (0.05 + 2.0 * engine::ClipShare(white)) / v.marker_side_px;
+    INFO("light " << light << " white " << white);
+    CHECK(ez / n == Approx(expected).margin(4.0 * p_I.z() * 0.1 / v.marker_side_px / std::sqrt(double(n))));
+    // The default sun's shade is 0.96: the white clips under the brightest light only.
+    if (light > 1.2)
+      CHECK(engine::ClipShare(white) > 0.2);
+    else
+      CHECK(engine::ClipShare(white) == 0.0);
+  }
 }
 
 TEST_CASE("without a fitted depth law the oracle's depth sigma is the older one", "[engine][camera]") {

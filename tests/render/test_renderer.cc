@@ -16,6 +16,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "engine/appearance.h"
 #include "engine/camera.h"
 #include "render/egl_context.h"
 #include "render/renderer.h"
@@ -412,6 +413,60 @@ TEST_CASE("ClearAndRead returns a uniform frame of the camera's size", "[render]
   cv::Mat first_pixel(empty.size(), CV_8UC3, cv::Scalar(empty.at<cv::Vec3b>(0, 0)));
   CHECK(cv::norm(empty, first_pixel, cv::NORM_INF) == 0);
   CHECK(cv::norm(held, frame, cv::NORM_INF) == 0);  // the held frame was not overwritten
+}
+
+// The oracle reads the pad white's grey level (engine::WhiteLevel) for the tracker error model's
+// depth bias: it must be what the renderer draws, light, sun, tilt, haze and glare included.
+TEST_CASE("engine::WhiteLevel is the grey the renderer gives the pad's white", "[render]") {
+  struct Look {
+    double light, haze, glare, roll_deg, height;
+    Eigen::Vector3d sun;
+  };
+  const CameraSpec camera = Camera(640, 480, false);
+  const CameraModel model(camera);
+  int compared = 0;
+  for (const Look& look : {Look{0.8, 0, 0, 0, 2, {0.3, 0.2, 1.0}}, Look{0.6, 0, 0, 0, 2, {1.0, 0.0, 0.5}},
+                           Look{0.9, 0, 0, 15, 2, {0.3, 0.2, 1.0}}, Look{0.8, 1.0, 0, 0, 8, {0.3, 0.2, 1.0}},
+                           Look{0.7, 0, 0.5, 0, 2, {0.3, 0.2, 1.0}}, Look{0.9, 0, 0.6, 0, 2, {-0.2, 0.35, 1.0}},
+                           Look{1.3, 0, 0.3, 0, 2, {0.3, 0.2, 1.0}}}) {
+    Appearance a;
+    a.light_intensity = look.light;
+    a.sun_direction_W = look.sun;
+    a.haze = look.haze;
+    a.glare = look.glare;
+    alight::engine::AppearanceSpec spec;
+    spec.light = look.light;
+    spec.sun_direction = look.sun;
+    spec.haze = look.haze;
+    spec.glare = look.glare;
+    Renderer r(&Context(), camera, a);
+    // Raised off the ground, so that the tilted pad stays above it.
+    RenderScene s = PadScene({0.3, -0.2, 0.5 + look.height}, 0.4, {0, 0, 0.5}, 0.2);
+    s.q_WC = s.q_WC * Eigen::AngleAxisd(look.roll_deg * M_PI / 180, Eigen::Vector3d::UnitX());
+    if (look.height > 4) {  // a pad as large for the far camera: its white band some 7 px wide
+      s.pad.size = 3.0;
+      s.pad.markers[0].size = 2.4;
+      s.deck_size = {3.0, 3.0};
+    }
+    cv::Mat grey;
+    cv::cvtColor(r.Render(s), grey, cv::COLOR_BGR2GRAY);
+    // The middle of the white band between the marker and the orange ring, on each side.
+    const double mid = (s.pad.LargestMarker() / 2 + (s.pad.size / 2 - s.pad.RingWidth())) / 2;
+    const Eigen::Vector3d normal_W = s.q_WC * Eigen::Vector3d::UnitZ();
+    for (const Eigen::Vector2d& p :
+         {Eigen::Vector2d(mid, 0), Eigen::Vector2d(-mid, 0), Eigen::Vector2d(0, mid), Eigen::Vector2d(0, -mid)}) {
+      const Eigen::Vector3d p_W = s.deck_W + s.q_WC * Eigen::Vector3d(p.x(), p.y(), 0.0);
+      Eigen::Vector2d px;
+      REQUIRE(model.Project(p_W, s.camera_W, s.yaw, &px));
+      const int drawn = grey.at<uchar>(int(std::lround(px.y())), int(std::lround(px.x())));
+      const double white = alight::engine::WhiteLevel(camera, spec, normal_W, p_W, s.camera_W, s.yaw);
+      INFO("light " << look.light << " haze " << look.haze << " glare " << look.glare << " roll " << look.roll_deg
+                    << " at (" << p.transpose() << "): drawn " << drawn << ", WhiteLevel " << white);
+      CHECK(std::abs(drawn - std::min(255.0, 255.0 * white)) <= 2.0);
+      ++compared;
+    }
+  }
+  CHECK(compared == 28);
 }
 
 // Example frames for a look: `ALIGHT_RENDER_DUMP=/tmp/frames test_render "[render_dump]"`.

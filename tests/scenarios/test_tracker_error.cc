@@ -18,6 +18,8 @@ TEST_CASE("models/tracker_error.yaml is the oracle's default model", "[scenarios
   CHECK(file.size_px == Approx(shipped.size_px).margin(1e-4));
   CHECK(file.angle_px == Approx(shipped.angle_px).margin(1e-4));
   CHECK(file.depth_px == Approx(shipped.depth_px).margin(1e-4));
+  CHECK(file.depth_bias_px == Approx(shipped.depth_bias_px).margin(1e-4));
+  CHECK(file.depth_clip_px == Approx(shipped.depth_clip_px).margin(1e-4));
   for (int k = 0; k < 4; ++k) {
     CHECK(file.miss_side_px[k] == shipped.miss_side_px[k]);
     CHECK(file.miss_rate[k] == Approx(shipped.miss_rate[k]).margin(1e-4));
