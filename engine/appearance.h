@@ -9,8 +9,8 @@
 
 namespace alight::engine {
 
-inline constexpr double kAmbientLight = 0.35;     ///< [-] share of the light that is ambient (the rest: n . sun)
-inline constexpr double kHazeDistance = 30.0;     ///< [m] at haze 1, 1 - 1/e of the fog colour at this distance
+inline constexpr double kAmbientLight = 0.35;      ///< [-] share of the light that is ambient (the rest: n . sun)
+inline constexpr double kHazeDistance = 30.0;      ///< [m] at haze 1, 1 - 1/e of the fog colour at this distance
 inline constexpr double kGlareRadiusShare = 0.35;  ///< the glare blob's 1/e radius, a share of the image's longer side
 inline constexpr float kFogColour[3] = {0.78f, 0.82f, 0.86f};  ///< RGB, times the light
 

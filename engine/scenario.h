@@ -141,8 +141,8 @@ struct CameraSpec {
   TrackerErrorModel tracker_error = ShippedTrackerError();  ///< the oracle's error beyond pixel_noise
 };
 
-/// How the rendered pipeline's images look (randomisable, for domain randomisation); the oracle
-/// ignores it.
+/// How the rendered pipeline's images look (randomisable, for domain randomisation); of it the oracle
+/// reads the pad white's grey level only (engine::WhiteLevel: the tracker error model's depth bias).
 struct AppearanceSpec {
   std::string ground = "grass";                     ///< one of kGrounds
   double light = 1.0;                               ///< [-] light intensity, 0.3 (dusk) to 1.5 (bright sun)

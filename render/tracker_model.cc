@@ -17,8 +17,9 @@
 namespace alight::render {
 namespace {
 
-constexpr double kModelSidePx = 12.0;  // the size term is given at a 12 px marker (TrackerErrorModel)
-constexpr double kMaxErrorPx = 10.0;   // larger errors are mismatches, not noise: left out of the law
+constexpr double kModelSidePx = 12.0;   // the size term is given at a 12 px marker (TrackerErrorModel)
+constexpr double kMaxErrorPx = 10.0;    // larger errors are mismatches, not noise: left out of the law
+constexpr int kMinClippedFrames = 100;  // the depth law's clip term from this many frames with a clipped white
 const char* const kColumns[] = {"oracle_dx_px", "oracle_dy_px",   "track_dx_px",    "track_dy_px", "track_fix",
                                 "oracle_fix",   "marker_side_px", "view_angle_deg", "true_x_m",    "true_y_m",
                                 "true_z_m",     "track_x_m",      "track_y_m",      "track_z_m"};
@@ -30,9 +31,13 @@ void FitDepthLaw(const std::vector<Eigen::Vector2d>& rows, engine::TrackerErrorM
   const double n = static_cast<double>(rows.size());
   double sc = 0, se = 0, scc = 0, sce = 0;
   for (const Eigen::Vector2d& r : rows) sc += r[0], se += r[1], scc += r[0] * r[0], sce += r[0] * r[1];
+  // The clip's term needs frames that clip, and enough of them to spread: else the mean alone (a
+  // handful of clipped frames could make any slope, and one beyond the loader's range).
+  int clipped = 0;
+  for (const Eigen::Vector2d& r : rows) clipped += r[0] > 0;
   const double var_c = scc - sc * sc / n;
-  double slope = var_c > 1e-12 * n ? (sce - sc * se / n) / var_c : 0.0;
-  if (slope < 0) slope = 0;
+  double slope = clipped >= kMinClippedFrames && var_c > 1e-6 * n ? (sce - sc * se / n) / var_c : 0.0;
+  if (slope < 0 || slope > 100) slope = 0;
   const double bias = (se - slope * sc) / n;
   double res2 = 0;
   for (const Eigen::Vector2d& r : rows) res2 += std::pow(r[1] - bias - slope * r[0], 2);

@@ -58,8 +58,8 @@ struct TrackerFit {
 /// non-negative subsets), and the miss share per side bin. Errors beyond 10 px are left out of the
 /// law (the rule and the tracker disagreed on which marker is which, a handful of frames). The depth
 /// law, on those frames' poses (the same 10 px bound): the side's error e_z side / z fitted by least
-/// squares as depth_bias_px + depth_clip_px x ClipShare(white) (depth_clip_px >= 0, else the mean
-/// alone), and depth_px the RMS of what is left.
+/// squares as depth_bias_px + depth_clip_px x ClipShare(white) (depth_clip_px in [0, 100] from 100
+/// frames or more with a clipped white, else the mean alone), and depth_px the RMS of what is left.
 TrackerFit FitTrackerError(const std::vector<TrackerSample>& samples);
 
 /// The model file: what made it, the frames, and the `tracker_error` map (scenarios::LoadTrackerError).

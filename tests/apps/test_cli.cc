@@ -208,8 +208,12 @@ TEST_CASE("tracker fit writes a model file that loads, whatever its made_by hold
   REQUIRE(r.code == 0);
   CHECK_THAT(r.out, Catch::Contains("depth law"));
   const alight::engine::TrackerErrorModel m = alight::scenarios::LoadTrackerError(model.string());
-  // The depth's error as a side's: sqrt(mean (e_z 40 / 3.5)^2) over 8 of 0.02 and 4 of 0.05.
-  CHECK(m.depth_px == Approx(std::sqrt((8 * 0.02 * 0.02 + 4 * 0.05 * 0.05) / 12.0) * 40 / 3.5).epsilon(0.01));
+  // The depth's error as a side's, e_z 40 / 3.5 over 8 of 0.02 and 4 of -0.05 (no pad_white: no clip
+  // term): their mean, and their RMS about it.
+  const double mean = (8 * 0.02 - 4 * 0.05) / 12.0, rms = std::sqrt((8 * 0.02 * 0.02 + 4 * 0.05 * 0.05) / 12.0);
+  CHECK(m.depth_bias_px == Approx(mean * 40 / 3.5).epsilon(0.01));
+  CHECK(m.depth_clip_px == 0.0);
+  CHECK(m.depth_px == Approx(std::sqrt(rms * rms - mean * mean) * 40 / 3.5).epsilon(0.01));
   CHECK(m.miss_rate[3] == 0.0);
   CHECK_THAT(Slurp(model), Catch::Contains(made_by + " \\\"q\\\" \\\\ end\\x09x\""));  // a tab as \x09
 }

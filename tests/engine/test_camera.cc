@@ -218,6 +218,7 @@ TEST_CASE("the oracle's marker pose errs in depth by its law and along the ray, 
   spec.tracker_error.size_px = spec.tracker_error.angle_px = 0.0;
   spec.tracker_error.miss_rate = {0, 0, 0, 0};
   spec.tracker_error.depth_px = 0.4;
+  spec.tracker_error.depth_bias_px = spec.tracker_error.depth_clip_px = 0.0;  // the scatter alone
   engine::PadSpec pad;
   pad.markers = {engine::MarkerSpec{10, 0.8}};
   engine::OracleCamera oracle(spec, pad, 5);
@@ -256,17 +257,24 @@ TEST_CASE("the oracle's marker pose reads long under a light that clips the pad'
   engine::PadSpec pad;
   pad.markers = {engine::MarkerSpec{10, 0.8}};
   const Eigen::Vector3d pad_W(0.5, -0.3, 0.0), cam_W(0.0, 0.0, 5.0);
-  const Eigen::Matrix3d R_WP = Eigen::Matrix3d::Identity();
   const double yaw = 0.2;
   const Eigen::Vector3d p_I = engine::CameraModel::CameraToWorld(yaw).transpose() * (pad_W - cam_W);
-  for (const double light : {0.7, 1.0, 1.4}) {
+  struct Look {
+    double light, glare, haze, roll;
+  };
+  // The last: a tilted deck in haze, with the glare: the white the oracle takes must be the pad's.
+  for (const Look& l : {Look{0.7, 0, 0, 0}, Look{1.0, 0, 0, 0}, Look{1.4, 0, 0, 0}, Look{0.85, 0.4, 0.5, 0.2}}) {
+    const double light = l.light;
     engine::AppearanceSpec look;
     look.light = light;
+    look.glare = l.glare;
+    look.haze = l.haze;
+    const Eigen::Matrix3d R_WP = Eigen::AngleAxisd(l.roll, Eigen::Vector3d::UnitX()).toRotationMatrix();
     engine::OracleCamera oracle(spec, pad, 9, look);
     const engine::PadVisibility v = engine::VisiblePad(oracle.model(), pad, pad_W, R_WP, cam_W, yaw);
     REQUIRE(v.kind == engine::FixKind::kMarker);
     const double white = engine::WhiteLevel(spec, look, R_WP.col(2), pad_W, cam_W, yaw);
-    CHECK(white == Approx(light * (0.35 + 0.65 * Eigen::Vector3d(0.3, 0.2, 1.0).normalized().z())));
+    if (l.glare == 0) CHECK(white == Approx(light * (0.35 + 0.65 * Eigen::Vector3d(0.3, 0.2, 1.0).normalized().z())));
     double ez = 0.0;
     const int n = 2000;
     for (int k = 0; k < n; ++k) {
@@ -279,9 +287,11 @@ TEST_CASE("the oracle's marker pose reads long under a light that clips the pad'
     const double expected = p_I.z() * (0.05 + 2.0 * engine::ClipShare(white)) / v.marker_side_px;
     INFO("light " << light << " white " << white);
     CHECK(ez / n == Approx(expected).margin(4.0 * p_I.z() * 0.1 / v.marker_side_px / std::sqrt(double(n))));
-    // The default sun's shade is 0.96: the white clips under the brightest light only.
+    // The default sun's shade is 0.96: the white clips under the brightest light, and with the glare.
     if (light > 1.2)
       CHECK(engine::ClipShare(white) > 0.2);
+    else if (l.glare > 0)
+      CHECK(engine::ClipShare(white) > 0.05);
     else
       CHECK(engine::ClipShare(white) == 0.0);
   }

@@ -262,6 +262,37 @@ TEST_CASE("the same scenario and seed give bit-identical episodes - another seed
   CHECK((a.size() != c.size() || std::memcmp(a.data(), c.data(), a.size() * sizeof(double)) != 0));
 }
 
+TEST_CASE("the scenario's light reaches the oracle: a clipping white reads the marker pose long", "[engine][episode]") {
+  // The shipped tracker model's depth bias grows with the share of the pad's white above the clip
+  // (engine/appearance.h): under the default sun the white is 0.96 x the light, so light 0.7 and 0.8
+  // clip nothing and fly the same draws to the bit, and light 1.4 reads every marker pose longer.
+  auto depths = [](double light) {
+    engine::Scenario s = Base();
+    s.appearance.light = light;
+    s.camera.latency = 0.0;
+    s.uavs[0].position = {0.0, 0.0, 6.0};
+    engine::Episode ep(s);
+    std::vector<double> z;
+    for (int k = 0; k < 2000 && !ep.Done(); ++k) {
+      if (k % 50 == 0) {
+        const auto o = ep.Observe(0);
+        if (o.has_pose) z.push_back(o.pad_I.z());
+        ep.SetAction(0, engine::PilotAction{}, o);
+      }
+      ep.StepPhysics();
+    }
+    return z;
+  };
+  const auto dim = depths(0.7), grey = depths(0.8), bright = depths(1.4);
+  REQUIRE(dim.size() > 20);
+  REQUIRE(dim.size() == grey.size());
+  CHECK(std::memcmp(dim.data(), grey.data(), dim.size() * sizeof(double)) == 0);
+  REQUIRE(bright.size() == dim.size());
+  int longer = 0;
+  for (size_t i = 0; i < dim.size(); ++i) longer += bright[i] > dim[i];
+  CHECK(longer == static_cast<int>(dim.size()));
+}
+
 TEST_CASE("two UAVs land one after the other - the waiting one follows the deck", "[engine][episode]") {
   engine::Scenario s = Base();
   s.carrier.kind = engine::CarrierSpec::Kind::kBoat;

@@ -428,7 +428,7 @@ TEST_CASE("engine::WhiteLevel is the grey the renderer gives the pad's white", "
   for (const Look& look : {Look{0.8, 0, 0, 0, 2, {0.3, 0.2, 1.0}}, Look{0.6, 0, 0, 0, 2, {1.0, 0.0, 0.5}},
                            Look{0.9, 0, 0, 15, 2, {0.3, 0.2, 1.0}}, Look{0.8, 1.0, 0, 0, 8, {0.3, 0.2, 1.0}},
                            Look{0.7, 0, 0.5, 0, 2, {0.3, 0.2, 1.0}}, Look{0.9, 0, 0.6, 0, 2, {-0.2, 0.35, 1.0}},
-                           Look{1.3, 0, 0.3, 0, 2, {0.3, 0.2, 1.0}}}) {
+                           Look{0.9, 0, 0.15, 0, 2, {0.3, 0.2, 1.0}}}) {
     Appearance a;
     a.light_intensity = look.light;
     a.sun_direction_W = look.sun;

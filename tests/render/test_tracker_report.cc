@@ -121,6 +121,27 @@ TEST_CASE("a render log's frames are read once each, with their kinds, depth and
   CHECK(std::isnan(s[1].depth_m));
   CHECK_FALSE(s[1].pose_error_m.allFinite());
 
+  CHECK(std::isnan(s[0].white));  // a log from before pad_white: read as unclipped
+
+  // With the pad's white (alight render's pad_white column), read; a bad value names its row.
+  {
+    std::ofstream f(path);
+    f << "t,oracle_dx_px,oracle_dy_px,track_dx_px,track_dy_px,track_fix,oracle_fix,marker_side_px,view_angle_deg,"
+         "true_x_m,true_y_m,true_z_m,track_x_m,track_y_m,track_z_m,pad_white\n"
+      << "0.001,1,2,1.5,2,1,1,40,10,0.1,0.2,3,0.11,0.2,3.05,1.25\n"
+      << "0.033,1,2,1.6,2,1,1,40,10,0.1,0.2,3,0.11,0.2,3.05,oops\n";
+  }
+  CHECK_THROWS_WITH(render::ReadTrackerSamples(path), path + ":3: pad_white (oops) is not a number");
+  {
+    std::ofstream f(path);
+    f << "t,oracle_dx_px,oracle_dy_px,track_dx_px,track_dy_px,track_fix,oracle_fix,marker_side_px,view_angle_deg,"
+         "true_x_m,true_y_m,true_z_m,track_x_m,track_y_m,track_z_m,pad_white\n"
+      << "0.001,1,2,1.5,2,1,1,40,10,0.1,0.2,3,0.11,0.2,3.05,1.25\n";
+  }
+  const auto w = render::ReadTrackerSamples(path);
+  REQUIRE(w.size() == 1);
+  CHECK(w[0].white == 1.25);
+
   {
     std::ofstream f(path);
     f << header << "0.001,1,2,1.5,2,7,1,40,10,0.1,0.2,3,0.11,0.2,3.05\n";
