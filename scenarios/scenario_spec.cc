@@ -1,6 +1,7 @@
 // Spec loading (extends, merge, origins), distribution checks and sampling.
 #include "scenarios/scenario_spec.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <numeric>
@@ -57,14 +58,48 @@ void RecordOrigins(const YAML::Node& n, const std::string& path, const std::stri
   }
 }
 
-// Deep merge: maps merge key by key, anything else in `over` replaces `base`.
-YAML::Node Merge(const YAML::Node& base, const YAML::Node& over) {
-  if (!base.IsMap() || !over.IsMap() || IsDistribution(over)) return YAML::Clone(over);
+// The base's keys that an extending file's map at `path` makes void. A scenario gives one of several
+// alternatives (a field of view or intrinsics; one marker or a layout; a carrier type and its blocks),
+// and a file that gives another over its parent's means to switch, not to give both
+// (docs/scenario-format.md, "Extends").
+std::vector<std::string> Superseded(const std::string& path, const YAML::Node& base, const YAML::Node& over) {
+  const std::string own = path.substr(path.rfind('.') + 1);
+  std::vector<std::string> drop;
+  if (path == "camera") {
+    if (over["intrinsics"]) drop.push_back("fov_deg");
+    if (over["fov_deg"]) drop.push_back("intrinsics");
+  } else if (own == "pad") {
+    if (over["marker"]) drop = {"dictionary", "markers"};
+    if (over["dictionary"] || over["markers"]) drop.push_back("marker");
+  } else if (path == "carrier") {
+    const YAML::Node was = base["type"], now = over["type"];
+    if (was && now && was.IsScalar() && now.IsScalar() && was.Scalar() != now.Scalar())
+      drop = {"deck", "position", "yaw_deg", "velocity", "truck", "boat"};  // the pad stays
+  }
+  return drop;
+}
+
+// Deep merge: maps merge key by key, anything else in `over` replaces `base`, and `over`'s choice of an
+// alternative drops the base's others (Superseded). `gone` collects the base's paths that were
+// replaced or dropped, so that their origins can go too.
+YAML::Node Merge(const YAML::Node& base, const YAML::Node& over, const std::string& path,
+                 std::vector<std::string>* gone) {
+  if (!base.IsMap() || !over.IsMap() || IsDistribution(over)) {
+    if (base.IsMap() || base.IsSequence()) gone->push_back(path);
+    return YAML::Clone(over);
+  }
+  const std::vector<std::string> drop = Superseded(path, base, over);
   YAML::Node out(YAML::NodeType::Map);
-  for (const auto& kv : base) out[kv.first.Scalar()] = YAML::Clone(kv.second);
+  for (const auto& kv : base) {
+    const std::string key = kv.first.Scalar();
+    if (std::find(drop.begin(), drop.end(), key) != drop.end() && !over[key])
+      gone->push_back(Child(path, key));
+    else
+      out[key] = YAML::Clone(kv.second);
+  }
   for (const auto& kv : over) {
     const std::string key = kv.first.Scalar();
-    out[key] = base[key] ? Merge(base[key], kv.second) : YAML::Clone(kv.second);
+    out[key] = base[key] ? Merge(base[key], kv.second, Child(path, key), gone) : YAML::Clone(kv.second);
   }
   return out;
 }
@@ -100,17 +135,15 @@ Loaded LoadWithExtends(const std::string& text, const std::string& source, const
   YAML::Node child = YAML::Clone(doc);
   child.remove("extends");
   Loaded merged;
-  merged.tree = Merge(base.tree, child);
-  // Origins: the base's, then this file's on top (a replaced subtree drops the base's paths under it).
+  std::vector<std::string> gone;
+  merged.tree = Merge(base.tree, child, "", &gone);
+  // Origins: the base's, less those of what was replaced or dropped, then this file's on top.
   merged.origins = base.origins;
-  for (const auto& kv : child) {
-    const std::string key = kv.first.Scalar();
-    if (!kv.second.IsMap() || IsDistribution(kv.second)) {
-      for (auto it = merged.origins.begin(); it != merged.origins.end();)
-        it = (it->first.rfind(key + ".", 0) == 0 || it->first.rfind(key + "[", 0) == 0) ? merged.origins.erase(it)
-                                                                                        : ++it;
-    }
-  }
+  for (const std::string& g : gone)
+    for (auto it = merged.origins.lower_bound(g); it != merged.origins.end() && it->first.rfind(g, 0) == 0;)
+      it = (it->first.size() == g.size() || it->first[g.size()] == '.' || it->first[g.size()] == '[')
+               ? merged.origins.erase(it)
+               : std::next(it);
   for (const auto& [path, origin] : mine.origins)
     if (path != "extends" && path.rfind("extends.", 0) != 0) merged.origins[path] = origin;
   return merged;

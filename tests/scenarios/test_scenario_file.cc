@@ -1,6 +1,7 @@
 // The scenario file's keys: values into engine::Scenario, and messages for every kind of mistake.
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <numbers>
 
 #include "common/input_error.h"
@@ -161,6 +162,46 @@ TEST_CASE("a pad of several markers: nested or apart, one line for a bad layout"
              Catch::Contains("give either marker (one) or dictionary and markers (a layout), not both"));
   CHECK(Error(kMinimal + "  pad: {size: 1, markers: [{size: 0.3}]}\n") ==
         "s.yaml:6: carrier.pad.markers[0].id (missing) every marker needs its id");
+}
+
+TEST_CASE("an extending file switches its parent's alternatives: intrinsics, one marker, the carrier type",
+          "[scenarios][file][extends]") {
+  // Over a shipped file (a truck with a nested pad, a camera from its field of view), a file that gives
+  // the other alternative means to switch, not to give both (docs/scenario-format.md, "Extends").
+  const std::string library = std::string(ALIGHT_SOURCE_DIR) + "/scenarios/library";
+  auto load = [&](const std::string& body) {
+    const auto spec = scenarios::ParseScenarioSpec("extends: truck_straight.yaml\nname: x\n" + body, "x.yaml", library);
+    return scenarios::ParseScenario(scenarios::Sample(spec, spec.seed, 0));
+  };
+  const engine::Scenario truck = load("");
+  REQUIRE(truck.carrier.pad.markers.size() == 2);
+  const engine::Scenario k = load("camera: {intrinsics: {fx: 400, fy: 410, cx: 320, cy: 240}}\n");
+  CHECK(k.camera.fx == 400);
+  CHECK(k.camera.fy == 410);
+  CHECK(load("camera: {fov_deg: 60}\n").camera.fx == Approx(320 / std::tan(std::numbers::pi / 6)));
+  const engine::Scenario one = load("carrier: {pad: {marker: {id: 3, size: 1.0}}}\n");
+  REQUIRE(one.carrier.pad.markers.size() == 1);
+  CHECK(one.carrier.pad.markers[0].id == 3);
+  CHECK(one.carrier.pad.size == 1.5);  // the parent's pad size stays
+  // Another carrier type drops the parent's deck, motion and type blocks; the pad stays.
+  const engine::Scenario boat =
+      load("carrier: {type: boat, boat: {speed: 1, heading_deg: 0, deck_height: 2, sea: {state: 3}}}\n");
+  CHECK(boat.carrier.kind == engine::CarrierSpec::Kind::kBoat);
+  CHECK(boat.carrier.deck_size == Eigen::Vector2d(8.0, 6.0));
+  CHECK(boat.carrier.pad.markers.size() == 2);
+  const engine::Scenario pad = load("carrier: {type: moving_pad, velocity: [1, 0]}\n");
+  CHECK(pad.carrier.kind == engine::CarrierSpec::Kind::kPad);
+  CHECK(pad.carrier.pad_motion.velocity == Eigen::Vector2d(1, 0));
+  // The same type keeps merging key by key; both alternatives in one file are still refused.
+  const engine::Scenario faster = load("carrier: {type: truck, truck: {speed: {speed: 7}}}\n");
+  CHECK(faster.carrier.truck.speed.speed == 7);
+  CHECK(faster.carrier.truck.vibration.heave_amplitude == truck.carrier.truck.vibration.heave_amplitude);
+  CHECK(faster.carrier.deck_size == truck.carrier.deck_size);
+  CHECK_THROWS_WITH(load("carrier: {pad: {marker: {id: 3}, markers: [{id: 4, size: 0.5}]}}\n"),
+                    Catch::Contains("give either marker (one) or dictionary and markers (a layout), not both"));
+  // The origins of what was dropped are gone: an error in a kept key still names its file and line.
+  CHECK_THROWS_WITH(load("carrier: {type: boat, boat: {speed: -1, heading_deg: 0, deck_height: 2, sea: {state: 3}}}\n"),
+                    Catch::StartsWith("x.yaml:3: carrier.boat.speed"));
 }
 
 TEST_CASE("the camera's tracker error model: the shipped fit, none, or given", "[scenarios][file]") {
