@@ -4,12 +4,36 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 
 #include "engine/appearance.h"
 
 namespace alight::engine {
 
-CameraModel::CameraModel(const CameraSpec& spec) : spec_(spec) {}
+namespace {
+
+// d(r_d)/dr of the radial polynomial, in s = r^2: 1 + 3 k1 s + 5 k2 s^2 + 7 k3 s^3.
+double RadialSlope(const std::array<double, 5>& d, double s) {
+  return 1.0 + s * (3.0 * d[0] + s * (5.0 * d[1] + s * 7.0 * d[4]));
+}
+
+}  // namespace
+
+CameraModel::CameraModel(const CameraSpec& spec)
+    : spec_(spec), fold_r_(std::numeric_limits<double>::infinity()), fold_rd_(fold_r_) {
+  // The first s = r^2 where the slope reaches 0: a scan to r = 12 (85 deg off the axis, past the widest
+  // field of view), then bisection. Points beyond r = 12 never reach the image (Project's margin).
+  const auto& d = spec_.distortion;
+  constexpr double kStep = 0.01, kLast = 144.0;
+  for (double s = kStep; s <= kLast; s += kStep) {
+    if (RadialSlope(d, s) > 0.0) continue;
+    double lo = s - kStep, hi = s;
+    for (int i = 0; i < 60; ++i) (RadialSlope(d, 0.5 * (lo + hi)) > 0.0 ? lo : hi) = 0.5 * (lo + hi);
+    fold_r_ = std::sqrt(lo);
+    fold_rd_ = fold_r_ * (1.0 + lo * (d[0] + lo * (d[1] + lo * d[4])));
+    break;
+  }
+}
 
 Eigen::Matrix3d CameraModel::CameraToWorld(double yaw) {
   const double c = std::cos(yaw), s = std::sin(yaw);
@@ -33,6 +57,7 @@ bool CameraModel::Project(const Eigen::Vector3d& p_W, const Eigen::Vector3d& cam
   // checks it against cv::projectPoints itself. Inline because this runs at the camera rate per UAV.
   const auto& d = spec_.distortion;
   const double r2 = xn * xn + yn * yn;
+  if (r2 >= fold_r_ * fold_r_) return false;
   const double radial = 1.0 + r2 * (d[0] + r2 * (d[1] + r2 * d[4]));
   const double xd = xn * radial + 2.0 * d[2] * xn * yn + d[3] * (r2 + 2.0 * xn * xn);
   const double yd = yn * radial + d[2] * (r2 + 2.0 * yn * yn) + 2.0 * d[3] * xn * yn;
@@ -45,7 +70,10 @@ PadVisibility VisiblePad(const CameraModel& camera, const PadSpec& pad, const Ei
                          const Eigen::Matrix3d& R_WP, const Eigen::Vector3d& cam_W, double yaw) {
   const CameraSpec& c = camera.spec();
   // The square's four corners (pad axes) in the image, whole with the margin; its shortest side [px].
-  auto whole = [&](const std::array<Eigen::Vector2d, 4>& corners, double* side) {
+  // Beyond a distortion's fold the image is black (CameraModel::FoldRadius), a border too, and one a
+  // marker merges with: its white quiet zone (quiet, a share of its side) must lie inside it as well.
+  const double fold_rd = camera.DistortedFoldRadius(), f_min = std::min(c.fx, c.fy);
+  auto whole = [&](const std::array<Eigen::Vector2d, 4>& corners, double quiet, double* side) {
     std::array<Eigen::Vector2d, 4> px;
     for (int k = 0; k < 4; ++k) {
       const Eigen::Vector3d p = pad_W + R_WP * Eigen::Vector3d(corners[k].x(), corners[k].y(), 0.0);
@@ -56,12 +84,17 @@ PadVisibility VisiblePad(const CameraModel& camera, const PadSpec& pad, const Ei
     }
     *side = 1e30;
     for (int k = 0; k < 4; ++k) *side = std::min(*side, (px[k] - px[(k + 1) % 4]).norm());
+    if (std::isfinite(fold_rd))
+      for (const Eigen::Vector2d& q : px) {
+        const double r = std::hypot((q.x() - c.cx) / c.fx, (q.y() - c.cy) / c.fy);
+        if ((fold_rd - r) * f_min < kMarkerBorderPx + quiet * *side) return false;
+      }
     return true;
   };
   PadVisibility v;
   for (int i = 0; i < static_cast<int>(pad.markers.size()); ++i) {
     double side = 0.0;
-    if (!whole(pad.MarkerCorners(i), &side) || side < kMinMarkerSidePx) continue;
+    if (!whole(pad.MarkerCorners(i), kQuietZoneShare, &side) || side < kMinMarkerSidePx) continue;
     ++v.markers;
     v.kind = FixKind::kMarker;
     v.marker_side_px = std::max(v.marker_side_px, side);
@@ -71,7 +104,7 @@ PadVisibility VisiblePad(const CameraModel& camera, const PadSpec& pad, const Ei
   double side = 0.0;
   const std::array<Eigen::Vector2d, 4> outline{Eigen::Vector2d(-h, h), Eigen::Vector2d(h, h), Eigen::Vector2d(h, -h),
                                                Eigen::Vector2d(-h, -h)};
-  if (whole(outline, &side) && side >= kMinOutlineSidePx) v.kind = FixKind::kColour;
+  if (whole(outline, 0.0, &side) && side >= kMinOutlineSidePx) v.kind = FixKind::kColour;
   return v;
 }
 

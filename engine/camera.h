@@ -28,7 +28,7 @@ class CameraModel {
 
   /// Projects p_W [m] seen from a camera at cam_W [m] with heading yaw [rad] to distorted pixel
   /// coordinates (OpenCV's, (0, 0) the centre of the top-left pixel). False when the point is behind
-  /// the camera or falls outside the image.
+  /// the camera, lies beyond the distortion's fold (FoldRadius), or falls outside the image.
   bool Project(const Eigen::Vector3d& p_W, const Eigen::Vector3d& cam_W, double yaw, Eigen::Vector2d* px) const;
 
   /// Pixel deviation from the image centre [px] and its normalisation by half the width and height.
@@ -37,16 +37,30 @@ class CameraModel {
     return {deviation.x() / (spec_.width / 2.0), deviation.y() / (spec_.height / 2.0)};
   }
 
+  /// The radial distortion's fold: the undistorted normalised radius r (x/z, y/z) at which the
+  /// distorted radius r (1 + k1 r^2 + k2 r^4 + k3 r^6) stops growing, and that largest distorted
+  /// radius. Beyond it the polynomial maps farther points back inward, over nearer ones: no lens
+  /// images like that, so nothing beyond the fold is imaged (the renderer draws those pixels black,
+  /// docs/scenario-format.md). Infinite when the polynomial never folds (no distortion, or e.g. k1 =
+  /// -0.1, k2 = 0.02).
+  double FoldRadius() const { return fold_r_; }
+  double DistortedFoldRadius() const { return fold_rd_; }
+
   const CameraSpec& spec() const { return spec_; }
 
  private:
   CameraSpec spec_;
+  double fold_r_, fold_rd_;
 };
 
 /// What a marker must be in the image to be read, for the tracker (render/tracker.cc) and the oracle's
 /// visibility rule alike: whole, its corners this far inside the border, and its sides this long.
 inline constexpr double kMarkerBorderPx = 2.0;    ///< [px]
 inline constexpr double kMinMarkerSidePx = 12.0;  ///< [px]
+/// A marker's white quiet zone, a share of its side: one cell of the largest cells (4x4 bits and the
+/// border: 6 cells a side), and a half more for the corner's diagonal. Where the image ends in black
+/// (a distortion's fold) the quiet zone must be inside it too, or the marker's border merges with it.
+inline constexpr double kQuietZoneShare = 1.5 / 6.0;
 /// The pad's outline (the colour fallback, far range) must be whole and at least this big (sqrt of its area).
 inline constexpr double kMinOutlineSidePx = 9.0;  ///< [px]
 /// [px] the oracle's error of a colour (outline) fix, per axis, before the configured pixel noise.

@@ -243,6 +243,10 @@ std::uint64_t Fnv1a(std::uint64_t h, const void* data, size_t n) {
 
 }  // namespace
 
+// cv::remap's source for an output pixel that images nothing: outside every render, so it reads the
+// constant border (black).
+constexpr short kNotImaged = -64;
+
 struct Renderer::Impl {
   EglContext* context = nullptr;
   engine::CameraSpec camera;
@@ -285,7 +289,8 @@ struct Renderer::Impl {
   }
 
   // For each output pixel, the undistorted pixel it images (cv::undistortPoints), the render margins
-  // that hold them all, and the remap tables.
+  // that hold them all, and the remap tables. A pixel beyond the distortion's fold
+  // (engine::CameraModel::FoldRadius) images nothing: black, as the oracle sees nothing there.
   void BuildDistortionMaps() {
     const int w = camera.width, h = camera.height;
     distorted = std::any_of(camera.distortion.begin(), camera.distortion.end(), [](double d) { return d != 0.0; });
@@ -302,16 +307,29 @@ struct Renderer::Impl {
     // 20 iterations: 2e-5 px worst residual for k1 = -0.1, k2 = 0.02 at 640x480 (5, the default: 6e-4 px).
     cv::undistortPoints(pts, und, K, D, cv::noArray(), K,
                         cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 20, 1e-10));
+    // Imaged: the output pixel lies inside the largest distorted radius and its source inside the fold.
+    const engine::CameraModel model(camera);
+    const double rd_fold = model.DistortedFoldRadius(), r_fold = model.FoldRadius();
+    std::vector<char> imaged(static_cast<size_t>(w) * h, 1);
+    if (std::isfinite(r_fold)) {
+      for (int v = 0; v < h; ++v)
+        for (int u = 0; u < w; ++u) {
+          const cv::Vec2f p = und.at<cv::Vec2f>(v * w + u);
+          const double xd = (u - camera.cx) / camera.fx, yd = (v - camera.cy) / camera.fy;
+          const double xn = (p[0] - camera.cx) / camera.fx, yn = (p[1] - camera.cy) / camera.fy;
+          imaged[v * w + u] = std::hypot(xd, yd) < rd_fold && std::hypot(xn, yn) < r_fold;
+        }
+    }
     double min_x = 0, max_x = w - 1, min_y = 0, max_y = h - 1;
     for (int i = 0; i < w * h; ++i) {
+      if (!imaged[i]) continue;
       const cv::Vec2f p = und.at<cv::Vec2f>(i);
       min_x = std::min(min_x, double(p[0]));
       max_x = std::max(max_x, double(p[0]));
       min_y = std::min(min_y, double(p[1]));
       max_y = std::max(max_y, double(p[1]));
     }
-    // One pixel beyond the farthest sample for bilinear interpolation; at most the image size each side
-    // (a distortion that folds over sends far-off samples, which then read the border).
+    // One pixel beyond the farthest sample for bilinear interpolation; at most the image size each side.
     auto margin = [](double beyond, int limit) { return std::clamp(int(std::ceil(beyond)) + 1, 0, limit); };
     margin_left = margin(-min_x, w);
     margin_top = margin(-min_y, h);
@@ -321,7 +339,8 @@ struct Renderer::Impl {
     for (int v = 0; v < h; ++v)
       for (int u = 0; u < w; ++u) {
         const cv::Vec2f p = und.at<cv::Vec2f>(v * w + u);
-        map_xy.at<cv::Vec2f>(v, u) = cv::Vec2f(p[0] + float(margin_left), p[1] + float(margin_top));
+        map_xy.at<cv::Vec2f>(v, u) = imaged[v * w + u] ? cv::Vec2f(p[0] + float(margin_left), p[1] + float(margin_top))
+                                                       : cv::Vec2f(kNotImaged, kNotImaged);
       }
     cv::convertMaps(map_xy, cv::noArray(), map1, map2, CV_16SC2);
   }
@@ -663,6 +682,7 @@ struct Renderer::Impl {
     for (int v = r.y; v < r.br().y; ++v) {
       const cv::Vec2s* m = map1.ptr<cv::Vec2s>(v);
       for (int u = r.x; u < r.br().x; ++u) {
+        if (m[u][0] == kNotImaged) continue;  // black: reads no render pixel
         x0 = std::min<int>(x0, m[u][0]);
         x1 = std::max<int>(x1, m[u][0]);
         y0 = std::min<int>(y0, m[u][1]);

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -309,6 +310,9 @@ struct PadTracker::Impl {
   bool has_camera = false;
   cv::Matx33d K;
   std::vector<double> distortion;
+  // The distortion's fold (engine::CameraModel::DistortedFoldRadius): beyond it the image is black, a
+  // border as the image's own is (infinite: none).
+  double fold_rd = std::numeric_limits<double>::infinity();
   int marker_cells = 6;               // marker bits per side plus the black border, one cell each side
   std::optional<Detection> previous;  // the previous frame's detection, when it found the pad
   double previous_px_per_m = 0.0;     // its scale: pixels per metre on the pad
@@ -327,6 +331,12 @@ struct PadTracker::Impl {
   // FindColour's steps.
   std::vector<std::vector<cv::Point>> RingContours(const cv::Mat& bgr);
   bool IsRingShaped(const std::vector<cv::Point>& contour, const cv::Rect& image, RingCandidate* ring) const;
+  // Whether q lies within margin_px of the fold's circle, or beyond it.
+  bool NearFold(const cv::Point2f& q, double margin_px) const {
+    if (!std::isfinite(fold_rd)) return false;
+    const double r = std::hypot((q.x - K(0, 2)) / K(0, 0), (q.y - K(1, 2)) / K(1, 1));
+    return (fold_rd - r) * std::min(K(0, 0), K(1, 1)) <= margin_px;
+  }
   bool HasWhiteInside(const RingCandidate& ring);
   double ColourScore(const cv::Point2d& centre, double hull_area) const;
 };
@@ -378,7 +388,7 @@ std::vector<MarkerHit> PadTracker::Impl::FindMarkers(const cv::Rect& roi, double
     bool inside = true;
     for (const cv::Point2f& q : hit->p)
       inside = inside && q.x >= kBorderTouchPx && q.y >= kBorderTouchPx && q.x <= image.width - 1 - kBorderTouchPx &&
-               q.y <= image.height - 1 - kBorderTouchPx;
+               q.y <= image.height - 1 - kBorderTouchPx && !NearFold(q, kBorderTouchPx);
     if (inside) hits.push_back(*hit);
   }
   return hits;
@@ -589,7 +599,10 @@ bool PadTracker::Impl::IsRingShaped(const std::vector<cv::Point>& contour, const
   // A ring: its pixels are a part of its hull (the white square and marker inside are not orange).
   const double fill = cv::countNonZero(mask(bound)) / hull_area;
   if (fill > kMaxRingFill) return false;
-  ring->at_border = TouchesBorder(bound, image);
+  // The fold's circle borders the image too: a ring cut by it shows only its visible part.
+  ring->at_border = TouchesBorder(bound, image) ||
+                    std::any_of(ring->hull.begin(), ring->hull.end(),
+                                [&](const cv::Point& q) { return NearFold(cv::Point2f(q), kBorderTouchPx); });
   const cv::RotatedRect rr = cv::minAreaRect(ring->hull);
   const double aspect =
       std::max(rr.size.width, rr.size.height) / std::max(1.0f, std::min(rr.size.width, rr.size.height));
@@ -671,6 +684,7 @@ PadTracker::PadTracker(const engine::PadSpec& pad, const engine::CameraSpec& cam
   m.has_camera = true;
   m.K = cv::Matx33d(c.fx, 0, c.cx, 0, c.fy, c.cy, 0, 0, 1);
   m.distortion.assign(c.distortion.begin(), c.distortion.end());
+  m.fold_rd = model.DistortedFoldRadius();
 }
 
 PadTracker::PadTracker(const std::string& dictionary, int marker_id) : impl_(std::make_unique<Impl>()) {

@@ -51,6 +51,51 @@ TEST_CASE("the projection is OpenCV's, distortion included", "[engine][camera]")
   CHECK(worst < 1e-9);
 }
 
+TEST_CASE("a distortion that folds over images nothing beyond its fold", "[engine][camera]") {
+  // k1 -0.3, k2 0.09, k3 -0.01 (a pinhole model pushed to 120 deg): r_d = r (1 + k1 r^2 + k2 r^4 + k3 r^6)
+  // peaks where 1 - 0.9 s + 0.45 s^2 - 0.07 s^3 = 0 (s = r^2; numpy.roots: s = 4.1652), at r = 2.0409,
+  // r_d = 1.2025.
+  engine::CameraSpec spec;
+  spec.width = 320;
+  spec.height = 240;
+  spec.fx = spec.fy = 160.0 / std::tan(60.0 * M_PI / 180.0);
+  spec.cx = 159.5;
+  spec.cy = 119.5;
+  spec.distortion = {-0.3, 0.09, 0.0, 0.0, -0.01};
+  const engine::CameraModel cam(spec);
+  const double s = cam.FoldRadius() * cam.FoldRadius();
+  CHECK(1.0 - 0.9 * s + 0.45 * s * s - 0.07 * s * s * s == Approx(0.0).margin(1e-9));
+  CHECK(cam.FoldRadius() == Approx(2.0409).margin(1e-4));
+  CHECK(cam.DistortedFoldRadius() == Approx(1.2025).margin(1e-4));
+  // Straight down from 10 m, points along the image's x axis at 0.9 and 1.1 of the fold radius: the
+  // first is imaged where cv::projectPoints puts it, the second (which the polynomial folds back to
+  // r_d = 1.19, inside the image) is not imaged at all.
+  const Eigen::Vector3d cam_W(0, 0, 10);
+  const cv::Matx33d K(spec.fx, 0, spec.cx, 0, spec.fy, spec.cy, 0, 0, 1);
+  for (const double share : {0.9, 1.1}) {
+    const double r = share * cam.FoldRadius();
+    // Image x is -Y of the heading frame at yaw 0: a point at -Y_W r z lies at x_I = r z.
+    const Eigen::Vector3d p_W(0, -r * 10, 0);
+    Eigen::Vector2d px;
+    const bool imaged = cam.Project(p_W, cam_W, 0.0, &px);
+    std::vector<cv::Point2d> out;
+    cv::projectPoints(std::vector<cv::Point3d>{{r * 10, 0, 10}}, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0), K,
+                      cv::Vec<double, 5>(-0.3, 0.09, 0, 0, -0.01), out);
+    INFO("share " << share << ": OpenCV's pixel " << out[0]);
+    CHECK(out[0].x < spec.width - 1);  // the polynomial puts both inside the image
+    CHECK(imaged == (share < 1.0));
+    if (imaged) CHECK(px.x() == Approx(out[0].x).margin(1e-9));
+  }
+  // Distortions that never fold (the shipped cameras have none; k1 -0.1, k2 0.02: the slope
+  // 1 - 0.3 s + 0.1 s^2 has no real root), and one that folds far outside its image (Spec(): at r = 2.07,
+  // where Project's margin already rejects points).
+  engine::CameraSpec mild;
+  mild.distortion = {-0.1, 0.02, 0.0, 0.0, 0.0};
+  CHECK(std::isinf(engine::CameraModel(mild).FoldRadius()));
+  CHECK(engine::CameraModel(Spec()).FoldRadius() == Approx(2.0734).margin(1e-3));
+  CHECK(std::isinf(engine::CameraModel(engine::CameraSpec{}).FoldRadius()));
+}
+
 TEST_CASE("the gimbal keeps the optical axis down and the image top along the nose", "[engine][camera]") {
   engine::CameraSpec spec = Spec();
   spec.distortion = {0, 0, 0, 0, 0};

@@ -282,6 +282,45 @@ TEST_CASE("a part of the frame is drawn exactly as the whole frame draws it", "[
   }
 }
 
+TEST_CASE("beyond a distortion's fold the image is black, and a part is drawn as the whole", "[render]") {
+  // The folding camera of tests/engine/test_camera.cc: its polynomial folds at 1.21 (normalised), 111 px
+  // from the centre of a 320x240 image whose corners are 200 px out.
+  CameraSpec spec = Camera(320, 240, false);
+  spec.fx = spec.fy = 160.0 / std::tan(60.0 * M_PI / 180.0);
+  spec.cx = 159.5;
+  spec.cy = 119.5;
+  spec.distortion = {-0.3, 0.09, 0.0, 0.0, -0.01};
+  const CameraModel model(spec);
+  const double rd_px = model.DistortedFoldRadius() * spec.fx;
+  Renderer whole(&Context(), spec, Appearance{}), part(&Context(), spec, Appearance{});
+  const RenderScene s = PadScene({0.2, -0.1, 6.0}, 0.3, {0, 0, 0.02}, 0.2);
+  const cv::Mat full = whole.Render(s).clone();
+  // Grass alone (the pad's black cells are black too): every pixel inside the fold lit, none beyond.
+  const cv::Mat grass = whole.Render(PadScene({0.2, -0.1, 6.0}, 0.3, {80, 80, 0.02}, 0.2)).clone();
+  int black_out = 0, lit_in = 0, out = 0, in = 0;
+  for (int v = 0; v < spec.height; ++v)
+    for (int u = 0; u < spec.width; ++u) {
+      const double r = std::hypot(u - spec.cx, v - spec.cy);
+      const bool dark = grass.at<cv::Vec3b>(v, u) == cv::Vec3b(0, 0, 0);
+      if (r > rd_px + 1.5) ++out, black_out += dark;
+      if (r < rd_px - 1.5) ++in, lit_in += !dark;
+    }
+  INFO("fold at " << rd_px << " px: " << black_out << " of " << out << " pixels beyond it black, " << lit_in << " of "
+                  << in << " inside it lit");
+  CHECK(out > 20000);
+  CHECK(black_out == out);
+  CHECK(lit_in == in);
+  // The pad inside the fold is where the model projects it.
+  PadCheck c;
+  REQUIRE(CheckPad(whole, model, s, &c));
+  CHECK(c.centroid_error < 0.05);
+  for (const cv::Rect& r : {cv::Rect(0, 0, 60, 50), cv::Rect(120, 90, 80, 60), cv::Rect(250, 100, 70, 40)}) {
+    INFO("region " << r);
+    const cv::Mat got = part.Render(s, r);
+    CHECK(cv::norm(got(r), full(r), cv::NORM_INF) == 0);
+  }
+}
+
 TEST_CASE("the pad is drawn where the camera model projects it", "[render]") {
   for (bool distort : {false, true}) {
     DYNAMIC_SECTION((distort ? "with distortion" : "pinhole")) {
