@@ -6,6 +6,8 @@
 #include <cmath>
 #include <limits>
 
+#include <Eigen/LU>
+
 #include "engine/appearance.h"
 
 namespace alight::engine {
@@ -20,7 +22,10 @@ double RadialSlope(const std::array<double, 5>& d, double s) {
 }  // namespace
 
 CameraModel::CameraModel(const CameraSpec& spec)
-    : spec_(spec), fold_r_(std::numeric_limits<double>::infinity()), fold_rd_(fold_r_) {
+    : spec_(spec),
+      fold_r_(std::numeric_limits<double>::infinity()),
+      fold_rd_(fold_r_),
+      distorted_(std::any_of(spec.distortion.begin(), spec.distortion.end(), [](double d) { return d != 0.0; })) {
   // The first s = r^2 where the slope reaches 0: a scan to r = 12 (85 deg off the axis, past the widest
   // field of view), then bisection. Points beyond r = 12 never reach the image (Project's margin).
   const auto& d = spec_.distortion;
@@ -66,6 +71,46 @@ bool CameraModel::Project(const Eigen::Vector3d& p_W, const Eigen::Vector3d& cam
   return px->x() >= -0.5 && px->x() <= spec_.width - 0.5 && px->y() >= -0.5 && px->y() <= spec_.height - 0.5;
 }
 
+double MarkerCellWarp(const CameraModel& camera, const PadSpec& pad, int marker, const Eigen::Vector3d& pad_W,
+                      const Eigen::Matrix3d& R_WP, const Eigen::Vector3d& cam_W, double yaw) {
+  const std::array<Eigen::Vector2d, 4> c = pad.MarkerCorners(marker);
+  auto at = [&](double u, double v) {  // the marker's point (u, v) in [0, 1]^2, from corner 0 along 0-1 and 0-3
+    const Eigen::Vector2d q = c[0] + u * (c[1] - c[0]) + v * (c[3] - c[0]);
+    return Eigen::Vector3d(pad_W + R_WP * Eigen::Vector3d(q.x(), q.y(), 0.0));
+  };
+  std::array<Eigen::Vector2d, 4> px;
+  const std::array<Eigen::Vector2d, 4> unit{Eigen::Vector2d(0, 0), Eigen::Vector2d(1, 0), Eigen::Vector2d(1, 1),
+                                            Eigen::Vector2d(0, 1)};
+  for (int k = 0; k < 4; ++k)
+    if (!camera.Project(at(unit[k].x(), unit[k].y()), cam_W, yaw, &px[k])) return -1.0;
+  // The homography of the unit square onto the imaged corners (h33 = 1: eight equations, eight unknowns).
+  Eigen::Matrix<double, 8, 8> A;
+  Eigen::Matrix<double, 8, 1> b;
+  for (int k = 0; k < 4; ++k) {
+    const double x = unit[k].x(), y = unit[k].y(), X = px[k].x(), Y = px[k].y();
+    A.row(2 * k) << x, y, 1, 0, 0, 0, -x * X, -y * X;
+    A.row(2 * k + 1) << 0, 0, 0, x, y, 1, -x * Y, -y * Y;
+    b(2 * k) = X;
+    b(2 * k + 1) = Y;
+  }
+  const Eigen::Matrix<double, 8, 1> h = A.fullPivLu().solve(b);
+  const int cells = std::max(1, MarkerBits(pad.dictionary)) + 2;
+  const double cell_px =
+      0.25 * ((px[1] - px[0]).norm() + (px[2] - px[1]).norm() + (px[3] - px[2]).norm() + (px[0] - px[3]).norm()) /
+      cells;
+  double worst = 0.0;
+  for (int i = 0; i < cells; ++i)
+    for (int j = 0; j < cells; ++j) {
+      const double u = (i + 0.5) / cells, v = (j + 0.5) / cells;
+      Eigen::Vector2d imaged;
+      if (!camera.Project(at(u, v), cam_W, yaw, &imaged)) return -1.0;
+      const double w = h(6) * u + h(7) * v + 1.0;
+      const Eigen::Vector2d mapped((h(0) * u + h(1) * v + h(2)) / w, (h(3) * u + h(4) * v + h(5)) / w);
+      worst = std::max(worst, (imaged - mapped).norm());
+    }
+  return worst / cell_px;
+}
+
 PadVisibility VisiblePad(const CameraModel& camera, const PadSpec& pad, const Eigen::Vector3d& pad_W,
                          const Eigen::Matrix3d& R_WP, const Eigen::Vector3d& cam_W, double yaw) {
   const CameraSpec& c = camera.spec();
@@ -73,8 +118,8 @@ PadVisibility VisiblePad(const CameraModel& camera, const PadSpec& pad, const Ei
   // Beyond a distortion's fold the image is black (CameraModel::FoldRadius), a border too, and one a
   // marker merges with: its white quiet zone (quiet, a share of its side) must lie inside it as well.
   const double fold_rd = camera.DistortedFoldRadius(), f_min = std::min(c.fx, c.fy);
+  std::array<Eigen::Vector2d, 4> px;  // the last square's corners in the image
   auto whole = [&](const std::array<Eigen::Vector2d, 4>& corners, double quiet, double* side) {
-    std::array<Eigen::Vector2d, 4> px;
     for (int k = 0; k < 4; ++k) {
       const Eigen::Vector3d p = pad_W + R_WP * Eigen::Vector3d(corners[k].x(), corners[k].y(), 0.0);
       if (!camera.Project(p, cam_W, yaw, &px[k])) return false;
@@ -95,6 +140,8 @@ PadVisibility VisiblePad(const CameraModel& camera, const PadSpec& pad, const Ei
   for (int i = 0; i < static_cast<int>(pad.markers.size()); ++i) {
     double side = 0.0;
     if (!whole(pad.MarkerCorners(i), kQuietZoneShare, &side) || side < kMinMarkerSidePx) continue;
+    // Distortion bends the marker away from the homography its reading assumes (none without it).
+    if (camera.distorted() && MarkerCellWarp(camera, pad, i, pad_W, R_WP, cam_W, yaw) > kMaxCellWarp) continue;
     ++v.markers;
     v.kind = FixKind::kMarker;
     v.marker_side_px = std::max(v.marker_side_px, side);
@@ -104,7 +151,14 @@ PadVisibility VisiblePad(const CameraModel& camera, const PadSpec& pad, const Ei
   double side = 0.0;
   const std::array<Eigen::Vector2d, 4> outline{Eigen::Vector2d(-h, h), Eigen::Vector2d(h, h), Eigen::Vector2d(h, -h),
                                                Eigen::Vector2d(-h, -h)};
-  if (whole(outline, 0.0, &side) && side >= kMinOutlineSidePx) v.kind = FixKind::kColour;
+  if (whole(outline, 0.0, &side) && side >= kMinOutlineSidePx) {
+    v.kind = FixKind::kColour;
+    // The diagonals 0-2 and 1-3: p0 + t (p2 - p0) = p1 + u (p3 - p1).
+    const Eigen::Vector2d d02 = px[2] - px[0], d13 = px[3] - px[1], r = px[1] - px[0];
+    const double den = d02.x() * d13.y() - d02.y() * d13.x();
+    const double t = std::abs(den) > 1e-12 ? (r.x() * d13.y() - r.y() * d13.x()) / den : 0.5;
+    v.outline_centre_px = px[0] + t * d02;
+  }
   return v;
 }
 
@@ -145,7 +199,8 @@ void OracleCamera::TakeFrame(double t, const Eigen::Vector3d& pad_W, const Eigen
     f.px_sigma = std::hypot(base, s.pixel_noise);
     // [px] the error: of the combined sigma from one draw, or the pixel noise and the tracker's apart.
     const Eigen::Vector2d e = apart ? Eigen::Vector2d(s.pixel_noise * d.n + base * own.n) : f.px_sigma * d.n;
-    f.px = px + e;
+    // A colour fix is where the tracker puts the ring's centre (the same as px without distortion).
+    f.px = (seen.kind == FixKind::kColour && model_.distorted() ? seen.outline_centre_px : px) + e;
     if (seen.kind == FixKind::kMarker) {
       // The marker's pose, a monocular one: the ray of the fix's pixel times a depth read from the
       // marker's apparent size (TrackerErrorModel::DepthSigma), so that the depth's error moves the pad

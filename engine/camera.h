@@ -45,12 +45,15 @@ class CameraModel {
   /// -0.1, k2 = 0.02).
   double FoldRadius() const { return fold_r_; }
   double DistortedFoldRadius() const { return fold_rd_; }
+  /// Whether any distortion coefficient is non-zero.
+  bool distorted() const { return distorted_; }
 
   const CameraSpec& spec() const { return spec_; }
 
  private:
   CameraSpec spec_;
   double fold_r_, fold_rd_;
+  bool distorted_;
 };
 
 /// What a marker must be in the image to be read, for the tracker (render/tracker.cc) and the oracle's
@@ -61,6 +64,18 @@ inline constexpr double kMinMarkerSidePx = 12.0;  ///< [px]
 /// border: 6 cells a side), and a half more for the corner's diagonal. Where the image ends in black
 /// (a distortion's fold) the quiet zone must be inside it too, or the marker's border merges with it.
 inline constexpr double kQuietZoneShare = 1.5 / 6.0;
+/// [cells] A distorted marker is read through the homography of its four corners: ArUco samples each
+/// cell's central half (the tracker's perspectiveRemoveIgnoredMarginPerCell 0.25) where that homography
+/// puts it. Where the distortion moves a cell's centre farther than this from there, the oracle counts
+/// the marker unread. Measured in flight (scenarios/probes/lowres_fisheye_truck.yaml, PID, episode 0):
+/// the tracker read the 1.2 m marker at every frame up to 0.31 cell, read and lost it by turns from
+/// 0.34 to 0.41, and lost it past that; 0.35 is the middle of that band (docs/tracker.md).
+inline constexpr double kMaxCellWarp = 0.35;
+/// The largest distance [cells] of a marker's cell centres, as the camera images them, from where the
+/// homography through its four imaged corners puts them: 0 without distortion. Needs the marker's
+/// corners in view (Project); -1 otherwise.
+double MarkerCellWarp(const CameraModel& camera, const PadSpec& pad, int marker, const Eigen::Vector3d& pad_W,
+                      const Eigen::Matrix3d& R_WP, const Eigen::Vector3d& cam_W, double yaw);
 /// The pad's outline (the colour fallback, far range) must be whole and at least this big (sqrt of its area).
 inline constexpr double kMinOutlineSidePx = 9.0;  ///< [px]
 /// [px] the oracle's error of a colour (outline) fix, per axis, before the configured pixel noise.
@@ -73,6 +88,9 @@ struct PadVisibility {
   FixKind kind = FixKind::kNone;
   double marker_side_px = 0.0;  ///< the largest whole marker's shortest side [px] (kMarker)
   int markers = 0;              ///< whole, large-enough markers
+  /// kColour: where the tracker puts the pad, the diagonals' intersection of the imaged outline's
+  /// corners [px]. The image of the centre under a pinhole; with distortion, off it as the tracker's is.
+  Eigen::Vector2d outline_centre_px = Eigen::Vector2d::Zero();
 };
 /// pad_W: the pad centre; R_WP: pad axes (the deck's) in W.
 PadVisibility VisiblePad(const CameraModel& camera, const PadSpec& pad, const Eigen::Vector3d& pad_W,

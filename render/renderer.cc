@@ -293,7 +293,8 @@ struct Renderer::Impl {
   // (engine::CameraModel::FoldRadius) images nothing: black, as the oracle sees nothing there.
   void BuildDistortionMaps() {
     const int w = camera.width, h = camera.height;
-    distorted = std::any_of(camera.distortion.begin(), camera.distortion.end(), [](double d) { return d != 0.0; });
+    const engine::CameraModel model(camera);
+    distorted = model.distorted();
     render_w = w;
     render_h = h;
     margin_left = margin_top = 0;
@@ -308,7 +309,6 @@ struct Renderer::Impl {
     cv::undistortPoints(pts, und, K, D, cv::noArray(), K,
                         cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 20, 1e-10));
     // Imaged: the output pixel lies inside the largest distorted radius and its source inside the fold.
-    const engine::CameraModel model(camera);
     const double rd_fold = model.DistortedFoldRadius(), r_fold = model.FoldRadius();
     std::vector<char> imaged(static_cast<size_t>(w) * h, 1);
     if (std::isfinite(r_fold)) {

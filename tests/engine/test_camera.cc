@@ -4,7 +4,9 @@
 #include <cmath>
 #include <random>
 
+#include <Eigen/Geometry>
 #include <opencv2/calib3d.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "engine/appearance.h"
 #include "engine/camera.h"
@@ -19,6 +21,17 @@ engine::CameraSpec Spec() {
   c.cx = 319.5;
   c.cy = 239.5;
   c.distortion = {-0.12, 0.03, 0.001, -0.0015, -0.004};
+  return c;
+}
+
+// 320x240 at 120 deg (the probe scenarios/probes/lowres_fisheye_truck.yaml's camera), without distortion.
+engine::CameraSpec WideSpec() {
+  engine::CameraSpec c;
+  c.width = 320;
+  c.height = 240;
+  c.fx = c.fy = 160.0 / std::tan(60.0 * M_PI / 180.0);
+  c.cx = 159.5;
+  c.cy = 119.5;
   return c;
 }
 }  // namespace
@@ -55,12 +68,7 @@ TEST_CASE("a distortion that folds over images nothing beyond its fold", "[engin
   // k1 -0.3, k2 0.09, k3 -0.01 (a pinhole model pushed to 120 deg): r_d = r (1 + k1 r^2 + k2 r^4 + k3 r^6)
   // peaks where 1 - 0.9 s + 0.45 s^2 - 0.07 s^3 = 0 (s = r^2; numpy.roots: s = 4.1652), at r = 2.0409,
   // r_d = 1.2025.
-  engine::CameraSpec spec;
-  spec.width = 320;
-  spec.height = 240;
-  spec.fx = spec.fy = 160.0 / std::tan(60.0 * M_PI / 180.0);
-  spec.cx = 159.5;
-  spec.cy = 119.5;
+  engine::CameraSpec spec = WideSpec();
   spec.distortion = {-0.3, 0.09, 0.0, 0.0, -0.01};
   const engine::CameraModel cam(spec);
   const double s = cam.FoldRadius() * cam.FoldRadius();
@@ -94,6 +102,90 @@ TEST_CASE("a distortion that folds over images nothing beyond its fold", "[engin
   CHECK(std::isinf(engine::CameraModel(mild).FoldRadius()));
   CHECK(engine::CameraModel(Spec()).FoldRadius() == Approx(2.0734).margin(1e-3));
   CHECK(std::isinf(engine::CameraModel(engine::CameraSpec{}).FoldRadius()));
+}
+
+TEST_CASE("a marker's cell warp is OpenCV's departure from its corners' homography", "[engine][camera]") {
+  engine::CameraSpec spec = WideSpec();
+  engine::PadSpec pad;
+  pad.size = 1.5;
+  pad.markers = {engine::MarkerSpec{16, 1.2, Eigen::Vector2d::Zero()}};
+  const Eigen::Matrix3d R_WP = Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const Eigen::Vector3d cam_W(0.1, 0.2, 1.4), pad_W(0.0, -0.45, 0.0);
+  // Without distortion a plane's image is a homography: no warp.
+  CHECK(engine::MarkerCellWarp(engine::CameraModel(spec), pad, 0, pad_W, R_WP, cam_W, 0.2) < 1e-9);
+  spec.distortion = {-0.3, 0.09, 0.0, 0.0, -0.01};
+  const engine::CameraModel cam(spec);
+  const double warp = engine::MarkerCellWarp(cam, pad, 0, pad_W, R_WP, cam_W, 0.2);
+  // The same with OpenCV: the cell centres projected, against cv::getPerspectiveTransform's mapping.
+  const std::array<Eigen::Vector2d, 4> c = pad.MarkerCorners(0);
+  auto camera_point = [&](double u, double v) {
+    const Eigen::Vector2d q = c[0] + u * (c[1] - c[0]) + v * (c[3] - c[0]);
+    const Eigen::Vector3d p_I = engine::CameraModel::CameraToWorld(0.2).transpose() *
+                                (pad_W + R_WP * Eigen::Vector3d(q.x(), q.y(), 0.0) - cam_W);
+    return cv::Point3d(p_I.x(), p_I.y(), p_I.z());
+  };
+  const cv::Matx33d K(spec.fx, 0, spec.cx, 0, spec.fy, spec.cy, 0, 0, 1);
+  const cv::Vec<double, 5> D(-0.3, 0.09, 0, 0, -0.01);
+  std::vector<cv::Point3d> corners{camera_point(0, 0), camera_point(1, 0), camera_point(1, 1), camera_point(0, 1)};
+  std::vector<cv::Point2d> imaged_corners;
+  cv::projectPoints(corners, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0), K, D, imaged_corners);
+  std::vector<cv::Point2f> src{{0, 0}, {1, 0}, {1, 1}, {0, 1}}, dst;
+  for (const auto& p : imaged_corners) dst.emplace_back(float(p.x), float(p.y));
+  const cv::Matx33d H = cv::getPerspectiveTransform(src, dst);
+  double perimeter = 0;
+  for (int k = 0; k < 4; ++k) perimeter += cv::norm(imaged_corners[k] - imaged_corners[(k + 1) % 4]);
+  const double cell = perimeter / 4 / 6;  // DICT_4X4: 4 bits and the border, 6 cells a side
+  double worst = 0;
+  for (int i = 0; i < 6; ++i)
+    for (int j = 0; j < 6; ++j) {
+      const double u = (i + 0.5) / 6, v = (j + 0.5) / 6;
+      std::vector<cv::Point2d> p;
+      cv::projectPoints(std::vector<cv::Point3d>{camera_point(u, v)}, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0), K, D, p);
+      const cv::Vec3d m = H * cv::Vec3d(u, v, 1);
+      worst = std::max(worst, std::hypot(p[0].x - m[0] / m[2], p[0].y - m[1] / m[2]));
+    }
+  INFO("warp " << warp << " cell against OpenCV's " << worst / cell);
+  CHECK(warp > 0.05);
+  CHECK(warp == Approx(worst / cell).margin(1e-4));  // getPerspectiveTransform takes float points
+}
+
+TEST_CASE("an outline fix sits where the tracker puts a ring: its imaged corners' diagonals cross",
+          "[engine][camera]") {
+  engine::PadSpec pad;
+  pad.size = 1.5;
+  pad.markers = {engine::MarkerSpec{16, 0.2, Eigen::Vector2d::Zero()}};  // 8 px at 10 m: unread
+  const Eigen::Matrix3d R_WP = Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const Eigen::Vector3d cam_W(0, 0, 10), pad_W(2.5, -1.5, 0.0);
+  for (const bool distort : {false, true}) {
+    engine::CameraSpec spec = Spec();
+    if (!distort) spec.distortion = {0, 0, 0, 0, 0};
+    const engine::CameraModel cam(spec);
+    const engine::PadVisibility v = engine::VisiblePad(cam, pad, pad_W, R_WP, cam_W, 0.1);
+    REQUIRE(v.kind == engine::FixKind::kColour);
+    Eigen::Vector2d centre;
+    REQUIRE(cam.Project(pad_W, cam_W, 0.1, &centre));
+    // The corners by OpenCV, and their diagonals' crossing.
+    const double h = pad.size / 2;
+    std::vector<cv::Point3d> corners;
+    for (const auto& [x, y] : {std::pair{-h, h}, {h, h}, {h, -h}, {-h, -h}}) {
+      const Eigen::Vector3d p_I =
+          engine::CameraModel::CameraToWorld(0.1).transpose() * (pad_W + R_WP * Eigen::Vector3d(x, y, 0) - cam_W);
+      corners.emplace_back(p_I.x(), p_I.y(), p_I.z());
+    }
+    std::vector<cv::Point2d> q;
+    cv::projectPoints(corners, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0),
+                      cv::Matx33d(spec.fx, 0, spec.cx, 0, spec.fy, spec.cy, 0, 0, 1),
+                      cv::Vec<double, 5>(spec.distortion.data()), q);
+    const cv::Vec3d l02 = cv::Vec3d(q[0].x, q[0].y, 1).cross(cv::Vec3d(q[2].x, q[2].y, 1));
+    const cv::Vec3d l13 = cv::Vec3d(q[1].x, q[1].y, 1).cross(cv::Vec3d(q[3].x, q[3].y, 1));
+    const cv::Vec3d x = l02.cross(l13);
+    INFO("distortion " << distort << ": crossing (" << x[0] / x[2] << ", " << x[1] / x[2] << "), centre "
+                       << centre.transpose());
+    CHECK(v.outline_centre_px.x() == Approx(x[0] / x[2]).margin(1e-6));
+    CHECK(v.outline_centre_px.y() == Approx(x[1] / x[2]).margin(1e-6));
+    // A pinhole images the crossing at the centre's image; a distorted one does not.
+    CHECK(((v.outline_centre_px - centre).norm() < 1e-6) == !distort);
+  }
 }
 
 TEST_CASE("the gimbal keeps the optical axis down and the image top along the nose", "[engine][camera]") {
