@@ -24,17 +24,20 @@ double RadialSlope(const std::array<double, 5>& d, double s) {
 CameraModel::CameraModel(const CameraSpec& spec)
     : spec_(spec),
       fold_r_(std::numeric_limits<double>::infinity()),
+      fold_r2_(fold_r_),
       fold_rd_(fold_r_),
       distorted_(std::any_of(spec.distortion.begin(), spec.distortion.end(), [](double d) { return d != 0.0; })) {
-  // The first s = r^2 where the slope reaches 0: a scan to r = 12 (85 deg off the axis, past the widest
-  // field of view), then bisection. Points beyond r = 12 never reach the image (Project's margin).
+  // The first s = r^2 where the slope reaches 0: a scan to r = 25 (88 deg off the axis; the renderer
+  // needs the fold even where Project's margin rejects points first), then bisection.
   const auto& d = spec_.distortion;
-  constexpr double kStep = 0.01, kLast = 144.0;
-  for (double s = kStep; s <= kLast; s += kStep) {
+  if (d[0] == 0.0 && d[1] == 0.0 && d[4] == 0.0) return;  // no radial term: the slope is 1 everywhere
+  constexpr double last = 625.0, step = 0.01;
+  for (double s = step; s <= last + step; s += step) {
     if (RadialSlope(d, s) > 0.0) continue;
-    double lo = s - kStep, hi = s;
+    double lo = s - step, hi = s;
     for (int i = 0; i < 60; ++i) (RadialSlope(d, 0.5 * (lo + hi)) > 0.0 ? lo : hi) = 0.5 * (lo + hi);
     fold_r_ = std::sqrt(lo);
+    fold_r2_ = lo;
     fold_rd_ = fold_r_ * (1.0 + lo * (d[0] + lo * (d[1] + lo * d[4])));
     break;
   }
@@ -54,7 +57,7 @@ bool CameraModel::Project(const Eigen::Vector3d& p_W, const Eigen::Vector3d& cam
   if (!(p_I.z() > 1e-6)) return false;
   // Reject points far outside the ideal image first: the distortion polynomial folds far-off points back.
   const double xn = p_I.x() / p_I.z(), yn = p_I.y() / p_I.z();
-  const double margin = 0.25;
+  const double margin = kProjectMargin;
   if (spec_.fx * xn + spec_.cx < -margin * spec_.width || spec_.fx * xn + spec_.cx > (1 + margin) * spec_.width ||
       spec_.fy * yn + spec_.cy < -margin * spec_.height || spec_.fy * yn + spec_.cy > (1 + margin) * spec_.height)
     return false;
@@ -62,7 +65,7 @@ bool CameraModel::Project(const Eigen::Vector3d& p_W, const Eigen::Vector3d& cam
   // checks it against cv::projectPoints itself. Inline because this runs at the camera rate per UAV.
   const auto& d = spec_.distortion;
   const double r2 = xn * xn + yn * yn;
-  if (r2 >= fold_r_ * fold_r_) return false;
+  if (r2 >= fold_r2_) return false;
   const double radial = 1.0 + r2 * (d[0] + r2 * (d[1] + r2 * d[4]));
   const double xd = xn * radial + 2.0 * d[2] * xn * yn + d[3] * (r2 + 2.0 * xn * xn);
   const double yd = yn * radial + d[2] * (r2 + 2.0 * yn * yn) + 2.0 * d[3] * xn * yn;
@@ -141,7 +144,10 @@ PadVisibility VisiblePad(const CameraModel& camera, const PadSpec& pad, const Ei
     double side = 0.0;
     if (!whole(pad.MarkerCorners(i), kQuietZoneShare, &side) || side < kMinMarkerSidePx) continue;
     // Distortion bends the marker away from the homography its reading assumes (none without it).
-    if (camera.distorted() && MarkerCellWarp(camera, pad, i, pad_W, R_WP, cam_W, yaw) > kMaxCellWarp) continue;
+    if (camera.distorted()) {
+      const double warp = MarkerCellWarp(camera, pad, i, pad_W, R_WP, cam_W, yaw);
+      if (warp < 0.0 || warp > kMaxCellWarp) continue;  // < 0: a cell centre not imaged
+    }
     ++v.markers;
     v.kind = FixKind::kMarker;
     v.marker_side_px = std::max(v.marker_side_px, side);

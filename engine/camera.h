@@ -16,6 +16,9 @@
 
 namespace alight::engine {
 
+/// Project rejects points this share of the image's size beyond its ideal (undistorted) border first.
+inline constexpr double kProjectMargin = 0.25;
+
 /// The camera geometry: OpenCV's pinhole with Brown-Conrady distortion (the model of
 /// cv::projectPoints, checked against it in tests/engine/test_camera.cc), on a roll-pitch gimbal.
 class CameraModel {
@@ -52,7 +55,7 @@ class CameraModel {
 
  private:
   CameraSpec spec_;
-  double fold_r_, fold_rd_;
+  double fold_r_, fold_r2_, fold_rd_;
   bool distorted_;
 };
 

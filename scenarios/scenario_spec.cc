@@ -70,7 +70,7 @@ std::vector<std::string> Superseded(const std::string& path, const YAML::Node& b
     if (over["fov_deg"]) drop.push_back("intrinsics");
   } else if (own == "pad") {
     if (over["marker"]) drop = {"dictionary", "markers"};
-    if (over["dictionary"] || over["markers"]) drop.push_back("marker");
+    if (over["markers"]) drop.push_back("marker");  // a dictionary alone stays ambiguous: refused
   } else if (path == "carrier") {
     const YAML::Node was = base["type"], now = over["type"];
     if (was && now && was.IsScalar() && now.IsScalar() && was.Scalar() != now.Scalar())
@@ -92,14 +92,16 @@ YAML::Node Merge(const YAML::Node& base, const YAML::Node& over, const std::stri
   YAML::Node out(YAML::NodeType::Map);
   for (const auto& kv : base) {
     const std::string key = kv.first.Scalar();
-    if (std::find(drop.begin(), drop.end(), key) != drop.end() && !over[key])
+    if (std::find(drop.begin(), drop.end(), key) != drop.end())
       gone->push_back(Child(path, key));
     else
       out[key] = YAML::Clone(kv.second);
   }
   for (const auto& kv : over) {
     const std::string key = kv.first.Scalar();
-    out[key] = base[key] ? Merge(base[key], kv.second, Child(path, key), gone) : YAML::Clone(kv.second);
+    const bool superseded = std::find(drop.begin(), drop.end(), key) != drop.end();
+    // A superseded key the file gives anew replaces the base's whole (the base loop dropped it).
+    out[key] = base[key] && !superseded ? Merge(base[key], kv.second, Child(path, key), gone) : YAML::Clone(kv.second);
   }
   return out;
 }

@@ -96,7 +96,7 @@ TEST_CASE("a distortion that folds over images nothing beyond its fold", "[engin
   }
   // Distortions that never fold (the shipped cameras have none; k1 -0.1, k2 0.02: the slope
   // 1 - 0.3 s + 0.1 s^2 has no real root), and one that folds far outside its image (Spec(): at r = 2.07,
-  // where Project's margin already rejects points).
+  // 830 px out, where Project's margin has already rejected points).
   engine::CameraSpec mild;
   mild.distortion = {-0.1, 0.02, 0.0, 0.0, 0.0};
   CHECK(std::isinf(engine::CameraModel(mild).FoldRadius()));
@@ -186,6 +186,43 @@ TEST_CASE("an outline fix sits where the tracker puts a ring: its imaged corners
     // A pinhole images the crossing at the centre's image; a distorted one does not.
     CHECK(((v.outline_centre_px - centre).norm() < 1e-6) == !distort);
   }
+}
+
+TEST_CASE("a distorted oracle's outline fixes scatter about the outline's crossing, not the centre's image",
+          "[engine][camera]") {
+  engine::CameraSpec spec = Spec();
+  spec.rate = 30.0;
+  spec.latency = 0.0;
+  spec.pixel_noise = 0.0;
+  engine::PadSpec pad;
+  pad.size = 1.5;
+  pad.markers = {engine::MarkerSpec{16, 0.2, Eigen::Vector2d::Zero()}};  // unread: outline fixes only
+  const Eigen::Matrix3d R_WP = Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const Eigen::Vector3d cam_W(0, 0, 10), pad_W(2.5, -1.5, 0.0);
+  const engine::CameraModel model(spec);
+  const engine::PadVisibility v = engine::VisiblePad(model, pad, pad_W, R_WP, cam_W, 0.1);
+  REQUIRE(v.kind == engine::FixKind::kColour);
+  Eigen::Vector2d centre;
+  REQUIRE(model.Project(pad_W, cam_W, 0.1, &centre));
+  REQUIRE((v.outline_centre_px - centre).norm() > 0.1);
+  engine::OracleCamera cam(spec, pad, 5);
+  Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+  int fixes = 0;
+  double last_frame = -1;
+  for (int k = 0; k <= 200000; ++k) {
+    cam.Update(k * 0.001, pad_W, R_WP, cam_W, 0.1);
+    const auto& m = cam.Latest();
+    if (m.t_frame == last_frame || !m.seen()) continue;
+    last_frame = m.t_frame;
+    REQUIRE(m.fix.kind == engine::FixKind::kColour);
+    sum += m.fix.px;
+    ++fixes;
+  }
+  const Eigen::Vector2d mean = sum / fixes;
+  INFO(fixes << " fixes, mean " << mean.transpose() << ", crossing " << v.outline_centre_px.transpose() << ", centre "
+             << centre.transpose());
+  CHECK(fixes > 5000);
+  CHECK((mean - v.outline_centre_px).norm() < 0.05);  // 1 px per axis over 6,000 fixes: 0.013 px
 }
 
 TEST_CASE("the gimbal keeps the optical axis down and the image top along the nose", "[engine][camera]") {

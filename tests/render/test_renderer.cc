@@ -20,6 +20,7 @@
 #include "engine/camera.h"
 #include "render/egl_context.h"
 #include "render/renderer.h"
+#include "render/tracker.h"
 
 using alight::engine::CameraModel;
 using alight::engine::CameraSpec;
@@ -51,6 +52,17 @@ CameraSpec Camera(int w, int h, bool distort) {
   c.cx = (w - 1) / 2.0 + 0.013 * w;  // off-centre on purpose
   c.cy = (h - 1) / 2.0 - 0.009 * h;
   if (distort) c.distortion = {-0.1, 0.02, 0.0008, -0.0005, 0.0};
+  return c;
+}
+
+// 320x240 at 120 deg with a polynomial that folds over inside the image (k1 -0.3, k2 0.09, k3 -0.01:
+// scenarios/probes/lowres_fisheye_truck.yaml's camera).
+CameraSpec FoldingCamera() {
+  CameraSpec c = Camera(320, 240, false);
+  c.fx = c.fy = 160.0 / std::tan(60.0 * M_PI / 180.0);
+  c.cx = 159.5;
+  c.cy = 119.5;
+  c.distortion = {-0.3, 0.09, 0.0, 0.0, -0.01};
   return c;
 }
 
@@ -283,13 +295,9 @@ TEST_CASE("a part of the frame is drawn exactly as the whole frame draws it", "[
 }
 
 TEST_CASE("beyond a distortion's fold the image is black, and a part is drawn as the whole", "[render]") {
-  // The folding camera of tests/engine/test_camera.cc: its polynomial folds at 1.21 (normalised), 111 px
+  // The folding camera of tests/engine/test_camera.cc: its polynomial folds at 1.2025 (normalised), 111 px
   // from the centre of a 320x240 image whose corners are 200 px out.
-  CameraSpec spec = Camera(320, 240, false);
-  spec.fx = spec.fy = 160.0 / std::tan(60.0 * M_PI / 180.0);
-  spec.cx = 159.5;
-  spec.cy = 119.5;
-  spec.distortion = {-0.3, 0.09, 0.0, 0.0, -0.01};
+  const CameraSpec spec = FoldingCamera();
   const CameraModel model(spec);
   const double rd_px = model.DistortedFoldRadius() * spec.fx;
   Renderer whole(&Context(), spec, Appearance{}), part(&Context(), spec, Appearance{});
@@ -318,6 +326,31 @@ TEST_CASE("beyond a distortion's fold the image is black, and a part is drawn as
     INFO("region " << r);
     const cv::Mat got = part.Render(s, r);
     CHECK(cv::norm(got(r), full(r), cv::NORM_INF) == 0);
+  }
+}
+
+TEST_CASE("the tracker takes a distortion's fold for a border: a ring it cuts is refused", "[render][tracker]") {
+  const CameraSpec spec = FoldingCamera();
+  Renderer renderer(&Context(), spec, Appearance{});
+  // A 1.5 m pad 4 m below with a marker too small to read (2.8 px): the ring alone (38 px a side).
+  auto scene = [](double r) {  // the pad centre at undistorted radius r along the image's x axis
+    RenderScene s = PadScene({0.0, 0.0, 4.02}, 0.0, {0.0, -4.0 * r, 0.02}, 0.0);
+    s.pad.size = 1.5;
+    s.pad.markers = {alight::engine::MarkerSpec{0, 0.12, Eigen::Vector2d::Zero()}};
+    return s;
+  };
+  // Well inside the fold (r = 0.5: 43 px out) the ring is found; across it (r = 2: the fold is at 2.04,
+  // the pad's outer half past it, black) it is refused, as one the image's edge cuts. (Here the ring's
+  // shape tests refuse it too, squeezed as it is near the rim, from r = 1.6 out: NearFold is the rule
+  // for a ring the circle cuts whose visible part still looks whole.)
+  for (const double r : {0.5, 2.0}) {
+    const RenderScene s = scene(r);
+    alight::render::PadTracker tracker(s.pad, spec);
+    const cv::Mat image = renderer.Render(s).clone();
+    const alight::render::Detection d = tracker.Track(image);
+    INFO("pad at r = " << r << ": found " << d.found << " at " << d.center_px.transpose());
+    CHECK(d.found == (r < 1.5));
+    if (d.found) CHECK(d.method == alight::render::Detection::Method::kColour);
   }
 }
 

@@ -199,9 +199,17 @@ TEST_CASE("an extending file switches its parent's alternatives: intrinsics, one
   CHECK(faster.carrier.deck_size == truck.carrier.deck_size);
   CHECK_THROWS_WITH(load("carrier: {pad: {marker: {id: 3}, markers: [{id: 4, size: 0.5}]}}\n"),
                     Catch::Contains("give either marker (one) or dictionary and markers (a layout), not both"));
-  // The origins of what was dropped are gone: an error in a kept key still names its file and line.
-  CHECK_THROWS_WITH(load("carrier: {type: boat, boat: {speed: -1, heading_deg: 0, deck_height: 2, sea: {state: 3}}}\n"),
-                    Catch::StartsWith("x.yaml:3: carrier.boat.speed"));
+  // A deck given with the new type replaces the parent's whole: the boat's default thickness, not the truck's.
+  const engine::Scenario decked = load(
+      "carrier: {type: boat, deck: {size: [9, 7]}, boat: {speed: 1, heading_deg: 0, deck_height: 2, sea: {state: "
+      "3}}}\n");
+  CHECK(decked.carrier.deck_size == Eigen::Vector2d(9.0, 7.0));
+  CHECK(decked.carrier.deck_thickness == boat.carrier.deck_thickness);
+  CHECK(decked.carrier.deck_thickness != truck.carrier.deck_thickness);
+  // The origins of what was replaced go with it: a mistake in the new list names this file's line, not
+  // the parent's entry it replaced (truck_straight.yaml's markers[0]).
+  CHECK_THROWS_WITH(load("carrier: {pad: {markers: [{size: 0.5}]}}\n"),
+                    Catch::StartsWith("x.yaml:3: carrier.pad.markers[0].id (missing)"));
 }
 
 TEST_CASE("the camera's tracker error model: the shipped fit, none, or given", "[scenarios][file]") {
