@@ -120,7 +120,6 @@ PadVisibility VisiblePad(const CameraModel& camera, const PadSpec& pad, const Ei
   // The square's four corners (pad axes) in the image, whole with the margin; its shortest side [px].
   // Beyond a distortion's fold the image is black (CameraModel::FoldRadius), a border too, and one a
   // marker merges with: its white quiet zone (quiet, a share of its side) must lie inside it as well.
-  const double fold_rd = camera.DistortedFoldRadius(), f_min = std::min(c.fx, c.fy);
   std::array<Eigen::Vector2d, 4> px;  // the last square's corners in the image
   auto whole = [&](const std::array<Eigen::Vector2d, 4>& corners, double quiet, double* side) {
     for (int k = 0; k < 4; ++k) {
@@ -132,11 +131,8 @@ PadVisibility VisiblePad(const CameraModel& camera, const PadSpec& pad, const Ei
     }
     *side = 1e30;
     for (int k = 0; k < 4; ++k) *side = std::min(*side, (px[k] - px[(k + 1) % 4]).norm());
-    if (std::isfinite(fold_rd))
-      for (const Eigen::Vector2d& q : px) {
-        const double r = std::hypot((q.x() - c.cx) / c.fx, (q.y() - c.cy) / c.fy);
-        if ((fold_rd - r) * f_min < kMarkerBorderPx + quiet * *side) return false;
-      }
+    for (const Eigen::Vector2d& q : px)
+      if (camera.InsideFoldPx(q.x(), q.y()) < kMarkerBorderPx + quiet * *side) return false;
     return true;
   };
   PadVisibility v;

@@ -48,6 +48,12 @@ class CameraModel {
   /// -0.1, k2 = 0.02).
   double FoldRadius() const { return fold_r_; }
   double DistortedFoldRadius() const { return fold_rd_; }
+  /// [px] How far the distorted pixel px lies inside the fold's circle (negative: past it), in units of
+  /// the smaller focal length; infinite without a fold. The circle borders the image as its edge does.
+  double InsideFoldPx(double u, double v) const {
+    if (!std::isfinite(fold_rd_)) return fold_rd_;
+    return (fold_rd_ - std::hypot((u - spec_.cx) / spec_.fx, (v - spec_.cy) / spec_.fy)) * std::min(spec_.fx, spec_.fy);
+  }
   /// Whether any distortion coefficient is non-zero.
   bool distorted() const { return distorted_; }
 

@@ -310,9 +310,8 @@ struct PadTracker::Impl {
   bool has_camera = false;
   cv::Matx33d K;
   std::vector<double> distortion;
-  // The distortion's fold (engine::CameraModel::DistortedFoldRadius): beyond it the image is black, a
-  // border as the image's own is (infinite: none).
-  double fold_rd = std::numeric_limits<double>::infinity();
+  // The camera (with a model): its distortion's fold borders the image as its edge does.
+  std::optional<engine::CameraModel> model;
   int marker_cells = 6;               // marker bits per side plus the black border, one cell each side
   std::optional<Detection> previous;  // the previous frame's detection, when it found the pad
   double previous_px_per_m = 0.0;     // its scale: pixels per metre on the pad
@@ -333,9 +332,7 @@ struct PadTracker::Impl {
   bool IsRingShaped(const std::vector<cv::Point>& contour, const cv::Rect& image, RingCandidate* ring) const;
   // Whether q lies within margin_px of the fold's circle, or beyond it.
   bool NearFold(const cv::Point2f& q, double margin_px) const {
-    if (!std::isfinite(fold_rd)) return false;
-    const double r = std::hypot((q.x - K(0, 2)) / K(0, 0), (q.y - K(1, 2)) / K(1, 1));
-    return (fold_rd - r) * std::min(K(0, 0), K(1, 1)) <= margin_px;
+    return model && model->InsideFoldPx(q.x, q.y) <= margin_px;
   }
   bool HasWhiteInside(const RingCandidate& ring);
   double ColourScore(const cv::Point2d& centre, double hull_area) const;
@@ -684,7 +681,7 @@ PadTracker::PadTracker(const engine::PadSpec& pad, const engine::CameraSpec& cam
   m.has_camera = true;
   m.K = cv::Matx33d(c.fx, 0, c.cx, 0, c.fy, c.cy, 0, 0, 1);
   m.distortion.assign(c.distortion.begin(), c.distortion.end());
-  m.fold_rd = model.DistortedFoldRadius();
+  m.model = model;
 }
 
 PadTracker::PadTracker(const std::string& dictionary, int marker_id) : impl_(std::make_unique<Impl>()) {
