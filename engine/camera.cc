@@ -27,8 +27,13 @@ CameraModel::CameraModel(const CameraSpec& spec)
       fold_r2_(fold_r_),
       fold_rd_(fold_r_),
       distorted_(std::any_of(spec.distortion.begin(), spec.distortion.end(), [](double d) { return d != 0.0; })) {
+  FindFold();
+  FindRectifiedView();
+}
+
+void CameraModel::FindFold() {
   // The first s = r^2 where the slope reaches 0: a scan to r = 25 (88 deg off the axis; the renderer
-  // needs the fold even where Project's margin rejects points first), then bisection.
+  // needs the fold even where the rectified view ends first), then bisection.
   const auto& d = spec_.distortion;
   if (d[0] == 0.0 && d[1] == 0.0 && d[4] == 0.0) return;  // no radial term: the slope is 1 everywhere
   constexpr double last = 625.0, step = 0.01;
@@ -43,6 +48,92 @@ CameraModel::CameraModel(const CameraSpec& spec)
   }
 }
 
+void CameraModel::FindRectifiedView() {
+  const CameraSpec& c = spec_;
+  rectified_ = {c.width, c.height, c.cx, c.cy};
+  if (!distorted_) return;
+  // The pinhole pixels of the image's border (its outer edge, -0.5 to width - 0.5) and of the fold's
+  // circle where they are imaged: their bounding box holds every imaged pixel's, the map being one to
+  // one inside the fold.
+  double lo_u = std::numeric_limits<double>::infinity(), hi_u = -lo_u, lo_v = lo_u, hi_v = -lo_u;
+  auto add = [&](double u, double v) {
+    const Eigen::Vector2d n = Undistort(u, v);
+    const double pu = c.fx * n.x() + c.cx, pv = c.fy * n.y() + c.cy;
+    lo_u = std::min(lo_u, pu), hi_u = std::max(hi_u, pu), lo_v = std::min(lo_v, pv), hi_v = std::max(hi_v, pv);
+  };
+  const double right = c.width - 0.5, bottom = c.height - 0.5;
+  for (double u = -0.5; u <= right; u += 0.5)
+    for (double v : {-0.5, bottom})
+      if (InsideFoldPx(u, v) > 0.0) add(u, v);
+  for (double v = -0.5; v <= bottom; v += 0.5)
+    for (double u : {-0.5, right})
+      if (InsideFoldPx(u, v) > 0.0) add(u, v);
+  if (std::isfinite(fold_rd_))
+    for (int k = 0; k < 2880; ++k) {
+      const double a = 2.0 * M_PI * k / 2880, rd = fold_rd_ * (1.0 - 1e-9);
+      const double u = c.fx * rd * std::cos(a) + c.cx, v = c.fy * rd * std::sin(a) + c.cy;
+      if (u >= -0.5 && u <= right && v >= -0.5 && v <= bottom) add(u, v);
+    }
+  // Capped, then whole pixels: pixel i covers i - 0.5 to i + 0.5.
+  const double gu = kRectifiedGrowth * c.width, gv = kRectifiedGrowth * c.height;
+  const double first_u = std::floor(std::max(lo_u, -0.5 - gu) + 0.5),
+               last_u = std::ceil(std::min(hi_u, right + gu) - 0.5);
+  const double first_v = std::floor(std::max(lo_v, -0.5 - gv) + 0.5),
+               last_v = std::ceil(std::min(hi_v, bottom + gv) - 0.5);
+  rectified_.width = static_cast<int>(last_u - first_u) + 1;
+  rectified_.height = static_cast<int>(last_v - first_v) + 1;
+  rectified_.cx = c.cx - first_u;
+  rectified_.cy = c.cy - first_v;
+}
+
+Eigen::Vector2d CameraModel::Distort(double xn, double yn) const {
+  // OpenCV's model (cv::projectPoints, Brown-Conrady k1, k2, p1, p2, k3), written out: the test
+  // checks it against cv::projectPoints itself. Inline in Project, which runs at the camera rate.
+  const auto& d = spec_.distortion;
+  const double r2 = xn * xn + yn * yn;
+  const double radial = 1.0 + r2 * (d[0] + r2 * (d[1] + r2 * d[4]));
+  const double xd = xn * radial + 2.0 * d[2] * xn * yn + d[3] * (r2 + 2.0 * xn * xn);
+  const double yd = yn * radial + d[2] * (r2 + 2.0 * yn * yn) + 2.0 * d[3] * xn * yn;
+  return {spec_.fx * xd + spec_.cx, spec_.fy * yd + spec_.cy};
+}
+
+Eigen::Vector2d CameraModel::Undistort(double u, double v) const {
+  const auto& d = spec_.distortion;
+  const double xd = (u - spec_.cx) / spec_.fx, yd = (v - spec_.cy) / spec_.fy;
+  const double rd = std::hypot(xd, yd);
+  if (!distorted_ || rd == 0.0) return {xd, yd};
+  // The radial part alone by bisection (r (1 + k1 r^2 + k2 r^4 + k3 r^6) grows from 0 to the fold),
+  // then Newton's method on the whole model (the tangential terms are small).
+  auto radial_of = [&](double r) {
+    const double s = r * r;
+    return r * (1.0 + s * (d[0] + s * (d[1] + s * d[4])));
+  };
+  double lo = 0.0, hi = std::isfinite(fold_r_) ? fold_r_ : 1.0;
+  while (!std::isfinite(fold_r_) && radial_of(hi) < rd && hi < 1e6) hi *= 2.0;
+  if (radial_of(hi) <= rd) return {xd / rd * hi, yd / rd * hi};
+  for (int i = 0; i < 100 && hi - lo > 1e-15 * hi; ++i) (radial_of(0.5 * (lo + hi)) < rd ? lo : hi) = 0.5 * (lo + hi);
+  Eigen::Vector2d x(xd / rd * lo, yd / rd * lo);
+  if (d[2] == 0.0 && d[3] == 0.0) return x;
+  for (int i = 0; i < 20; ++i) {
+    const double r2 = x.squaredNorm();
+    if (r2 >= fold_r2_) break;
+    const double radial = 1.0 + r2 * (d[0] + r2 * (d[1] + r2 * d[4]));
+    const double slope = d[0] + r2 * (2.0 * d[1] + r2 * 3.0 * d[4]);  // d(radial)/d(r2)
+    const Eigen::Vector2d f =
+        (Distort(x.x(), x.y()) - Eigen::Vector2d(u, v)).cwiseQuotient(Eigen::Vector2d(spec_.fx, spec_.fy));
+    Eigen::Matrix2d J;
+    J(0, 0) = radial + 2.0 * x.x() * x.x() * slope + 2.0 * d[2] * x.y() + 6.0 * d[3] * x.x();
+    J(0, 1) = 2.0 * x.x() * x.y() * slope + 2.0 * d[2] * x.x() + 2.0 * d[3] * x.y();
+    J(1, 0) = J(0, 1);
+    J(1, 1) = radial + 2.0 * x.y() * x.y() * slope + 6.0 * d[2] * x.y() + 2.0 * d[3] * x.x();
+    const Eigen::Vector2d step = J.partialPivLu().solve(f);
+    if (!step.allFinite()) break;
+    x -= step;
+    if (step.norm() < 1e-14) break;
+  }
+  return x;
+}
+
 Eigen::Matrix3d CameraModel::CameraToWorld(double yaw) {
   const double c = std::cos(yaw), s = std::sin(yaw);
   Eigen::Matrix3d R;
@@ -51,99 +142,58 @@ Eigen::Matrix3d CameraModel::CameraToWorld(double yaw) {
   return R;
 }
 
-bool CameraModel::Project(const Eigen::Vector3d& p_W, const Eigen::Vector3d& cam_W, double yaw,
-                          Eigen::Vector2d* px) const {
+bool CameraModel::Project(const Eigen::Vector3d& p_W, const Eigen::Vector3d& cam_W, double yaw, Eigen::Vector2d* px,
+                          Eigen::Vector2d* rectified_px) const {
   const Eigen::Vector3d p_I = CameraToWorld(yaw).transpose() * (p_W - cam_W);
   if (!(p_I.z() > 1e-6)) return false;
-  // Reject points far outside the ideal image first: the distortion polynomial folds far-off points back.
+  // Points outside the rectified view first (the image itself without distortion): the tracker reads
+  // nothing beyond it, and the distortion polynomial folds far-off points back.
   const double xn = p_I.x() / p_I.z(), yn = p_I.y() / p_I.z();
-  const double margin = kProjectMargin;
-  if (spec_.fx * xn + spec_.cx < -margin * spec_.width || spec_.fx * xn + spec_.cx > (1 + margin) * spec_.width ||
-      spec_.fy * yn + spec_.cy < -margin * spec_.height || spec_.fy * yn + spec_.cy > (1 + margin) * spec_.height)
-    return false;
-  // OpenCV's model (cv::projectPoints, Brown-Conrady k1, k2, p1, p2, k3), written out: the test
-  // checks it against cv::projectPoints itself. Inline because this runs at the camera rate per UAV.
-  const auto& d = spec_.distortion;
-  const double r2 = xn * xn + yn * yn;
-  if (r2 >= fold_r2_) return false;
-  const double radial = 1.0 + r2 * (d[0] + r2 * (d[1] + r2 * d[4]));
-  const double xd = xn * radial + 2.0 * d[2] * xn * yn + d[3] * (r2 + 2.0 * xn * xn);
-  const double yd = yn * radial + d[2] * (r2 + 2.0 * yn * yn) + 2.0 * d[3] * xn * yn;
-  *px = Eigen::Vector2d(spec_.fx * xd + spec_.cx, spec_.fy * yd + spec_.cy);
+  const RectifiedView& r = rectified_;
+  const double ru = spec_.fx * xn + r.cx, rv = spec_.fy * yn + r.cy;
+  if (!(ru >= -0.5 && ru <= r.width - 0.5 && rv >= -0.5 && rv <= r.height - 0.5)) return false;
+  if (xn * xn + yn * yn >= fold_r2_) return false;
+  *px = distorted_ ? Distort(xn, yn) : Eigen::Vector2d(spec_.fx * xn + spec_.cx, spec_.fy * yn + spec_.cy);
+  if (rectified_px) *rectified_px = {ru, rv};
   // Inside the image: pixel centres from 0 to width - 1, so the border runs from -0.5 to width - 0.5.
   return px->x() >= -0.5 && px->x() <= spec_.width - 0.5 && px->y() >= -0.5 && px->y() <= spec_.height - 0.5;
-}
-
-double MarkerCellWarp(const CameraModel& camera, const PadSpec& pad, int marker, const Eigen::Vector3d& pad_W,
-                      const Eigen::Matrix3d& R_WP, const Eigen::Vector3d& cam_W, double yaw) {
-  const std::array<Eigen::Vector2d, 4> c = pad.MarkerCorners(marker);
-  auto at = [&](double u, double v) {  // the marker's point (u, v) in [0, 1]^2, from corner 0 along 0-1 and 0-3
-    const Eigen::Vector2d q = c[0] + u * (c[1] - c[0]) + v * (c[3] - c[0]);
-    return Eigen::Vector3d(pad_W + R_WP * Eigen::Vector3d(q.x(), q.y(), 0.0));
-  };
-  std::array<Eigen::Vector2d, 4> px;
-  const std::array<Eigen::Vector2d, 4> unit{Eigen::Vector2d(0, 0), Eigen::Vector2d(1, 0), Eigen::Vector2d(1, 1),
-                                            Eigen::Vector2d(0, 1)};
-  for (int k = 0; k < 4; ++k)
-    if (!camera.Project(at(unit[k].x(), unit[k].y()), cam_W, yaw, &px[k])) return -1.0;
-  // The homography of the unit square onto the imaged corners (h33 = 1: eight equations, eight unknowns).
-  Eigen::Matrix<double, 8, 8> A;
-  Eigen::Matrix<double, 8, 1> b;
-  for (int k = 0; k < 4; ++k) {
-    const double x = unit[k].x(), y = unit[k].y(), X = px[k].x(), Y = px[k].y();
-    A.row(2 * k) << x, y, 1, 0, 0, 0, -x * X, -y * X;
-    A.row(2 * k + 1) << 0, 0, 0, x, y, 1, -x * Y, -y * Y;
-    b(2 * k) = X;
-    b(2 * k + 1) = Y;
-  }
-  const Eigen::Matrix<double, 8, 1> h = A.fullPivLu().solve(b);
-  const int cells = std::max(1, MarkerBits(pad.dictionary)) + 2;
-  const double cell_px =
-      0.25 * ((px[1] - px[0]).norm() + (px[2] - px[1]).norm() + (px[3] - px[2]).norm() + (px[0] - px[3]).norm()) /
-      cells;
-  double worst = 0.0;
-  for (int i = 0; i < cells; ++i)
-    for (int j = 0; j < cells; ++j) {
-      const double u = (i + 0.5) / cells, v = (j + 0.5) / cells;
-      Eigen::Vector2d imaged;
-      if (!camera.Project(at(u, v), cam_W, yaw, &imaged)) return -1.0;
-      const double w = h(6) * u + h(7) * v + 1.0;
-      const Eigen::Vector2d mapped((h(0) * u + h(1) * v + h(2)) / w, (h(3) * u + h(4) * v + h(5)) / w);
-      worst = std::max(worst, (imaged - mapped).norm());
-    }
-  return worst / cell_px;
 }
 
 PadVisibility VisiblePad(const CameraModel& camera, const PadSpec& pad, const Eigen::Vector3d& pad_W,
                          const Eigen::Matrix3d& R_WP, const Eigen::Vector3d& cam_W, double yaw) {
   const CameraSpec& c = camera.spec();
-  // The square's four corners (pad axes) in the image, whole with the margin; its shortest side [px].
-  // Beyond a distortion's fold the image is black (CameraModel::FoldRadius), a border too, and one a
-  // marker merges with: its white quiet zone (quiet, a share of its side) must lie inside it as well.
-  std::array<Eigen::Vector2d, 4> px;  // the last square's corners in the image
+  const RectifiedView& view = camera.rectified();
+  // The square's four corners (pad axes) whole in the image with the margin, and in the rectified
+  // view where the tracker reads them (the image itself without distortion); its shortest side there
+  // [px]. Beyond a distortion's fold the image is black (CameraModel::FoldRadius), a border too, and
+  // one a marker merges with: its white quiet zone (quiet, a share of its side) must lie inside it
+  // as well, in the rectified view (which stretches the image near the fold).
+  auto inside = [](const Eigen::Vector2d& q, int width, int height) {
+    return q.x() >= kMarkerBorderPx && q.y() >= kMarkerBorderPx && q.x() <= width - 1 - kMarkerBorderPx &&
+           q.y() <= height - 1 - kMarkerBorderPx;
+  };
+  auto shortest = [](const std::array<Eigen::Vector2d, 4>& q) {
+    double side = 1e30;
+    for (int k = 0; k < 4; ++k) side = std::min(side, (q[k] - q[(k + 1) % 4]).norm());
+    return side;
+  };
   auto whole = [&](const std::array<Eigen::Vector2d, 4>& corners, double quiet, double* side) {
+    std::array<Eigen::Vector2d, 4> px, rpx;
     for (int k = 0; k < 4; ++k) {
       const Eigen::Vector3d p = pad_W + R_WP * Eigen::Vector3d(corners[k].x(), corners[k].y(), 0.0);
-      if (!camera.Project(p, cam_W, yaw, &px[k])) return false;
-      if (px[k].x() < kMarkerBorderPx || px[k].y() < kMarkerBorderPx || px[k].x() > c.width - 1 - kMarkerBorderPx ||
-          px[k].y() > c.height - 1 - kMarkerBorderPx)
+      if (!camera.Project(p, cam_W, yaw, &px[k], &rpx[k]) || !inside(px[k], c.width, c.height) ||
+          !inside(rpx[k], view.width, view.height))
         return false;
     }
-    *side = 1e30;
-    for (int k = 0; k < 4; ++k) *side = std::min(*side, (px[k] - px[(k + 1) % 4]).norm());
-    for (const Eigen::Vector2d& q : px)
-      if (camera.InsideFoldPx(q.x(), q.y()) < kMarkerBorderPx + quiet * *side) return false;
+    *side = shortest(rpx);
+    for (const Eigen::Vector2d& q : rpx)
+      if (camera.InsideFoldRectifiedPx(q.x(), q.y()) < kMarkerBorderPx + quiet * *side) return false;
     return true;
   };
   PadVisibility v;
   for (int i = 0; i < static_cast<int>(pad.markers.size()); ++i) {
     double side = 0.0;
     if (!whole(pad.MarkerCorners(i), kQuietZoneShare, &side) || side < kMinMarkerSidePx) continue;
-    // Distortion bends the marker away from the homography its reading assumes (none without it).
-    if (camera.distorted()) {
-      const double warp = MarkerCellWarp(camera, pad, i, pad_W, R_WP, cam_W, yaw);
-      if (warp < 0.0 || warp > kMaxCellWarp) continue;  // < 0: a cell centre not imaged
-    }
     ++v.markers;
     v.kind = FixKind::kMarker;
     v.marker_side_px = std::max(v.marker_side_px, side);
@@ -153,14 +203,7 @@ PadVisibility VisiblePad(const CameraModel& camera, const PadSpec& pad, const Ei
   double side = 0.0;
   const std::array<Eigen::Vector2d, 4> outline{Eigen::Vector2d(-h, h), Eigen::Vector2d(h, h), Eigen::Vector2d(h, -h),
                                                Eigen::Vector2d(-h, -h)};
-  if (whole(outline, 0.0, &side) && side >= kMinOutlineSidePx) {
-    v.kind = FixKind::kColour;
-    // The diagonals 0-2 and 1-3: p0 + t (p2 - p0) = p1 + u (p3 - p1).
-    const Eigen::Vector2d d02 = px[2] - px[0], d13 = px[3] - px[1], r = px[1] - px[0];
-    const double den = d02.x() * d13.y() - d02.y() * d13.x();
-    const double t = std::abs(den) > 1e-12 ? (r.x() * d13.y() - r.y() * d13.x()) / den : 0.5;
-    v.outline_centre_px = px[0] + t * d02;
-  }
+  if (whole(outline, 0.0, &side) && side >= kMinOutlineSidePx) v.kind = FixKind::kColour;
   return v;
 }
 
@@ -201,8 +244,9 @@ void OracleCamera::TakeFrame(double t, const Eigen::Vector3d& pad_W, const Eigen
     f.px_sigma = std::hypot(base, s.pixel_noise);
     // [px] the error: of the combined sigma from one draw, or the pixel noise and the tracker's apart.
     const Eigen::Vector2d e = apart ? Eigen::Vector2d(s.pixel_noise * d.n + base * own.n) : f.px_sigma * d.n;
-    // A colour fix is where the tracker puts the ring's centre (the same as px without distortion).
-    f.px = (seen.kind == FixKind::kColour && model_.distorted() ? seen.outline_centre_px : px) + e;
+    // The tracker finds the ring's centre in the rectified view, where the diagonals of its outline
+    // meet at the centre's image: px.
+    f.px = px + e;
     if (seen.kind == FixKind::kMarker) {
       // The marker's pose, a monocular one: the ray of the fix's pixel times a depth read from the
       // marker's apparent size (TrackerErrorModel::DepthSigma), so that the depth's error moves the pad

@@ -16,8 +16,17 @@
 
 namespace alight::engine {
 
-/// Project rejects points this share of the image's size beyond its ideal (undistorted) border first.
-inline constexpr double kProjectMargin = 0.25;
+/// A distorted camera's rectified view: the pinhole camera with its focal lengths whose image holds
+/// every pixel it images, up to this share of the image's width and height beyond each of its sides.
+/// The tracker reads markers there (render/rectifier.h), and the oracle sees what it holds.
+inline constexpr double kRectifiedGrowth = 0.5;
+
+/// The rectified view's image (CameraModel::rectified): its size [px] and principal point [px]; its
+/// focal lengths are the camera's, and it has no distortion. Without distortion, the camera's image.
+struct RectifiedView {
+  int width = 0, height = 0;
+  double cx = 0.0, cy = 0.0;
+};
 
 /// The camera geometry: OpenCV's pinhole with Brown-Conrady distortion (the model of
 /// cv::projectPoints, checked against it in tests/engine/test_camera.cc), on a roll-pitch gimbal.
@@ -31,8 +40,19 @@ class CameraModel {
 
   /// Projects p_W [m] seen from a camera at cam_W [m] with heading yaw [rad] to distorted pixel
   /// coordinates (OpenCV's, (0, 0) the centre of the top-left pixel). False when the point is behind
-  /// the camera, lies beyond the distortion's fold (FoldRadius), or falls outside the image.
-  bool Project(const Eigen::Vector3d& p_W, const Eigen::Vector3d& cam_W, double yaw, Eigen::Vector2d* px) const;
+  /// the camera, lies outside the rectified view or beyond the distortion's fold (FoldRadius), or falls
+  /// outside the image. rectified_px, if given: the point's pixel in the rectified view (set when true).
+  bool Project(const Eigen::Vector3d& p_W, const Eigen::Vector3d& cam_W, double yaw, Eigen::Vector2d* px,
+               Eigen::Vector2d* rectified_px = nullptr) const;
+
+  /// The distorted pixel of the normalised image point (x/z, y/z): OpenCV's model, no bounds test.
+  Eigen::Vector2d Distort(double xn, double yn) const;
+  /// The normalised point (x/z, y/z) that Distort takes to pixel (u, v): its inverse inside the fold
+  /// (a pixel beyond the fold's circle gives the point on the fold in its direction).
+  Eigen::Vector2d Undistort(double u, double v) const;
+  /// The rectified view: for a distorted camera, a pinhole image that holds every imaged pixel (capped
+  /// by kRectifiedGrowth); otherwise the image itself.
+  const RectifiedView& rectified() const { return rectified_; }
 
   /// Pixel deviation from the image centre [px] and its normalisation by half the width and height.
   Eigen::Vector2d Deviation(const Eigen::Vector2d& px) const { return {px.x() - spec_.cx, px.y() - spec_.cy}; }
@@ -54,6 +74,13 @@ class CameraModel {
     if (!std::isfinite(fold_rd_)) return fold_rd_;
     return (fold_rd_ - std::hypot((u - spec_.cx) / spec_.fx, (v - spec_.cy) / spec_.fy)) * std::min(spec_.fx, spec_.fy);
   }
+  /// [px] The same for a pixel of the rectified view (rectified): how far inside the fold's circle
+  /// there, in units of the smaller focal length.
+  double InsideFoldRectifiedPx(double u, double v) const {
+    if (!std::isfinite(fold_r_)) return fold_r_;
+    return (fold_r_ - std::hypot((u - rectified_.cx) / spec_.fx, (v - rectified_.cy) / spec_.fy)) *
+           std::min(spec_.fx, spec_.fy);
+  }
   /// Whether any distortion coefficient is non-zero.
   bool distorted() const { return distorted_; }
 
@@ -63,6 +90,9 @@ class CameraModel {
   CameraSpec spec_;
   double fold_r_, fold_r2_, fold_rd_;
   bool distorted_;
+  RectifiedView rectified_;
+  void FindFold();
+  void FindRectifiedView();
 };
 
 /// What a marker must be in the image to be read, for the tracker (render/tracker.cc) and the oracle's
@@ -73,18 +103,6 @@ inline constexpr double kMinMarkerSidePx = 12.0;  ///< [px]
 /// border: 6 cells a side), and a half more for the corner's diagonal. Where the image ends in black
 /// (a distortion's fold) the quiet zone must be inside it too, or the marker's border merges with it.
 inline constexpr double kQuietZoneShare = 1.5 / 6.0;
-/// [cells] A distorted marker is read through the homography of its four corners: ArUco samples each
-/// cell's central half (the tracker's perspectiveRemoveIgnoredMarginPerCell 0.25) where that homography
-/// puts it. Where the distortion moves a cell's centre farther than this from there, the oracle counts
-/// the marker unread. Measured in flight (scenarios/probes/lowres_fisheye_truck.yaml, PID, episode 0):
-/// the tracker read the 1.2 m marker at every frame up to 0.31 cell, read and lost it by turns from
-/// 0.34 to 0.41, and lost it past that; 0.35 is the middle of that band (docs/tracker.md).
-inline constexpr double kMaxCellWarp = 0.35;
-/// The largest distance [cells] of a marker's cell centres, as the camera images them, from where the
-/// homography through its four imaged corners puts them: 0 without distortion. Needs the marker's
-/// corners in view (Project); -1 otherwise.
-double MarkerCellWarp(const CameraModel& camera, const PadSpec& pad, int marker, const Eigen::Vector3d& pad_W,
-                      const Eigen::Matrix3d& R_WP, const Eigen::Vector3d& cam_W, double yaw);
 /// The pad's outline (the colour fallback, far range) must be whole and at least this big (sqrt of its area).
 inline constexpr double kMinOutlineSidePx = 9.0;  ///< [px]
 /// [px] the oracle's error of a colour (outline) fix, per axis, before the configured pixel noise.
@@ -92,14 +110,12 @@ inline constexpr double kOutlineSigmaPx = 1.0;
 
 /// What the camera can fix of the pad from where it is: the oracle's visibility rule. A marker fix
 /// needs one of the pad's markers whole in the image and at least kMinMarkerSidePx a side; failing
-/// that, an outline (colour) fix needs the whole pad in the image, small (no marker readable).
+/// that, an outline (colour) fix needs the whole pad in the image, small (no marker readable). Sides
+/// are measured where the tracker reads them: in the rectified view (the image itself without distortion).
 struct PadVisibility {
   FixKind kind = FixKind::kNone;
-  double marker_side_px = 0.0;  ///< the largest whole marker's shortest side [px] (kMarker)
+  double marker_side_px = 0.0;  ///< the largest whole marker's shortest side [px] (kMarker), rectified
   int markers = 0;              ///< whole, large-enough markers
-  /// kColour: where the tracker puts the pad, the diagonals' intersection of the imaged outline's
-  /// corners [px]. The image of the centre under a pinhole; with distortion, off it as the tracker's is.
-  Eigen::Vector2d outline_centre_px = Eigen::Vector2d::Zero();
 };
 /// pad_W: the pad centre; R_WP: pad axes (the deck's) in W.
 PadVisibility VisiblePad(const CameraModel& camera, const PadSpec& pad, const Eigen::Vector3d& pad_W,

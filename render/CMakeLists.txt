@@ -7,6 +7,7 @@ add_library(alight_render
   aruco_dictionary.cc
   renderer.cc
   textures.cc
+  rectifier.cc
   tracker.cc
   rendered_source.cc
   tracker_model.cc

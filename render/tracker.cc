@@ -18,6 +18,7 @@
 
 #include "engine/camera.h"
 #include "render/aruco_dictionary.h"
+#include "render/rectifier.h"
 
 namespace alight::render {
 namespace {
@@ -310,13 +311,15 @@ struct PadTracker::Impl {
   bool has_camera = false;
   cv::Matx33d K;
   std::vector<double> distortion;
-  // The camera (with a model): its distortion's fold borders the image as its edge does.
-  std::optional<engine::CameraModel> model;
+  // A distorted camera's: every search runs in its rectified view (pixels, boxes and the previous
+  // detection are its; Track reports in the image's). The image's border and the fold's circle are
+  // then a border inside it, as the rectified image's own edge is.
+  std::optional<Rectifier> rectifier;
   int marker_cells = 6;               // marker bits per side plus the black border, one cell each side
   std::optional<Detection> previous;  // the previous frame's detection, when it found the pad
   double previous_px_per_m = 0.0;     // its scale: pixels per metre on the pad
   // Scratch images, kept between frames to avoid reallocating.
-  cv::Mat gray, half, smooth, hsv, mask, hull_mask, ring_in_hull, bright;
+  cv::Mat gray, half, smooth, hsv, mask, hull_mask, ring_in_hull, bright, rectified;
   cv::Rect readable;  // the grey pixels this search may read (the region and its margin, or all)
 
   void Configure(const cv::Ptr<cv::aruco::Dictionary>& dict);
@@ -330,10 +333,13 @@ struct PadTracker::Impl {
   // FindColour's steps.
   std::vector<std::vector<cv::Point>> RingContours(const cv::Mat& bgr);
   bool IsRingShaped(const std::vector<cv::Point>& contour, const cv::Rect& image, RingCandidate* ring) const;
-  // Whether q lies within margin_px of the fold's circle, or beyond it.
-  bool NearFold(const cv::Point2f& q, double margin_px) const {
-    return model && model->InsideFoldPx(q.x, q.y) <= margin_px;
+  // Whether rectified pixel q lies within margin_px of what the camera images (its image's border, the
+  // fold's circle), or beyond it; false without a rectified view (the search's image is the camera's).
+  bool NearUnimaged(const cv::Point2f& q, double margin_px) const {
+    return rectifier && !rectifier->Inside(q, margin_px);
   }
+  // The detection in the camera's image: its centre, box and pixel sigma taken out of the rectified view.
+  Detection InImage(Detection d) const;
   bool HasWhiteInside(const RingCandidate& ring);
   double ColourScore(const cv::Point2d& centre, double hull_area) const;
 };
@@ -385,7 +391,7 @@ std::vector<MarkerHit> PadTracker::Impl::FindMarkers(const cv::Rect& roi, double
     bool inside = true;
     for (const cv::Point2f& q : hit->p)
       inside = inside && q.x >= kBorderTouchPx && q.y >= kBorderTouchPx && q.x <= image.width - 1 - kBorderTouchPx &&
-               q.y <= image.height - 1 - kBorderTouchPx && !NearFold(q, kBorderTouchPx);
+               q.y <= image.height - 1 - kBorderTouchPx && !NearUnimaged(q, kBorderTouchPx);
     if (inside) hits.push_back(*hit);
   }
   return hits;
@@ -596,10 +602,11 @@ bool PadTracker::Impl::IsRingShaped(const std::vector<cv::Point>& contour, const
   // A ring: its pixels are a part of its hull (the white square and marker inside are not orange).
   const double fill = cv::countNonZero(mask(bound)) / hull_area;
   if (fill > kMaxRingFill) return false;
-  // The fold's circle borders the image too: a ring cut by it shows only its visible part.
+  // In the rectified view, what the camera does not image borders it too (the image's edge, the fold's
+  // circle): a ring cut by it shows only its visible part.
   ring->at_border = TouchesBorder(bound, image) ||
                     std::any_of(ring->hull.begin(), ring->hull.end(),
-                                [&](const cv::Point& q) { return NearFold(cv::Point2f(q), kBorderTouchPx); });
+                                [&](const cv::Point& q) { return NearUnimaged(cv::Point2f(q), kBorderTouchPx); });
   const cv::RotatedRect rr = cv::minAreaRect(ring->hull);
   const double aspect =
       std::max(rr.size.width, rr.size.height) / std::max(1.0f, std::min(rr.size.width, rr.size.height));
@@ -679,9 +686,35 @@ PadTracker::PadTracker(const engine::PadSpec& pad, const engine::CameraSpec& cam
   const engine::CameraModel model(camera);
   const engine::CameraSpec& c = model.spec();
   m.has_camera = true;
-  m.K = cv::Matx33d(c.fx, 0, c.cx, 0, c.fy, c.cy, 0, 0, 1);
-  m.distortion.assign(c.distortion.begin(), c.distortion.end());
-  m.model = model;
+  if (model.distorted()) {
+    // Read in the rectified view: there the pose needs no distortion.
+    m.rectifier.emplace(model);
+    m.K = m.rectifier->K();
+    m.distortion.assign(c.distortion.size(), 0.0);
+  } else {
+    m.K = cv::Matx33d(c.fx, 0, c.cx, 0, c.fy, c.cy, 0, 0, 1);
+    m.distortion.assign(c.distortion.begin(), c.distortion.end());
+  }
+}
+
+Detection PadTracker::Impl::InImage(Detection d) const {
+  if (!rectifier || !d.found) return d;
+  cv::Point2d s;
+  const cv::Point2d q(d.center_px.x(), d.center_px.y());
+  if (!rectifier->ToSource(q, &s)) return Detection{};  // cannot be: a fix lies inside what is imaged
+  d.px_sigma *= rectifier->Scale(q);
+  d.center_px = {s.x, s.y};
+  // The box: around its border's source pixels.
+  std::vector<cv::Point2f> border;
+  const cv::Rect& b = d.box;
+  for (int k = 0; k <= 8; ++k) {
+    const double t = k / 8.0;
+    for (const cv::Point2d& p : {cv::Point2d(b.x + t * b.width, b.y), cv::Point2d(b.x + t * b.width, b.y + b.height),
+                                 cv::Point2d(b.x, b.y + t * b.height), cv::Point2d(b.x + b.width, b.y + t * b.height)})
+      if (rectifier->ToSource(p, &s)) border.emplace_back(static_cast<float>(s.x), static_cast<float>(s.y));
+  }
+  if (!border.empty()) d.box = cv::boundingRect(border);
+  return d;
 }
 
 PadTracker::PadTracker(const std::string& dictionary, int marker_id) : impl_(std::make_unique<Impl>()) {
@@ -721,22 +754,34 @@ Detection PadTracker::Track(const FrameParts& frame, cv::Size size, const cv::Re
   if (size.width <= 0 || size.height <= 0)
     throw std::invalid_argument("PadTracker::Track: the image must be a non-empty 8-bit BGR image (CV_8UC3)");
   Impl& m = *impl_;
-  const cv::Rect image(0, 0, size.width, size.height);
-  m.gray.create(size, CV_8UC1);
-  // The frame's pixels in r, and their grey levels (converted per pixel: a part's are the whole's).
+  // The search's image: the rectified view of a distorted camera's, else the camera's own.
+  const cv::Size search = m.rectifier ? m.rectifier->size() : size;
+  const cv::Rect image(0, 0, search.width, search.height);
+  const cv::Rect first = m.rectifier && !grey_first.empty() ? image : grey_first;
+  m.gray.create(search, CV_8UC1);
+  if (m.rectifier) m.rectified.create(search, CV_8UC3);
+  // The frame's pixels in r (of the search's image), and their grey levels (converted per pixel, and
+  // remapped per pixel from the source pixels they read: a part's are the whole's).
   cv::Rect grey_ready;
   auto need = [&](const cv::Rect& r) -> const cv::Mat& {
-    const cv::Mat& bgr = frame(r);
+    const cv::Rect convert = (r | first) & image;
+    cv::Rect source = m.rectifier ? m.rectifier->SourceOf(convert) : r;
+    if (source.empty()) source = cv::Rect(0, 0, 1, 1);  // nothing imaged there: a pixel, for the checks
+    const cv::Mat& bgr = frame(source);
     if (bgr.size() != size || bgr.type() != CV_8UC3)
       throw std::invalid_argument("PadTracker::Track: the frame must be an 8-bit BGR image (CV_8UC3) of " +
                                   std::to_string(size.width) + "x" + std::to_string(size.height) + " px");
     if ((r & grey_ready) != r) {
-      const cv::Rect convert = (r | grey_first) & image;
-      cv::cvtColor(bgr(convert), m.gray(convert), cv::COLOR_BGR2GRAY);
+      if (m.rectifier) {
+        m.rectifier->Remap(bgr, convert, &m.rectified);
+        cv::cvtColor(m.rectified(convert), m.gray(convert), cv::COLOR_BGR2GRAY);
+      } else {
+        cv::cvtColor(bgr(convert), m.gray(convert), cv::COLOR_BGR2GRAY);
+      }
       grey_ready = convert;
     }
     m.readable = r;
-    return bgr;
+    return m.rectifier ? m.rectified : bgr;
   };
   std::vector<cv::Point2f> foreign;
 
@@ -772,7 +817,7 @@ Detection PadTracker::Track(const FrameParts& frame, cv::Size size, const cv::Re
     if (d) m.previous_px_per_m = std::sqrt(static_cast<double>(d->box.area())) / m.pad_size;
   }
   m.previous = d;
-  return d.value_or(Detection{});
+  return m.InImage(d.value_or(Detection{}));
 }
 
 void PadTracker::Reset() { impl_->previous.reset(); }

@@ -49,7 +49,7 @@ add_dependencies(test_apps alight)
 target_compile_definitions(test_apps PRIVATE ALIGHT_BINARY="$<TARGET_FILE:alight>")
 
 alight_test(test_render
-  SOURCES render/test_renderer.cc render/test_textures.cc render/test_tracker.cc render/test_rendered_pipeline.cc render/test_pad_pose.cc render/test_tracker_model.cc render/test_tracker_report.cc
+  SOURCES render/test_renderer.cc render/test_textures.cc render/test_tracker.cc render/test_rendered_pipeline.cc render/test_pad_pose.cc render/test_tracker_model.cc render/test_tracker_report.cc render/test_rectifier.cc
   LIBS alight::render
   ENVIRONMENT ${ALIGHT_RENDER_TEST_ENV})
 

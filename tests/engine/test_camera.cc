@@ -104,91 +104,95 @@ TEST_CASE("a distortion that folds over images nothing beyond its fold", "[engin
   CHECK(std::isinf(engine::CameraModel(engine::CameraSpec{}).FoldRadius()));
 }
 
-TEST_CASE("a marker's cell warp is OpenCV's departure from its corners' homography", "[engine][camera]") {
-  engine::CameraSpec spec = WideSpec();
+TEST_CASE("Undistort inverts Distort as cv::undistortPoints does, and the rectified view holds every imaged pixel",
+          "[engine][camera]") {
+  engine::CameraSpec folding = WideSpec();
+  folding.distortion = {-0.3, 0.09, 0.0, 0.0, -0.01};
+  for (const engine::CameraSpec& spec : {Spec(), folding}) {
+    const engine::CameraModel cam(spec);
+    const cv::Matx33d K(spec.fx, 0, spec.cx, 0, spec.fy, spec.cy, 0, 0, 1);
+    const cv::Vec<double, 5> D(spec.distortion.data());
+    const engine::RectifiedView& view = cam.rectified();
+    std::mt19937_64 rng(3);
+    std::uniform_real_distribution<double> u(-0.5, spec.width - 0.5), v(-0.5, spec.height - 0.5);
+    double worst_inverse = 0, worst_opencv = 0;
+    int imaged = 0, held = 0;
+    for (int k = 0; k < 4000; ++k) {
+      const cv::Point2d px(u(rng), v(rng));
+      if (cam.InsideFoldPx(px.x, px.y) <= 0.5) continue;  // OpenCV's iteration does not converge at the fold
+      ++imaged;
+      const Eigen::Vector2d n = cam.Undistort(px.x, px.y);
+      worst_inverse = std::max(worst_inverse, (cam.Distort(n.x(), n.y()) - Eigen::Vector2d(px.x, px.y)).norm());
+      std::vector<cv::Point2d> und;
+      cv::undistortPoints(std::vector<cv::Point2d>{px}, und, K, D, cv::noArray(), cv::noArray(),
+                          cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 200, 1e-14));
+      worst_opencv = std::max(worst_opencv, std::hypot(und[0].x - n.x(), und[0].y - n.y()) * spec.fx);
+      // Its pixel in the rectified view, which holds it unless capped (kRectifiedGrowth).
+      const double ru = spec.fx * n.x() + view.cx, rv = spec.fy * n.y() + view.cy;
+      held += ru >= -0.5 && ru <= view.width - 0.5 && rv >= -0.5 && rv <= view.height - 0.5;
+    }
+    INFO(spec.width << "x" << spec.height << ": " << imaged << " pixels, inverse " << worst_inverse
+                    << " px, against OpenCV " << worst_opencv << " px; view " << view.width << "x" << view.height
+                    << " at (" << view.cx << ", " << view.cy << "), " << held << " held");
+    CHECK(imaged > 1000);
+    CHECK(worst_inverse < 1e-6);
+    CHECK(worst_opencv < 1e-4);
+    const bool capped =
+        view.width == static_cast<int>(2 * spec.width) || view.height == static_cast<int>(2 * spec.height);
+    CHECK(view.width <= 2 * spec.width);
+    CHECK(view.height <= 2 * spec.height);
+    if (!capped) CHECK(held == imaged);
+    // Barrel distortion: the view is larger than the image, about the same point.
+    CHECK(view.width > spec.width);
+    CHECK(view.height > spec.height);
+    CHECK(view.cx - spec.cx == Approx((view.width - spec.width) / 2.0).margin(2.0));
+  }
+  // Without distortion the view is the image.
+  engine::CameraSpec pinhole = Spec();
+  pinhole.distortion = {0, 0, 0, 0, 0};
+  const engine::CameraModel pinhole_model(pinhole);
+  const engine::RectifiedView& view = pinhole_model.rectified();
+  CHECK(view.width == pinhole.width);
+  CHECK(view.height == pinhole.height);
+  CHECK(view.cx == pinhole.cx);
+  CHECK(view.cy == pinhole.cy);
+}
+
+TEST_CASE("the oracle measures a distorted marker's side in the rectified view, where the tracker reads it",
+          "[engine][camera]") {
   engine::PadSpec pad;
   pad.size = 1.5;
   pad.markers = {engine::MarkerSpec{16, 1.2, Eigen::Vector2d::Zero()}};
   const Eigen::Matrix3d R_WP = Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  const Eigen::Vector3d cam_W(0.1, 0.2, 1.4), pad_W(0.0, -0.45, 0.0);
-  // Without distortion a plane's image is a homography: no warp.
-  CHECK(engine::MarkerCellWarp(engine::CameraModel(spec), pad, 0, pad_W, R_WP, cam_W, 0.2) < 1e-9);
-  spec.distortion = {-0.3, 0.09, 0.0, 0.0, -0.01};
+  const Eigen::Vector3d cam_W(0.1, 0.2, 6.0), pad_W(1.5, -1.0, 0.0);
+  const engine::CameraSpec spec = Spec();
   const engine::CameraModel cam(spec);
-  const double warp = engine::MarkerCellWarp(cam, pad, 0, pad_W, R_WP, cam_W, 0.2);
-  // The same with OpenCV: the cell centres projected, against cv::getPerspectiveTransform's mapping.
+  const engine::PadVisibility v = engine::VisiblePad(cam, pad, pad_W, R_WP, cam_W, 0.2);
+  REQUIRE(v.kind == engine::FixKind::kMarker);
+  // The corners through OpenCV's pinhole (no distortion): the shortest side.
   const std::array<Eigen::Vector2d, 4> c = pad.MarkerCorners(0);
-  auto camera_point = [&](double u, double v) {
-    const Eigen::Vector2d q = c[0] + u * (c[1] - c[0]) + v * (c[3] - c[0]);
+  std::vector<cv::Point3d> corners;
+  for (const Eigen::Vector2d& q : c) {
     const Eigen::Vector3d p_I = engine::CameraModel::CameraToWorld(0.2).transpose() *
                                 (pad_W + R_WP * Eigen::Vector3d(q.x(), q.y(), 0.0) - cam_W);
-    return cv::Point3d(p_I.x(), p_I.y(), p_I.z());
-  };
-  const cv::Matx33d K(spec.fx, 0, spec.cx, 0, spec.fy, spec.cy, 0, 0, 1);
-  const cv::Vec<double, 5> D(-0.3, 0.09, 0, 0, -0.01);
-  std::vector<cv::Point3d> corners{camera_point(0, 0), camera_point(1, 0), camera_point(1, 1), camera_point(0, 1)};
-  std::vector<cv::Point2d> imaged_corners;
-  cv::projectPoints(corners, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0), K, D, imaged_corners);
-  std::vector<cv::Point2f> src{{0, 0}, {1, 0}, {1, 1}, {0, 1}}, dst;
-  for (const auto& p : imaged_corners) dst.emplace_back(float(p.x), float(p.y));
-  const cv::Matx33d H = cv::getPerspectiveTransform(src, dst);
-  double perimeter = 0;
-  for (int k = 0; k < 4; ++k) perimeter += cv::norm(imaged_corners[k] - imaged_corners[(k + 1) % 4]);
-  const double cell = perimeter / 4 / 6;  // DICT_4X4: 4 bits and the border, 6 cells a side
-  double worst = 0;
-  for (int i = 0; i < 6; ++i)
-    for (int j = 0; j < 6; ++j) {
-      const double u = (i + 0.5) / 6, v = (j + 0.5) / 6;
-      std::vector<cv::Point2d> p;
-      cv::projectPoints(std::vector<cv::Point3d>{camera_point(u, v)}, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0), K, D, p);
-      const cv::Vec3d m = H * cv::Vec3d(u, v, 1);
-      worst = std::max(worst, std::hypot(p[0].x - m[0] / m[2], p[0].y - m[1] / m[2]));
-    }
-  INFO("warp " << warp << " cell against OpenCV's " << worst / cell);
-  CHECK(warp > 0.05);
-  CHECK(warp == Approx(worst / cell).margin(1e-4));  // getPerspectiveTransform takes float points
-}
-
-TEST_CASE("an outline fix sits where the tracker puts a ring: its imaged corners' diagonals cross",
-          "[engine][camera]") {
-  engine::PadSpec pad;
-  pad.size = 1.5;
-  pad.markers = {engine::MarkerSpec{16, 0.2, Eigen::Vector2d::Zero()}};  // 8 px at 10 m: unread
-  const Eigen::Matrix3d R_WP = Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  const Eigen::Vector3d cam_W(0, 0, 10), pad_W(2.5, -1.5, 0.0);
-  for (const bool distort : {false, true}) {
-    engine::CameraSpec spec = Spec();
-    if (!distort) spec.distortion = {0, 0, 0, 0, 0};
-    const engine::CameraModel cam(spec);
-    const engine::PadVisibility v = engine::VisiblePad(cam, pad, pad_W, R_WP, cam_W, 0.1);
-    REQUIRE(v.kind == engine::FixKind::kColour);
-    Eigen::Vector2d centre;
-    REQUIRE(cam.Project(pad_W, cam_W, 0.1, &centre));
-    // The corners by OpenCV, and their diagonals' crossing.
-    const double h = pad.size / 2;
-    std::vector<cv::Point3d> corners;
-    for (const auto& [x, y] : {std::pair{-h, h}, {h, h}, {h, -h}, {-h, -h}}) {
-      const Eigen::Vector3d p_I =
-          engine::CameraModel::CameraToWorld(0.1).transpose() * (pad_W + R_WP * Eigen::Vector3d(x, y, 0) - cam_W);
-      corners.emplace_back(p_I.x(), p_I.y(), p_I.z());
-    }
-    std::vector<cv::Point2d> q;
-    cv::projectPoints(corners, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0),
-                      cv::Matx33d(spec.fx, 0, spec.cx, 0, spec.fy, spec.cy, 0, 0, 1),
-                      cv::Vec<double, 5>(spec.distortion.data()), q);
-    const cv::Vec3d l02 = cv::Vec3d(q[0].x, q[0].y, 1).cross(cv::Vec3d(q[2].x, q[2].y, 1));
-    const cv::Vec3d l13 = cv::Vec3d(q[1].x, q[1].y, 1).cross(cv::Vec3d(q[3].x, q[3].y, 1));
-    const cv::Vec3d x = l02.cross(l13);
-    INFO("distortion " << distort << ": crossing (" << x[0] / x[2] << ", " << x[1] / x[2] << "), centre "
-                       << centre.transpose());
-    CHECK(v.outline_centre_px.x() == Approx(x[0] / x[2]).margin(1e-6));
-    CHECK(v.outline_centre_px.y() == Approx(x[1] / x[2]).margin(1e-6));
-    // A pinhole images the crossing at the centre's image; a distorted one does not.
-    CHECK(((v.outline_centre_px - centre).norm() < 1e-6) == !distort);
+    corners.emplace_back(p_I.x(), p_I.y(), p_I.z());
   }
+  std::vector<cv::Point2d> pinhole, imaged;
+  const cv::Matx33d K(spec.fx, 0, spec.cx, 0, spec.fy, spec.cy, 0, 0, 1);
+  cv::projectPoints(corners, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0), K, cv::noArray(), pinhole);
+  cv::projectPoints(corners, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0), K, cv::Vec<double, 5>(spec.distortion.data()),
+                    imaged);
+  double side = 1e30, imaged_side = 1e30;
+  for (int k = 0; k < 4; ++k) {
+    side = std::min(side, cv::norm(pinhole[k] - pinhole[(k + 1) % 4]));
+    imaged_side = std::min(imaged_side, cv::norm(imaged[k] - imaged[(k + 1) % 4]));
+  }
+  INFO("rectified side " << side << " px, imaged " << imaged_side << " px, oracle " << v.marker_side_px);
+  CHECK(v.marker_side_px == Approx(side).margin(1e-6));
+  CHECK(std::abs(side - imaged_side) > 0.5);  // the two differ: the test tells them apart
 }
 
-TEST_CASE("a distorted oracle's outline fixes scatter about the outline's crossing, not the centre's image",
+TEST_CASE("a distorted oracle's outline fixes scatter about the centre's image (the tracker reads it rectified)",
           "[engine][camera]") {
   engine::CameraSpec spec = Spec();
   spec.rate = 30.0;
@@ -204,7 +208,6 @@ TEST_CASE("a distorted oracle's outline fixes scatter about the outline's crossi
   REQUIRE(v.kind == engine::FixKind::kColour);
   Eigen::Vector2d centre;
   REQUIRE(model.Project(pad_W, cam_W, 0.1, &centre));
-  REQUIRE((v.outline_centre_px - centre).norm() > 0.1);
   engine::OracleCamera cam(spec, pad, 5);
   Eigen::Vector2d sum = Eigen::Vector2d::Zero();
   int fixes = 0;
@@ -219,10 +222,9 @@ TEST_CASE("a distorted oracle's outline fixes scatter about the outline's crossi
     ++fixes;
   }
   const Eigen::Vector2d mean = sum / fixes;
-  INFO(fixes << " fixes, mean " << mean.transpose() << ", crossing " << v.outline_centre_px.transpose() << ", centre "
-             << centre.transpose());
+  INFO(fixes << " fixes, mean " << mean.transpose() << ", centre " << centre.transpose());
   CHECK(fixes > 5000);
-  CHECK((mean - v.outline_centre_px).norm() < 0.05);  // 1 px per axis over 6,000 fixes: 0.013 px
+  CHECK((mean - centre).norm() < 0.05);  // 1 px per axis over 6,000 fixes: 0.013 px
 }
 
 TEST_CASE("the gimbal keeps the optical axis down and the image top along the nose", "[engine][camera]") {

@@ -21,6 +21,19 @@ inline engine::CameraSpec ShippedCamera(bool distortion) {
   return c;
 }
 
+/// 320x240 at 120 deg with a polynomial that folds over inside the image (k1 -0.3, k2 0.09, k3 -0.01:
+/// scenarios/probes/lowres_fisheye_truck.yaml's camera).
+inline engine::CameraSpec FoldingCamera() {
+  engine::CameraSpec c;
+  c.width = 320;
+  c.height = 240;
+  c.fx = c.fy = 160.0 / std::tan(60.0 * M_PI / 180.0);
+  c.cx = 159.5;
+  c.cy = 119.5;
+  c.distortion = {-0.3, 0.09, 0.0, 0.0, -0.01};
+  return c;
+}
+
 /// One headless context for the whole test process (OpenCV on one thread, as the tools run it).
 inline render::EglContext& Context() {
   static render::EglContext* context = [] {

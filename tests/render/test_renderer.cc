@@ -21,6 +21,7 @@
 #include "render/egl_context.h"
 #include "render/renderer.h"
 #include "render/tracker.h"
+#include "tests/render/render_fixtures.h"
 
 using alight::engine::CameraModel;
 using alight::engine::CameraSpec;
@@ -29,6 +30,7 @@ using alight::render::Appearance;
 using alight::render::EglContext;
 using alight::render::Renderer;
 using alight::render::RenderScene;
+using alight::testing::FoldingCamera;
 
 namespace {
 
@@ -52,17 +54,6 @@ CameraSpec Camera(int w, int h, bool distort) {
   c.cx = (w - 1) / 2.0 + 0.013 * w;  // off-centre on purpose
   c.cy = (h - 1) / 2.0 - 0.009 * h;
   if (distort) c.distortion = {-0.1, 0.02, 0.0008, -0.0005, 0.0};
-  return c;
-}
-
-// 320x240 at 120 deg with a polynomial that folds over inside the image (k1 -0.3, k2 0.09, k3 -0.01:
-// scenarios/probes/lowres_fisheye_truck.yaml's camera).
-CameraSpec FoldingCamera() {
-  CameraSpec c = Camera(320, 240, false);
-  c.fx = c.fy = 160.0 / std::tan(60.0 * M_PI / 180.0);
-  c.cx = 159.5;
-  c.cy = 119.5;
-  c.distortion = {-0.3, 0.09, 0.0, 0.0, -0.01};
   return c;
 }
 

@@ -1,0 +1,108 @@
+// The rectified view (render/rectifier.h) against OpenCV's own undistortion map, a part remapped as the
+// whole, and the tracker reading through it markers that a strong distortion warps.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <random>
+
+#include <opencv2/calib3d.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "engine/camera.h"
+#include "render/rectifier.h"
+#include "render/renderer.h"
+#include "render/tracker.h"
+#include "render/tracker_bench.h"
+#include "tests/render/render_fixtures.h"
+
+using namespace alight;
+
+using testing::FoldingCamera;
+
+TEST_CASE("the rectified view's map is OpenCV's undistortion map, and a part is remapped as the whole",
+          "[render][rectifier]") {
+  for (const engine::CameraSpec& spec : {testing::ShippedCamera(true), FoldingCamera()}) {
+    const engine::CameraModel model(spec);
+    const render::Rectifier rect(model);
+    INFO(spec.width << "x" << spec.height << ": view " << rect.size());
+    const cv::Matx33d K(spec.fx, 0, spec.cx, 0, spec.fy, spec.cy, 0, 0, 1);
+    cv::Mat map_x, map_y;
+    cv::initUndistortRectifyMap(K, cv::Vec<double, 5>(spec.distortion.data()), cv::noArray(), rect.K(), rect.size(),
+                                CV_32FC1, map_x, map_y);
+    double worst = 0.0;
+    int imaged = 0;
+    for (int v = 0; v < rect.size().height; ++v)
+      for (int u = 0; u < rect.size().width; ++u) {
+        cv::Point2d s;
+        if (!rect.ToSource(cv::Point2d(u, v), &s)) continue;
+        ++imaged;
+        worst = std::max(worst, std::hypot(s.x - map_x.at<float>(v, u), s.y - map_y.at<float>(v, u)));
+      }
+    INFO(imaged << " imaged, worst " << worst << " px from OpenCV's map");
+    CHECK(imaged > rect.size().area() / 2);
+    CHECK(worst < 1e-3);  // OpenCV's map is in float
+
+    // A source image, and a part of the view remapped from only the source pixels it reads (the rest
+    // noise): the same pixels as the whole's.
+    cv::Mat source(spec.height, spec.width, CV_8UC3);
+    cv::randu(source, cv::Scalar::all(0), cv::Scalar::all(255));
+    cv::GaussianBlur(source, source, cv::Size(7, 7), 2.0);
+    cv::Mat whole(rect.size(), CV_8UC3), part(rect.size(), CV_8UC3, cv::Scalar::all(7));
+    rect.Remap(source, cv::Rect(cv::Point(0, 0), rect.size()), &whole);
+    const cv::Rect r(rect.size().width / 5, rect.size().height / 3, rect.size().width / 4, rect.size().height / 5);
+    const cv::Rect read = rect.SourceOf(r);
+    REQUIRE(!read.empty());
+    cv::Mat scrambled(source.size(), CV_8UC3);
+    cv::randu(scrambled, cv::Scalar::all(0), cv::Scalar::all(255));
+    source(read).copyTo(scrambled(read));
+    rect.Remap(scrambled, r, &part);
+    CHECK(cv::norm(whole(r), part(r), cv::NORM_INF) == 0.0);
+    // And OpenCV's remap over its own map, within a grey level or two (its map is float).
+    cv::Mat opencv;
+    cv::remap(source, opencv, map_x, map_y, cv::INTER_LINEAR, cv::BORDER_CONSTANT);
+    cv::Mat diff;
+    cv::absdiff(whole, opencv, diff);
+    CHECK(cv::norm(diff(r), cv::NORM_INF) <= 2.0);
+  }
+}
+
+TEST_CASE("through the rectified view the tracker reads the markers a strong distortion warps", "[render][rectifier]") {
+  const engine::CameraSpec spec = FoldingCamera();
+  const engine::CameraModel model(spec);
+  engine::PadSpec pad;  // scenarios/library/truck_gusts.yaml's: one 1.2 m marker on a 1.5 m pad
+  pad.size = 1.5;
+  pad.markers = {engine::MarkerSpec{16, 1.2, Eigen::Vector2d::Zero()}};
+  render::Renderer renderer(&testing::Context(), spec, render::Appearance{});
+  render::PadTracker tracker(pad, spec);
+  std::mt19937_64 rng(21);
+  std::uniform_real_distribution<double> height(1.2, 3.0);
+  int expected = 0, read = 0, surprise = 0;
+  double worst = 0.0;
+  for (int k = 0; k < 200; ++k) {
+    // The pad anywhere out to the image's corners (the fold cuts them).
+    const render::PadView v = render::RandomPadView(height(rng), 1.6, spec, pad, rng);
+    Eigen::Vector2d truth;
+    const bool in_view = model.Project(v.pad_W, v.scene.camera_W, v.scene.yaw, &truth);
+    const engine::PadVisibility seen =
+        in_view ? engine::VisiblePad(model, pad, v.pad_W, v.R_WP, v.scene.camera_W, v.scene.yaw)
+                : engine::PadVisibility{};
+    tracker.Reset();
+    const render::Detection d = tracker.Track(renderer.Render(v.scene));
+    const bool marker = d.found && d.method == render::Detection::Method::kMarker;
+    if (seen.kind == engine::FixKind::kMarker) {
+      ++expected;
+      read += marker;
+      if (marker) worst = std::max(worst, (d.center_px - truth).norm());
+    } else {
+      surprise += marker;
+    }
+  }
+  INFO(expected << " views with a readable marker (the oracle), " << read << " read, worst centre error " << worst
+                << " px; " << surprise << " read where the oracle says not");
+  // Read in the image itself (before the rectified view): 45 of 59, worst 1.75 px off. Through it:
+  // 55 of 59, worst 0.35 px; the oracle's rule misses 5 the tracker reads (near the fold).
+  CHECK(expected >= 40);
+  CHECK(read >= 0.9 * expected);
+  CHECK(worst < 1.0);
+  CHECK(surprise <= 0.15 * expected);
+}
