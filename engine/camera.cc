@@ -111,8 +111,20 @@ Eigen::Vector2d CameraModel::Undistort(double u, double v) const {
   double lo = 0.0, hi = std::isfinite(fold_r_) ? fold_r_ : 1.0;
   while (!std::isfinite(fold_r_) && radial_of(hi) < rd && hi < 1e6) hi *= 2.0;
   if (radial_of(hi) <= rd) return {xd / rd * hi, yd / rd * hi};
-  for (int i = 0; i < 100 && hi - lo > 1e-15 * hi; ++i) (radial_of(0.5 * (lo + hi)) < rd ? lo : hi) = 0.5 * (lo + hi);
-  Eigen::Vector2d x(xd / rd * lo, yd / rd * lo);
+  // Newton's steps kept inside the bracket [lo, hi] (bisecting where one would leave it).
+  double r = std::min(rd, 0.5 * (lo + hi));
+  for (int i = 0; i < 100; ++i) {
+    const double f = radial_of(r) - rd;
+    if (f == 0.0) break;
+    (f < 0.0 ? lo : hi) = r;
+    const double slope = RadialSlope(d, r * r);
+    double next = slope > 0.0 ? r - f / slope : 0.5 * (lo + hi);
+    if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
+    const double step = std::abs(next - r);
+    r = next;
+    if (step <= 1e-15 * r || hi - lo <= 1e-15 * hi) break;
+  }
+  Eigen::Vector2d x(xd / rd * r, yd / rd * r);
   if (d[2] == 0.0 && d[3] == 0.0) return x;
   for (int i = 0; i < 20; ++i) {
     const double r2 = x.squaredNorm();

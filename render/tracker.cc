@@ -319,7 +319,7 @@ struct PadTracker::Impl {
   std::optional<Detection> previous;  // the previous frame's detection, when it found the pad
   double previous_px_per_m = 0.0;     // its scale: pixels per metre on the pad
   // Scratch images, kept between frames to avoid reallocating.
-  cv::Mat gray, half, smooth, hsv, mask, hull_mask, ring_in_hull, bright, rectified;
+  cv::Mat gray, half, smooth, hsv, mask, hull_mask, ring_in_hull, bright, rectified, source_gray;
   cv::Rect readable;  // the grey pixels this search may read (the region and its margin, or all)
 
   void Configure(const cv::Ptr<cv::aruco::Dictionary>& dict);
@@ -773,15 +773,24 @@ Detection PadTracker::Track(const FrameParts& frame, cv::Size size, const cv::Re
                                   std::to_string(size.width) + "x" + std::to_string(size.height) + " px");
     if ((r & grey_ready) != r) {
       if (m.rectifier) {
-        m.rectifier->Remap(bgr, convert, &m.rectified);
-        cv::cvtColor(m.rectified(convert), m.gray(convert), cv::COLOR_BGR2GRAY);
+        // Grey first, then remapped (a third of the pixels to interpolate).
+        m.source_gray.create(size, CV_8UC1);
+        cv::cvtColor(bgr(source), m.source_gray(source), cv::COLOR_BGR2GRAY);
+        m.rectifier->Remap(m.source_gray, convert, &m.gray);
       } else {
         cv::cvtColor(bgr(convert), m.gray(convert), cv::COLOR_BGR2GRAY);
       }
       grey_ready = convert;
     }
     m.readable = r;
-    return m.rectifier ? m.rectified : bgr;
+    return bgr;
+  };
+  // The colour image the ring is sought in: the whole frame (rectified, for a distorted camera).
+  auto colour = [&]() -> const cv::Mat& {
+    const cv::Mat& bgr = need(image);
+    if (!m.rectifier) return bgr;
+    m.rectifier->Remap(bgr, image, &m.rectified);
+    return m.rectified;
   };
   std::vector<cv::Point2f> foreign;
 
@@ -813,7 +822,7 @@ Detection PadTracker::Track(const FrameParts& frame, cv::Size size, const cv::Re
     for (const MarkerHit& h : hits) px_per_m = std::max(px_per_m, h.side / m.layout[h.index].size);
     m.previous_px_per_m = px_per_m;
   } else {
-    d = m.FindColour(need(image), foreign);
+    d = m.FindColour(colour(), foreign);
     if (d) m.previous_px_per_m = std::sqrt(static_cast<double>(d->box.area())) / m.pad_size;
   }
   m.previous = d;
