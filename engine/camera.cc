@@ -128,7 +128,6 @@ Eigen::Vector2d CameraModel::Undistort(double u, double v) const {
   if (d[2] == 0.0 && d[3] == 0.0) return x;
   for (int i = 0; i < 20; ++i) {
     const double r2 = x.squaredNorm();
-    if (r2 >= fold_r2_) break;
     const double radial = 1.0 + r2 * (d[0] + r2 * (d[1] + r2 * d[4]));
     const double slope = d[0] + r2 * (2.0 * d[1] + r2 * 3.0 * d[4]);  // d(radial)/d(r2)
     const Eigen::Vector2d f =
@@ -139,7 +138,8 @@ Eigen::Vector2d CameraModel::Undistort(double u, double v) const {
     J(1, 0) = J(0, 1);
     J(1, 1) = radial + 2.0 * x.y() * x.y() * slope + 6.0 * d[2] * x.y() + 2.0 * d[3] * x.x();
     const Eigen::Vector2d step = J.partialPivLu().solve(f);
-    if (!step.allFinite()) break;
+    // A step that would leave the fold's disc (or go nowhere finite) is not taken.
+    if (!step.allFinite() || (x - step).squaredNorm() >= fold_r2_) break;
     x -= step;
     if (step.norm() < 1e-14) break;
   }
@@ -173,17 +173,11 @@ bool CameraModel::Project(const Eigen::Vector3d& p_W, const Eigen::Vector3d& cam
 
 PadVisibility VisiblePad(const CameraModel& camera, const PadSpec& pad, const Eigen::Vector3d& pad_W,
                          const Eigen::Matrix3d& R_WP, const Eigen::Vector3d& cam_W, double yaw) {
-  const CameraSpec& c = camera.spec();
-  const RectifiedView& view = camera.rectified();
   // The square's four corners (pad axes) whole in the image with the margin, and in the rectified
   // view where the tracker reads them (the image itself without distortion); its shortest side there
   // [px]. Beyond a distortion's fold the image is black (CameraModel::FoldRadius), a border too, and
   // one a marker merges with: its white quiet zone (quiet, a share of its side) must lie inside it
   // as well, in the rectified view (which stretches the image near the fold).
-  auto inside = [](const Eigen::Vector2d& q, int width, int height) {
-    return q.x() >= kMarkerBorderPx && q.y() >= kMarkerBorderPx && q.x() <= width - 1 - kMarkerBorderPx &&
-           q.y() <= height - 1 - kMarkerBorderPx;
-  };
   auto shortest = [](const std::array<Eigen::Vector2d, 4>& q) {
     double side = 1e30;
     for (int k = 0; k < 4; ++k) side = std::min(side, (q[k] - q[(k + 1) % 4]).norm());
@@ -193,8 +187,7 @@ PadVisibility VisiblePad(const CameraModel& camera, const PadSpec& pad, const Ei
     std::array<Eigen::Vector2d, 4> px, rpx;
     for (int k = 0; k < 4; ++k) {
       const Eigen::Vector3d p = pad_W + R_WP * Eigen::Vector3d(corners[k].x(), corners[k].y(), 0.0);
-      if (!camera.Project(p, cam_W, yaw, &px[k], &rpx[k]) || !inside(px[k], c.width, c.height) ||
-          !inside(rpx[k], view.width, view.height))
+      if (!camera.Project(p, cam_W, yaw, &px[k], &rpx[k]) || !camera.InsideImage(px[k], rpx[k], kMarkerBorderPx))
         return false;
     }
     *side = shortest(rpx);

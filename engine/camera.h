@@ -81,6 +81,17 @@ class CameraModel {
     return (fold_r_ - std::hypot((u - rectified_.cx) / spec_.fx, (v - rectified_.cy) / spec_.fy)) *
            std::min(spec_.fx, spec_.fy);
   }
+  /// Whether a point imaged at px, at rectified_px in the rectified view, lies margin_px inside the
+  /// view's border, the image's border and the fold's circle: where the tracker takes a marker's
+  /// corner as whole (render/rectifier.h) and the oracle's visibility rule does too.
+  bool InsideImage(const Eigen::Vector2d& px, const Eigen::Vector2d& rectified_px, double margin_px) const {
+    auto within = [margin_px](const Eigen::Vector2d& q, int width, int height) {
+      return q.x() >= margin_px && q.y() >= margin_px && q.x() <= width - 1 - margin_px &&
+             q.y() <= height - 1 - margin_px;
+    };
+    return within(px, spec_.width, spec_.height) && within(rectified_px, rectified_.width, rectified_.height) &&
+           InsideFoldPx(px.x(), px.y()) > margin_px;
+  }
   /// Whether any distortion coefficient is non-zero.
   bool distorted() const { return distorted_; }
 

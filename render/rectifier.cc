@@ -13,6 +13,7 @@ namespace alight::render {
 Rectifier::Rectifier(const engine::CameraModel& camera) : camera_(camera) {
   if (!camera.distorted()) throw std::invalid_argument("Rectifier: the camera has no distortion");
   const engine::RectifiedView& view = camera.rectified();
+  const engine::CameraSpec& spec = camera.spec();
   size_ = cv::Size(view.width, view.height);
   map_x_.create(size_, CV_32FC1);
   map_y_.create(size_, CV_32FC1);
@@ -21,12 +22,17 @@ Rectifier::Rectifier(const engine::CameraModel& camera) : camera_(camera) {
     for (int u = 0; u < size_.width; ++u) {
       cv::Point2d s;
       const bool imaged = ToSource(cv::Point2d(u, v), &s);
-      // Not imaged: far outside the source, so that the remap's constant border (black) fills it.
-      map_x_.at<float>(v, u) = imaged ? static_cast<float>(s.x) : -1e4f;
-      map_y_.at<float>(v, u) = imaged ? static_cast<float>(s.y) : -1e4f;
+      // Not imaged (past the fold): far outside the source, so that the remap's constant border
+      // (black) fills it, as the renderer fills the image past the fold. Inside the fold but outside
+      // the image: the nearest image pixel, so that what lies past the image's edge reads as it
+      // would without distortion (a marker's black border does not run into a black band there).
+      const double w = spec.width - 1.0, h = spec.height - 1.0;
+      map_x_.at<float>(v, u) = imaged ? static_cast<float>(std::clamp(s.x, 0.0, w)) : -1e4f;
+      map_y_.at<float>(v, u) = imaged ? static_cast<float>(std::clamp(s.y, 0.0, h)) : -1e4f;
       imaged_.at<uchar>(v, u) = imaged ? 255 : 0;
     }
   cv::convertMaps(map_x_, map_y_, fixed_xy_, fixed_frac_, CV_16SC2);
+  whole_source_ = SourceOf(cv::Rect(cv::Point(0, 0), size_));
 }
 
 cv::Matx33d Rectifier::K() const {
@@ -46,17 +52,13 @@ bool Rectifier::ToSource(const cv::Point2d& q, cv::Point2d* s) const {
 }
 
 bool Rectifier::Inside(const cv::Point2d& q, double margin_px) const {
-  if (q.x < margin_px || q.y < margin_px || q.x > size_.width - 1 - margin_px || q.y > size_.height - 1 - margin_px)
-    return false;
   cv::Point2d s;
-  if (!ToSource(q, &s)) return false;
-  const engine::CameraSpec& c = camera_.spec();
-  return s.x >= margin_px && s.y >= margin_px && s.x <= c.width - 1 - margin_px && s.y <= c.height - 1 - margin_px &&
-         camera_.InsideFoldPx(s.x, s.y) > margin_px;
+  return ToSource(q, &s) && camera_.InsideImage({s.x, s.y}, {q.x, q.y}, margin_px);
 }
 
 cv::Rect Rectifier::SourceOf(const cv::Rect& r) const {
   const cv::Rect in = r & cv::Rect(cv::Point(0, 0), size_);
+  if (in.size() == size_ && !whole_source_.empty()) return whole_source_;
   if (in.empty() || cv::countNonZero(imaged_(in)) == 0) return {};
   double lo_x, hi_x, lo_y, hi_y;
   cv::minMaxLoc(map_x_(in), &lo_x, &hi_x, nullptr, nullptr, imaged_(in));
@@ -77,9 +79,13 @@ void Rectifier::Remap(const cv::Mat& src, const cv::Rect& r, cv::Mat* dst) const
 }
 
 double Rectifier::Scale(const cv::Point2d& q) const {
-  cv::Point2d a, b, c;
-  if (!ToSource(q, &a) || !ToSource(q + cv::Point2d(1, 0), &b) || !ToSource(q + cv::Point2d(0, 1), &c)) return 1.0;
-  const cv::Point2d du = b - a, dv = c - a;
+  // Central differences a quarter pixel each way (near the fold the map changes fast).
+  constexpr double h = 0.25;
+  cv::Point2d xm, xp, ym, yp;
+  if (!ToSource(q - cv::Point2d(h, 0), &xm) || !ToSource(q + cv::Point2d(h, 0), &xp) ||
+      !ToSource(q - cv::Point2d(0, h), &ym) || !ToSource(q + cv::Point2d(0, h), &yp))
+    return 1.0;
+  const cv::Point2d du = (xp - xm) / (2 * h), dv = (yp - ym) / (2 * h);
   return std::sqrt(std::abs(du.x * dv.y - du.y * dv.x));
 }
 

@@ -20,12 +20,14 @@ class Rectifier {
   /// The source pixel that rectified pixel q images; false beyond the fold (nothing imaged there).
   bool ToSource(const cv::Point2d& q, cv::Point2d* s) const;
   /// Whether rectified pixel q lies margin_px inside the rectified image's border, and its source pixel
-  /// that far inside the source image's border and the fold's circle (CameraModel::InsideFoldPx).
+  /// that far inside the source image's border and the fold's circle (CameraModel::InsideImage, the
+  /// oracle's rule too).
   bool Inside(const cv::Point2d& q, double margin_px) const;
   /// The source pixels from which the rectified pixels of r are interpolated (empty when none is imaged).
   cv::Rect SourceOf(const cv::Rect& r) const;
   /// Fills (*dst)(r), dst being of size() and src's type, from the source image src by bilinear
-  /// interpolation; it reads src only in SourceOf(r). Pixels not imaged are black.
+  /// interpolation; it reads src only in SourceOf(r). Pixels past the fold are black; those inside
+  /// it but outside the image take the nearest image pixel.
   void Remap(const cv::Mat& src, const cv::Rect& r, cv::Mat* dst) const;
   /// [source px per rectified px] the map's local scale at q (the square root of its Jacobian's
   /// determinant); 1 where q is not imaged.
@@ -37,6 +39,7 @@ class Rectifier {
   cv::Mat map_x_, map_y_;          // [source px] per rectified pixel (CV_32FC1); imaged_ false: not imaged
   cv::Mat imaged_;                 // CV_8UC1
   cv::Mat fixed_xy_, fixed_frac_;  // cv::remap's fixed-point form of the maps
+  cv::Rect whole_source_;          // SourceOf the whole view
 };
 
 }  // namespace alight::render

@@ -701,7 +701,7 @@ Detection PadTracker::Impl::InImage(Detection d) const {
   if (!rectifier || !d.found) return d;
   cv::Point2d s;
   const cv::Point2d q(d.center_px.x(), d.center_px.y());
-  if (!rectifier->ToSource(q, &s)) return Detection{};  // cannot be: a fix lies inside what is imaged
+  if (!rectifier->ToSource(q, &s)) return Detection{};  // a pose's centre past the fold: not reported
   d.px_sigma *= rectifier->Scale(q);
   d.center_px = {s.x, s.y};
   // The box: around its border's source pixels.
@@ -825,8 +825,9 @@ Detection PadTracker::Track(const FrameParts& frame, cv::Size size, const cv::Re
     d = m.FindColour(colour(), foreign);
     if (d) m.previous_px_per_m = std::sqrt(static_cast<double>(d->box.area())) / m.pad_size;
   }
-  m.previous = d;
-  return m.InImage(d.value_or(Detection{}));
+  const Detection reported = m.InImage(d.value_or(Detection{}));
+  m.previous = reported.found ? d : std::nullopt;
+  return reported;
 }
 
 void PadTracker::Reset() { impl_->previous.reset(); }

@@ -25,9 +25,10 @@ struct Detection {
   double px_sigma = 0.0;                                ///< [px] standard deviation of center_px per axis
   int markers = 0;                                      ///< kMarker: how many of the pad's markers were read
   /// kMarker with a camera model (the PadSpec constructor): the pad's pose from every marker read
-  /// (cv::solvePnP, IPPE, with the camera's intrinsics and distortion): the pad centre in the camera
-  /// frame I [m], its covariance [m^2] (from the reprojection Jacobian and residual), the pad's
-  /// rotation (pad axes to I) and the RMS reprojection residual [px].
+  /// (cv::solvePnP, IPPE, with the camera's intrinsics and distortion; a distorted camera's in its
+  /// rectified view, render/rectifier.h): the pad centre in the camera frame I [m], its covariance
+  /// [m^2] (from the reprojection Jacobian and residual), the pad's rotation (pad axes to I) and the
+  /// RMS reprojection residual [px] (the rectified view's pixels for a distorted camera).
   bool has_pose = false;
   Eigen::Vector3d pad_I = Eigen::Vector3d::Zero();
   Eigen::Matrix3d cov_I = Eigen::Matrix3d::Zero();
@@ -36,7 +37,8 @@ struct Detection {
 };
 
 /// Finds the pad's marker (and, failing that, its orange border ring) in a camera image. Coordinates
-/// are those of the image as given (distorted if the image is). Speed: OpenCV's default thread pool makes
+/// are those of the image as given (distorted if the image is; with a distorted camera model the
+/// search itself runs in the rectified view). Speed: OpenCV's default thread pool makes
 /// ArUco detection on 640x480 more than 2x slower; callers that track every frame should call
 /// cv::setNumThreads(1) once (the tracker does not change OpenCV's global state itself). One tracker per
 /// camera and thread (it keeps the previous frame's detection).

@@ -1,8 +1,10 @@
 // The camera model against OpenCV's own projection, the gimbal's frame, and the oracle's timing.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
+#include <vector>
 
 #include <Eigen/Geometry>
 #include <opencv2/calib3d.hpp>
@@ -96,7 +98,7 @@ TEST_CASE("a distortion that folds over images nothing beyond its fold", "[engin
   }
   // Distortions that never fold (the shipped cameras have none; k1 -0.1, k2 0.02: the slope
   // 1 - 0.3 s + 0.1 s^2 has no real root), and one that folds far outside its image (Spec(): at r = 2.07,
-  // 830 px out, where Project's margin has already rejected points).
+  // 830 px out, beyond the rectified view, where Project has already rejected points).
   engine::CameraSpec mild;
   mild.distortion = {-0.1, 0.02, 0.0, 0.0, 0.0};
   CHECK(std::isinf(engine::CameraModel(mild).FoldRadius()));
@@ -137,11 +139,27 @@ TEST_CASE("Undistort inverts Distort as cv::undistortPoints does, and the rectif
     CHECK(imaged > 1000);
     CHECK(worst_inverse < 1e-6);
     CHECK(worst_opencv < 1e-4);
-    const bool capped =
-        view.width == static_cast<int>(2 * spec.width) || view.height == static_cast<int>(2 * spec.height);
-    CHECK(view.width <= 2 * spec.width);
-    CHECK(view.height <= 2 * spec.height);
-    if (!capped) CHECK(held == imaged);
+    CHECK(held == imaged);
+    // The view's extent against OpenCV's: the image's border pixels undistorted by cv::undistortPoints
+    // (those inside the fold; the folding lens's view is the fold's disc, 2 FoldRadius fx across).
+    std::vector<cv::Point2d> border, und;
+    for (double x = -0.5; x <= spec.width - 0.5; x += 0.5)
+      for (double y : {-0.5, spec.height - 0.5}) border.emplace_back(x, y);
+    for (double y = -0.5; y <= spec.height - 0.5; y += 0.5)
+      for (double x : {-0.5, spec.width - 0.5}) border.emplace_back(x, y);
+    std::erase_if(border, [&](const cv::Point2d& q) { return cam.InsideFoldPx(q.x, q.y) <= 0.0; });
+    if (!border.empty())
+      cv::undistortPoints(border, und, K, D, cv::noArray(), K,
+                          cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 200, 1e-14));
+    double lo_u = 1e9, hi_u = -1e9, lo_v = 1e9, hi_v = -1e9;
+    for (const cv::Point2d& q : und)
+      lo_u = std::min(lo_u, q.x), hi_u = std::max(hi_u, q.x), lo_v = std::min(lo_v, q.y), hi_v = std::max(hi_v, q.y);
+    const bool folds = std::isfinite(cam.FoldRadius()) && cam.DistortedFoldRadius() * spec.fx < spec.cx;
+    const double width = folds ? 2 * cam.FoldRadius() * spec.fx : hi_u - lo_u;
+    const double height = folds ? 2 * cam.FoldRadius() * spec.fy : hi_v - lo_v;
+    INFO("OpenCV's extent " << width << " x " << height << " px");
+    CHECK(std::abs(view.width - width) <= 1.5);
+    CHECK(std::abs(view.height - height) <= 1.5);
     // Barrel distortion: the view is larger than the image, about the same point.
     CHECK(view.width > spec.width);
     CHECK(view.height > spec.height);

@@ -10,6 +10,7 @@
 
 #include "engine/camera.h"
 #include "render/rectifier.h"
+#include "render/rendered_source.h"
 #include "render/renderer.h"
 #include "render/tracker.h"
 #include "render/tracker_bench.h"
@@ -47,22 +48,30 @@ TEST_CASE("the rectified view's map is OpenCV's undistortion map, and a part is 
     cv::Mat source(spec.height, spec.width, CV_8UC3);
     cv::randu(source, cv::Scalar::all(0), cv::Scalar::all(255));
     cv::GaussianBlur(source, source, cv::Size(7, 7), 2.0);
-    cv::Mat whole(rect.size(), CV_8UC3), part(rect.size(), CV_8UC3, cv::Scalar::all(7));
+    cv::Mat whole(rect.size(), CV_8UC3);
     rect.Remap(source, cv::Rect(cv::Point(0, 0), rect.size()), &whole);
-    const cv::Rect r(rect.size().width / 5, rect.size().height / 3, rect.size().width / 4, rect.size().height / 5);
-    const cv::Rect read = rect.SourceOf(r);
-    REQUIRE(!read.empty());
-    cv::Mat scrambled(source.size(), CV_8UC3);
-    cv::randu(scrambled, cv::Scalar::all(0), cv::Scalar::all(255));
-    source(read).copyTo(scrambled(read));
-    rect.Remap(scrambled, r, &part);
-    CHECK(cv::norm(whole(r), part(r), cv::NORM_INF) == 0.0);
-    // And OpenCV's remap over its own map, within a grey level or two (its map is float).
+    // An inner part, and one across the view's corner (past the image's edge, and the fold's circle
+    // for the folding lens).
+    const cv::Size v = rect.size();
+    for (const cv::Rect& r :
+         {cv::Rect(v.width / 5, v.height / 3, v.width / 4, v.height / 5), cv::Rect(0, 0, v.width / 3, v.height / 3)}) {
+      INFO("part " << r);
+      const cv::Rect read = rect.SourceOf(r);
+      REQUIRE(!read.empty());
+      cv::Mat scrambled(source.size(), CV_8UC3), part(v, CV_8UC3, cv::Scalar::all(7));
+      cv::randu(scrambled, cv::Scalar::all(0), cv::Scalar::all(255));
+      source(read).copyTo(scrambled(read));
+      rect.Remap(scrambled, r, &part);
+      CHECK(cv::norm(whole(r), part(r), cv::NORM_INF) == 0.0);
+    }
+    // And OpenCV's remap over its own map inside the image, within a grey level or two (its map is
+    // float); past the fold both are black.
+    const cv::Rect inner(v.width / 5, v.height / 3, v.width / 4, v.height / 5);
     cv::Mat opencv;
     cv::remap(source, opencv, map_x, map_y, cv::INTER_LINEAR, cv::BORDER_CONSTANT);
     cv::Mat diff;
     cv::absdiff(whole, opencv, diff);
-    CHECK(cv::norm(diff(r), cv::NORM_INF) <= 2.0);
+    CHECK(cv::norm(diff(inner), cv::NORM_INF) <= 2.0);
   }
 }
 
@@ -105,4 +114,60 @@ TEST_CASE("through the rectified view the tracker reads the markers a strong dis
   CHECK(read >= 0.9 * expected);
   CHECK(worst < 1.0);
   CHECK(surprise <= 0.15 * expected);
+}
+
+TEST_CASE("through the rectified view a ring fix sits at the centre's image, and a part's detection is the whole's",
+          "[render][rectifier]") {
+  const engine::CameraSpec spec = FoldingCamera();
+  const engine::CameraModel model(spec);
+  render::Renderer renderer(&testing::Context(), spec, render::Appearance{});
+  // A 1.5 m pad with a marker too small to read from 4-6 m (2 px): its ring alone, anywhere the
+  // fold leaves it whole. Under this distortion the imaged outline's diagonals cross up to a few
+  // pixels from the centre's image; in the rectified view they cross at it.
+  engine::PadSpec ring_only;
+  ring_only.size = 1.5;
+  ring_only.markers = {engine::MarkerSpec{16, 0.1, Eigen::Vector2d::Zero()}};
+  render::PadTracker ring_tracker(ring_only, spec);
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> height(4.0, 6.0);
+  int colour = 0;
+  double worst = 0.0;
+  for (int k = 0; k < 60; ++k) {
+    const render::PadView v = render::RandomPadView(height(rng), 1.4, spec, ring_only, rng);
+    Eigen::Vector2d truth;
+    if (!model.Project(v.pad_W, v.scene.camera_W, v.scene.yaw, &truth)) continue;
+    ring_tracker.Reset();
+    const render::Detection d = ring_tracker.Track(renderer.Render(v.scene));
+    if (!d.found) continue;
+    REQUIRE(d.method == render::Detection::Method::kColour);
+    ++colour;
+    worst = std::max(worst, (d.center_px - truth).norm());
+  }
+  INFO(colour << " ring fixes, worst " << worst << " px from the centre's image");
+  CHECK(colour >= 20);
+  CHECK(worst < 2.0);  // 1.09 px, of 1 px a fix (kColourSigmaPx)
+
+  // A descent toward the truck's pad, tracked from parts of frames (the search region first) and from
+  // whole frames: the same detections, bit for bit.
+  engine::PadSpec pad;
+  pad.size = 1.5;
+  pad.markers = {engine::MarkerSpec{16, 1.2, Eigen::Vector2d::Zero()}};
+  render::PadTracker parts(pad, spec), wholes(pad, spec);
+  cv::Mat part_image, whole_image;
+  int found = 0;
+  for (int k = 0; k < 40; ++k) {
+    const double h = 10.0 - 0.22 * k;
+    render::RenderScene s = render::RandomPadView(h, 0.0, spec, pad, rng).scene;
+    s.camera_W += Eigen::Vector3d(0.02 * h * std::sin(0.3 * k), 0.5 + 0.03 * k, 0.0);  // drifting off the axis
+    const render::Detection a = render::DrawAndTrack(renderer, parts, s, /*partial=*/true, &part_image);
+    const render::Detection b = render::DrawAndTrack(renderer, wholes, s, /*partial=*/false, &whole_image);
+    INFO("frame " << k << " at " << h << " m");
+    REQUIRE(a.found == b.found);
+    found += a.found;
+    CHECK(a.method == b.method);
+    CHECK(a.center_px == b.center_px);
+    CHECK(a.box == b.box);
+    CHECK(a.px_sigma == b.px_sigma);
+  }
+  CHECK(found >= 30);
 }

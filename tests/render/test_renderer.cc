@@ -331,8 +331,8 @@ TEST_CASE("the tracker takes a distortion's fold for a border: a ring it cuts is
     return s;
   };
   // Well inside the fold (r = 0.5: 43 px out) the ring is found; across it (r = 2: the fold is at 2.04,
-  // the pad's outer half past it, black) it is refused, as one the image's edge cuts. (Here the ring's
-  // shape tests refuse it too, squeezed as it is near the rim, from r = 1.6 out: NearFold is the rule
+  // the pad's outer half past it, black) it is refused, as one the image's edge cuts. (The tracker
+  // reads in the rectified view, where the fold's circle is a border: Rectifier::Inside is the rule
   // for a ring the circle cuts whose visible part still looks whole.)
   for (const double r : {0.5, 2.0}) {
     const RenderScene s = scene(r);
