@@ -108,9 +108,10 @@ TEST_CASE("a distortion that folds over images nothing beyond its fold", "[engin
 
 TEST_CASE("Undistort inverts Distort as cv::undistortPoints does, and the rectified view holds every imaged pixel",
           "[engine][camera]") {
-  engine::CameraSpec folding = WideSpec();
+  engine::CameraSpec folding = WideSpec(), pincushion = Spec();
   folding.distortion = {-0.3, 0.09, 0.0, 0.0, -0.01};
-  for (const engine::CameraSpec& spec : {Spec(), folding}) {
+  pincushion.distortion = {0.15, 0.02, 0.002, -0.002, 0.0};
+  for (const engine::CameraSpec& spec : {Spec(), folding, pincushion}) {
     const engine::CameraModel cam(spec);
     const cv::Matx33d K(spec.fx, 0, spec.cx, 0, spec.fy, spec.cy, 0, 0, 1);
     const cv::Vec<double, 5> D(spec.distortion.data());
@@ -160,9 +161,10 @@ TEST_CASE("Undistort inverts Distort as cv::undistortPoints does, and the rectif
     INFO("OpenCV's extent " << width << " x " << height << " px");
     CHECK(std::abs(view.width - width) <= 1.5);
     CHECK(std::abs(view.height - height) <= 1.5);
-    // Barrel distortion: the view is larger than the image, about the same point.
-    CHECK(view.width > spec.width);
-    CHECK(view.height > spec.height);
+    // Barrel distortion: the view is larger than the image, about the same point; pincushion: smaller.
+    const bool barrel = spec.distortion[0] < 0;
+    CHECK((view.width > spec.width) == barrel);
+    CHECK((view.height > spec.height) == barrel);
     CHECK(view.cx - spec.cx == Approx((view.width - spec.width) / 2.0).margin(2.0));
   }
   // Without distortion the view is the image.
