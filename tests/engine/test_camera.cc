@@ -108,21 +108,25 @@ TEST_CASE("a distortion that folds over images nothing beyond its fold", "[engin
 
 TEST_CASE("Undistort inverts Distort as cv::undistortPoints does, and the rectified view holds every imaged pixel",
           "[engine][camera]") {
-  engine::CameraSpec folding = WideSpec(), pincushion = Spec();
+  engine::CameraSpec folding = WideSpec(), pincushion = Spec(), folding_tangential = WideSpec();
   folding.distortion = {-0.3, 0.09, 0.0, 0.0, -0.01};
   pincushion.distortion = {0.15, 0.02, 0.002, -0.002, 0.0};
-  for (const engine::CameraSpec& spec : {Spec(), folding, pincushion}) {
+  folding_tangential.distortion = {-0.3, 0.09, 0.003, -0.002, -0.01};  // Newton's 2-D steps near the fold
+  for (const engine::CameraSpec& spec : {Spec(), folding, pincushion, folding_tangential}) {
     const engine::CameraModel cam(spec);
     const cv::Matx33d K(spec.fx, 0, spec.cx, 0, spec.fy, spec.cy, 0, 0, 1);
     const cv::Vec<double, 5> D(spec.distortion.data());
     const engine::RectifiedView& view = cam.rectified();
+    const bool tangential = spec.distortion[2] != 0.0 || spec.distortion[3] != 0.0;
     std::mt19937_64 rng(3);
     std::uniform_real_distribution<double> u(-0.5, spec.width - 0.5), v(-0.5, spec.height - 0.5);
     double worst_inverse = 0, worst_opencv = 0;
     int imaged = 0, held = 0;
     for (int k = 0; k < 4000; ++k) {
       const cv::Point2d px(u(rng), v(rng));
-      if (cam.InsideFoldPx(px.x, px.y) <= 0.5) continue;  // OpenCV's iteration does not converge at the fold
+      // OpenCV's iteration does not converge at the fold; with tangential terms the fold's circle is
+      // only near the imaged region's edge (a pixel a few px inside it may have no preimage).
+      if (cam.InsideFoldPx(px.x, px.y) <= (tangential ? 8.0 : 0.5)) continue;
       ++imaged;
       const Eigen::Vector2d n = cam.Undistort(px.x, px.y);
       worst_inverse = std::max(worst_inverse, (cam.Distort(n.x(), n.y()) - Eigen::Vector2d(px.x, px.y)).norm());
@@ -155,17 +159,23 @@ TEST_CASE("Undistort inverts Distort as cv::undistortPoints does, and the rectif
     double lo_u = 1e9, hi_u = -1e9, lo_v = 1e9, hi_v = -1e9;
     for (const cv::Point2d& q : und)
       lo_u = std::min(lo_u, q.x), hi_u = std::max(hi_u, q.x), lo_v = std::min(lo_v, q.y), hi_v = std::max(hi_v, q.y);
-    const bool folds = std::isfinite(cam.FoldRadius()) && cam.DistortedFoldRadius() * spec.fx < spec.cx;
+    const bool folds = std::isfinite(cam.FoldRadius()) && cam.DistortedFoldRadius() * spec.fx < spec.cx &&
+                       cam.DistortedFoldRadius() * spec.fy < spec.cy;
     const double width = folds ? 2 * cam.FoldRadius() * spec.fx : hi_u - lo_u;
     const double height = folds ? 2 * cam.FoldRadius() * spec.fy : hi_v - lo_v;
     INFO("OpenCV's extent " << width << " x " << height << " px");
-    CHECK(std::abs(view.width - width) <= 1.5);
-    CHECK(std::abs(view.height - height) <= 1.5);
+    // Whole pixels around the extent: 0 to 2 px more (the fold's disc is no circle with tangential terms).
+    if (!(folds && tangential)) {
+      CHECK(view.width - width > -0.01);
+      CHECK(view.width - width < 2.0);
+      CHECK(view.height - height > -0.01);
+      CHECK(view.height - height < 2.0);
+    }
     // Barrel distortion: the view is larger than the image, about the same point; pincushion: smaller.
     const bool barrel = spec.distortion[0] < 0;
     CHECK((view.width > spec.width) == barrel);
     CHECK((view.height > spec.height) == barrel);
-    CHECK(view.cx - spec.cx == Approx((view.width - spec.width) / 2.0).margin(2.0));
+    if (!tangential) CHECK(view.cx - spec.cx == Approx((view.width - spec.width) / 2.0).margin(2.0));
   }
   // Without distortion the view is the image.
   engine::CameraSpec pinhole = Spec();

@@ -64,14 +64,25 @@ TEST_CASE("the rectified view's map is OpenCV's undistortion map, and a part is 
       rect.Remap(scrambled, r, &part);
       CHECK(cv::norm(whole(r), part(r), cv::NORM_INF) == 0.0);
     }
-    // And OpenCV's remap over its own map inside the image, within a grey level or two (its map is
-    // float); past the fold both are black.
-    const cv::Rect inner(v.width / 5, v.height / 3, v.width / 4, v.height / 5);
+    // And OpenCV's remap over its own map, the image's edge replicated beyond it, within a grey level
+    // or two (its map is float), wherever the camera images (inside the fold: past it OpenCV's map
+    // folds back into the image, and the view is black).
     cv::Mat opencv;
-    cv::remap(source, opencv, map_x, map_y, cv::INTER_LINEAR, cv::BORDER_CONSTANT);
-    cv::Mat diff;
+    cv::remap(source, opencv, map_x, map_y, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+    cv::Mat diff, imaged_mask(v, CV_8UC1, cv::Scalar(0));
     cv::absdiff(whole, opencv, diff);
-    CHECK(cv::norm(diff(inner), cv::NORM_INF) <= 2.0);
+    int past_edge = 0;
+    for (int y = 0; y < v.height; ++y)
+      for (int x = 0; x < v.width; ++x) {
+        cv::Point2d s;
+        if (!rect.ToSource(cv::Point2d(x, y), &s)) continue;
+        imaged_mask.at<uchar>(y, x) = 255;
+        past_edge += s.x < 0 || s.y < 0 || s.x > spec.width - 1 || s.y > spec.height - 1;
+      }
+    INFO(past_edge << " imaged view pixels past the image's edge");
+    // Past the image's edge only where the fold's circle reaches beyond it (not the folding lens's).
+    CHECK((past_edge > 0) == (model.DistortedFoldRadius() * spec.fx > spec.cx));
+    CHECK(cv::norm(diff, cv::NORM_INF, imaged_mask) <= 2.0);
   }
 }
 
@@ -145,7 +156,7 @@ TEST_CASE("through the rectified view a ring fix sits at the centre's image, and
   }
   INFO(colour << " ring fixes, worst " << worst << " px from the centre's image");
   CHECK(colour >= 20);
-  CHECK(worst < 2.0);  // 1.09 px, of 1 px a fix (kColourSigmaPx)
+  CHECK(worst < 1.5);  // 1.09 px, of 1 px a fix (kColourSigmaPx)
 
   // A descent toward the truck's pad, tracked from parts of frames (the search region first) and from
   // whole frames: the same detections, bit for bit.
